@@ -1,0 +1,64 @@
+// fslab-cli: the headless entry point. Each subcommand lives in its own cmd_*.cpp and
+// calls the same core functions, with the same option structs, as the GUI.
+#include <iostream>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "app/cli/command.h"
+#include "core/util/error.h"
+
+namespace fslab::cli {
+namespace {
+
+struct Entry {
+  std::string help;
+  SetupFn setup;
+};
+
+std::map<std::string, Entry>& registry() {
+  static std::map<std::string, Entry> r;
+  return r;
+}
+
+}  // namespace
+
+bool registerCommand(const std::string& name, const std::string& help, SetupFn setup) {
+  registry()[name] = Entry{help, std::move(setup)};
+  return true;
+}
+
+}  // namespace fslab::cli
+
+int main(int argc, char** argv) {
+  using namespace fslab::cli;
+  CLI::App app{"fslab-cli — fisheye stereo floor heights and 3D measurement"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(FSLAB_VERSION));
+  std::map<CLI::App*, RunFn> runs;
+  for (auto& [name, entry] : registry()) {
+    CLI::App* sub = app.add_subcommand(name, entry.help);
+    runs[sub] = entry.setup(*sub);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  try {
+    for (auto& [sub, run] : runs) {
+      if (sub->parsed()) return run();
+    }
+    return 2;
+  } catch (const fslab::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const fslab::Cancelled&) {
+    std::cerr << "cancelled\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,43 @@
+# One way to add a library, a test or a benchmark, used by every folder.
+#
+# fslab_add_library(NAME SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
+#   A static library fslab_NAME whose headers are included as "core/<folder>/x.h"
+#   (the repository root is the include root).
+# fslab_add_test(NAME SOURCES ... [DEPS ...] [LABELS ...] [TIMEOUT s] [XVFB])
+#   A GoogleTest executable registered with ctest; XVFB runs it under xvfb-run.
+function(fslab_add_library name)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(fslab_${name} STATIC ${A_SOURCES})
+  target_include_directories(fslab_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fslab_${name} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
+  target_compile_options(fslab_${name} PRIVATE -Wall -Wextra -Wpedantic)
+  set_target_properties(fslab_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+function(fslab_add_test name)
+  cmake_parse_arguments(A "XVFB" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  if(TARGET fslab-cli)
+    add_dependencies(${name} fslab-cli)
+    target_compile_definitions(${name} PRIVATE FSLAB_CLI="$<TARGET_FILE:fslab-cli>")
+  endif()
+  target_compile_definitions(${name} PRIVATE
+    FSLAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    FSLAB_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  if(A_XVFB)
+    add_test(NAME ${name}
+      COMMAND xvfb-run -a -s "-screen 0 1920x1080x24" $<TARGET_FILE:${name}>)
+  else()
+    add_test(NAME ${name} COMMAND ${name})
+  endif()
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 600)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT})
+  if(A_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${A_LABELS}")
+  endif()
+endfunction()

@@ -1,0 +1,19 @@
+# The processing library: no Qt, no VTK. One library per folder, linked downward only:
+#   util -> camera -> io -> synth | pose -> floor -> (objects, capture)
+add_subdirectory(util)
+add_subdirectory(camera)
+add_subdirectory(io)
+add_subdirectory(synth)
+foreach(sub pose floor objects capture calib)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
+
+# Everything the entry points need, as one target.
+add_library(fslab_core INTERFACE)
+foreach(lib util camera io synth pose floor objects capture calib)
+  if(TARGET fslab_${lib})
+    target_link_libraries(fslab_core INTERFACE fslab_${lib})
+  endif()
+endforeach()

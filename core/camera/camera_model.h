@@ -1,0 +1,96 @@
+// Fisheye camera models (spec, "Camera models").
+//
+// Pixels: u right, v down, (0, 0) the centre of the top-left pixel. A ray's incidence
+// angle theta is measured from the optical axis +z, its azimuth phi = atan2(y, x).
+// Radial models map a ray to u = cx + fx g(theta) cos(phi), v = cy + fy g(theta) sin(phi).
+// Every model has fx, fy, cx, cy and max_fov_deg, the full field of view: a ray with
+// theta > max_fov_deg / 2 does not project, and a pixel whose ray would have such a
+// theta is outside the image. Fields of view above 180 degrees are normal input.
+//
+// The list of models is written once (FSLAB_CAMERA_MODELS); every switch over model
+// types is generated from it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace fslab {
+
+// X(enumerator, file name)
+#define FSLAB_CAMERA_MODELS(X)            \
+  X(kEquidistant, "equidistant")          \
+  X(kEquisolid, "equisolid")              \
+  X(kStereographic, "stereographic")      \
+  X(kOrthographic, "orthographic")        \
+  X(kPolynomial, "polynomial")            \
+  X(kKannalaBrandt, "kannala_brandt")     \
+  X(kDoubleSphere, "double_sphere")       \
+  X(kEucm, "eucm")                        \
+  X(kMei, "mei")                          \
+  X(kOcam, "ocam")
+
+enum class ModelType {
+#define FSLAB_ENUM(e, name) e,
+  FSLAB_CAMERA_MODELS(FSLAB_ENUM)
+#undef FSLAB_ENUM
+};
+
+std::string_view modelTypeName(ModelType type);
+std::optional<ModelType> modelTypeFromName(std::string_view name);
+std::vector<ModelType> allModelTypes();
+
+// The intrinsics of one camera. Plain data; which fields matter depends on `type`:
+//   polynomial:      coeffs = [c1..cn], n <= 9, g(theta) = sum c_i theta^i
+//   kannala_brandt:  coeffs = [k1, k2, k3, k4] (OpenCV cv::fisheye)
+//   double_sphere:   xi, alpha (Usenko et al. 2018)
+//   eucm:            alpha, beta (Khomutenko et al. 2016)
+//   mei:             xi, coeffs = [k1, k2, p1, p2] (cv::omnidir / Kalibr omni-radtan)
+//   ocam:            pol (cam2world a0..aN), invpol (world2cam), c, d, e; cx, cy = OCam's
+//                    centre in our pixel convention; fx = fy = 1
+struct CameraModel {
+  ModelType type = ModelType::kEquidistant;
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
+  double max_fov_deg = 180.0;
+  std::vector<double> coeffs;
+  double xi = 0.0, alpha = 0.0, beta = 0.0;
+  std::vector<double> pol, invpol;
+  double c = 1.0, d = 0.0, e = 0.0;
+
+  // Throws InputError naming the field relative to the model object, e.g.
+  // "fx: must be > 0", "coeffs: kannala_brandt needs 4 values, got 3".
+  void validate() const;
+
+  // Largest incidence angle (rad) that projects: min(max_fov_deg / 2, the model's own
+  // domain limit).
+  double maxTheta() const;
+
+  // Projects a point (or direction) in the camera frame to a pixel. Returns false if
+  // the ray is outside the field of view or outside the model's domain; *pixel is then
+  // unspecified.
+  bool project(const Eigen::Vector3d& point_in_cam, Eigen::Vector2d* pixel) const;
+
+  // Same, with the 2x3 Jacobian d(pixel)/d(point_in_cam).
+  bool project(const Eigen::Vector3d& point_in_cam, Eigen::Vector2d* pixel,
+               Eigen::Matrix<double, 2, 3>* d_pixel_d_point) const;
+
+  // Unprojects a pixel to a unit ray in the camera frame. Returns false if the pixel
+  // is outside the model's domain or its ray is outside the field of view.
+  bool unproject(const Eigen::Vector2d& pixel, Eigen::Vector3d* ray_in_cam) const;
+
+  // Batch versions: dispatch on the model type happens once per call, not per point.
+  // ok[i] = 1 where point i projected.
+  void projectMany(const Eigen::Matrix3Xd& points_in_cam, Eigen::Matrix2Xd* pixels,
+                   std::vector<unsigned char>* ok) const;
+  void unprojectMany(const Eigen::Matrix2Xd& pixels, Eigen::Matrix3Xd* rays_in_cam,
+                     std::vector<unsigned char>* ok) const;
+};
+
+}  // namespace fslab
+
+// Templated projection on any scalar (double, float, ceres::Jet) for least squares:
+//   template <typename T> bool fslab::projectT(const CameraModel&, const T point[3], T pixel[2]);
+// defined in camera_model_impl.h.

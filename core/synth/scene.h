@@ -1,0 +1,74 @@
+// Synthetic scenes with ground truth: a description of a world (base plane Y = 0 with
+// boxes, cylinders, ramps, landmark markers, shadow patches) and of the rig that looks
+// at it. The renderer (renderer.h) ray-casts fisheye images of it through the camera
+// models; heightAt() is the truth every accuracy test compares with.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "core/io/landmarks.h"
+#include "core/io/rig.h"
+
+namespace fslab::synth {
+
+// A box standing on the base plane: footprint centre (x, z), size along its own length
+// axis (heading yaw_deg from +Z toward +X) and width axis, and height.
+struct Box {
+  double x = 0, z = 0, width = 0.1, length = 0.1, height = 0.1, yaw_deg = 0;
+};
+// A vertical cylinder standing on the base plane.
+struct Cylinder {
+  double x = 0, z = 0, radius = 0.05, height = 0.1;
+};
+// A ramp: a rectangle on the base plane whose top rises linearly from 0 at its start
+// to `height` at its end along the length axis (heading yaw_deg), with a vertical end face.
+struct Ramp {
+  double x = 0, z = 0, width = 0.3, length = 0.5, height = 0.1, yaw_deg = 0;
+};
+// A darker patch on the base plane (changes brightness, not geometry): rectangle.
+struct Shadow {
+  double x = 0, z = 0, width = 0.5, length = 0.5, yaw_deg = 0, factor = 0.6;
+};
+// A square ArUco marker (DICT_4X4_50) whose centre is a landmark.
+struct MarkerBoard {
+  std::string landmark_id;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // facing direction
+  double size = 0.15;                                  // side, m
+  int aruco_id = 0;
+};
+
+struct Scene {
+  std::string name;
+  Rig rig;  // cameras with true poses
+  std::vector<Box> boxes;
+  std::vector<Cylinder> cylinders;
+  std::vector<Ramp> ramps;
+  std::vector<Shadow> shadows;
+  std::vector<MarkerBoard> markers;
+  double texture_scale = 0.01;   // m, finest texture feature on surfaces
+  unsigned seed = 1;             // texture and noise
+  double gain_left = 1.0, gain_right = 1.0;  // brightness of each camera
+  double noise_sigma = 0.0;      // grey levels
+  bool rig_in_view = false;      // a part of the rig (tripod leg) appears; masks made
+  int supersample = 2;           // anti-aliasing: samples per pixel per axis
+
+  // True height (Y of the top surface) at base-plane point (x, z); 0 on the bare floor.
+  double heightAt(double x, double z) const;
+  Landmarks landmarks() const;
+};
+
+// Built-in scenes: "floor" (seed 000's setup), "road" (seed 001's setup), and
+// "road-background" (the road without objects). Throws InputError for other names.
+Scene builtinScene(const std::string& name);
+std::vector<std::string> builtinSceneNames();
+
+// Scene files (documented in docs/synthetic-scenes.md).
+Scene sceneFromJson(const nlohmann::json& j);
+nlohmann::json sceneToJson(const Scene& scene);
+
+}  // namespace fslab::synth

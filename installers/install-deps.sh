@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that building, running and testing fslab need.
+# Idempotent: packages already present are skipped; `apt-get update` runs once, and only
+# when something is missing.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git
+  # core
+  libeigen3-dev libopencv-dev libceres-dev nlohmann-json3-dev libcli11-dev
+  # capture
+  libaravis-dev aravis-tools-cli libusb-1.0-0-dev libv4l-dev v4l-utils libjpeg-dev
+  # GUI
+  qtbase5-dev libqt5opengl5-dev libqt5svg5-dev libvtk9-dev libvtk9-qt-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth libgl1-mesa-dri
+  # packaging checks
+  dpkg-dev file appstream desktop-file-utils
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,9 @@
+# Tests mirror the code: core/x/y.cpp is tested in tests/core/x/y_test.cpp.
+# Labels: gui (needs Xvfb), peer (needs a camera peer), vm (needs qemu), slow.
+file(GLOB_RECURSE FSLAB_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${FSLAB_TEST_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
