@@ -1,0 +1,45 @@
+#include "app/cli/report.h"
+
+#include <chrono>
+#include <ctime>
+
+#include "core/util/atomic_file.h"
+#include "core/util/sha256.h"
+
+namespace fslab::cli {
+
+Report::Report(const std::string& subcommand) {
+  doc_["format"] = "fslab.report.v1";
+  doc_["subcommand"] = subcommand;
+  doc_["software"] = {{"name", "fslab"}, {"version", FSLAB_VERSION}};
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  doc_["created"] = buf;
+  doc_["inputs"] = nlohmann::json::array();
+  doc_["timings_ms"] = nlohmann::json::object();
+  doc_["results"] = nlohmann::json::object();
+}
+
+void Report::addInput(const std::string& role, const std::filesystem::path& path) {
+  if (path.empty()) return;
+  doc_["inputs"].push_back({{"role", role}, {"path", path.string()}, {"sha256", sha256File(path)}});
+}
+
+void Report::setPoses(const Rig& rig) {
+  nlohmann::json poses = nlohmann::json::object();
+  for (const RigCamera& cam : rig.cameras) {
+    if (!cam.pose) continue;
+    const auto& q = cam.pose->orientation;
+    poses[cam.name] = {{"position", {cam.pose->position.x(), cam.pose->position.y(), cam.pose->position.z()}},
+                       {"orientation", {q.w(), q.x(), q.y(), q.z()}}};
+  }
+  doc_["poses"] = poses;
+}
+
+void Report::write(const std::filesystem::path& path) const {
+  if (path.empty()) return;
+  writeFileAtomic(path, doc_.dump(2) + "\n");
+}
+
+}  // namespace fslab::cli

@@ -1,0 +1,33 @@
+// The --report JSON every subcommand writes (spec, "Command line"): the software
+// version, the inputs (paths and SHA-256), the parameters used after defaults, the
+// poses used, per-stage timings_ms, and what the subcommand measured.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/io/rig.h"
+
+namespace fslab::cli {
+
+class Report {
+ public:
+  explicit Report(const std::string& subcommand);
+  // Records an input file with its SHA-256 (no-op for an empty path).
+  void addInput(const std::string& role, const std::filesystem::path& path);
+  void setParameters(const nlohmann::json& params) { doc_["parameters"] = params; }
+  // Every camera's pose as {"position": [..], "orientation": [w, x, y, z]}.
+  void setPoses(const Rig& rig);
+  void addTiming(const std::string& stage, double ms) { doc_["timings_ms"][stage] = ms; }
+  nlohmann::json& results() { return doc_["results"]; }
+  nlohmann::json& doc() { return doc_; }
+  // Atomic write; no-op for an empty path.
+  void write(const std::filesystem::path& path) const;
+
+ private:
+  nlohmann::json doc_;
+};
+
+}  // namespace fslab::cli

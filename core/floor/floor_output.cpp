@@ -1,0 +1,69 @@
+#include "core/floor/floor_output.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace fslab {
+
+std::string floorCsvHeader(bool with_frame) {
+  return std::string(with_frame ? "frame," : "") + "u,v,valid,disparity,X,Y,Z,height_approx\n";
+}
+
+void appendFloorCsvRows(std::string* out, const std::vector<FloorSample>& samples, std::optional<long> frame) {
+  char buf[256];
+  for (const FloorSample& s : samples) {
+    if (frame) out->append(std::to_string(*frame)).push_back(',');
+    if (s.valid) {
+      std::snprintf(buf, sizeof buf, "%d,%d,1,%.5f,%.7f,%.7f,%.7f,%.7f\n", s.u, s.v, s.disparity, s.point.x(),
+                    s.point.y(), s.point.z(), s.height_approx);
+    } else {
+      std::snprintf(buf, sizeof buf, "%d,%d,0,,,,,\n", s.u, s.v);
+    }
+    out->append(buf);
+  }
+}
+
+std::string heightGridCsv(const HeightGrid& grid) {
+  std::string out = "X,Z,count,mean,min,max,std\n";
+  char buf[256];
+  for (const HeightCell& c : grid.cells) {
+    if (c.count == 0) continue;
+    std::snprintf(buf, sizeof buf, "%.7f,%.7f,%d,%.7f,%.7f,%.7f,%.7f\n", c.center_xz.x(), c.center_xz.y(),
+                  c.count, c.mean, c.min, c.max, c.std);
+    out.append(buf);
+  }
+  return out;
+}
+
+cv::Mat disparityImage(const cv::Mat& disparity, int search_range) {
+  cv::Mat out(disparity.size(), CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < disparity.rows; ++v) {
+    const float* d = disparity.ptr<float>(v);
+    auto* o = out.ptr<unsigned char>(v);
+    for (int u = 0; u < disparity.cols; ++u) {
+      if (!std::isfinite(d[u])) continue;
+      const long g = 128 + std::lround(d[u] * 127.0 / search_range);
+      o[u] = static_cast<unsigned char>(std::clamp(g, 1L, 255L));
+    }
+  }
+  return out;
+}
+
+void writePngAtomic(const std::filesystem::path& path, const cv::Mat& image) {
+  writeFileAtomic(path, [&](const std::filesystem::path& tmp) {
+    bool ok = false;
+    try {
+      ok = cv::imwrite(tmp.string(), image);
+    } catch (const cv::Exception& e) {
+      throw InputError(path.string() + ": cannot write image: " + e.what());
+    }
+    if (!ok) throw InputError(path.string() + ": cannot write image");
+  });
+}
+
+}  // namespace fslab

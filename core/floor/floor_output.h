@@ -1,0 +1,31 @@
+// Output files of the floor pipeline (spec, "Floor-height output"): the heights CSV, the
+// world-grid CSV and the disparity image of seed 000 Fig. 8(c). The CLI and the GUI's
+// export both write through these, so their files are identical for the same inputs.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/floor/heights.h"
+
+namespace fslab {
+
+// Header `u,v,valid,disparity,X,Y,Z,height_approx` (with a leading `frame` column when
+// `frame` is given). Numbers: metres with 7 decimals (0.1 um), disparity with 5.
+std::string floorCsvHeader(bool with_frame);
+void appendFloorCsvRows(std::string* out, const std::vector<FloorSample>& samples,
+                        std::optional<long> frame = std::nullopt);
+// Header `X,Z,count,mean,min,max,std`; one row per cell with at least one sample.
+std::string heightGridCsv(const HeightGrid& grid);
+
+// grey = 128 + round(disparity * 127 / D), 0 where there is no match.
+cv::Mat disparityImage(const cv::Mat& disparity, int search_range);
+
+// Atomic PNG write; InputError naming the path on failure.
+void writePngAtomic(const std::filesystem::path& path, const cv::Mat& image);
+
+}  // namespace fslab

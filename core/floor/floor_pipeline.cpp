@@ -1,0 +1,116 @@
+#include "core/floor/floor_pipeline.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/util/error.h"
+
+namespace fslab {
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+bool samePose(const std::optional<Pose>& a, const std::optional<Pose>& b) {
+  if (!a || !b) return false;
+  return a->position == b->position && a->orientation.coeffs() == b->orientation.coeffs();
+}
+
+bool sameModel(const RigCamera& a, const RigCamera& b) {
+  const CameraModel &m = a.model, &n = b.model;
+  return a.width == b.width && a.height == b.height && m.type == n.type && m.fx == n.fx &&
+         m.fy == n.fy && m.cx == n.cx && m.cy == n.cy && m.max_fov_deg == n.max_fov_deg &&
+         m.coeffs == n.coeffs && m.xi == n.xi && m.alpha == n.alpha && m.beta == n.beta &&
+         m.pol == n.pol && m.invpol == n.invpol && m.c == n.c && m.d == n.d && m.e == n.e &&
+         a.mask.data == b.mask.data;
+}
+
+bool sameGeometry(const FloorParams& a, const FloorParams& b) {
+  return a.target_area.center == b.target_area.center && a.target_area.width == b.target_area.width &&
+         a.target_area.length == b.target_area.length &&
+         a.target_area.direction_deg == b.target_area.direction_deg &&
+         a.height_resolution == b.height_resolution && a.patch_size == b.patch_size &&
+         a.max_height == b.max_height;
+}
+
+}  // namespace
+
+cv::Mat toGrey8(const cv::Mat& image, const RigCamera& camera, const std::string& what) {
+  if (image.empty()) throw InputError(what + ": empty image");
+  if (image.cols != camera.width || image.rows != camera.height)
+    throw InputError(what + ": image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                     " but camera '" + camera.name + "' is " + std::to_string(camera.width) + "x" +
+                     std::to_string(camera.height) + " in the rig");
+  cv::Mat grey = image;
+  if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
+  else if (grey.channels() == 4) cv::cvtColor(grey, grey, cv::COLOR_BGRA2GRAY);
+  else if (grey.channels() != 1) throw InputError(what + ": unsupported channel count");
+  if (grey.depth() == CV_16U) grey.convertTo(grey, CV_8U, 1.0 / 257.0);
+  else if (grey.depth() != CV_8U) throw InputError(what + ": unsupported pixel depth");
+  return grey;
+}
+
+void FloorPipeline::configure(const RigCamera& left, const RigCamera& right, const FloorParams& params) {
+  params.check();
+  if (!left.pose || !right.pose) throw InputError("the rig's cameras need poses for floor heights");
+  const bool reuse = configured_ && rect_ && samePose(left.pose, left_.pose) &&
+                     samePose(right.pose, right_.pose) && sameModel(left, left_) &&
+                     sameModel(right, right_) && sameGeometry(params, params_);
+  left_ = left;
+  right_ = right;
+  params_ = params;
+  configured_ = true;
+  if (reuse) {
+    // Only matching parameters changed: the maps stand; the rectification keeps its
+    // geometry but must report the new parameters.
+    rect_ = std::make_shared<const FloorRectification>(left.pose->position, right.pose->position, params);
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto rect = std::make_shared<const FloorRectification>(left.pose->position, right.pose->position, params);
+  auto maps = std::make_shared<const RectificationMaps>(buildRectificationMaps(*rect, left, right));
+  rect_ = std::move(rect);
+  maps_ = std::move(maps);
+  last_maps_ms_ = msSince(t0);
+}
+
+FloorResult FloorPipeline::process(const cv::Mat& left_image, const cv::Mat& right_image,
+                                   const FloorRunOptions& options) {
+  if (!configured_ || !rect_ || !maps_) throw InputError("floor pipeline: not configured");
+  const auto t_start = std::chrono::steady_clock::now();
+  FloorResult result;
+  result.rect = rect_;
+  result.maps = maps_;
+  result.timings.maps_ms = last_maps_ms_;
+  last_maps_ms_ = 0;
+
+  auto t0 = std::chrono::steady_clock::now();
+  const cv::Mat left = toGrey8(left_image, left_, "left image");
+  const cv::Mat right = toGrey8(right_image, right_, "right image");
+  result.rect_left = rectifyImage(left, maps_->left_map, maps_->left_valid);
+  result.rect_right = rectifyImage(right, maps_->right_map, maps_->right_valid);
+  result.timings.rectify_ms = msSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  MatchOptions match = MatchOptions::fromFloorParams(params_);
+  const bool dense = options.dense || options.grid;
+  if (dense) match.sample = 1;
+  result.disparity = matchBidirectional(result.rect_left, result.rect_right, maps_->left_valid,
+                                        maps_->right_valid, maps_->usable, match);
+  result.timings.match_ms = msSince(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  result.samples = collectSamples(*rect_, maps_->usable, result.disparity, params_.sample);
+  size_t valid = 0;
+  for (const FloorSample& s : result.samples) valid += s.valid;
+  result.valid_fraction = result.samples.empty() ? 0.0 : double(valid) / result.samples.size();
+  if (options.grid) result.grid = buildHeightGrid(*rect_, maps_->usable, result.disparity, params_.grid_cell);
+  result.timings.heights_ms = msSince(t0);
+  result.timings.total_ms = msSince(t_start) + result.timings.maps_ms;
+  return result;
+}
+
+}  // namespace fslab

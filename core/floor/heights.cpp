@@ -1,0 +1,106 @@
+#include "core/floor/heights.h"
+
+#include <cmath>
+
+#include <opencv2/core/utility.hpp>
+
+namespace fslab {
+
+std::optional<Eigen::Vector3d> intersectRays(const Eigen::Vector3d& oa, const Eigen::Vector3d& da,
+                                             const Eigen::Vector3d& ob, const Eigen::Vector3d& db) {
+  // Minimise |oa + s da - (ob + t db)|^2 over s, t.
+  const Eigen::Vector3d w = oa - ob;
+  const double a = da.dot(da), b = da.dot(db), c = db.dot(db);
+  const double d = da.dot(w), e = db.dot(w);
+  const double denom = a * c - b * b;
+  if (!(std::abs(denom) > 1e-14 * a * c)) return std::nullopt;
+  const double s = (b * e - c * d) / denom;
+  const double t = (a * e - b * d) / denom;
+  return 0.5 * ((oa + s * da) + (ob + t * db));
+}
+
+std::optional<Eigen::Vector3d> triangulateFloorPixel(const FloorRectification& rect, double u, double v,
+                                                      double disparity) {
+  const Eigen::Vector3d p_left = rect.floorPoint(u, v);
+  const Eigen::Vector3d p_right = rect.floorPoint(u + disparity, v);
+  return intersectRays(rect.leftCenter(), p_left - rect.leftCenter(), rect.rightCenter(),
+                       p_right - rect.rightCenter());
+}
+
+std::vector<FloorSample> collectSamples(const FloorRectification& rect, const cv::Mat& usable,
+                                        const cv::Mat& disparity, int sample) {
+  std::vector<FloorSample> samples;
+  const double hr = rect.params().height_resolution;
+  for (int v = 0; v < usable.rows; v += sample) {
+    const auto* ok = usable.ptr<unsigned char>(v);
+    const float* disp = disparity.ptr<float>(v);
+    for (int u = 0; u < usable.cols; u += sample) {
+      if (!ok[u]) continue;
+      FloorSample s;
+      s.u = u;
+      s.v = v;
+      if (std::isfinite(disp[u])) {
+        if (auto p = triangulateFloorPixel(rect, u, v, disp[u])) {
+          s.valid = true;
+          s.disparity = disp[u];
+          s.point = *p;
+          s.height_approx = disp[u] * hr;
+        }
+      }
+      samples.push_back(s);
+    }
+  }
+  return samples;
+}
+
+HeightGrid buildHeightGrid(const FloorRectification& rect, const cv::Mat& usable,
+                           const cv::Mat& disparity, double cell) {
+  const TargetArea& area = rect.params().target_area;
+  const double theta = area.direction_deg * M_PI / 180.0;
+  const Eigen::Vector2d length_axis(std::sin(theta), std::cos(theta));  // (X, Z)
+  const Eigen::Vector2d width_axis(-std::cos(theta), std::sin(theta));
+  const Eigen::Vector2d center(area.center.x(), area.center.z());
+  HeightGrid grid;
+  grid.cell = cell;
+  grid.cols = std::max(1, static_cast<int>(std::ceil(area.width / cell - 1e-9)));
+  grid.rows = std::max(1, static_cast<int>(std::ceil(area.length / cell - 1e-9)));
+  grid.cells.resize(static_cast<size_t>(grid.cols) * grid.rows);
+  const Eigen::Vector2d corner = center - 0.5 * area.width * width_axis - 0.5 * area.length * length_axis;
+  for (int j = 0; j < grid.rows; ++j)
+    for (int i = 0; i < grid.cols; ++i)
+      grid.cells[static_cast<size_t>(j) * grid.cols + i].center_xz =
+          corner + (i + 0.5) * cell * width_axis + (j + 0.5) * cell * length_axis;
+
+  std::vector<double> sum(grid.cells.size(), 0.0), sumsq(grid.cells.size(), 0.0);
+  for (int v = 0; v < usable.rows; ++v) {
+    const auto* ok = usable.ptr<unsigned char>(v);
+    const float* disp = disparity.ptr<float>(v);
+    for (int u = 0; u < usable.cols; ++u) {
+      if (!ok[u] || !std::isfinite(disp[u])) continue;
+      const auto p = triangulateFloorPixel(rect, u, v, disp[u]);
+      if (!p) continue;
+      const Eigen::Vector2d local(p->x() - corner.x(), p->z() - corner.y());
+      const int i = static_cast<int>(std::floor(local.dot(width_axis) / cell));
+      const int j = static_cast<int>(std::floor(local.dot(length_axis) / cell));
+      if (i < 0 || j < 0 || i >= grid.cols || j >= grid.rows) continue;
+      const size_t k = static_cast<size_t>(j) * grid.cols + i;
+      HeightCell& c = grid.cells[k];
+      const double y = p->y();
+      if (c.count == 0) c.min = c.max = y;
+      c.min = std::min(c.min, y);
+      c.max = std::max(c.max, y);
+      ++c.count;
+      sum[k] += y;
+      sumsq[k] += y * y;
+    }
+  }
+  for (size_t k = 0; k < grid.cells.size(); ++k) {
+    HeightCell& c = grid.cells[k];
+    if (c.count == 0) continue;
+    c.mean = sum[k] / c.count;
+    c.std = std::sqrt(std::max(0.0, sumsq[k] / c.count - c.mean * c.mean));
+  }
+  return grid;
+}
+
+}  // namespace fslab

@@ -1,0 +1,49 @@
+// Bidirectional block matching on the floor-rectified pair (seed 000, section IV.A).
+//
+// For a left pixel (u, v) the forward match searches the right pixels (u + d, v),
+// d in [-D, D], D = round(max_height / height_resolution), for the least patch cost; if
+// that cost passes corr_thresh the right pixel is a candidate. The backward match then
+// searches, for the candidate right pixel r, the left pixels (r - d', v), d' in [-D, D];
+// the pair is accepted only if the best of those is the original left pixel. Disparity
+// follows the paper: right = left + disparity, positive above the base plane.
+//
+// Costs (spec): "ssd" (the paper), "zssd" (mean-removed SSD), both as the mean squared
+// difference per patch pixel of 8-bit grey values, accepted below corr_thresh; "zncc",
+// zero-mean normalised cross-correlation, accepted at or above corr_thresh. Optional
+// subpixel refinement fits a parabola through the costs at d* - 1, d*, d* + 1 (beyond
+// the paper; off gives the paper's integer disparities).
+//
+// Patches never use pixels a camera cannot see: a cost exists only where the whole left
+// patch and the whole right patch are valid. Implementation: per row, per disparity,
+// running column sums of squared differences (exact integers), a horizontal running sum,
+// and box sums of intensities from integral images for the zero-mean costs. Rows are
+// split over the available cores.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "core/io/floor_params.h"
+
+namespace fslab {
+
+struct MatchOptions {
+  int patch_size = 31;          // px, odd
+  int search_range = 10;        // D, px
+  MatchCost cost = MatchCost::kSsd;
+  double corr_thresh = 50.0;    // ssd/zssd: max mean squared difference; zncc: min correlation
+  bool subpixel = true;
+  int sample = 1;               // match only pixels whose u and v are multiples of this
+
+  static MatchOptions fromFloorParams(const FloorParams& params);
+};
+
+// left, right: CV_8UC1 rectified images of one size. left_valid / right_valid: CV_8UC1,
+// nonzero where the camera sees the pixel. targets: CV_8UC1, nonzero at the left pixels
+// to match (further restricted to the sample grid). Returns CV_32FC1 disparities, NaN
+// where a pixel was not matched or not a target. Throws InputError on mismatched sizes
+// or types.
+cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::Mat& left_valid,
+                           const cv::Mat& right_valid, const cv::Mat& targets,
+                           const MatchOptions& options);
+
+}  // namespace fslab
