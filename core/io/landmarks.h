@@ -1,11 +1,14 @@
 // Landmarks — fslab.landmarks.v1 — and observations — fslab.observations.v1 (spec,
-// "Landmarks and observations"). Strict reading, errors naming the key path.
+// "Landmarks"). Strict reading, errors naming the key path ("landmarks[2].marker.id:
+// must be a marker id in 0..49 of DICT_4X4_50, got 50"); file functions prefix the path.
+// `extra` objects (top level, landmark) are kept verbatim and otherwise ignored.
 #pragma once
 
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,7 +41,15 @@ using ObservationSet = std::map<std::string, std::map<std::string, Eigen::Vector
 struct Observations {
   ObservationSet cameras;                  // single-image observations
   std::map<long, ObservationSet> frames;   // for a recording: frame index -> cameras
+  nlohmann::json extra;                    // the top-level `extra` object; null when absent
 };
+
+// ArUco dictionaries by OpenCV's enumerator names ("DICT_4X4_50", "DICT_APRILTAG_36h11"):
+// the cv::aruco::PREDEFINED_DICTIONARY_NAME value, or nullopt for an unknown name.
+std::optional<int> arucoDictionaryFromName(std::string_view name);
+std::vector<std::string> arucoDictionaryNames();
+// The number of markers in a predefined dictionary (DICT_4X4_50: 50).
+int arucoDictionarySize(int dictionary);
 
 Landmarks landmarksFromJson(const nlohmann::json& j);
 nlohmann::json landmarksToJson(const Landmarks& landmarks);

@@ -1,0 +1,159 @@
+#include "core/io/floor_params.h"
+
+#include <array>
+#include <sstream>
+#include <string>
+
+#include "core/io/json_reader.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace fslab {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+namespace {
+
+constexpr const char* kFloorFormat = "fslab.floor.v1";
+
+constexpr std::array<std::pair<MatchCost, std::string_view>, 3> kCostNames = {{
+    {MatchCost::kSsd, "ssd"}, {MatchCost::kZssd, "zssd"}, {MatchCost::kZncc, "zncc"}}};
+
+std::string str(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+[[noreturn]] void fail(const std::string& key, const std::string& problem) {
+  throw InputError(key + ": " + problem);
+}
+
+void requirePositive(const std::string& key, double v) {
+  if (!std::isfinite(v) || v <= 0) fail(key, "must be > 0 and finite, got " + str(v));
+}
+
+}  // namespace
+
+std::string_view matchCostName(MatchCost cost) {
+  for (const auto& [c, name] : kCostNames) {
+    if (c == cost) return name;
+  }
+  return "?";
+}
+
+std::optional<MatchCost> matchCostFromName(std::string_view name) {
+  for (const auto& [c, n] : kCostNames) {
+    if (n == name) return c;
+  }
+  return std::nullopt;
+}
+
+void FloorParams::check() const {
+  const TargetArea& a = target_area;
+  if (!a.center.allFinite()) fail("target_area.center", "must be finite");
+  if (std::abs(a.center.y()) > 1e-9) {
+    fail("target_area.center", "Y must be 0 (the target area lies on the base plane), got " +
+                                   str(a.center.y()));
+  }
+  requirePositive("target_area.width", a.width);
+  requirePositive("target_area.length", a.length);
+  if (!std::isfinite(a.direction_deg)) fail("target_area.direction_deg", "must be finite");
+  requirePositive("height_resolution", height_resolution);
+  if (!std::isfinite(max_height) || max_height < height_resolution) {
+    fail("max_height", "must be >= height_resolution (" + str(height_resolution) + ") and finite, got " +
+                           str(max_height));
+  }
+  if (patch_size < 3 || patch_size % 2 == 0) {
+    fail("patch_size", "must be odd and >= 3, got " + std::to_string(patch_size));
+  }
+  if (cost == MatchCost::kZncc) {
+    if (!(corr_thresh > 0 && corr_thresh <= 1)) {
+      fail("corr_thresh", "for cost zncc must be a correlation in (0, 1], got " + str(corr_thresh));
+    }
+  } else {
+    requirePositive("corr_thresh", corr_thresh);
+  }
+  if (sample < 1) fail("sample", "must be >= 1, got " + std::to_string(sample));
+  requirePositive("grid_cell", grid_cell);
+}
+
+FloorParams floorParamsFromJson(const json& j) {
+  const JsonReader r(j);
+  r.allowKeys({"format", "target_area", "height_resolution", "max_height", "patch_size",
+               "corr_thresh", "sample", "subpixel", "cost", "grid_cell", "extra"});
+  const JsonReader format = r.member("format");
+  if (format.asString() != kFloorFormat) {
+    format.fail(std::string("expected '") + kFloorFormat + "', got '" + format.asString() + "'");
+  }
+  FloorParams p;
+  const JsonReader area = r.member("target_area");
+  area.allowKeys({"center", "width", "length", "direction_deg"});
+  p.target_area.center = area.vector<3>("center");
+  p.target_area.width = area.number("width");
+  p.target_area.length = area.number("length");
+  if (area.has("direction_deg")) p.target_area.direction_deg = area.number("direction_deg");
+
+  if (r.has("height_resolution")) p.height_resolution = r.number("height_resolution");
+  if (r.has("max_height")) p.max_height = r.number("max_height");
+  if (r.has("patch_size")) p.patch_size = r.integer("patch_size");
+  if (r.has("sample")) p.sample = r.integer("sample");
+  if (r.has("subpixel")) p.subpixel = r.boolean("subpixel");
+  if (r.has("grid_cell")) p.grid_cell = r.number("grid_cell");
+  if (r.has("cost")) {
+    const JsonReader cost = r.member("cost");
+    const std::optional<MatchCost> c = matchCostFromName(cost.asString());
+    if (!c) cost.fail("unknown cost '" + cost.asString() + "' (known: ssd, zssd, zncc)");
+    p.cost = *c;
+  }
+  if (r.has("corr_thresh")) {
+    p.corr_thresh = r.number("corr_thresh");
+  } else if (p.cost == MatchCost::kZncc) {
+    p.corr_thresh = kZnccDefaultCorrThresh;
+  }
+  p.extra = r.extra();
+  p.check();
+  return p;
+}
+
+namespace {
+
+ordered_json floorParamsToOrderedJson(const FloorParams& p) {
+  const TargetArea& a = p.target_area;
+  ordered_json j{
+      {"format", kFloorFormat},
+      {"target_area", {{"center", {a.center.x(), a.center.y(), a.center.z()}},
+                       {"width", a.width}, {"length", a.length},
+                       {"direction_deg", a.direction_deg}}},
+      {"height_resolution", p.height_resolution},
+      {"max_height", p.max_height},
+      {"patch_size", p.patch_size},
+      {"corr_thresh", p.corr_thresh},
+      {"sample", p.sample},
+      {"subpixel", p.subpixel},
+      {"cost", std::string(matchCostName(p.cost))},
+      {"grid_cell", p.grid_cell}};
+  if (!p.extra.is_null()) j["extra"] = ordered_json(p.extra);
+  return j;
+}
+
+}  // namespace
+
+json floorParamsToJson(const FloorParams& params) { return json(floorParamsToOrderedJson(params)); }
+
+FloorParams readFloorParams(const fs::path& path) {
+  const json j = parseJsonFile(path);
+  try {
+    return floorParamsFromJson(j);
+  } catch (const InputError& e) {
+    rethrowWithPrefix(e, path.string() + ": ");
+  }
+}
+
+void writeFloorParams(const fs::path& path, const FloorParams& params) {
+  params.check();  // never write a file that cannot be read back
+  writeFileAtomic(path, dumpJsonPretty(floorParamsToOrderedJson(params)));
+}
+
+}  // namespace fslab

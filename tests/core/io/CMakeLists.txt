@@ -1,0 +1,6 @@
+# Readers and writers of the spec's files: bad input names the key path, good input
+# round-trips exactly.
+fslab_add_test(io_json_reader_test SOURCES json_reader_test.cpp DEPS fslab_io)
+fslab_add_test(io_rig_test SOURCES rig_test.cpp DEPS fslab_io)
+fslab_add_test(io_landmarks_test SOURCES landmarks_test.cpp DEPS fslab_io)
+fslab_add_test(io_floor_params_test SOURCES floor_params_test.cpp DEPS fslab_io)
