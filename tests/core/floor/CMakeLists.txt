@@ -1,2 +1,3 @@
 fslab_add_test(rectification_test SOURCES rectification_test.cpp DEPS fslab_floor)
 fslab_add_test(matcher_test SOURCES matcher_test.cpp DEPS fslab_floor)
+fslab_add_test(floor_pipeline_test SOURCES floor_pipeline_test.cpp DEPS fslab_floor fslab_synth)

@@ -1,0 +1,226 @@
+// Floor pipeline speed beside its OpenCV peers on the same synthetic floor-scene pair
+// (seed 000's setup, 1536^2, 214 degrees):
+//   BM_FloorMatchDense   our bidirectional SSD, patch 31, +-10 px, every usable pixel
+//   BM_StereoBM          cv::StereoBM, minDisparity -16, numDisparities 32, blockSize 31
+//   BM_StereoSGBM        cv::StereoSGBM on the same rectified pair
+//   BM_FloorFrame*       remap + match + heights for a whole frame, maps cached
+//   BM_FloorRebuildAndDenseFrame  new target area -> new maps, then a dense frame
+//   BM_ConventionalPipeline  cv::fisheye stereo rectification to pinhole, StereoSGBM,
+//                        reprojection, transform to world, a height grid; its height
+//                        error on object tops and coverage are reported as counters
+// Results: docs/performance.md.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/floor/floor_pipeline.h"
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+
+namespace fslab {
+namespace {
+
+struct Fixture {
+  synth::Scene scene = synth::builtinScene("floor");
+  synth::RenderedScene r;
+  FloorParams params;
+  FloorPipeline pipeline;
+  FloorResult rectified;
+  Fixture() {
+    r = synth::renderScene(scene);
+    params.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
+    pipeline.configure(r.rig.left(), r.rig.right(), params);
+    rectified = pipeline.process(r.left, r.right);
+  }
+};
+
+Fixture& fixture() {
+  static Fixture f;
+  return f;
+}
+
+void BM_FloorMatchDense(benchmark::State& state) {
+  Fixture& f = fixture();
+  MatchOptions o = MatchOptions::fromFloorParams(f.params);
+  o.sample = 1;
+  const auto& maps = *f.rectified.maps;
+  for (auto _ : state) {
+    cv::Mat d = matchBidirectional(f.rectified.rect_left, f.rectified.rect_right, maps.left_valid,
+                                   maps.right_valid, maps.usable, o);
+    benchmark::DoNotOptimize(d.data);
+  }
+  state.counters["pixels"] = f.rectified.rect_left.total();
+}
+BENCHMARK(BM_FloorMatchDense)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_StereoBM(benchmark::State& state) {
+  Fixture& f = fixture();
+  auto bm = cv::StereoBM::create(32, 31);
+  bm->setMinDisparity(-16);
+  cv::Mat disp;
+  for (auto _ : state) {
+    bm->compute(f.rectified.rect_left, f.rectified.rect_right, disp);
+    benchmark::DoNotOptimize(disp.data);
+  }
+}
+BENCHMARK(BM_StereoBM)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_StereoSGBM(benchmark::State& state) {
+  Fixture& f = fixture();
+  auto sgbm = cv::StereoSGBM::create(-16, 32, 7, 8 * 49, 32 * 49);
+  cv::Mat disp;
+  for (auto _ : state) {
+    sgbm->compute(f.rectified.rect_left, f.rectified.rect_right, disp);
+    benchmark::DoNotOptimize(disp.data);
+  }
+}
+BENCHMARK(BM_StereoSGBM)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FloorFrame(benchmark::State& state) {
+  Fixture& f = fixture();
+  const bool dense = state.range(0) != 0;
+  for (auto _ : state) {
+    FloorResult res = f.pipeline.process(f.r.left, f.r.right, {.dense = dense, .grid = false});
+    benchmark::DoNotOptimize(res.samples.data());
+  }
+  state.SetLabel(dense ? "dense" : "sample 20");
+}
+BENCHMARK(BM_FloorFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FloorRebuildAndDenseFrame(benchmark::State& state) {
+  Fixture& f = fixture();
+  FloorPipeline pipeline;
+  FloorParams params = f.params;
+  int k = 0;
+  for (auto _ : state) {
+    // A drag: the target area moves by 1 cm each step, so every step needs new maps.
+    params.target_area.center.x() = -0.4 + 0.01 * (k++ % 10);
+    pipeline.configure(f.r.rig.left(), f.r.rig.right(), params);
+    FloorResult res = pipeline.process(f.r.left, f.r.right, {.dense = true, .grid = false});
+    benchmark::DoNotOptimize(res.disparity.data);
+  }
+}
+BENCHMARK(BM_FloorRebuildAndDenseFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FloorMapsOnly(benchmark::State& state) {
+  Fixture& f = fixture();
+  for (auto _ : state) {
+    FloorRectification rect(f.r.rig.left().pose->position, f.r.rig.right().pose->position, f.params);
+    RectificationMaps maps = buildRectificationMaps(rect, f.r.rig.left(), f.r.rig.right());
+    benchmark::DoNotOptimize(maps.usable.data);
+  }
+}
+BENCHMARK(BM_FloorMapsOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The pipeline a user would otherwise build with OpenCV alone.
+void BM_ConventionalPipeline(benchmark::State& state) {
+  Fixture& f = fixture();
+  const RigCamera& L = f.r.rig.left();
+  const RigCamera& R = f.r.rig.right();
+  // The equidistant model is cv::fisheye's with D = 0.
+  cv::Matx33d K1(L.model.fx, 0, L.model.cx, 0, L.model.fy, L.model.cy, 0, 0, 1);
+  cv::Matx33d K2(R.model.fx, 0, R.model.cx, 0, R.model.fy, R.model.cy, 0, 0, 1);
+  cv::Vec4d D(0, 0, 0, 0);
+  // right_from_left = right_cam_from_world * world_from_left_cam.
+  const Eigen::Matrix3d Rwl = L.pose->orientation.toRotationMatrix();
+  const Eigen::Matrix3d Rwr = R.pose->orientation.toRotationMatrix();
+  const Eigen::Matrix3d Rrl = Rwr.transpose() * Rwl;
+  const Eigen::Vector3d trl = Rwr.transpose() * (L.pose->position - R.pose->position);
+  cv::Matx33d Rcv;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) Rcv(i, j) = Rrl(i, j);
+  cv::Vec3d Tcv(trl.x(), trl.y(), trl.z());
+  const cv::Size size(L.width, L.height), out_size(1024, 1024);
+  cv::Mat R1, R2, P1, P2, Q;
+  cv::fisheye::stereoRectify(K1, D, K2, D, size, Rcv, Tcv, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, out_size,
+                             0.0, 1.0);
+  cv::Mat m1x, m1y, m2x, m2y;
+  cv::fisheye::initUndistortRectifyMap(K1, D, R1, P1, out_size, CV_32FC1, m1x, m1y);
+  cv::fisheye::initUndistortRectifyMap(K2, D, R2, P2, out_size, CV_32FC1, m2x, m2y);
+  auto sgbm = cv::StereoSGBM::create(0, 128, 7, 8 * 49, 32 * 49, 1, 0, 10, 100, 2, cv::StereoSGBM::MODE_SGBM);
+  Eigen::Matrix3d R1e;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R1e(i, j) = R1.at<double>(i, j);
+  const Eigen::Matrix3d world_from_rect = Rwl * R1e.transpose();
+  const TargetArea& area = f.params.target_area;
+  const double cell = f.params.grid_cell;
+  const int cols = static_cast<int>(std::ceil(area.width / cell)), rows = static_cast<int>(std::ceil(area.length / cell));
+  std::vector<double> sum, count;
+  for (auto _ : state) {
+    cv::Mat l, r, disp, xyz;
+    cv::remap(f.r.left, l, m1x, m1y, cv::INTER_LINEAR);
+    cv::remap(f.r.right, r, m2x, m2y, cv::INTER_LINEAR);
+    sgbm->compute(l, r, disp);
+    cv::Mat dispf;
+    disp.convertTo(dispf, CV_32F, 1.0 / 16.0);
+    cv::reprojectImageTo3D(dispf, xyz, Q, true);
+    sum.assign(size_t(cols) * rows, 0.0);
+    count.assign(size_t(cols) * rows, 0.0);
+    for (int v = 0; v < xyz.rows; ++v)
+      for (int u = 0; u < xyz.cols; ++u) {
+        const cv::Vec3f p = xyz.at<cv::Vec3f>(v, u);
+        if (dispf.at<float>(v, u) <= 0 || std::abs(p[2]) > 1000) continue;
+        const Eigen::Vector3d w = world_from_rect * Eigen::Vector3d(p[0], p[1], p[2]) + L.pose->position;
+        const int i = static_cast<int>(std::floor((w.x() - (area.center.x() - area.width / 2)) / cell));
+        const int j = static_cast<int>(std::floor((w.z() - (area.center.z() - area.length / 2)) / cell));
+        if (i < 0 || j < 0 || i >= cols || j >= rows) continue;
+        sum[size_t(j) * cols + i] += w.y();
+        count[size_t(j) * cols + i] += 1;
+      }
+  }
+  // Accuracy of the last run: cell means against the truth at cell centres.
+  std::vector<double> top_err, all_err;
+  int covered = 0;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i) {
+      const size_t k = size_t(j) * cols + i;
+      if (count[k] == 0) continue;
+      ++covered;
+      const double x = area.center.x() - area.width / 2 + (i + 0.5) * cell;
+      const double z = area.center.z() - area.length / 2 + (j + 0.5) * cell;
+      const double truth = f.scene.heightAt(x, z);
+      const double err = std::abs(sum[k] / count[k] - truth);
+      all_err.push_back(err);
+      if (truth > 0.005) top_err.push_back(err);
+    }
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["coverage_pct"] = 100.0 * covered / (double(cols) * rows);
+  state.counters["top_median_err_mm"] = 1000.0 * median(top_err);
+  state.counters["all_median_err_mm"] = 1000.0 * median(all_err);
+}
+BENCHMARK(BM_ConventionalPipeline)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+// Our pipeline's figures for the same grid, for the comparison table.
+void BM_OursGridAccuracy(benchmark::State& state) {
+  Fixture& f = fixture();
+  FloorResult res;
+  for (auto _ : state) res = f.pipeline.process(f.r.left, f.r.right, {.dense = true, .grid = true});
+  std::vector<double> top_err, all_err;
+  int covered = 0;
+  for (const HeightCell& c : res.grid->cells) {
+    if (c.count == 0) continue;
+    ++covered;
+    const double truth = f.scene.heightAt(c.center_xz.x(), c.center_xz.y());
+    all_err.push_back(std::abs(c.mean - truth));
+    if (truth > 0.005) top_err.push_back(std::abs(c.mean - truth));
+  }
+  auto median = [](std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["coverage_pct"] = 100.0 * covered / double(res.grid->cells.size());
+  state.counters["top_median_err_mm"] = 1000.0 * median(top_err);
+  state.counters["all_median_err_mm"] = 1000.0 * median(all_err);
+}
+BENCHMARK(BM_OursGridAccuracy)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+}  // namespace
+}  // namespace fslab

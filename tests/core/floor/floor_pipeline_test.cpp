@@ -1,0 +1,194 @@
+// Accuracy of the floor pipeline on the synthetic floor scene (seed 000's setup), with
+// the figures issue 3 asks for. Errors are a sample's Y against the true height at its
+// own (X, Z); "matched" is the share of samples (CSV rows) with a match; object-top
+// figures leave out samples within 2 cm of an edge.
+#include "core/floor/floor_pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+#include "core/util/error.h"
+
+namespace fslab {
+namespace {
+
+FloorParams paperParams() {
+  FloorParams p;
+  p.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
+  return p;  // spec defaults: 20 mm, 0.2 m, patch 31, corr 50, sample 20, subpixel, ssd
+}
+
+// Renders are cached per variant name: each 1536^2 pair takes a few seconds.
+const synth::RenderedScene& rendered(const std::string& variant, const synth::Scene& scene) {
+  static std::map<std::string, synth::RenderedScene> cache;
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(variant);
+  if (it == cache.end()) it = cache.emplace(variant, synth::renderScene(scene)).first;
+  return it->second;
+}
+
+synth::Scene floorScene() { return synth::builtinScene("floor"); }
+
+enum class Region { kFloor, kTop, kEdge };
+
+// Flat floor, an object top, or within 2 cm of a height discontinuity.
+Region classify(const synth::Scene& scene, double x, double z) {
+  const double h = scene.heightAt(x, z);
+  for (int k = 0; k < 16; ++k) {
+    const double a = k * M_PI / 8;
+    for (double r : {0.01, 0.02}) {
+      if (std::abs(scene.heightAt(x + r * std::cos(a), z + r * std::sin(a)) - h) > 0.006) return Region::kEdge;
+    }
+  }
+  return h > 0.005 ? Region::kTop : Region::kFloor;
+}
+
+struct Stats {
+  std::vector<double> top, floor;
+  int samples = 0, matched = 0;
+  double matchedShare() const { return samples ? double(matched) / samples : 0; }
+  static double quantile(std::vector<double> v, double q) {
+    if (v.empty()) return INFINITY;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+  }
+};
+
+Stats evaluate(const synth::Scene& scene, const FloorResult& result) {
+  Stats s;
+  for (const FloorSample& fs : result.samples) {
+    ++s.samples;
+    if (!fs.valid) continue;
+    ++s.matched;
+    const double err = std::abs(fs.point.y() - scene.heightAt(fs.point.x(), fs.point.z()));
+    switch (classify(scene, fs.point.x(), fs.point.z())) {
+      case Region::kTop: s.top.push_back(err); break;
+      case Region::kFloor: s.floor.push_back(err); break;
+      case Region::kEdge: break;
+    }
+  }
+  return s;
+}
+
+FloorResult runPipeline(const synth::RenderedScene& r, const FloorParams& params, const Rig* rig = nullptr) {
+  FloorPipeline pipeline;
+  const Rig& use = rig ? *rig : r.rig;
+  pipeline.configure(use.left(), use.right(), params);
+  return pipeline.process(r.left, r.right);
+}
+
+void expectPaperFigures(const Stats& s, const std::string& what) {
+  SCOPED_TRACE(what);
+  ASSERT_GT(s.top.size(), 30u);
+  ASSERT_GT(s.floor.size(), 200u);
+  EXPECT_LE(Stats::quantile(s.top, 0.5), 0.002);
+  EXPECT_LE(Stats::quantile(s.top, 0.9), 0.005);
+  EXPECT_LE(Stats::quantile(s.floor, 0.9), 0.002);
+  EXPECT_GE(s.matchedShare(), 0.78);
+}
+
+TEST(FloorPipeline, TruePosesSubpixel) {
+  const synth::Scene scene = floorScene();
+  const FloorResult result = runPipeline(rendered("floor", scene), paperParams());
+  const Stats s = evaluate(scene, result);
+  std::printf("subpixel: %zu top, %zu floor samples; top median %.2f mm p90 %.2f mm; floor p90 %.2f mm; matched %.1f%%\n",
+              s.top.size(), s.floor.size(), 1000 * Stats::quantile(s.top, 0.5), 1000 * Stats::quantile(s.top, 0.9),
+              1000 * Stats::quantile(s.floor, 0.9), 100 * s.matchedShare());
+  expectPaperFigures(s, "ssd, subpixel");
+  EXPECT_NEAR(result.rect->psize(), 0.00259, 0.00002);
+}
+
+TEST(FloorPipeline, IntegerModeIsWithinHalfAResolution) {
+  const synth::Scene scene = floorScene();
+  FloorParams params = paperParams();
+  params.subpixel = false;
+  const FloorResult result = runPipeline(rendered("floor", scene), params);
+  for (const FloorSample& fs : result.samples)
+    if (fs.valid) ASSERT_EQ(fs.disparity, std::round(fs.disparity));
+  const Stats s = evaluate(scene, result);
+  EXPECT_LE(Stats::quantile(s.top, 0.9), params.height_resolution / 2 + 0.001);
+  EXPECT_GE(s.matchedShare(), 0.78);
+}
+
+TEST(FloorPipeline, ZeroMeanCostsHoldWithGainDifference) {
+  synth::Scene scene = floorScene();
+  scene.gain_right = 1.15;
+  const synth::RenderedScene& r = rendered("floor-gain", scene);
+  for (MatchCost cost : {MatchCost::kZssd, MatchCost::kZncc}) {
+    FloorParams params = paperParams();
+    params.cost = cost;
+    if (cost == MatchCost::kZncc) params.corr_thresh = kZnccDefaultCorrThresh;
+    const Stats s = evaluate(scene, runPipeline(r, params));
+    expectPaperFigures(s, std::string(matchCostName(cost)));
+  }
+}
+
+TEST(FloorPipeline, DenseAndSampledAgree) {
+  const synth::Scene scene = floorScene();
+  const synth::RenderedScene& r = rendered("floor", scene);
+  FloorPipeline pipeline;
+  pipeline.configure(r.rig.left(), r.rig.right(), paperParams());
+  const FloorResult sampled = pipeline.process(r.left, r.right);
+  const FloorResult dense = pipeline.process(r.left, r.right, {.dense = true, .grid = true});
+  EXPECT_EQ(dense.timings.maps_ms, 0.0);  // the maps were reused
+  ASSERT_EQ(sampled.samples.size(), dense.samples.size());
+  for (size_t i = 0; i < sampled.samples.size(); ++i) {
+    ASSERT_EQ(sampled.samples[i].valid, dense.samples[i].valid);
+    if (sampled.samples[i].valid) ASSERT_EQ(sampled.samples[i].disparity, dense.samples[i].disparity);
+  }
+  // The grid: cell means against the truth at the cell centre, on flat floor.
+  ASSERT_TRUE(dense.grid);
+  std::vector<double> errs;
+  for (const HeightCell& c : dense.grid->cells) {
+    if (c.count < 5) continue;
+    if (classify(scene, c.center_xz.x(), c.center_xz.y()) != Region::kFloor) continue;
+    errs.push_back(std::abs(c.mean));
+  }
+  ASSERT_GT(errs.size(), 1000u);
+  EXPECT_LE(Stats::quantile(errs, 0.9), 0.002);
+}
+
+TEST(FloorPipeline, TargetAreaPartlyOutsideTheView) {
+  const synth::Scene scene = floorScene();
+  const synth::RenderedScene& r = rendered("floor", scene);
+  FloorParams params = paperParams();
+  // Stretching far behind the cameras: the part beyond 107 degrees is not seen.
+  params.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -2.6), 1.6, 3.0, 0.0};
+  const FloorResult result = runPipeline(r, params);
+  double zmin = INFINITY;
+  for (const FloorSample& fs : result.samples) zmin = std::min(zmin, fs.valid ? fs.point.z() : zmin);
+  EXPECT_GT(zmin, -4.1 + 0.2);  // samples absent in the far part
+  // The rest is right.
+  const Stats s = evaluate(scene, result);
+  EXPECT_LE(Stats::quantile(s.floor, 0.9), 0.003);
+  EXPECT_LE(Stats::quantile(s.top, 0.5), 0.002);
+}
+
+TEST(FloorPipeline, RejectsTargetAreaNeitherCameraSees) {
+  const synth::RenderedScene& r = rendered("floor", floorScene());
+  FloorParams params = paperParams();
+  params.target_area.center = Eigen::Vector3d(-0.4, 0.0, -30.0);
+  FloorPipeline pipeline;
+  EXPECT_THROW(pipeline.configure(r.rig.left(), r.rig.right(), params), InputError);
+}
+
+TEST(FloorPipeline, RejectsImagesThatDoNotMatchTheRig) {
+  const synth::RenderedScene& r = rendered("floor", floorScene());
+  FloorPipeline pipeline;
+  pipeline.configure(r.rig.left(), r.rig.right(), paperParams());
+  cv::Mat small;
+  cv::resize(r.left, small, cv::Size(640, 640));
+  EXPECT_THROW(pipeline.process(small, r.right), InputError);
+  EXPECT_THROW(pipeline.process(cv::Mat(), r.right), InputError);
+}
+
+}  // namespace
+}  // namespace fslab
