@@ -20,6 +20,13 @@ if(FSLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# ccache (when installed) shares identical compiles between build folders.
+find_program(FSLAB_CCACHE ccache)
+if(FSLAB_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${FSLAB_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${FSLAB_CCACHE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FslabHelpers)
 

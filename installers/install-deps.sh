@@ -6,11 +6,14 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git ccache
   # core
   libeigen3-dev libopencv-dev libceres-dev nlohmann-json3-dev libcli11-dev libssl-dev
   # capture
   libaravis-dev aravis-tools-cli libusb-1.0-0-dev libv4l-dev v4l-utils libjpeg-dev
+  # capture tests: fake GigE Vision camera processes in a network namespace, and the
+  # V4L2 vivid driver in a qemu VM (tests/vm/; the kernel package is fetched by the harness)
+  aravis-tools iproute2 qemu-system-x86 busybox-static
   # GUI
   qtbase5-dev libqt5opengl5-dev libqt5svg5-dev libvtk9-dev libvtk9-qt-dev
   # tests and benchmarks
