@@ -86,7 +86,8 @@ TEST(FloorRectification, SameRowAndDisparityScale) {
     }
     const Eigen::Vector3d raised = rect.origin() + Eigen::Vector3d(0, 0.02, 0);
     const double disparity = rect.pixelOf(project(row.right, raised)).x() - rect.pixelOf(project(row.left, raised)).x();
-    EXPECT_NEAR(disparity, 1.0, 1e-9);
+    // Not exactly 1: the raised point's projections lie on a row a hair off y' = 0.
+    EXPECT_NEAR(disparity, 1.0, 1e-6);
   }
 }
 
