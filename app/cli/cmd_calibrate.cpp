@@ -1,0 +1,221 @@
+// fslab-cli calibrate: intrinsic (and stereo) calibration from board images or from
+// ready point files (spec, "Command line"); writes a rig (world = left camera frame) and
+// a report with the rms as OpenCV reports it and per-view errors.
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "app/cli/command.h"
+#include "app/cli/report.h"
+#include "core/calib/calibrate.h"
+#include "core/calib/views.h"
+#include "core/io/rig.h"
+#include "core/util/error.h"
+
+namespace fslab::cli {
+namespace {
+
+struct CalibrateArgs {
+  std::string model, out, report, board, points_left, points_right, object_points, image_size;
+  std::vector<std::string> images_left, images_right;
+  int polynomial_terms = 9;
+  bool keep_outliers = false;
+};
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+nlohmann::json residualsJson(const calib::ViewResidual& v) {
+  nlohmann::json r = nlohmann::json::array();
+  for (const auto& e : v.residuals) {
+    if (e.allFinite()) {
+      r.push_back({e.x(), e.y()});
+    } else {
+      r.push_back(nullptr);
+    }
+  }
+  return r;
+}
+
+nlohmann::json detectionJson(const calib::DetectionReport& d, int num_cameras) {
+  nlohmann::json j = nlohmann::json::object();
+  const char* names[2] = {"left", "right"};
+  for (int c = 0; c < num_cameras; ++c) {
+    nlohmann::json failed = nlohmann::json::array();
+    int found = 0;
+    for (const auto& im : d.cameras[c]) {
+      if (im.found) {
+        ++found;
+      } else {
+        failed.push_back({{"image", im.path}, {"reason", im.reason}});
+      }
+    }
+    nlohmann::json cam = {{"images", d.cameras[c].size()}, {"found", found}, {"failed", failed}};
+    if (d.circles[c]) {
+      const auto& ci = *d.circles[c];
+      cam["image_circle"] = {{"centre", {ci.centre.x(), ci.centre.y()}}, {"radius", ci.radius},
+                             {"arc_deg", ci.arc_deg}, {"rms_px", ci.rms_px},
+                             {"used_as_principal_point_start", d.circle_used[c]}};
+    } else {
+      cam["image_circle"] = nullptr;
+    }
+    j[names[c]] = cam;
+  }
+  j["right_grids_reversed"] = d.right_reordered;
+  return j;
+}
+
+int runCalibrate(const CalibrateArgs& a) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const bool from_images = !a.images_left.empty();
+  const bool from_points = !a.points_left.empty();
+  if (from_images == from_points) {
+    throw InputError("give either --images-left (with --board) or --points-left (with --object-points "
+                     "and --image-size)");
+  }
+  calib::CalibOptions opt;
+  const auto type = modelTypeFromName(a.model);
+  if (!type) throw InputError("--model: unknown camera model '" + a.model + "'");
+  opt.model = *type;
+  opt.polynomial_terms = a.polynomial_terms;
+  opt.drop_outliers = !a.keep_outliers;
+  opt.check();
+  Report report("calibrate");
+
+  auto t0 = std::chrono::steady_clock::now();
+  calib::CalibData data;
+  calib::DetectionReport detection;
+  nlohmann::json params = {{"model", a.model},
+                           {"polynomial_terms", opt.polynomial_terms},
+                           {"min_views", opt.min_views},
+                           {"min_points_per_view", opt.min_points_per_view},
+                           {"min_tilt_spread_deg", opt.min_tilt_spread_deg},
+                           {"drop_outliers", opt.drop_outliers},
+                           {"outlier_factor", opt.outlier_factor},
+                           {"outlier_min_px", opt.outlier_min_px}};
+  if (from_images) {
+    if (a.board.empty()) throw InputError("--board is required with --images-left");
+    const calib::BoardSpec board = calib::BoardSpec::parse(a.board);
+    params["board"] = board.toString();
+    const auto left = calib::expandImageArgs(a.images_left);
+    const auto right = a.images_right.empty() ? std::vector<std::filesystem::path>{}
+                                              : calib::expandImageArgs(a.images_right);
+    for (const auto& p : left) report.addInput("left", p);
+    for (const auto& p : right) report.addInput("right", p);
+    data = calib::detectCalibData(left, right, board, {}, &detection, [](int done, int total) {
+      std::cerr << "\rcalibrate: detecting " << done << "/" << total << std::flush;
+    });
+    std::cerr << "\n";
+    for (int c = 0; c < data.num_cameras; ++c) {
+      int found = 0;
+      for (const auto& im : detection.cameras[c]) found += im.found;
+      std::cerr << "calibrate: " << (c == 0 ? "left" : "right") << ": board found in " << found << "/"
+                << detection.cameras[c].size() << " images\n";
+    }
+    report.addTiming("detect", msSince(t0));
+  } else {
+    if (a.object_points.empty() || a.image_size.empty()) {
+      throw InputError("--points-left needs --object-points and --image-size WxH");
+    }
+    const Eigen::Vector2i size = calib::parseImageSize(a.image_size);
+    params["image_size"] = {size.x(), size.y()};
+    data = calib::loadPointFiles(a.points_left, a.points_right, a.object_points, size);
+    report.addInput("points_left", a.points_left);
+    report.addInput("points_right", a.points_right);
+    report.addInput("object_points", a.object_points);
+    report.addTiming("read", msSince(t0));
+  }
+  report.setParameters(params);
+
+  t0 = std::chrono::steady_clock::now();
+  std::string last_stage;
+  opt.progress = [&](const calib::CalibProgress& p) {
+    if (p.stage != last_stage) std::cerr << (last_stage.empty() ? "" : "\n");
+    last_stage = p.stage;
+    std::cerr << "\rcalibrate: " << p.stage << ": iteration " << p.iteration << ", rms " << std::fixed
+              << std::setprecision(4) << p.rms_px << " px   " << std::flush;
+  };
+  const calib::CalibResult result = calib::calibrate(data, opt);
+  std::cerr << "\n";
+  report.addTiming("calibrate", msSince(t0));
+
+  t0 = std::chrono::steady_clock::now();
+  const Rig rig = result.toRig();
+  writeRig(a.out, rig);
+  report.setPoses(rig);
+  nlohmann::json& res = report.results();
+  res["rms_px"] = data.num_cameras == 2 ? result.stereo_rms_px : result.cameras[0].rms_px;
+  res["rms_definition"] = "sqrt(sum of squared corner errors / number of corners), as cv::fisheye::"
+                          + std::string(data.num_cameras == 2 ? "stereoCalibrate" : "calibrate") + " returns it";
+  nlohmann::json cams = nlohmann::json::array();
+  for (size_t c = 0; c < result.cameras.size(); ++c) {
+    cams.push_back({{"name", rig.cameras[c].name},
+                    {"rms_px", result.cameras[c].rms_px},
+                    {"views_used", result.cameras[c].views_used},
+                    {"model", cameraModelToJson(result.cameras[c].model)}});
+  }
+  res["cameras"] = cams;
+  if (result.R) {
+    std::vector<double> R(9);
+    for (int i = 0; i < 9; ++i) R[i] = (*result.R)(i / 3, i % 3);
+    res["stereo"] = {{"rms_px", result.stereo_rms_px},
+                     {"R", R},
+                     {"T", {result.T->x(), result.T->y(), result.T->z()}},
+                     {"convention", "X_right = R X_left + T (cv::fisheye::stereoCalibrate)"}};
+  }
+  nlohmann::json views = nlohmann::json::array();
+  for (const auto& v : result.views) {
+    views.push_back({{"view", v.view},
+                     {"camera", v.camera == 0 ? "left" : "right"},
+                     {"rms_px", v.rms_px},
+                     {"max_px", v.max_px},
+                     {"dropped", v.dropped},
+                     {"corner_ids", v.corner_ids},
+                     {"residuals_px", residualsJson(v)}});
+  }
+  res["views"] = views;
+  res["dropped_views"] = result.dropped_views;
+  if (from_images) res["detection"] = detectionJson(detection, data.num_cameras);
+  report.addTiming("write", msSince(t0));
+  report.addTiming("total", msSince(t_start));
+  report.write(a.report);
+
+  std::cerr << std::fixed << std::setprecision(4);
+  for (size_t c = 0; c < result.cameras.size(); ++c) {
+    const CameraModel& m = result.cameras[c].model;
+    std::cerr << "calibrate: " << rig.cameras[c].name << " " << modelTypeName(m.type) << " fx " << m.fx
+              << " fy " << m.fy << " cx " << m.cx << " cy " << m.cy << ", rms " << result.cameras[c].rms_px
+              << " px over " << result.cameras[c].views_used << " views\n";
+  }
+  if (result.R) std::cerr << "calibrate: stereo rms " << result.stereo_rms_px << " px, baseline "
+                          << result.T->norm() << " m\n";
+  for (const auto& d : result.dropped_views) std::cerr << "calibrate: dropped outlier view " << d << "\n";
+  return 0;
+}
+
+const bool registered = registerCommand(
+    "calibrate", "Calibrate fisheye cameras (intrinsics and stereo) from board images or point files",
+    [](CLI::App& sub) -> RunFn {
+      auto a = std::make_shared<CalibrateArgs>();
+      sub.add_option("--model", a->model, "camera model: equidistant, equisolid, stereographic, "
+                     "orthographic, polynomial, kannala_brandt, double_sphere, eucm, mei")->required();
+      sub.add_option("--out", a->out, "rig file to write (fslab.rig.v1)")->required();
+      sub.add_option("--report", a->report, "report JSON");
+      sub.add_option("--images-left", a->images_left, "left (or only) camera images: files or globs");
+      sub.add_option("--images-right", a->images_right, "right camera images: files or globs");
+      sub.add_option("--board", a->board, "checkerboard:COLSxROWS:SQUARE_M or "
+                     "charuco:COLSxROWS:SQUARE_M:MARKER_M:DICTIONARY");
+      sub.add_option("--points-left", a->points_left, "left image points, OpenCV FileStorage image_0..N");
+      sub.add_option("--points-right", a->points_right, "right image points");
+      sub.add_option("--object-points", a->object_points, "board points, OpenCV FileStorage image_0..N");
+      sub.add_option("--image-size", a->image_size, "image size WxH for point files");
+      sub.add_option("--polynomial-terms", a->polynomial_terms, "terms of the polynomial model (1..9)")
+          ->capture_default_str();
+      sub.add_flag("--keep-outliers", a->keep_outliers, "do not drop outlier views");
+      return [a] { return runCalibrate(*a); };
+    });
+
+}  // namespace
+}  // namespace fslab::cli

@@ -1,0 +1,50 @@
+// The least-squares problems of calibration (Ceres, Levenberg-Marquardt): one camera
+// (its intrinsics and every board pose) or two cameras (both intrinsics, the left
+// camera's board poses and right_from_left). Residual = projected - observed pixel;
+// plain squared loss, so the optimum is that of cv::fisheye::calibrate / stereoCalibrate
+// for the same model and data.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/calib/calibrate.h"
+
+namespace fslab::calib {
+
+using PoseVec = std::array<double, 6>;  // angle-axis (rad), translation (m)
+
+struct SolveSettings {
+  std::string stage;
+  int max_iterations = 200;
+  double function_tolerance = 1e-15;
+  std::function<void(const CalibProgress&)> progress;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// Returns the rms (px) at the solution. Throws Cancelled when settings.cancel is set.
+// `obs[i]` belongs to `poses[i]`.
+double solveMono(ModelType type, std::vector<double>* intrinsics, std::vector<PoseVec>* poses,
+                 const std::vector<const BoardObservation*>& obs, const SolveSettings& settings,
+                 bool fix_intrinsics = false);
+
+// obs_left[i] / obs_right[i] (either may be null) belong to left_from_board[i].
+double solveStereo(ModelType type, std::array<std::vector<double>, 2>* intrinsics,
+                   std::vector<PoseVec>* left_from_board, PoseVec* right_from_left,
+                   const std::vector<const BoardObservation*>& obs_left,
+                   const std::vector<const BoardObservation*>& obs_right,
+                   const SolveSettings& settings, bool fix_intrinsics = false);
+
+// Per-corner residuals (projected - observed) of one observation; NaN where a corner does
+// not project.
+std::vector<Eigen::Vector2d> residuals(ModelType type, const std::vector<double>& intrinsics,
+                                       const PoseVec& cam_from_board, const BoardObservation& obs);
+
+// right_from_board = right_from_left * left_from_board, and the inverse.
+PoseVec compose(const PoseVec& b_from_a, const PoseVec& a_from_c);
+PoseVec inverse(const PoseVec& a_from_b);
+
+}  // namespace fslab::calib

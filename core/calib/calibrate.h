@@ -1,0 +1,129 @@
+// Intrinsic and stereo calibration of fisheye cameras from views of a planar board.
+//
+// Frames: a view's board pose is cam_from_board (angle-axis, translation; board points
+// in metres, z = 0 on the board); the stereo relation is right_from_left:
+//   X_right = R X_left + T  (R, T as cv::fisheye::stereoCalibrate returns them).
+// The calibrated rig's world frame is the left camera's frame (spec, "Command line").
+//
+// The cost is the sum of squared reprojection errors over every corner of every view (of
+// both cameras in stereo), as cv::fisheye::calibrate and cv::fisheye::stereoCalibrate
+// minimise it; `rms_px` is sqrt(sum / number of corners), the value OpenCV returns.
+// Steps (docs/calibration.md): initial principal point (image circle or image centre)
+// and focal length (a search over equidistant focal lengths, each view's pose from a
+// homography between the board and the back-projected rays), an equidistant fit, the
+// requested model (polynomial through a kannala_brandt fit), dropping outlier views, and
+// for two cameras a joint solve of both cameras' intrinsics, every board pose and the
+// stereo relation, started from the median of the per-view relative poses.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/camera/camera_model.h"
+#include "core/camera/pose.h"
+#include "core/io/rig.h"
+
+namespace fslab::calib {
+
+// One camera's view of the board: corresponding board points (m, board frame, z = 0)
+// and pixels. Empty when the camera did not see the board in this view.
+struct BoardObservation {
+  std::vector<Eigen::Vector3d> board_points;
+  std::vector<Eigen::Vector2d> pixels;
+  std::vector<int> corner_ids;  // board corner ids (for reports); may be empty
+  bool empty() const { return pixels.empty(); }
+};
+
+// One pose of the board, seen by one or two cameras at the same time.
+struct CalibView {
+  std::string name;                   // e.g. the image file or "image_3"
+  std::array<BoardObservation, 2> cameras;  // [0] left (or the only camera), [1] right
+};
+
+struct CalibData {
+  int num_cameras = 1;                      // 1 or 2
+  std::array<Eigen::Vector2i, 2> image_size{Eigen::Vector2i(0, 0), Eigen::Vector2i(0, 0)};
+  // Image circle centres where known (start for cx, cy); else the image centre is used.
+  std::array<std::optional<Eigen::Vector2d>, 2> centre_guess;
+  std::vector<CalibView> views;
+};
+
+struct CalibProgress {
+  std::string stage;   // "init left", "fit left kannala_brandt", "stereo", ...
+  int iteration = 0;   // solver iteration within the stage
+  double rms_px = 0.0; // current rms of the stage (0 before the first iteration)
+};
+
+struct CalibOptions {
+  ModelType model = ModelType::kKannalaBrandt;
+  int polynomial_terms = 9;          // n of the polynomial model, 1..9 (c1 fixed at 1)
+  int min_views = 3;                 // fewer usable views is an InputError
+  int min_points_per_view = 6;       // views with fewer corners are not used
+  // Board normals of all views within this angle of their mean: the focal length cannot
+  // be told from the distance, an InputError ("tilt the board").
+  double min_tilt_spread_deg = 5.0;
+  // A view is an outlier when its rms exceeds outlier_factor x the median view rms and
+  // outlier_min_px; outliers are dropped and the fit repeated (at most max_drop_rounds).
+  bool drop_outliers = true;
+  double outlier_factor = 3.0;
+  double outlier_min_px = 1.0;
+  int max_drop_rounds = 3;
+  // Stereo: solve both cameras' intrinsics with the relation (as stereoCalibrate without
+  // CALIB_FIX_INTRINSIC), or keep the single-camera results fixed.
+  bool stereo_fix_intrinsics = false;
+  // Solver: Levenberg-Marquardt until the relative cost change is below this.
+  int max_iterations = 200;
+  double function_tolerance = 1e-15;
+  // Called on the calling thread between solver iterations.
+  std::function<void(const CalibProgress&)> progress;
+  // Set to true (from any thread) to stop; calibrate() then throws fslab::Cancelled.
+  const std::atomic<bool>* cancel = nullptr;
+
+  void check() const;  // InputError naming the option
+};
+
+struct ViewResidual {
+  std::string view;
+  int camera = 0;            // 0 left, 1 right
+  double rms_px = 0.0;
+  double max_px = 0.0;
+  bool dropped = false;      // outlier view, not used in the final fit
+  std::vector<Eigen::Vector2d> residuals;  // projected - observed, per corner (px)
+  std::vector<int> corner_ids;
+};
+
+struct CameraCalibration {
+  CameraModel model;          // max_fov_deg: what the image shows (maxThetaInImage)
+  Eigen::Vector2i image_size{0, 0};
+  double rms_px = 0.0;        // single-camera fit, as cv::fisheye::calibrate returns it
+  int views_used = 0;
+  std::vector<std::array<double, 6>> board_poses;  // per used view: angle-axis, t
+};
+
+struct CalibResult {
+  std::vector<CameraCalibration> cameras;   // 1 or 2; after stereo, the joint intrinsics
+  // Stereo only: right_from_left, and the rms over both cameras' corners.
+  std::optional<Eigen::Matrix3d> R;
+  std::optional<Eigen::Vector3d> T;
+  double stereo_rms_px = 0.0;
+  std::vector<ViewResidual> views;          // every (view, camera) observation
+  std::vector<std::string> dropped_views;   // names of outlier views
+
+  // Cameras "left" (pose = identity) and "right" (pose from R, T).
+  Rig toRig() const;
+};
+
+CalibResult calibrate(const CalibData& data, const CalibOptions& options);
+
+// The projection of a board corner with camera parameters and a board pose: used by the
+// report and tests. Returns false where the model has no value.
+bool projectBoardPoint(const CameraModel& model, const std::array<double, 6>& cam_from_board,
+                       const Eigen::Vector3d& board_point, Eigen::Vector2d* pixel);
+
+}  // namespace fslab::calib

@@ -1,0 +1,104 @@
+// Real fisheye stereo images (tests/data/calib/ros_image_pipeline_pr439_fisheye_stereo,
+// PROVENANCE.md there): from the images alone the board is found in most views and the
+// kannala_brandt calibration agrees with the ROS fisheye calibrator's K (left.yaml,
+// right.yaml) within 2 px in focal length and principal point. A 9-term polynomial fits
+// at least as well; double_sphere, eucm and mei are fitted and their rms reported. The
+// folder holds a subset of the 46 pairs (every third one) to keep the test short.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/calib/calibrate.h"
+#include "core/calib/views.h"
+
+namespace fslab::calib {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kDir = fs::path(FSLAB_TEST_DATA_DIR) / "calib" / "ros_image_pipeline_pr439_fisheye_stereo";
+
+struct Fixture {
+  CalibData data;
+  DetectionReport report;
+  Fixture() {
+    const auto left = expandImageArgs({(kDir / "left-*.png").string()});
+    const auto right = expandImageArgs({(kDir / "right-*.png").string()});
+    // The square size is not recorded (PROVENANCE.md); 39 mm is the inferred value. It
+    // scales the translations only.
+    data = detectCalibData(left, right, BoardSpec::parse("checkerboard:8x6:0.039"), {}, &report);
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+// ROS calibrator's K (left.yaml, right.yaml).
+struct RosK {
+  double fx, fy, cx, cy;
+};
+const RosK kRos[2] = {{290.738946, 290.825658, 399.936425, 273.618354},
+                      {290.519306, 290.371639, 397.967038, 270.054928}};
+
+TEST(CalibrateRos, CornersFoundInMostViews) {
+  const Fixture& f = fixture();
+  for (int c = 0; c < 2; ++c) {
+    int found = 0;
+    for (const auto& im : f.report.cameras[c]) found += im.found;
+    const int n = static_cast<int>(f.report.cameras[c].size());
+    ASSERT_GE(n, 12);
+    EXPECT_GE(found, n * 8 / 10) << (c ? "right" : "left");
+    RecordProperty(c ? "right_found" : "left_found", std::to_string(found) + "/" + std::to_string(n));
+  }
+}
+
+TEST(CalibrateRos, KannalaBrandtAgreesWithRosCalibrator) {
+  CalibOptions opt;
+  opt.model = ModelType::kKannalaBrandt;
+  const CalibResult r = calibrate(fixture().data, opt);
+  ASSERT_EQ(r.cameras.size(), 2u);
+  for (int c = 0; c < 2; ++c) {
+    SCOPED_TRACE(c ? "right" : "left");
+    const CameraModel& m = r.cameras[c].model;
+    EXPECT_NEAR(m.fx, kRos[c].fx, 2.0);
+    EXPECT_NEAR(m.fy, kRos[c].fy, 2.0);
+    EXPECT_NEAR(m.cx, kRos[c].cx, 2.0);
+    EXPECT_NEAR(m.cy, kRos[c].cy, 2.0);
+    EXPECT_GT(r.cameras[c].rms_px, 0.05);
+    EXPECT_LT(r.cameras[c].rms_px, 1.5);
+    std::printf("%s kannala_brandt: fx %.3f fy %.3f cx %.3f cy %.3f k %.5f %.5f %.5f %.5f rms %.4f px (%d views)\n",
+                c ? "right" : "left", m.fx, m.fy, m.cx, m.cy, m.coeffs[0], m.coeffs[1], m.coeffs[2],
+                m.coeffs[3], r.cameras[c].rms_px, r.cameras[c].views_used);
+  }
+  ASSERT_TRUE(r.T);
+  std::printf("stereo rms %.4f px, baseline %.4f m\n", r.stereo_rms_px, r.T->norm());
+  // Cameras side by side: the right one toward +x of the left, roughly parallel.
+  const Eigen::Vector3d right_centre = -(r.R->transpose() * *r.T);
+  EXPECT_GT(right_centre.x(), 0.05);
+  EXPECT_LT(right_centre.x(), 1.0);
+  EXPECT_LT(r.stereo_rms_px, 1.5);
+}
+
+TEST(CalibrateRos, OtherModelsFitAndPolynomialAtLeastAsWell) {
+  CalibData left_only = fixture().data;
+  left_only.num_cameras = 1;
+  double rms_kb = 0.0;
+  for (ModelType t : {ModelType::kKannalaBrandt, ModelType::kPolynomial, ModelType::kDoubleSphere,
+                      ModelType::kEucm, ModelType::kMei}) {
+    CalibOptions opt;
+    opt.model = t;
+    opt.drop_outliers = false;  // the same views for every model
+    const CalibResult r = calibrate(left_only, opt);
+    const double rms = r.cameras[0].rms_px;
+    std::printf("left %-15s rms %.4f px  fx %.3f cx %.3f cy %.3f\n", std::string(modelTypeName(t)).c_str(), rms,
+                r.cameras[0].model.fx, r.cameras[0].model.cx, r.cameras[0].model.cy);
+    EXPECT_LT(rms, 1.5) << modelTypeName(t);
+    EXPECT_NO_THROW(r.cameras[0].model.validate());
+    if (t == ModelType::kKannalaBrandt) rms_kb = rms;
+    if (t == ModelType::kPolynomial) EXPECT_LE(rms, rms_kb + 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace fslab::calib

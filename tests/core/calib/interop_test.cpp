@@ -1,0 +1,294 @@
+// Import and export of other tools' calibration files: round trips through OpenCV
+// FileStorage (YAML, XML), Kalibr camchain (pinhole-equi, omni-radtan, ds, eucm) and our
+// rig; files as the tools write them; OCamCalib import against OCamCalib's own formulas;
+// and `fslab-cli convert`.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "core/calib/interop.h"
+#include "core/camera/ocam_import.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace fslab::calib {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path tmpDir() {
+  const fs::path d = fs::path(FSLAB_BINARY_DIR) / "tmp" / "interop_test";
+  fs::create_directories(d);
+  return d;
+}
+
+CameraModel model(ModelType t) {
+  CameraModel m;
+  m.type = t;
+  m.fx = 561.195925927249, m.fy = 562.849402029712, m.cx = 621.282400272412, m.cy = 380.555455380889;
+  switch (t) {
+    case ModelType::kKannalaBrandt:
+      m.coeffs = {-7.44253716539556e-05, -0.00702662033932424, 0.00737569823650885, -0.00342230256441771};
+      break;
+    case ModelType::kMei:
+      m.xi = 1.2, m.coeffs = {-0.1, 0.02, 0.001, -0.0005};
+      m.fx *= 2.2, m.fy *= 2.2;
+      break;
+    case ModelType::kDoubleSphere:
+      m.xi = -0.18, m.alpha = 0.59;
+      break;
+    case ModelType::kEucm:
+      m.alpha = 0.61, m.beta = 1.04;
+      break;
+    default:
+      break;
+  }
+  m.max_fov_deg = 359.0;
+  setFovFromImage(&m, 1280, 800);
+  return m;
+}
+
+// A stereo rig as stereoCalibrate's R, T give it (world = left camera).
+Rig stereoRig(ModelType t) {
+  Rig rig;
+  for (int c = 0; c < 2; ++c) {
+    RigCamera cam;
+    cam.name = c == 0 ? "left" : "right";
+    cam.width = 1280, cam.height = 800;
+    cam.model = model(t);
+    if (c == 1) cam.model.cx += 57.7, cam.model.fx -= 0.8;
+    setFovFromImage(&cam.model, 1280, 800);
+    cam.pose = Pose();
+    rig.cameras.push_back(cam);
+  }
+  Eigen::Matrix3d R;
+  R << 0.9975587205950972, 0.06953016383322372, 0.006492709911733523, -0.06956823121068059,
+      0.9975601387249519, 0.005833595226966235, -0.006071257768382089, -0.006271040135405457,
+      0.9999619062167968;
+  const Eigen::Vector3d T(-0.099402724724121, 0.00270812139265413, 0.00129330292472699);
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  R = svd.matrixU() * svd.matrixV().transpose();
+  rig.cameras[1].pose->orientation = Eigen::Quaterniond(R.transpose());
+  rig.cameras[1].pose->position = -(R.transpose() * T);
+  return rig;
+}
+
+void expectSameRig(const Rig& a, const Rig& b, double tol = 1e-12) {
+  ASSERT_EQ(a.cameras.size(), b.cameras.size());
+  for (size_t c = 0; c < a.cameras.size(); ++c) {
+    SCOPED_TRACE(a.cameras[c].name);
+    const CameraModel &ma = a.cameras[c].model, &mb = b.cameras[c].model;
+    EXPECT_EQ(a.cameras[c].name, b.cameras[c].name);
+    EXPECT_EQ(a.cameras[c].width, b.cameras[c].width);
+    EXPECT_EQ(a.cameras[c].height, b.cameras[c].height);
+    EXPECT_EQ(ma.type, mb.type);
+    for (auto [x, y] : {std::pair{ma.fx, mb.fx}, {ma.fy, mb.fy}, {ma.cx, mb.cx}, {ma.cy, mb.cy},
+                        {ma.xi, mb.xi}, {ma.alpha, mb.alpha}, {ma.beta, mb.beta}}) {
+      EXPECT_NEAR(x, y, tol * (1 + std::fabs(x)));
+    }
+    ASSERT_EQ(ma.coeffs.size(), mb.coeffs.size());
+    for (size_t i = 0; i < ma.coeffs.size(); ++i) EXPECT_NEAR(ma.coeffs[i], mb.coeffs[i], tol);
+    EXPECT_NEAR(ma.max_fov_deg, mb.max_fov_deg, 1e-6);
+    ASSERT_TRUE(a.cameras[c].pose && b.cameras[c].pose);
+    EXPECT_NEAR((a.cameras[c].pose->position - b.cameras[c].pose->position).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(a.cameras[c].pose->orientation.angularDistance(b.cameras[c].pose->orientation), 0.0, 1e-9);
+  }
+}
+
+TEST(Interop, OpenCvRoundTrips) {
+  for (ModelType t : {ModelType::kKannalaBrandt, ModelType::kMei}) {
+    for (const char* ext : {".yaml", ".xml"}) {
+      SCOPED_TRACE(std::string(modelTypeName(t)) + ext);
+      const Rig rig = stereoRig(t);
+      const fs::path p = tmpDir() / (std::string("stereo_") + std::string(modelTypeName(t)) + ext);
+      EXPECT_EQ(outputFormatFor(p), CalibFileFormat::kOpenCv);
+      writeCalibrationFile(p, rig, CalibFileFormat::kOpenCv);
+      EXPECT_EQ(detectInputFormat(p), CalibFileFormat::kOpenCv);
+      expectSameRig(rig, readCalibrationFile(p, CalibFileFormat::kOpenCv));
+      // Mono.
+      Rig mono = rig;
+      mono.cameras.resize(1);
+      writeCalibrationFile(p, mono, CalibFileFormat::kOpenCv);
+      expectSameRig(mono, readCalibrationFile(p, CalibFileFormat::kOpenCv));
+    }
+  }
+}
+
+TEST(Interop, ReadsOpenCvStereoCalibrateOutput) {
+  // Saved the way an OpenCV program saves cv::fisheye::stereoCalibrate's outputs.
+  const Rig rig = stereoRig(ModelType::kKannalaBrandt);
+  const fs::path p = tmpDir() / "opencv_written.yml";
+  {
+    cv::FileStorage f(p.string(), cv::FileStorage::WRITE);
+    const CameraModel &l = rig.cameras[0].model, &r = rig.cameras[1].model;
+    f << "image_width" << 1280 << "image_height" << 800;
+    f << "K1" << cv::Matx33d(l.fx, 0, l.cx, 0, l.fy, l.cy, 0, 0, 1);
+    f << "D1" << cv::Vec4d(l.coeffs[0], l.coeffs[1], l.coeffs[2], l.coeffs[3]);
+    f << "K2" << cv::Matx33d(r.fx, 0, r.cx, 0, r.fy, r.cy, 0, 0, 1);
+    f << "D2" << cv::Vec4d(r.coeffs[0], r.coeffs[1], r.coeffs[2], r.coeffs[3]);
+    const Eigen::Matrix3d R = rig.cameras[1].pose->orientation.toRotationMatrix().transpose();
+    const Eigen::Vector3d T = -(R * rig.cameras[1].pose->position);
+    f << "R" << cv::Matx33d(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
+    f << "T" << cv::Vec3d(T.x(), T.y(), T.z());
+  }
+  const Rig back = readCalibrationFile(p, detectInputFormat(p));
+  expectSameRig(rig, back);
+  EXPECT_GT(back.cameras[1].pose->position.x(), 0.09);  // right camera toward +x
+}
+
+TEST(Interop, KalibrRoundTripsEveryModel) {
+  for (ModelType t : {ModelType::kKannalaBrandt, ModelType::kMei, ModelType::kDoubleSphere, ModelType::kEucm}) {
+    SCOPED_TRACE(std::string(modelTypeName(t)));
+    const Rig rig = stereoRig(t);
+    const fs::path p = tmpDir() / (std::string(modelTypeName(t)) + "-camchain.yaml");
+    EXPECT_EQ(outputFormatFor(p), CalibFileFormat::kKalibr);
+    writeCalibrationFile(p, rig, CalibFileFormat::kKalibr);
+    EXPECT_EQ(detectInputFormat(p), CalibFileFormat::kKalibr);
+    expectSameRig(rig, readCalibrationFile(p, CalibFileFormat::kKalibr), 1e-15);
+  }
+}
+
+TEST(Interop, ReadsKalibrCamchain) {
+  // As Kalibr writes it (kalibr_calibrate_cameras, ds-none and eucm-none): T_cn_cnm1 maps
+  // cam0 points into cam1, so cam1's centre in cam0 is -R^T t.
+  const fs::path p = tmpDir() / "kalibr-camchain.yaml";
+  writeFileAtomic(p,
+                  "cam0:\n"
+                  "  cam_overlaps: [1]\n"
+                  "  camera_model: ds\n"
+                  "  distortion_coeffs: []\n"
+                  "  distortion_model: none\n"
+                  "  intrinsics: [-0.2, 0.58, 350.1, 350.3, 640.2, 401.7]\n"
+                  "  resolution: [1280, 800]\n"
+                  "  rostopic: /cam0/image_raw\n"
+                  "cam1:\n"
+                  "  T_cn_cnm1:\n"
+                  "  - [0.9999, -0.0100, 0.0070, -0.1100]\n"
+                  "  - [0.0100, 0.9999, 0.0010, 0.0005]\n"
+                  "  - [-0.0070, -0.0011, 0.9999, 0.0020]\n"
+                  "  - [0.0, 0.0, 0.0, 1.0]\n"
+                  "  cam_overlaps: [0]\n"
+                  "  camera_model: eucm\n"
+                  "  distortion_coeffs: []\n"
+                  "  distortion_model: none\n"
+                  "  intrinsics: [0.6, 1.1, 351.0, 350.0, 639.0, 399.0]\n"
+                  "  resolution: [1280, 800]\n"
+                  "  rostopic: /cam1/image_raw\n");
+  const Rig rig = readCalibrationFile(p, detectInputFormat(p));
+  ASSERT_EQ(rig.cameras.size(), 2u);
+  EXPECT_EQ(rig.cameras[0].model.type, ModelType::kDoubleSphere);
+  EXPECT_DOUBLE_EQ(rig.cameras[0].model.xi, -0.2);
+  EXPECT_DOUBLE_EQ(rig.cameras[0].model.alpha, 0.58);
+  EXPECT_DOUBLE_EQ(rig.cameras[0].model.cx, 640.2);
+  EXPECT_EQ(rig.cameras[1].model.type, ModelType::kEucm);
+  EXPECT_DOUBLE_EQ(rig.cameras[1].model.beta, 1.1);
+  EXPECT_NEAR(rig.cameras[1].pose->position.x(), 0.11, 2e-3);
+  EXPECT_GT(rig.cameras[0].model.max_fov_deg, 150.0);
+}
+
+TEST(Interop, ModelsWithoutAFormAreRejected) {
+  Rig rig = stereoRig(ModelType::kKannalaBrandt);
+  rig.cameras[0].model.type = ModelType::kPolynomial;
+  rig.cameras[0].model.coeffs = {1.0, 0.0, -0.02};
+  EXPECT_THROW(writeCalibrationFile(tmpDir() / "x.yaml", rig, CalibFileFormat::kOpenCv), InputError);
+  EXPECT_THROW(writeCalibrationFile(tmpDir() / "x-camchain.yaml", rig, CalibFileFormat::kKalibr), InputError);
+  EXPECT_FALSE(fs::exists(tmpDir() / "x.yaml"));
+  EXPECT_THROW(outputFormatFor("calib_results.txt"), InputError);
+}
+
+// OCamCalib's cam2world and world2cam, written from the toolbox's documented formulas
+// (PROVENANCE.md of the sample), in OCam's frame: x = row, y = column, z = pol(rho).
+struct Ocam {
+  std::vector<double> pol, invpol;
+  double xc, yc, c, d, e;
+  Eigen::Vector3d cam2world(double row, double col) const {
+    const double inv_det = 1.0 / (c - d * e);
+    const double xp = inv_det * ((row - xc) - d * (col - yc));
+    const double yp = inv_det * (-e * (row - xc) + c * (col - yc));
+    const double rho = std::hypot(xp, yp);
+    double z = 0.0;
+    for (size_t i = pol.size(); i-- > 0;) z = z * rho + pol[i];
+    return Eigen::Vector3d(xp, yp, z).normalized();
+  }
+  Eigen::Vector2d world2cam(const Eigen::Vector3d& p) const {  // (row, col)
+    const double norm = std::hypot(p.x(), p.y());
+    const double theta = std::atan(p.z() / norm);
+    double rho = 0.0;
+    for (size_t i = invpol.size(); i-- > 0;) rho = rho * theta + invpol[i];
+    const double u = p.x() / norm * rho, v = p.y() / norm * rho;
+    return Eigen::Vector2d(u * c + v * d + xc, u * e + v + yc);
+  }
+};
+
+TEST(Interop, OcamImportMatchesOcamCalibFormulas) {
+  const fs::path p = fs::path(FSLAB_TEST_DATA_DIR) / "ocamcalib_fisheye_sample" / "calib_results_fisheye.txt";
+  ASSERT_EQ(detectInputFormat(p), CalibFileFormat::kOcam);
+  const Rig rig = readCalibrationFile(p, CalibFileFormat::kOcam);
+  ASSERT_EQ(rig.cameras.size(), 1u);
+  const CameraModel& m = rig.cameras[0].model;
+  EXPECT_EQ(m.type, ModelType::kOcam);
+  EXPECT_EQ(rig.cameras[0].width, 1024);
+  EXPECT_EQ(rig.cameras[0].height, 768);
+  const Ocam ocam{{-5.517655e+002, 0.000000e+000, 8.372454e-004, -6.474789e-007, 1.235631e-009},
+                  {730.949123, 315.876984, -177.960849, -352.468231, -678.144608, -615.917273, -262.086205, -42.961956},
+                  381.777786, 505.480427, 1.0, 0.0, 0.0};
+  int checked = 0;
+  double worst_ray = 0.0, worst_pixel = 0.0;
+  for (int row = 20; row < 768; row += 40) {
+    for (int col = 20; col < 1024; col += 40) {
+      const Eigen::Vector3d o = ocam.cam2world(row, col);
+      const Eigen::Vector3d ours_expected(o.y(), o.x(), -o.z());  // ours = (y, x, -z) of OCam
+      Eigen::Vector3d ray;
+      if (!m.unproject(Eigen::Vector2d(col, row), &ray)) continue;
+      ++checked;
+      // The ray difference in pixels: project OCam's ray with our model.
+      Eigen::Vector2d px;
+      ASSERT_TRUE(m.project(ours_expected, &px));
+      worst_ray = std::max(worst_ray, (px - Eigen::Vector2d(col, row)).norm());
+      EXPECT_NEAR(ray.dot(ours_expected), 1.0, 1e-12);
+      // world2cam of that ray against our projection.
+      const Eigen::Vector2d rc = ocam.world2cam(o);
+      Eigen::Vector2d ours_px;
+      ASSERT_TRUE(m.project(ray, &ours_px));
+      worst_pixel = std::max(worst_pixel, (ours_px - Eigen::Vector2d(rc.y(), rc.x())).norm());
+    }
+  }
+  EXPECT_GT(checked, 300);
+  EXPECT_LT(worst_ray, 0.01);
+  EXPECT_LT(worst_pixel, 0.01);
+  RecordProperty("worst_world2cam_px", std::to_string(worst_pixel));
+  // And on to our rig file.
+  const fs::path out = tmpDir() / "ocam_rig.json";
+  writeCalibrationFile(out, rig, CalibFileFormat::kRig);
+  expectSameRig(rig, readCalibrationFile(out, CalibFileFormat::kRig), 1e-15);
+}
+
+#ifdef FSLAB_CLI
+int run(const std::string& args) {
+  const int rc = std::system((std::string(FSLAB_CLI) + " " + args + " 2>/dev/null").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(Interop, ConvertCommand) {
+  const fs::path d = tmpDir();
+  const Rig rig = stereoRig(ModelType::kKannalaBrandt);
+  writeCalibrationFile(d / "cli_in.json", rig, CalibFileFormat::kRig);
+  ASSERT_EQ(run("convert --in " + (d / "cli_in.json").string() + " --out " + (d / "cli.yaml").string()), 0);
+  ASSERT_EQ(run("convert --in " + (d / "cli.yaml").string() + " --out " + (d / "cli-camchain.yaml").string()), 0);
+  ASSERT_EQ(run("convert --in " + (d / "cli-camchain.yaml").string() + " --out " + (d / "cli.xml").string()), 0);
+  ASSERT_EQ(run("convert --in " + (d / "cli.xml").string() + " --out " + (d / "cli_out.json").string()), 0);
+  expectSameRig(rig, readRig(d / "cli_out.json"), 1e-12);
+  const fs::path ocam = fs::path(FSLAB_TEST_DATA_DIR) / "ocamcalib_fisheye_sample" / "calib_results_fisheye.txt";
+  ASSERT_EQ(run("convert --in " + ocam.string() + " --out " + (d / "cli_ocam.json").string()), 0);
+  EXPECT_EQ(readRig(d / "cli_ocam.json").cameras[0].model.type, ModelType::kOcam);
+  // Bad input: exit 2, nothing written.
+  EXPECT_EQ(run("convert --in " + ocam.string() + " --out " + (d / "cli_ocam.yaml").string()), 2);
+  EXPECT_FALSE(fs::exists(d / "cli_ocam.yaml"));
+  EXPECT_EQ(run("convert --in " + (d / "missing.json").string() + " --out " + (d / "x.json").string()), 2);
+}
+#endif
+
+}  // namespace
+}  // namespace fslab::calib
