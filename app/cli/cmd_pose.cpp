@@ -1,0 +1,146 @@
+// fslab-cli pose: refine the rig's poses from known landmarks (seed 000, section II),
+// from given observations or by detecting the landmarks' markers in a stereo pair near
+// their predicted pixels.
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "app/cli/command.h"
+#include "app/cli/report.h"
+#include "core/io/image_io.h"
+#include "core/io/landmarks.h"
+#include "core/io/rig.h"
+#include "core/pose/detect_and_refine.h"
+#include "core/pose/pose_json.h"
+#include "core/util/error.h"
+
+namespace fslab::cli {
+namespace {
+
+struct PoseArgs {
+  std::string rig, landmarks, observations, left, right, out, report;
+  bool joint = false;
+};
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+nlohmann::json posesOf(const Rig& rig) {
+  nlohmann::json poses = nlohmann::json::object();
+  for (const RigCamera& cam : rig.cameras)
+    if (cam.pose) poses[cam.name] = poseToJson(*cam.pose);
+  return poses;
+}
+
+void printSummary(const Rig& rig, const PoseResult& r) {
+  std::cerr << std::fixed;
+  for (size_t c = 0; c < rig.cameras.size(); ++c) {
+    const RigCamera& cam = rig.cameras[c];
+    const CameraFit& fit = r.cameras[c];
+    std::cerr << "pose: " << cam.name << " position " << std::setprecision(4)
+              << cam.pose->position.transpose() << " m, " << fit.inliers << "/" << fit.observations
+              << " landmarks, rms " << std::setprecision(3) << fit.rms_px << " px\n";
+  }
+  for (const LandmarkResidual& res : r.residuals) {
+    if (!res.outlier) continue;
+    std::cerr << "pose: outlier " << res.camera << " " << res.landmark_id;
+    if (res.projects) {
+      std::cerr << " (" << std::setprecision(1) << res.norm_px << " px)\n";
+    } else {
+      std::cerr << " (outside the view)\n";
+    }
+  }
+}
+
+int runPose(const PoseArgs& a) {
+  const bool have_images = !a.left.empty() || !a.right.empty();
+  if (a.observations.empty() == !have_images) {
+    throw InputError("give either --observations or --left and --right");
+  }
+  if (have_images && (a.left.empty() || a.right.empty())) {
+    throw InputError("--left and --right go together");
+  }
+  const auto t_start = std::chrono::steady_clock::now();
+  Report report("pose");
+
+  auto t0 = std::chrono::steady_clock::now();
+  const Rig rig = readRig(a.rig);
+  report.addInput("rig", a.rig);
+  const Landmarks landmarks = readLandmarks(a.landmarks);
+  report.addInput("landmarks", a.landmarks);
+  DetectOptions options;
+  options.pose.joint = a.joint;
+  options.check();
+
+  PoseResult result;
+  nlohmann::json detection;
+  if (!have_images) {
+    const Observations obs = readObservations(a.observations);
+    report.addInput("observations", a.observations);
+    if (obs.cameras.empty() && !obs.frames.empty()) {
+      throw InputError(a.observations + ": holds the frames of a recording; pose takes the " +
+                       "observations of one image pair (\"cameras\")");
+    }
+    report.addTiming("read", msSince(t0));
+    t0 = std::chrono::steady_clock::now();
+    result = refineRigPose(rig, landmarks, obs.cameras, options.pose);
+    report.addTiming("refine", msSince(t0));
+    report.setParameters(poseOptionsToJson(options.pose));
+  } else {
+    rig.left();  // marker detection here is for a stereo pair: throws unless stereo
+    rig.right();
+    CameraImages images;
+    images["left"] = readGreyImage(a.left);
+    images["right"] = readGreyImage(a.right);
+    report.addInput("left", a.left);
+    report.addInput("right", a.right);
+    report.addTiming("read", msSince(t0));
+    t0 = std::chrono::steady_clock::now();
+    const DetectResult detected = detectAndRefine(rig, landmarks, images, options);
+    report.addTiming("detect_and_refine", msSince(t0));
+    result = detected.pose;
+    report.setParameters(detectOptionsToJson(options));
+    Observations found;
+    found.cameras = detected.observations;
+    detection = {{"loop_iterations", detected.loop_iterations},
+                 {"converged", detected.converged},
+                 {"observations", observationsToJson(found)}};
+    std::cerr << "pose: " << detected.loop_iterations << " detection rounds"
+              << (detected.converged ? "" : " (not converged)") << "\n";
+  }
+
+  // Everything is computed: now write.
+  t0 = std::chrono::steady_clock::now();
+  writeRig(a.out, result.rig);
+  report.setPoses(result.rig);
+  report.results() = poseResultToJson(result);
+  report.results()["start_poses"] = posesOf(rig);
+  if (!detection.is_null()) report.results()["detection"] = detection;
+  report.addTiming("write", msSince(t0));
+  report.addTiming("total", msSince(t_start));
+  report.write(a.report);
+  printSummary(result.rig, result);
+  std::cerr << "pose: rms " << std::setprecision(3) << result.rms_px << " px"
+            << (result.converged ? "" : " (solver did not converge)") << "\n";
+  return 0;
+}
+
+const bool registered = registerCommand(
+    "pose", "Refine the rig's poses from known landmarks (seed 000, section II)",
+    [](CLI::App& sub) -> RunFn {
+      auto a = std::make_shared<PoseArgs>();
+      sub.add_option("--rig", a->rig, "rig file (fslab.rig.v1); its poses are the start")->required();
+      sub.add_option("--landmarks", a->landmarks, "landmarks (fslab.landmarks.v1)")->required();
+      sub.add_option("--observations", a->observations, "observations (fslab.observations.v1)");
+      sub.add_option("--left", a->left, "left fisheye image: detect the markers");
+      sub.add_option("--right", a->right, "right fisheye image");
+      sub.add_flag("--joint", a->joint, "keep the rig's left-right relation fixed");
+      sub.add_option("--out", a->out, "rig file with the refined poses")->required();
+      sub.add_option("--report", a->report, "report JSON");
+      return [a] { return runPose(*a); };
+    });
+
+}  // namespace
+}  // namespace fslab::cli
