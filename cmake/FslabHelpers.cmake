@@ -20,8 +20,10 @@ function(fslab_add_test name)
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
+  # The CLI's path for tests that run it (a full build builds it; a test built alone
+  # that runs the CLI needs `--target fslab-cli` too — kept out of the dependencies so
+  # that one library's tests do not wait for every library).
   if(TARGET fslab-cli)
-    add_dependencies(${name} fslab-cli)
     target_compile_definitions(${name} PRIVATE FSLAB_CLI="$<TARGET_FILE:fslab-cli>")
   endif()
   target_compile_definitions(${name} PRIVATE
