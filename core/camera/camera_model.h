@@ -89,6 +89,12 @@ struct CameraModel {
                      std::vector<unsigned char>* ok) const;
 };
 
+// The largest incidence angle (rad) that a pixel of a width x height image sees, capped
+// by model.maxTheta() (and equal to it when part of the image lies past the model's
+// domain or field of view). Gives a field of view to models imported without one
+// (spec: "the largest one over which its mapping is monotonic and inside the image").
+double maxThetaInImage(const CameraModel& model, int width, int height);
+
 }  // namespace fslab
 
 // Templated projection on any scalar (double, float, ceres::Jet) for least squares:
