@@ -1,0 +1,80 @@
+// fslab-cli synth: renders a built-in or file-described synthetic scene with its ground
+// truth into a folder (docs/synthetic-scenes.md lists the files).
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "app/cli/command.h"
+#include "core/io/json_reader.h"
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+#include "core/util/error.h"
+
+namespace fslab::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+synth::Scene loadScene(const std::string& arg) {
+  for (const std::string& name : synth::builtinSceneNames()) {
+    if (arg == name) return synth::builtinScene(name);
+  }
+  if (!fs::exists(arg)) {
+    std::string names;
+    for (const std::string& name : synth::builtinSceneNames()) names += (names.empty() ? "" : ", ") + name;
+    throw InputError("--scene: unknown scene '" + arg + "' (built-in: " + names +
+                     "; or a scene .json file)");
+  }
+  try {
+    return synth::sceneFromJson(parseJsonFile(arg));
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    // parseJsonFile's messages already start with the path.
+    throw InputError(what.rfind(arg, 0) == 0 ? what : arg + ": " + what);
+  }
+}
+
+RunFn setup(CLI::App& sub) {
+  struct Options {
+    std::string scene, out;
+    int supersample = 0;
+  };
+  auto opt = std::make_shared<Options>();
+  sub.add_option("--scene", opt->scene, "floor | road | road-background | SCENE.json")->required();
+  sub.add_option("--out", opt->out, "output folder (created if needed)")->required();
+  sub.add_option("--supersample", opt->supersample,
+                 "override the scene's anti-aliasing samples per pixel per axis (1..8)");
+  return [opt]() {
+    synth::Scene scene = loadScene(opt->scene);
+    if (opt->supersample != 0) {
+      scene.supersample = opt->supersample;
+      scene.validate();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    int last_percent = -10;
+    const synth::RenderedScene rendered = synth::renderScene(scene, [&](double f) {
+      const int percent = static_cast<int>(f * 100);
+      if (percent >= last_percent + 10) {
+        last_percent = percent;
+        std::cerr << "\rrendering " << scene.name << ": " << percent << "%" << std::flush;
+      }
+    });
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cerr << "\rrendered " << scene.name << " in " << seconds << " s\n";
+    synth::writeRenderedScene(opt->out, scene, rendered);
+    std::size_t seen = 0;
+    for (const auto& [cam, obs] : rendered.observations.cameras) seen += obs.size();
+    std::cerr << "wrote " << opt->out << " (" << rendered.rig.cameras.size() << " cameras, "
+              << rendered.landmarks.landmarks.size() << " landmarks, " << seen
+              << " observations)\n";
+    return 0;
+  };
+}
+
+const bool registered =
+    registerCommand("synth", "render a synthetic fisheye stereo scene with ground truth", setup);
+
+}  // namespace
+}  // namespace fslab::cli
