@@ -195,7 +195,7 @@ Limits computeLimits(const CameraModel& m) {
     case ModelType::kKannalaBrandt:
       domain = increasingUpTo<KannalaBrandt>(m, cap);
       break;
-    case ModelType::kDoubleSphere: {  // Usenko et al. 2018, eq. 45
+    case ModelType::kDoubleSphere: {  // Usenko et al. 2018: the valid set z > -w2 d1
       const double w1 = m.alpha <= 0.5 ? m.alpha / (1.0 - m.alpha) : (1.0 - m.alpha) / m.alpha;
       const double w2 = (w1 + m.xi) / std::sqrt(2.0 * w1 * m.xi + m.xi * m.xi + 1.0);
       domain = std::acos(-std::clamp(w2, -1.0, 1.0));

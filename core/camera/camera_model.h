@@ -61,7 +61,8 @@ struct CameraModel {
   double c = 1.0, d = 0.0, e = 0.0;
 
   // Throws InputError naming the field relative to the model object, e.g.
-  // "fx: must be > 0", "coeffs: kannala_brandt needs 4 values, got 3".
+  // "fx: must be > 0", "coeffs: kannala_brandt needs 4 values, got 3". The functions
+  // below assume a model that passes it (readers call it on load).
   void validate() const;
 
   // Largest incidence angle (rad) that projects: min(max_fov_deg / 2, the model's own

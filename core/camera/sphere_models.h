@@ -1,14 +1,15 @@
 // Models that project through one or two unit spheres (or a spheroid), each exactly as
 // its paper writes it. mx = (u - cx) / fx, my = (v - cy) / fy, r2 = mx^2 + my^2.
 //
-// double_sphere (Usenko, Demmel, Cremers 2018, sec. 3.6; Kalibr "ds"):
+// double_sphere (Usenko, Demmel, Cremers 2018, "The Double Sphere Camera Model"; Kalibr "ds"):
 //   d1 = |p|, d2 = |(x, y, xi d1 + z)|,  u = fx x / (alpha d2 + (1 - alpha)(xi d1 + z)) + cx
-//   valid for z > -w2 d1 (eq. 43-45), i.e. theta < acos(-w2): past 180 deg FOV for most
-//   real lenses. (That set is the paper's, a little smaller than where the mapping
-//   really stops being one to one; we keep it, as Kalibr and basalt do.) Unprojection (eq. 47-50): mz = (1 - alpha^2 r2) /
+//   valid for z > -w2 d1 (the paper's valid set), i.e. theta < acos(-w2): past 180 deg
+//   FOV for most real lenses. That set is a little smaller than where the mapping really
+//   stops being one to one (by 1-7 deg for our test lenses); we keep the paper's.
+//   Unprojection (closed form): mz = (1 - alpha^2 r2) /
 //   (alpha sqrt(1 - (2 alpha - 1) r2) + 1 - alpha), ray = (mz xi + sqrt(mz^2 + (1 - xi^2) r2))
 //   / (mz^2 + r2) (mx, my, mz) - (0, 0, xi), for r2 <= 1 / (2 alpha - 1) when alpha > 0.5.
-// eucm (Khomutenko, Garcia, Martinet 2016, eq. 3-4, 11-12; Kalibr "eucm"):
+// eucm (Khomutenko, Garcia, Martinet 2016, "An Enhanced Unified Camera Model"; Kalibr "eucm"):
 //   d = sqrt(beta (x^2 + y^2) + z^2),  u = fx x / (alpha d + (1 - alpha) z) + cx,
 //   injective for z / d > -w, w = alpha / (1 - alpha) for alpha <= 0.5, else (1 - alpha) / alpha.
 //   Unprojection: mz = (1 - beta alpha^2 r2) / (alpha sqrt(1 - (2 alpha - 1) beta r2) + 1 - alpha),

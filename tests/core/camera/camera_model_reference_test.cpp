@@ -114,7 +114,8 @@ TEST(MeiReference, EqualsOpenCvOmnidir) {
   }
 }
 
-// Usenko, Demmel, Cremers 2018, "The Double Sphere Camera Model", eq. 40-50.
+// Usenko, Demmel, Cremers 2018, "The Double Sphere Camera Model": projection with d1, d2
+// and the closed-form unprojection through mz.
 Eigen::Vector2d dsProjectPaper(const CameraModel& m, const Eigen::Vector3d& p) {
   const double d1 = p.norm();
   const double zs = m.xi * d1 + p.z();
@@ -174,7 +175,7 @@ void expectEqualsPaper(ModelType type, Project paper_project, Unproject paper_un
     }
     const double one_to_one = std::min(theta, 0.5 * 359.99 * kDeg);
     if (type == ModelType::kDoubleSphere) {
-      // The paper's valid set z > -w2 d1 (eq. 43-45) is slightly smaller than where the
+      // The paper's valid set z > -w2 d1 is slightly smaller than where the
       // mapping stops being one to one; we keep the paper's.
       const double a = m.alpha, xi = m.xi;
       const double w1 = a <= 0.5 ? a / (1 - a) : (1 - a) / a;
