@@ -1,0 +1,7 @@
+# fslab_objects: seed 001's 3D measurement — correction images (perspective and
+# latitude-longitude rectification, mixed-frame fields), row template matching,
+# triangulation, background subtraction, clustering and the ellipse / cylindroid models.
+fslab_add_library(objects
+  SOURCES objects_params.cpp correction.cpp mixed_frame.cpp row_matcher.cpp point_cloud.cpp
+          background.cpp clustering.cpp object_model.cpp objects_pipeline.cpp objects_output.cpp
+  DEPS fslab_io ${OpenCV_LIBS})

@@ -1,0 +1,185 @@
+#include "core/objects/objects_params.h"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "core/io/json_reader.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace fslab {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+namespace {
+
+constexpr const char* kObjectsFormat = "fslab.objects.v1";
+
+std::string str(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+[[noreturn]] void fail(const std::string& key, const std::string& problem) {
+  throw InputError(key + ": " + problem);
+}
+
+void positive(const char* key, double v) {
+  if (!std::isfinite(v) || v <= 0) fail(key, "must be > 0 and finite, got " + str(v));
+}
+
+void atLeast(const char* key, int v, int least) {
+  if (v < least) fail(key, "must be >= " + std::to_string(least) + ", got " + std::to_string(v));
+}
+
+}  // namespace
+
+void ObjectsParams::check() const {
+  positive("rect_scale", rect_scale);
+  if (rect_scale > 4) fail("rect_scale", "must be <= 4, got " + str(rect_scale));
+  if (!std::isfinite(rect_fov_deg) || rect_fov_deg < 0 || rect_fov_deg > 360) {
+    fail("rect_fov_deg", "must be 0 (the lenses' field of view) or in (0, 360], got " + str(rect_fov_deg));
+  }
+  if (patch_size < 3 || patch_size % 2 == 0) {
+    fail("patch_size", "must be odd and >= 3, got " + std::to_string(patch_size));
+  }
+  atLeast("max_disparity", max_disparity, 1);
+  if (cost == MatchCost::kZncc) {
+    if (!(corr_thresh > -1 && corr_thresh <= 1)) {
+      fail("corr_thresh", "for cost zncc must be a correlation in (-1, 1], got " + str(corr_thresh));
+    }
+  } else {
+    positive("corr_thresh", corr_thresh);
+  }
+  if (!std::isfinite(lr_tolerance) || lr_tolerance < 0) {
+    fail("lr_tolerance", "must be >= 0 and finite, got " + str(lr_tolerance));
+  }
+  atLeast("sample", sample, 1);
+  if (!std::isfinite(min_range) || min_range < 0) fail("min_range", "must be >= 0 and finite, got " + str(min_range));
+  positive("background_cell", background_cell);
+  positive("min_height", min_height);
+  if (!std::isfinite(max_height) || max_height <= min_height) {
+    fail("max_height", "must be > min_height (" + str(min_height) + ") and finite, got " + str(max_height));
+  }
+  positive("max_range", max_range);
+  positive("support_radius", support_radius);
+  atLeast("min_support", min_support, 0);
+  positive("cluster_distance", cluster_distance);
+  atLeast("min_points", min_points, 1);
+  positive("footprint_cell", footprint_cell);
+  atLeast("footprint_min_points", footprint_min_points, 1);
+  if (!std::isfinite(footprint_close) || footprint_close < 0 || footprint_close > 50 * footprint_cell) {
+    fail("footprint_close", "must be in 0 .. 50 footprint cells, got " + str(footprint_close));
+  }
+  if (!std::isfinite(top_band) || top_band < 0) fail("top_band", "must be >= 0 and finite, got " + str(top_band));
+  if (!(height_percentile > 0 && height_percentile <= 100)) {
+    fail("height_percentile", "must be in (0, 100], got " + str(height_percentile));
+  }
+  const double cells = 2 * max_range / std::min(background_cell, footprint_cell);
+  if (cells > 20000) {
+    fail("max_range", "too large for the grid cells (" + str(cells) + " cells across, at most 20000)");
+  }
+}
+
+ObjectsParams objectsParamsFromJson(const json& j) {
+  const JsonReader r(j);
+  r.expectObject();
+  r.allowKeys({"format", "rect_scale", "rect_fov_deg", "patch_size", "max_disparity", "cost",
+               "corr_thresh", "subpixel", "lr_tolerance", "sample", "min_range", "background_cell", "min_height",
+               "max_height", "max_range", "support_radius", "min_support", "cluster_distance", "min_points", "footprint_cell",
+               "footprint_min_points", "footprint_close", "height_percentile", "top_band", "extra"});
+  const JsonReader format = r.member("format");
+  if (format.asString() != kObjectsFormat) {
+    format.fail(std::string("expected '") + kObjectsFormat + "', got '" + format.asString() + "'");
+  }
+  ObjectsParams p;
+  auto num = [&](const char* key, double* v) { if (r.has(key)) *v = r.number(key); };
+  auto integer = [&](const char* key, int* v) { if (r.has(key)) *v = r.integer(key); };
+  num("rect_scale", &p.rect_scale);
+  num("rect_fov_deg", &p.rect_fov_deg);
+  integer("patch_size", &p.patch_size);
+  integer("max_disparity", &p.max_disparity);
+  if (r.has("cost")) {
+    const JsonReader cost = r.member("cost");
+    const std::optional<MatchCost> c = matchCostFromName(cost.asString());
+    if (!c) cost.fail("unknown cost '" + cost.asString() + "' (known: ssd, zssd, zncc)");
+    p.cost = *c;
+    // The default threshold is a correlation; the squared-difference costs need their own.
+    if (p.cost != MatchCost::kZncc) p.corr_thresh = 400;
+  }
+  num("corr_thresh", &p.corr_thresh);
+  if (r.has("subpixel")) p.subpixel = r.boolean("subpixel");
+  num("lr_tolerance", &p.lr_tolerance);
+  integer("sample", &p.sample);
+  num("min_range", &p.min_range);
+  num("background_cell", &p.background_cell);
+  num("min_height", &p.min_height);
+  num("max_height", &p.max_height);
+  num("max_range", &p.max_range);
+  num("support_radius", &p.support_radius);
+  integer("min_support", &p.min_support);
+  num("cluster_distance", &p.cluster_distance);
+  integer("min_points", &p.min_points);
+  num("footprint_cell", &p.footprint_cell);
+  integer("footprint_min_points", &p.footprint_min_points);
+  num("footprint_close", &p.footprint_close);
+  num("height_percentile", &p.height_percentile);
+  num("top_band", &p.top_band);
+  p.extra = r.extra();
+  p.check();
+  return p;
+}
+
+namespace {
+
+ordered_json toOrdered(const ObjectsParams& p) {
+  ordered_json j{{"format", kObjectsFormat},
+                 {"rect_scale", p.rect_scale},
+                 {"rect_fov_deg", p.rect_fov_deg},
+                 {"patch_size", p.patch_size},
+                 {"max_disparity", p.max_disparity},
+                 {"cost", std::string(matchCostName(p.cost))},
+                 {"corr_thresh", p.corr_thresh},
+                 {"subpixel", p.subpixel},
+                 {"lr_tolerance", p.lr_tolerance},
+                 {"sample", p.sample},
+                 {"min_range", p.min_range},
+                 {"background_cell", p.background_cell},
+                 {"min_height", p.min_height},
+                 {"max_height", p.max_height},
+                 {"max_range", p.max_range},
+                 {"support_radius", p.support_radius},
+                 {"min_support", p.min_support},
+                 {"cluster_distance", p.cluster_distance},
+                 {"min_points", p.min_points},
+                 {"footprint_cell", p.footprint_cell},
+                 {"footprint_min_points", p.footprint_min_points},
+                 {"footprint_close", p.footprint_close},
+                 {"height_percentile", p.height_percentile},
+                 {"top_band", p.top_band}};
+  if (!p.extra.is_null()) j["extra"] = ordered_json(p.extra);
+  return j;
+}
+
+}  // namespace
+
+json objectsParamsToJson(const ObjectsParams& params) { return json(toOrdered(params)); }
+
+ObjectsParams readObjectsParams(const fs::path& path) {
+  const json j = parseJsonFile(path);
+  try {
+    return objectsParamsFromJson(j);
+  } catch (const InputError& e) {
+    rethrowWithPrefix(e, path.string() + ": ");
+  }
+}
+
+void writeObjectsParams(const fs::path& path, const ObjectsParams& params) {
+  params.check();
+  writeFileAtomic(path, dumpJsonPretty(toOrdered(params)));
+}
+
+}  // namespace fslab
