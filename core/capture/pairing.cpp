@@ -1,0 +1,65 @@
+#include "core/capture/pairing.h"
+
+#include <cstdlib>
+
+namespace fslab::capture {
+
+void StereoPairer::push(Side side, MonoFrame frame) {
+  auto& q = waiting_[static_cast<int>(side)];
+  // Keep time order even if a backend delivers two frames out of order.
+  auto it = q.end();
+  while (it != q.begin() && std::prev(it)->t_ns > frame.t_ns) --it;
+  q.insert(it, std::move(frame));
+  match();
+  for (int s = 0; s < 2; ++s) {
+    while (waiting_[s].size() > options_.max_pending) {
+      waiting_[s].pop_front();
+      ++unpaired_[s];
+    }
+  }
+}
+
+void StereoPairer::match() {
+  auto& l = waiting_[0];
+  auto& r = waiting_[1];
+  while (!l.empty() && !r.empty()) {
+    const std::int64_t d = l.front().t_ns - r.front().t_ns;
+    if (std::llabs(d) <= options_.tolerance_ns) {
+      const std::int64_t skew = std::llabs(d);
+      skew_max_ns_ = std::max(skew_max_ns_, skew);
+      skew_sum_ns_ += static_cast<double>(skew);
+      ++pairs_;
+      ready_.emplace_back(std::move(l.front()), std::move(r.front()));
+      l.pop_front();
+      r.pop_front();
+    } else if (d < 0) {
+      l.pop_front();
+      ++unpaired_[0];
+    } else {
+      r.pop_front();
+      ++unpaired_[1];
+    }
+  }
+}
+
+std::optional<std::pair<MonoFrame, MonoFrame>> StereoPairer::next() {
+  if (ready_.empty()) return std::nullopt;
+  auto p = std::move(ready_.front());
+  ready_.pop_front();
+  return p;
+}
+
+void StereoPairer::flush() {
+  for (int s = 0; s < 2; ++s) {
+    unpaired_[s] += static_cast<long>(waiting_[s].size());
+    waiting_[s].clear();
+  }
+}
+
+std::uint64_t framesMissedBetween(std::uint64_t previous_id, std::uint64_t id, bool gige_16bit) {
+  if (id > previous_id) return id - previous_id - 1;
+  if (gige_16bit && previous_id > 0xF000 && id < 0x1000) return (0xFFFF - previous_id) + (id - 1);
+  return 0;
+}
+
+}  // namespace fslab::capture

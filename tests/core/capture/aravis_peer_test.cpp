@@ -1,0 +1,292 @@
+// The Aravis backend against real GigE Vision peers: two arv-fake-gv-camera-0.8
+// processes (Aravis-Fake-GV01 on 127.0.0.1, Aravis-Fake-GV02 on 127.0.0.2) in a private
+// network namespace. Their images are known exactly: pixel (x, y) of frame f is
+// (x + y + f) % 255 (notes.md), so every recorded image can be checked pixel by pixel.
+#include <signal.h>
+
+#include <arv.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/capture/background.h"
+#include "core/capture/recording_writer.h"
+#include "core/capture/source_spec.h"
+#include "core/io/recording.h"
+#include "peer_support.h"
+
+namespace fslab::capture {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using SteadyClock = std::chrono::steady_clock;
+
+std::string g_skip_reason;
+
+class PrivateNetwork : public ::testing::Environment {
+ public:
+  void SetUp() override {
+    if (!testing::enterPrivateNetwork(&g_skip_reason)) return;
+    if (testing::runCommand({ARV_FAKE_GV_CAMERA, "--help"}) != 0)
+      g_skip_reason = ARV_FAKE_GV_CAMERA " not found (package aravis-tools)";
+  }
+};
+const auto* const g_env = ::testing::AddGlobalTestEnvironment(new PrivateNetwork);
+
+const std::string kLeftId = "Aravis-Fake-GV01", kRightId = "Aravis-Fake-GV02";
+
+// Waits until the camera answers register reads (opening it reads its GenICam file).
+bool answers(const std::string& id, std::chrono::seconds limit) {
+  const auto until = SteadyClock::now() + limit;
+  while (SteadyClock::now() < until) {
+    GError* err = nullptr;
+    ArvCamera* cam = arv_camera_new(id.c_str(), &err);
+    g_clear_error(&err);
+    if (cam) {
+      g_object_unref(cam);
+      return true;
+    }
+    std::this_thread::sleep_for(200ms);
+  }
+  return false;
+}
+
+testing::PeerProcess startCamera(const std::string& address, const std::string& serial, int lost_per_thousand = 0) {
+  std::vector<std::string> argv = {ARV_FAKE_GV_CAMERA, "-i", address, "-s", serial};
+  if (lost_per_thousand > 0) {
+    argv.push_back("-r");
+    argv.push_back(std::to_string(lost_per_thousand));
+  }
+  testing::PeerProcess p(argv, (fs::temp_directory_path() / ("fslab_fake_" + serial + ".log")).string());
+  EXPECT_TRUE(p.running());
+  EXPECT_TRUE(answers("Aravis-Fake-" + serial, 10s)) << serial << " does not answer";
+  return p;
+}
+
+fs::path freshDir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("fslab_peer_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// The fake camera's picture: every pixel (x + y + frame_id) % 255. Returns the phase
+// (frame_id % 255) or -1 if any pixel differs.
+int fakePatternPhase(const cv::Mat& img) {
+  if (img.empty() || img.type() != CV_8UC1) return -1;
+  const int v0 = img.at<uchar>(0, 0);
+  for (int y = 0; y < img.rows; ++y) {
+    const uchar* row = img.ptr<uchar>(y);
+    for (int x = 0; x < img.cols; ++x)
+      if (row[x] != (v0 + x + y) % 255) return -1;
+  }
+  return v0;
+}
+
+SourceOptions fakeOptions(int width, int height, double fps) {
+  SourceOptions o;
+  o.aravis.width = width;
+  o.aravis.height = height;
+  o.aravis.fps = fps;
+  o.aravis.pixel_format = "Mono8";
+  o.aravis.packet_size = 8192;  // the fake camera does not negotiate
+  return o;
+}
+
+struct Run {
+  long pairs = 0;
+  std::vector<std::pair<SourceEvent, SteadyClock::time_point>> events;
+};
+
+// Pops pairs into `writer` until `stop_when` says so or `limit` passes.
+template <typename StopWhen>
+Run record(FrameSource& src, RecordingWriter& writer, std::chrono::seconds limit, StopWhen stop_when) {
+  Run run;
+  const auto until = SteadyClock::now() + limit;
+  while (SteadyClock::now() < until && !stop_when(run)) {
+    PopResult p = src.pop(200ms);
+    for (auto& e : src.takeEvents()) run.events.emplace_back(e, SteadyClock::now());
+    if (p.status == PopStatus::Frame) {
+      writer.push(p.frame);
+      ++run.pairs;
+    }
+  }
+  return run;
+}
+
+// Every recorded image is the fake camera's exact picture; within each camera the frame
+// phase advances; across cameras the phase difference stays constant between losses
+// (the same instants were paired). Returns the number of rows.
+long checkRecording(const fs::path& dir, bool constant_offset) {
+  const Recording rec = readRecording(dir);
+  int offset = -1, prev_left = -1;
+  for (const auto& f : rec.frames) {
+    const int pl = fakePatternPhase(cv::imread(f.left.string(), cv::IMREAD_UNCHANGED));
+    const int pr = fakePatternPhase(cv::imread(f.right.string(), cv::IMREAD_UNCHANGED));
+    EXPECT_GE(pl, 0) << f.left << " is not a complete fake-camera frame";
+    EXPECT_GE(pr, 0) << f.right << " is not a complete fake-camera frame";
+    if (pl < 0 || pr < 0) continue;
+    if (constant_offset) {
+      const int o = (pl - pr + 255) % 255;
+      if (offset < 0) offset = o;
+      EXPECT_EQ(o, offset) << "row " << f.index << " pairs frames of different instants";
+    }
+    if (prev_left >= 0) EXPECT_NE(pl, prev_left) << "row " << f.index << " repeats a frame";
+    prev_left = pl;
+    EXPECT_LE(std::llabs(f.t_left_ns - f.t_right_ns), 16'666'667);
+  }
+  return static_cast<long>(rec.frames.size());
+}
+
+class AravisPeer : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!g_skip_reason.empty()) GTEST_SKIP() << g_skip_reason;
+  }
+  void TearDown() override {
+    // Teardowns of lost cameras may still run; they must end (no hang).
+    EXPECT_TRUE(waitForBackgroundJobs(60s));
+  }
+};
+
+TEST_F(AravisPeer, ListsBothCameras) {
+  auto left = startCamera("127.0.0.1", "GV01");
+  auto right = startCamera("127.0.0.2", "GV02");
+  bool l = false, r = false;
+  for (const auto& d : listAravisCameras()) {
+    l |= d.id == kLeftId && d.address == "127.0.0.1";
+    r |= d.id == kRightId && d.address == "127.0.0.2";
+  }
+  EXPECT_TRUE(l && r);
+}
+
+TEST_F(AravisPeer, RecordsTwoHundredPairsWithExactContent) {
+  auto left = startCamera("127.0.0.1", "GV01");
+  auto right = startCamera("127.0.0.2", "GV02");
+  auto src = openSource(parseSourceSpec("aravis:" + kLeftId + "," + kRightId), fakeOptions(640, 480, 30));
+  src->start();
+  const fs::path dir = freshDir("200");
+  CaptureStats st;
+  {
+    RecordingWriter writer(dir, src->settings(), {{"software_version", "test"}});
+    const Run run = record(*src, writer, 60s, [](const Run& r) { return r.pairs >= 200; });
+    EXPECT_EQ(run.pairs, 200);
+    EXPECT_TRUE(run.events.empty());
+    st = src->stats();
+    src->stop();
+    writer.finish(st.toJson());
+    EXPECT_EQ(writer.dropped(), 0);
+    EXPECT_EQ(writer.written(), 200);
+  }
+  EXPECT_EQ(checkRecording(dir, true), 200);
+  EXPECT_EQ(st.incomplete_left + st.incomplete_right, 0);
+  EXPECT_EQ(src->settings().timestamps, "device");  // the fake cameras' clock is the host's
+  std::printf("200 pairs: skew max %.3f ms, mean %.3f ms; unpaired %ld/%ld; missed %ld/%ld\n",
+              st.skew_max_ns / 1e6, st.skew_mean_ns / 1e6, st.unpaired_left, st.unpaired_right, st.missed_left,
+              st.missed_right);
+  RecordProperty("skew_max_ns", std::to_string(st.skew_max_ns));
+  RecordProperty("skew_mean_ns", std::to_string(st.skew_mean_ns));
+  fs::remove_all(dir);
+}
+
+TEST_F(AravisPeer, DamagedFramesAreCountedAndNeverRecorded) {
+  // 5% of the packets lost: most frames damaged. Small frames so that some arrive whole.
+  auto left = startCamera("127.0.0.1", "GV01", 50);
+  auto right = startCamera("127.0.0.2", "GV02", 50);
+  auto src = openSource(parseSourceSpec("aravis:" + kLeftId + "," + kRightId), fakeOptions(256, 128, 30));
+  src->start();
+  const fs::path dir = freshDir("damaged");
+  CaptureStats st;
+  {
+    RecordingWriter writer(dir, src->settings(), nullptr);
+    record(*src, writer, 8s, [](const Run& r) { return r.pairs >= 40; });
+    st = src->stats();
+    src->stop();
+    writer.finish(st.toJson());
+  }
+  std::printf("with 5%% packet loss: complete %ld/%ld, incomplete %ld/%ld, pairs %ld\n", st.frames_left,
+              st.frames_right, st.incomplete_left, st.incomplete_right, st.pairs);
+  EXPECT_GT(st.incomplete_left, 0);
+  EXPECT_GT(st.incomplete_right, 0);
+  EXPECT_GT(st.pairs, 0);
+  // Every row is a pair of complete pictures (the offset may change where frames were lost
+  // entirely: pairing is by time, and both cameras fire together).
+  EXPECT_EQ(checkRecording(dir, true), st.pairs);
+  fs::remove_all(dir);
+}
+
+TEST_F(AravisPeer, AKilledCameraIsReportedAndReconnects) {
+  auto left = startCamera("127.0.0.1", "GV01");
+  auto right = startCamera("127.0.0.2", "GV02");
+  auto src = openSource(parseSourceSpec("aravis:" + kLeftId + "," + kRightId), fakeOptions(640, 480, 30));
+  src->start();
+  const fs::path dir = freshDir("killed");
+  long before = 0;
+  double noticed_s = -1;
+  bool back = false;
+  {
+    RecordingWriter writer(dir, src->settings(), nullptr);
+    Run r1 = record(*src, writer, 30s, [](const Run& r) { return r.pairs >= 60; });
+    ASSERT_EQ(r1.pairs, 60);
+    before = r1.pairs;
+    right.stop(SIGKILL);
+    const auto killed = SteadyClock::now();
+    Run r2 = record(*src, writer, 10s, [](const Run& r) { return !r.events.empty(); });
+    ASSERT_FALSE(r2.events.empty()) << "the loss was not reported";
+    const SourceEvent& lost = r2.events[0].first;
+    EXPECT_EQ(lost.kind, SourceEvent::Kind::CameraLost);
+    EXPECT_EQ(lost.camera, "right camera (" + kRightId + ")");
+    noticed_s = std::chrono::duration<double>(r2.events[0].second - killed).count();
+    std::printf("right camera killed: reported after %.2f s: %s\n", noticed_s, lost.message.c_str());
+    EXPECT_LT(noticed_s, 2.0);  // issue 5: noticed within 2 s
+    before += r2.pairs;         // pairs already in flight when it died
+
+    right = startCamera("127.0.0.2", "GV02");
+    Run r3 = record(*src, writer, 30s, [&](const Run& r) {
+      for (auto& [e, t] : r.events) back |= e.kind == SourceEvent::Kind::CameraBack;
+      return back && r.pairs >= 30;
+    });
+    EXPECT_TRUE(back) << "no reconnection";
+    EXPECT_GE(r3.pairs, 30);
+    const CaptureStats st = src->stats();
+    EXPECT_EQ(st.lost_events, 1);
+    EXPECT_EQ(st.reconnects, 1);
+    // Stopping returns at once; the cameras are released in the background.
+    src->stop();
+    writer.finish(st.toJson());
+    EXPECT_EQ(writer.dropped(), 0);
+  }
+  // Every frame recorded before the loss, and after it, is complete and intact.
+  const Recording rec = readRecording(dir);
+  EXPECT_GE(static_cast<long>(rec.frames.size()), before + 30);
+  checkRecording(dir, false);
+  fs::remove_all(dir);
+}
+
+TEST_F(AravisPeer, SoftwareTriggerFiresBothCamerasTogether) {
+  auto left = startCamera("127.0.0.1", "GV01");
+  auto right = startCamera("127.0.0.2", "GV02");
+  SourceOptions o = fakeOptions(320, 240, 10);
+  o.aravis.software_trigger = true;
+  auto src = openSource(parseSourceSpec("aravis:" + kLeftId + "," + kRightId), o);
+  src->start();
+  const fs::path dir = freshDir("trigger");
+  {
+    RecordingWriter writer(dir, src->settings(), nullptr);
+    const Run run = record(*src, writer, 20s, [](const Run& r) { return r.pairs >= 20; });
+    EXPECT_EQ(run.pairs, 20);
+    src->stop();
+    writer.finish(src->stats().toJson());
+  }
+  EXPECT_EQ(src->settings().settings["trigger"], "software");
+  EXPECT_EQ(checkRecording(dir, true), 20);
+  std::printf("software trigger: skew max %.3f ms\n", src->stats().skew_max_ns / 1e6);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace fslab::capture

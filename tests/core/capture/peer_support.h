@@ -1,0 +1,38 @@
+// Support for tests against real protocol peers: a private network namespace for the
+// test process (so fake GigE cameras on 127.0.0.1 and 127.0.0.2 meet nothing else), and
+// peer processes started and stopped by PID.
+#pragma once
+
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+namespace fslab::capture::testing {
+
+// Moves this process into a new network namespace with `lo` up and 127.0.0.2 added:
+// as root with unshare(CLONE_NEWNET), otherwise inside a new user namespace (like
+// `unshare -rn`). Must run before any thread exists. False (with *why) if neither works.
+bool enterPrivateNetwork(std::string* why);
+
+// A child process (argv[0] looked up on PATH), output to `log_path`.
+class PeerProcess {
+ public:
+  PeerProcess() = default;
+  PeerProcess(const std::vector<std::string>& argv, const std::string& log_path);
+  ~PeerProcess();
+  PeerProcess(PeerProcess&& other) noexcept;
+  PeerProcess& operator=(PeerProcess&& other) noexcept;
+  bool running() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
+  // Sends `sig` and waits for the process to end.
+  void stop(int sig);
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// Runs a command (argv[0] on PATH) and returns its exit status (-1 if it did not run).
+int runCommand(const std::vector<std::string>& argv);
+
+}  // namespace fslab::capture::testing
