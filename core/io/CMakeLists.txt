@@ -1,4 +1,5 @@
-# fslab_io: strict readers and writers of the spec's rig, landmarks, observations and
-# floor-parameter files.
-fslab_add_library(io SOURCES json_reader.cpp rig.cpp landmarks.cpp floor_params.cpp
+# fslab_io: strict readers and writers of the spec's files (rig, landmarks, observations,
+# floor parameters, recordings) and image reading with actionable messages.
+fslab_add_library(io
+  SOURCES json_reader.cpp rig.cpp landmarks.cpp floor_params.cpp image_io.cpp recording.cpp
   DEPS fslab_camera fslab_util nlohmann_json::nlohmann_json ${OpenCV_LIBS})
