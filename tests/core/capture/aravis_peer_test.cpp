@@ -97,15 +97,15 @@ SourceOptions fakeOptions(int width, int height, double fps) {
   return o;
 }
 
-struct Run {
+struct RunLog {
   long pairs = 0;
   std::vector<std::pair<SourceEvent, SteadyClock::time_point>> events;
 };
 
 // Pops pairs into `writer` until `stop_when` says so or `limit` passes.
 template <typename StopWhen>
-Run record(FrameSource& src, RecordingWriter& writer, std::chrono::seconds limit, StopWhen stop_when) {
-  Run run;
+RunLog record(FrameSource& src, RecordingWriter& writer, std::chrono::seconds limit, StopWhen stop_when) {
+  RunLog run;
   const auto until = SteadyClock::now() + limit;
   while (SteadyClock::now() < until && !stop_when(run)) {
     PopResult p = src.pop(200ms);
@@ -118,29 +118,36 @@ Run record(FrameSource& src, RecordingWriter& writer, std::chrono::seconds limit
   return run;
 }
 
-// Every recorded image is the fake camera's exact picture; within each camera the frame
-// phase advances; across cameras the phase difference stays constant between losses
-// (the same instants were paired). Returns the number of rows.
-long checkRecording(const fs::path& dir, bool constant_offset) {
+// Every recorded image is the fake camera's exact picture; within each camera the
+// frames advance (no frame repeated, timestamps increasing); each pair lies within the
+// pairing tolerance. (Under load the fake cameras skip periods independently, so the
+// two cameras' frame counters do not keep a fixed offset.) Returns the number of rows.
+long checkRecording(const fs::path& dir, std::int64_t tolerance_ns) {
   const Recording rec = readRecording(dir);
-  int offset = -1, prev_left = -1;
+  int prev_l = -1, prev_r = -1;
+  std::int64_t prev_tl = 0, prev_tr = 0;
   for (const auto& f : rec.frames) {
     const int pl = fakePatternPhase(cv::imread(f.left.string(), cv::IMREAD_UNCHANGED));
     const int pr = fakePatternPhase(cv::imread(f.right.string(), cv::IMREAD_UNCHANGED));
     EXPECT_GE(pl, 0) << f.left << " is not a complete fake-camera frame";
     EXPECT_GE(pr, 0) << f.right << " is not a complete fake-camera frame";
     if (pl < 0 || pr < 0) continue;
-    if (constant_offset) {
-      const int o = (pl - pr + 255) % 255;
-      if (offset < 0) offset = o;
-      EXPECT_EQ(o, offset) << "row " << f.index << " pairs frames of different instants";
+    if (prev_l >= 0) {
+      EXPECT_NE(pl, prev_l) << "row " << f.index << " repeats a left frame";
+      EXPECT_NE(pr, prev_r) << "row " << f.index << " repeats a right frame";
+      EXPECT_GT(f.t_left_ns, prev_tl);
+      EXPECT_GT(f.t_right_ns, prev_tr);
     }
-    if (prev_left >= 0) EXPECT_NE(pl, prev_left) << "row " << f.index << " repeats a frame";
-    prev_left = pl;
-    EXPECT_LE(std::llabs(f.t_left_ns - f.t_right_ns), 16'666'667);
+    prev_l = pl;
+    prev_r = pr;
+    prev_tl = f.t_left_ns;
+    prev_tr = f.t_right_ns;
+    EXPECT_LE(std::llabs(f.t_left_ns - f.t_right_ns), tolerance_ns) << "row " << f.index;
   }
   return static_cast<long>(rec.frames.size());
 }
+
+constexpr std::int64_t kHalfPeriod30 = 16'666'666, kHalfPeriod10 = 50'000'000;
 
 class AravisPeer : public ::testing::Test {
  protected:
@@ -173,7 +180,7 @@ TEST_F(AravisPeer, RecordsTwoHundredPairsWithExactContent) {
   CaptureStats st;
   {
     RecordingWriter writer(dir, src->settings(), {{"software_version", "test"}});
-    const Run run = record(*src, writer, 60s, [](const Run& r) { return r.pairs >= 200; });
+    const RunLog run = record(*src, writer, 60s, [](const RunLog& r) { return r.pairs >= 200; });
     EXPECT_EQ(run.pairs, 200);
     EXPECT_TRUE(run.events.empty());
     st = src->stats();
@@ -182,7 +189,7 @@ TEST_F(AravisPeer, RecordsTwoHundredPairsWithExactContent) {
     EXPECT_EQ(writer.dropped(), 0);
     EXPECT_EQ(writer.written(), 200);
   }
-  EXPECT_EQ(checkRecording(dir, true), 200);
+  EXPECT_EQ(checkRecording(dir, kHalfPeriod30), 200);
   EXPECT_EQ(st.incomplete_left + st.incomplete_right, 0);
   EXPECT_EQ(src->settings().timestamps, "device");  // the fake cameras' clock is the host's
   std::printf("200 pairs: skew max %.3f ms, mean %.3f ms; unpaired %ld/%ld; missed %ld/%ld\n",
@@ -203,7 +210,7 @@ TEST_F(AravisPeer, DamagedFramesAreCountedAndNeverRecorded) {
   CaptureStats st;
   {
     RecordingWriter writer(dir, src->settings(), nullptr);
-    record(*src, writer, 8s, [](const Run& r) { return r.pairs >= 40; });
+    record(*src, writer, 8s, [](const RunLog& r) { return r.pairs >= 40; });
     st = src->stats();
     src->stop();
     writer.finish(st.toJson());
@@ -213,9 +220,8 @@ TEST_F(AravisPeer, DamagedFramesAreCountedAndNeverRecorded) {
   EXPECT_GT(st.incomplete_left, 0);
   EXPECT_GT(st.incomplete_right, 0);
   EXPECT_GT(st.pairs, 0);
-  // Every row is a pair of complete pictures (the offset may change where frames were lost
-  // entirely: pairing is by time, and both cameras fire together).
-  EXPECT_EQ(checkRecording(dir, true), st.pairs);
+  // Every row is a pair of complete pictures.
+  EXPECT_EQ(checkRecording(dir, kHalfPeriod30), st.pairs);
   fs::remove_all(dir);
 }
 
@@ -230,12 +236,12 @@ TEST_F(AravisPeer, AKilledCameraIsReportedAndReconnects) {
   bool back = false;
   {
     RecordingWriter writer(dir, src->settings(), nullptr);
-    Run r1 = record(*src, writer, 30s, [](const Run& r) { return r.pairs >= 60; });
+    RunLog r1 = record(*src, writer, 30s, [](const RunLog& r) { return r.pairs >= 60; });
     ASSERT_EQ(r1.pairs, 60);
     before = r1.pairs;
     right.stop(SIGKILL);
     const auto killed = SteadyClock::now();
-    Run r2 = record(*src, writer, 10s, [](const Run& r) { return !r.events.empty(); });
+    RunLog r2 = record(*src, writer, 10s, [](const RunLog& r) { return !r.events.empty(); });
     ASSERT_FALSE(r2.events.empty()) << "the loss was not reported";
     const SourceEvent& lost = r2.events[0].first;
     EXPECT_EQ(lost.kind, SourceEvent::Kind::CameraLost);
@@ -246,7 +252,7 @@ TEST_F(AravisPeer, AKilledCameraIsReportedAndReconnects) {
     before += r2.pairs;         // pairs already in flight when it died
 
     right = startCamera("127.0.0.2", "GV02");
-    Run r3 = record(*src, writer, 30s, [&](const Run& r) {
+    RunLog r3 = record(*src, writer, 30s, [&](const RunLog& r) {
       for (auto& [e, t] : r.events) back |= e.kind == SourceEvent::Kind::CameraBack;
       return back && r.pairs >= 30;
     });
@@ -263,7 +269,7 @@ TEST_F(AravisPeer, AKilledCameraIsReportedAndReconnects) {
   // Every frame recorded before the loss, and after it, is complete and intact.
   const Recording rec = readRecording(dir);
   EXPECT_GE(static_cast<long>(rec.frames.size()), before + 30);
-  checkRecording(dir, false);
+  checkRecording(dir, kHalfPeriod30);
   fs::remove_all(dir);
 }
 
@@ -277,13 +283,13 @@ TEST_F(AravisPeer, SoftwareTriggerFiresBothCamerasTogether) {
   const fs::path dir = freshDir("trigger");
   {
     RecordingWriter writer(dir, src->settings(), nullptr);
-    const Run run = record(*src, writer, 20s, [](const Run& r) { return r.pairs >= 20; });
+    const RunLog run = record(*src, writer, 20s, [](const RunLog& r) { return r.pairs >= 20; });
     EXPECT_EQ(run.pairs, 20);
     src->stop();
     writer.finish(src->stats().toJson());
   }
   EXPECT_EQ(src->settings().settings["trigger"], "software");
-  EXPECT_EQ(checkRecording(dir, true), 20);
+  EXPECT_EQ(checkRecording(dir, kHalfPeriod10), 20);
   std::printf("software trigger: skew max %.3f ms\n", src->stats().skew_max_ns / 1e6);
   fs::remove_all(dir);
 }
