@@ -1,0 +1,17 @@
+# GUI tests: they need a display, so they run under Xvfb (label gui); built only with the
+# GUI. Each links qt_gtest_main.cpp, which creates the QApplication GoogleTest runs in.
+if(NOT TARGET fslab_ui)
+  return()
+endif()
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
+
+foreach(t image_view job_controller)
+  fslab_add_test(${t}_test SOURCES ${t}_test.cpp qt_gtest_main.cpp
+    DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 120)
+endforeach()
+
+fslab_add_test(main_window_test SOURCES main_window_test.cpp qt_gtest_main.cpp
+  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)
+# The screenshot test runs the real application binary.
+add_dependencies(main_window_test fslab)
+target_compile_definitions(main_window_test PRIVATE FSLAB_GUI="$<TARGET_FILE:fslab>")

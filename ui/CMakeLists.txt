@@ -1,0 +1,24 @@
+# fslab_ui: the Qt widgets of the application (image views, stereo view, 3D scene view,
+# main window) and the job controller that runs core work off the GUI thread.
+# VTK lives here only: no public header of this library includes a VTK header.
+find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets OpenGL)
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel FiltersSources GUISupportQt InteractionStyle
+  RenderingCore RenderingOpenGL2 RenderingFreeType)
+
+fslab_add_library(ui
+  SOURCES
+    app_setup.cpp
+    image_view.cpp
+    job_controller.cpp
+    main_window.cpp
+    overlays.cpp
+    scene_view_3d.cpp
+    workspace.cpp
+    screenshot.cpp
+    stereo_view.cpp
+  DEPS fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
+  PRIVATE_DEPS Qt5::OpenGL ${VTK_LIBRARIES})
+set_target_properties(fslab_ui PROPERTIES AUTOMOC ON)
+# VTK's object factories (OpenGL2 render window, FreeType text) register through autoinit.
+vtk_module_autoinit(TARGETS fslab_ui MODULES ${VTK_LIBRARIES})

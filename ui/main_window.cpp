@@ -1,0 +1,223 @@
+#include "ui/main_window.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTimer>
+#include <QToolButton>
+
+#include "core/util/error.h"
+#include "ui/image_view.h"
+#include "ui/job_controller.h"
+#include "ui/overlays.h"
+#include "ui/scene_view_3d.h"
+#include "ui/screenshot.h"
+#include "ui/stereo_view.h"
+
+namespace fslab::ui {
+namespace {
+
+// F3D's habit: a progress bar only for work that takes longer than a moment.
+constexpr int kProgressDelayMs = 300;
+
+const QColor kObservedColor(255, 220, 40);
+const QColor kPredictedColor(80, 255, 120);
+
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent),
+      stereo_(new StereoView),
+      scene_(new SceneView3D),
+      scene_dock_(new QDockWidget(tr("3D scene"))),
+      jobs_(new JobController(this)) {
+  setWindowTitle("fslab");
+  setCentralWidget(stereo_);
+  scene_dock_->setObjectName("sceneDock");
+  scene_dock_->setWidget(scene_);
+  addDockWidget(Qt::RightDockWidgetArea, scene_dock_);
+  createMenus();
+  createStatusBar();
+  resize(1600, 900);
+  resizeDocks({scene_dock_}, {520}, Qt::Horizontal);
+
+  connect(stereo_, &StereoView::pixelHovered, this, &MainWindow::showPixel);
+  connect(stereo_, &StereoView::pixelClicked, this, [this](const QString& cam, const QPointF& p) {
+    statusBar()->showMessage(
+        tr("clicked %1 (u, v) = (%2, %3)").arg(cam).arg(p.x(), 0, 'f', 1).arg(p.y(), 0, 'f', 1),
+        5000);
+  });
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::createMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  open_demo_action_ = file->addAction(tr("Open &demo scene"), this, &MainWindow::openDemoScene);
+  open_demo_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+D")));
+  file->addAction(tr("Save &screenshot…"), this, &MainWindow::saveScreenshotDialog);
+  file->addSeparator();
+  QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+  quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  QAction* fit = view->addAction(tr("&Fit images to window"), stereo_, &StereoView::fitToWindow);
+  fit->setShortcut(QKeySequence(Qt::Key_F));
+  QAction* circles = view->addAction(tr("Show image &circles"));
+  circles->setCheckable(true);
+  circles->setChecked(true);
+  connect(circles, &QAction::toggled, stereo_, &StereoView::setImageCirclesVisible);
+  QAction* markers = view->addAction(tr("Show &landmarks"));
+  markers->setCheckable(true);
+  markers->setChecked(true);
+  connect(markers, &QAction::toggled, stereo_, &StereoView::setMarkersVisible);
+  view->addSeparator();
+  view->addAction(tr("&Reset 3D view"), scene_, &SceneView3D::resetCamera);
+  view->addAction(scene_dock_->toggleViewAction());
+}
+
+void MainWindow::createStatusBar() {
+  pixel_label_ = new QLabel;
+  pixel_label_->setMinimumWidth(300);
+  progress_bar_ = new QProgressBar;
+  progress_bar_->setRange(0, 1000);
+  progress_bar_->setMaximumWidth(240);
+  progress_bar_->setTextVisible(false);
+  cancel_button_ = new QToolButton;
+  cancel_button_->setText(tr("Cancel"));
+  statusBar()->addPermanentWidget(pixel_label_);
+  statusBar()->addPermanentWidget(progress_bar_);
+  statusBar()->addPermanentWidget(cancel_button_);
+  progress_bar_->hide();
+  cancel_button_->hide();
+  progress_delay_ = new QTimer(this);
+  progress_delay_->setSingleShot(true);
+  progress_delay_->setInterval(kProgressDelayMs);
+
+  connect(cancel_button_, &QToolButton::clicked, jobs_, &JobController::cancel);
+  connect(progress_delay_, &QTimer::timeout, this, [this]() {
+    if (!jobs_->busy()) return;
+    progress_bar_->show();
+    cancel_button_->show();
+  });
+  connect(jobs_, &JobController::started, this, [this](const QString& title) {
+    statusBar()->showMessage(title + "…");
+    progress_bar_->setValue(0);
+    progress_delay_->start();
+    open_demo_action_->setEnabled(false);
+  });
+  connect(jobs_, &JobController::progress, this,
+          [this](double f) { progress_bar_->setValue(int(f * 1000)); });
+  connect(jobs_, &JobController::finished, this, [this]() {
+    progress_delay_->stop();
+    progress_bar_->hide();
+    cancel_button_->hide();
+    open_demo_action_->setEnabled(true);
+  });
+  connect(jobs_, &JobController::succeeded, this,
+          [this](const QString& title) { statusBar()->showMessage(title + tr(": done"), 4000); });
+  connect(jobs_, &JobController::cancelled, this,
+          [this](const QString& title) { statusBar()->showMessage(title + tr(": cancelled"), 4000); });
+  connect(jobs_, &JobController::failed, this, [this](const QString& title, const QString& msg) {
+    statusBar()->showMessage(title + tr(" failed: ") + msg, 15000);
+  });
+}
+
+void MainWindow::openBuiltinScene(const QString& name) {
+  const std::string scene = name.toStdString();
+  jobs_->start<Workspace>(
+      tr("Rendering the built-in scene \"%1\"").arg(name),
+      [scene](const JobContext& ctx) { return builtinSceneWorkspace(scene, ctx.progressCallback()); },
+      [this](Workspace& w) { setWorkspace(std::move(w)); });
+}
+
+void MainWindow::setWorkspace(Workspace workspace) {
+  workspace_ = std::move(workspace);
+  setWindowTitle(workspace_.title.empty() ? QString("fslab")
+                                          : QString::fromStdString(workspace_.title) + " — fslab");
+  stereo_->left()->setImage(workspace_.left);
+  stereo_->right()->setImage(workspace_.right);
+  showOverlays();
+  scene_->setRig(workspace_.rig);
+  scene_->setLandmarks(workspace_.landmarks);
+  scene_->setTargetArea(workspace_.target_area);
+  scene_->resetCamera();
+  emit workspaceChanged();
+}
+
+void MainWindow::showOverlays() {
+  for (const char* name : {"left", "right"}) {
+    ImageView* view = stereo_->view(name);
+    const RigCamera* cam = workspace_.rig.find(name);
+    if (!cam) {
+      view->setImageCircle({});
+      view->clearMarkers("predictions");
+      view->clearMarkers("observations");
+      continue;
+    }
+    view->setImageCircle(imageCircle(cam->model));
+    std::vector<ImageMarker> predicted = predictionMarkers(*cam, workspace_.landmarks, kPredictedColor);
+    auto obs = workspace_.observations.cameras.find(name);
+    if (obs != workspace_.observations.cameras.end() && !obs->second.empty()) {
+      // The observation carries the label; an unlabelled cross shows the prediction.
+      for (ImageMarker& m : predicted) m.label.clear();
+      view->setMarkers("observations", observationMarkers(obs->second, kObservedColor));
+    } else {
+      view->clearMarkers("observations");
+    }
+    view->setMarkers("predictions", std::move(predicted));
+  }
+  stereo_->setTitles(tr("left"), tr("right"));
+}
+
+void MainWindow::showPixel(const QString& camera, const QPointF& pixel) {
+  const QImage& image = stereo_->view(camera)->image();
+  const QPoint p(qRound(pixel.x()), qRound(pixel.y()));
+  QString text = tr("%1  (u, v) = (%2, %3)").arg(camera).arg(pixel.x(), 0, 'f', 1).arg(pixel.y(), 0, 'f', 1);
+  if (image.valid(p)) text += tr("  grey %1").arg(qGray(image.pixel(p)));
+  pixel_label_->setText(text);
+}
+
+QImage MainWindow::grabScreenshot() { return grabWithGl(this); }
+
+void MainWindow::saveScreenshot(const QString& path) {
+  saveImageAtomic(grabScreenshot(), path.toStdString());
+}
+
+void MainWindow::saveScreenshotDialog() {
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save screenshot"), "fslab.png",
+                                                    tr("PNG images (*.png)"));
+  if (path.isEmpty()) return;
+  try {
+    saveScreenshot(path);
+    statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, tr("Save screenshot"), QString::fromStdString(e.what()));
+  }
+}
+
+void MainWindow::restoreSettings() {
+  QSettings settings;
+  restoreGeometry(settings.value("mainWindow/geometry").toByteArray());
+  restoreState(settings.value("mainWindow/state").toByteArray());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (save_settings_) {
+    QSettings settings;
+    settings.setValue("mainWindow/geometry", saveGeometry());
+    settings.setValue("mainWindow/state", saveState());
+  }
+  jobs_->cancel();
+  event->accept();
+}
+
+}  // namespace fslab::ui

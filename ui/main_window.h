@@ -1,0 +1,83 @@
+// The application window: the stereo images in the centre, the 3D scene in a dock, a
+// status bar with the cursor's pixel and the running job's progress. Each task has its
+// own widget (stereo_view, scene_view_3d, …); this class only lays them out, owns the
+// workspace and starts jobs through the JobController.
+#pragma once
+
+#include <QMainWindow>
+#include <QString>
+
+#include "ui/workspace.h"
+
+class QAction;
+class QDockWidget;
+class QLabel;
+class QProgressBar;
+class QTimer;
+class QToolButton;
+
+namespace fslab::ui {
+
+class JobController;
+class SceneView3D;
+class StereoView;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  StereoView* stereoView() const { return stereo_; }
+  SceneView3D* sceneView() const { return scene_; }
+  JobController* jobs() const { return jobs_; }
+  const Workspace& workspace() const { return workspace_; }
+
+  // Shows `workspace`: images, image circles and landmark markers in the stereo view,
+  // rig, landmarks and target area in the 3D view. Emits workspaceChanged().
+  void setWorkspace(Workspace workspace);
+
+  // Window geometry and dock state (QSettings). Screenshots and tests leave them alone.
+  void restoreSettings();
+  void setSaveSettingsOnClose(bool save) { save_settings_ = save; }
+
+  // The whole window, 3D content included.
+  QImage grabScreenshot();
+  // Saves grabScreenshot() as a PNG, atomically. Throws InputError naming the path.
+  void saveScreenshot(const QString& path);
+
+ public slots:
+  // Renders the built-in scene on a worker thread; the window stays responsive and shows
+  // progress. workspaceChanged() follows on success, jobs()->failed() otherwise.
+  void openBuiltinScene(const QString& name);
+  void openDemoScene() { openBuiltinScene("floor"); }
+
+ signals:
+  void workspaceChanged();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void createMenus();
+  void createStatusBar();
+  void showOverlays();
+  void saveScreenshotDialog();
+  void showPixel(const QString& camera, const QPointF& pixel);
+
+  StereoView* stereo_;
+  SceneView3D* scene_;
+  QDockWidget* scene_dock_;
+  JobController* jobs_;
+  Workspace workspace_;
+  bool save_settings_ = true;
+
+  QAction* open_demo_action_ = nullptr;
+  QLabel* pixel_label_ = nullptr;
+  QProgressBar* progress_bar_ = nullptr;
+  QToolButton* cancel_button_ = nullptr;
+  QTimer* progress_delay_ = nullptr;
+};
+
+}  // namespace fslab::ui

@@ -1,0 +1,324 @@
+#include "ui/scene_view_3d.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <QVBoxLayout>
+#include <QVTKOpenGLNativeWidget.h>
+#include <vtkActor.h>
+#include <vtkBillboardTextActor3D.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkSphereSource.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+
+namespace fslab::ui {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+// Sizes in metres, chosen for rigs a metre or two above the floor.
+constexpr double kCameraGlyph = 0.18;
+constexpr double kAxisLength = 0.15;
+constexpr double kLandmarkRadius = 0.035;
+constexpr double kGridStep = 0.25;
+
+// Line geometry with one colour per line.
+class LineBuilder {
+ public:
+  void add(const Vec3& a, const Vec3& b, const unsigned char rgb[3]) {
+    const vtkIdType ia = points_->InsertNextPoint(a.data());
+    const vtkIdType ib = points_->InsertNextPoint(b.data());
+    const vtkIdType ids[2] = {ia, ib};
+    lines_->InsertNextCell(2, ids);
+    colors_->InsertNextTypedTuple(rgb);
+  }
+  vtkSmartPointer<vtkActor> actor(double line_width) {
+    auto poly = vtkSmartPointer<vtkPolyData>::New();
+    poly->SetPoints(points_);
+    poly->SetLines(lines_);
+    poly->GetCellData()->SetScalars(colors_);
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputData(poly);
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetLineWidth(float(line_width));
+    actor->GetProperty()->LightingOff();
+    return actor;
+  }
+
+ private:
+  vtkNew<vtkPoints> points_;
+  vtkNew<vtkCellArray> lines_;
+  vtkSmartPointer<vtkUnsignedCharArray> colors_ = [] {
+    auto c = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    c->SetNumberOfComponents(3);
+    return c;
+  }();
+};
+
+vtkSmartPointer<vtkActor> filledQuad(const Vec3 corners[4], double r, double g, double b,
+                                     double opacity) {
+  vtkNew<vtkPoints> points;
+  for (int i = 0; i < 4; ++i) points->InsertNextPoint(corners[i].data());
+  vtkNew<vtkCellArray> polys;
+  const vtkIdType ids[4] = {0, 1, 2, 3};
+  polys->InsertNextCell(4, ids);
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetPolys(polys);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(r, g, b);
+  actor->GetProperty()->SetOpacity(opacity);
+  actor->GetProperty()->LightingOff();
+  return actor;
+}
+
+vtkSmartPointer<vtkBillboardTextActor3D> label(const std::string& text, const Vec3& at,
+                                               double r, double g, double b) {
+  auto actor = vtkSmartPointer<vtkBillboardTextActor3D>::New();
+  actor->SetInput(text.c_str());
+  actor->SetPosition(at.x(), at.y(), at.z());
+  actor->GetTextProperty()->SetFontSize(14);
+  actor->GetTextProperty()->SetColor(r, g, b);
+  actor->GetTextProperty()->SetJustificationToCentered();
+  actor->GetTextProperty()->BoldOn();
+  return actor;
+}
+
+// The rectangle's corners, counter-clockwise seen from above.
+std::vector<Vec3> areaCorners(const TargetArea& a, double y) {
+  const double d = a.direction_deg * std::numbers::pi / 180.0;
+  const Vec3 along(std::sin(d), 0, std::cos(d));
+  const Vec3 across(std::cos(d), 0, -std::sin(d));
+  const Vec3 c(a.center.x(), y, a.center.z());
+  const double hl = a.length / 2, hw = a.width / 2;
+  return {c - hl * along - hw * across, c - hl * along + hw * across,
+          c + hl * along + hw * across, c + hl * along - hw * across};
+}
+
+}  // namespace
+
+struct SceneView3D::Impl {
+  QVTKOpenGLNativeWidget* widget = nullptr;
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  vtkNew<vtkRenderer> renderer;
+  std::vector<vtkSmartPointer<vtkProp>> props;
+
+  Rig rig;
+  Landmarks landmarks;
+  std::optional<TargetArea> area;
+  int cameras_shown = 0;
+
+  void rebuild();
+  void addProp(vtkSmartPointer<vtkProp> p) {
+    renderer->AddViewProp(p);
+    props.push_back(std::move(p));
+  }
+  // Bounds of everything on the plane (x, z) plus the highest point, for the grid and
+  // the camera.
+  void contentBounds(double* xmin, double* xmax, double* zmin, double* zmax, double* ymax) const;
+  void render() {
+    if (widget->isVisible()) window->Render();
+    widget->update();
+  }
+};
+
+void SceneView3D::Impl::contentBounds(double* xmin, double* xmax, double* zmin, double* zmax,
+                                      double* ymax) const {
+  std::vector<Vec3> pts;
+  for (const RigCamera& cam : rig.cameras) {
+    if (cam.pose) pts.push_back(cam.pose->position);
+  }
+  for (const Landmark& lm : landmarks.landmarks) pts.push_back(lm.position);
+  if (area) {
+    for (const Vec3& c : areaCorners(*area, 0)) pts.push_back(c);
+  }
+  if (pts.empty()) pts = {Vec3(-1, 0, -1), Vec3(1, 1, 1)};
+  *xmin = *zmin = 1e300;
+  *xmax = *zmax = *ymax = -1e300;
+  for (const Vec3& p : pts) {
+    *xmin = std::min(*xmin, p.x());
+    *xmax = std::max(*xmax, p.x());
+    *zmin = std::min(*zmin, p.z());
+    *zmax = std::max(*zmax, p.z());
+    *ymax = std::max(*ymax, p.y());
+  }
+}
+
+void SceneView3D::Impl::rebuild() {
+  for (auto& p : props) renderer->RemoveViewProp(p);
+  props.clear();
+
+  // Base plane: a dark quad a little below Y = 0 and a grid on it, padded around the
+  // content and aligned to the grid step; the world X (red) and Z (blue) axes brighter.
+  double xmin, xmax, zmin, zmax, ymax;
+  contentBounds(&xmin, &xmax, &zmin, &zmax, &ymax);
+  const double pad = 1.0;
+  xmin = std::floor((xmin - pad) / kGridStep) * kGridStep;
+  xmax = std::ceil((xmax + pad) / kGridStep) * kGridStep;
+  zmin = std::floor((zmin - pad) / kGridStep) * kGridStep;
+  zmax = std::ceil((zmax + pad) / kGridStep) * kGridStep;
+  {
+    const Vec3 quad[4] = {Vec3(xmin, -0.004, zmin), Vec3(xmax, -0.004, zmin),
+                          Vec3(xmax, -0.004, zmax), Vec3(xmin, -0.004, zmax)};
+    addProp(filledQuad(quad, 0.22, 0.23, 0.25, 1.0));
+    LineBuilder grid;
+    const unsigned char minor[3] = {95, 100, 108};
+    const unsigned char x_axis[3] = {200, 70, 70};
+    const unsigned char z_axis[3] = {70, 110, 220};
+    for (double x = xmin; x <= xmax + 1e-9; x += kGridStep) {
+      grid.add(Vec3(x, 0, zmin), Vec3(x, 0, zmax), std::abs(x) < 1e-9 ? z_axis : minor);
+    }
+    for (double z = zmin; z <= zmax + 1e-9; z += kGridStep) {
+      grid.add(Vec3(xmin, 0, z), Vec3(xmax, 0, z), std::abs(z) < 1e-9 ? x_axis : minor);
+    }
+    addProp(grid.actor(1.0));
+  }
+
+  if (area) {
+    const std::vector<Vec3> c = areaCorners(*area, 0.002);
+    const Vec3 quad[4] = {c[0], c[1], c[2], c[3]};
+    addProp(filledQuad(quad, 0.2, 0.85, 0.3, 0.3));
+    LineBuilder outline;
+    const unsigned char green[3] = {60, 230, 90};
+    for (int i = 0; i < 4; ++i) outline.add(c[i], c[(i + 1) % 4], green);
+    addProp(outline.actor(2.5));
+  }
+
+  // Cameras: a pyramid from the optical centre along +z (the image's outline at depth
+  // kCameraGlyph, not its field of view, which a fisheye's > 180 degrees would make a
+  // useless shape), a triangle on the image's top edge (-y), and the frame's axes.
+  cameras_shown = 0;
+  const unsigned char cam_colors[2][3] = {{255, 140, 60}, {90, 200, 255}};
+  for (const RigCamera& cam : rig.cameras) {
+    if (!cam.pose) continue;
+    const unsigned char* col = cam_colors[cameras_shown % 2];
+    const Pose& pose = *cam.pose;
+    const double s = kCameraGlyph, a = 0.5 * kCameraGlyph;
+    const Vec3 o = pose.position;
+    const Vec3 corner[4] = {pose.worldFromCam(Vec3(-a, -a, s)), pose.worldFromCam(Vec3(a, -a, s)),
+                            pose.worldFromCam(Vec3(a, a, s)), pose.worldFromCam(Vec3(-a, a, s))};
+    LineBuilder glyph;
+    for (int i = 0; i < 4; ++i) {
+      glyph.add(o, corner[i], col);
+      glyph.add(corner[i], corner[(i + 1) % 4], col);
+    }
+    const Vec3 tip = pose.worldFromCam(Vec3(0, -1.6 * a, s));
+    glyph.add(corner[0], tip, col);
+    glyph.add(tip, corner[1], col);
+    const unsigned char red[3] = {255, 60, 60}, green[3] = {60, 220, 60}, blue[3] = {80, 120, 255};
+    glyph.add(o, pose.worldFromCam(Vec3(kAxisLength, 0, 0)), red);
+    glyph.add(o, pose.worldFromCam(Vec3(0, kAxisLength, 0)), green);
+    glyph.add(o, pose.worldFromCam(Vec3(0, 0, kAxisLength)), blue);
+    addProp(glyph.actor(2.0));
+    addProp(label(cam.name, o + Vec3(0, 0.3, 0), col[0] / 255.0, col[1] / 255.0, col[2] / 255.0));
+    ++cameras_shown;
+  }
+
+  for (const Landmark& lm : landmarks.landmarks) {
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetCenter(lm.position.x(), lm.position.y(), lm.position.z());
+    sphere->SetRadius(kLandmarkRadius);
+    sphere->SetThetaResolution(20);
+    sphere->SetPhiResolution(14);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputConnection(sphere->GetOutputPort());
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetColor(1.0, 0.85, 0.2);
+    addProp(actor);
+    addProp(label(lm.id, lm.position + Vec3(0, 0.12, 0), 1.0, 0.9, 0.4));
+  }
+}
+
+SceneView3D::SceneView3D(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
+  impl_->widget = new QVTKOpenGLNativeWidget(this);
+  impl_->widget->setObjectName("vtkWidget");
+  impl_->widget->setRenderWindow(impl_->window);
+  impl_->window->AddRenderer(impl_->renderer);
+  impl_->renderer->GradientBackgroundOn();
+  impl_->renderer->SetBackground(0.10, 0.11, 0.13);
+  impl_->renderer->SetBackground2(0.30, 0.33, 0.38);
+  vtkNew<vtkInteractorStyleTrackballCamera> style;
+  impl_->window->GetInteractor()->SetInteractorStyle(style);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(impl_->widget);
+  impl_->rebuild();
+  resetCamera();
+}
+
+SceneView3D::~SceneView3D() = default;
+
+void SceneView3D::setRig(const Rig& rig) {
+  impl_->rig = rig;
+  impl_->rebuild();
+  impl_->render();
+}
+
+void SceneView3D::setLandmarks(const Landmarks& landmarks) {
+  impl_->landmarks = landmarks;
+  impl_->rebuild();
+  impl_->render();
+}
+
+void SceneView3D::setTargetArea(const std::optional<TargetArea>& area) {
+  impl_->area = area;
+  impl_->rebuild();
+  impl_->render();
+}
+
+int SceneView3D::shownCameraCount() const { return impl_->cameras_shown; }
+int SceneView3D::shownLandmarkCount() const { return int(impl_->landmarks.landmarks.size()); }
+
+QWidget* SceneView3D::renderWidget() const { return impl_->widget; }
+
+QImage SceneView3D::grabFramebuffer() { return impl_->widget->grabFramebuffer(); }
+
+void SceneView3D::resetCamera() {
+  // Look along the rig's mean viewing direction on the plane, from behind, above and a
+  // little to the side, so that cameras, landmarks and the area are all in view.
+  Vec3 forward(0, 0, 0);
+  for (const RigCamera& cam : impl_->rig.cameras) {
+    if (cam.pose) forward += cam.pose->rayToWorld(Vec3::UnitZ());
+  }
+  forward.y() = 0;
+  if (forward.norm() < 1e-6) forward = Vec3::UnitZ();
+  forward.normalize();
+  const Vec3 up = Vec3::UnitY();
+  const Vec3 side = forward.cross(up);
+  double xmin, xmax, zmin, zmax, ymax;
+  impl_->contentBounds(&xmin, &xmax, &zmin, &zmax, &ymax);
+  const Vec3 focal((xmin + xmax) / 2, std::max(0.0, ymax) / 3, (zmin + zmax) / 2);
+  const Vec3 eye = focal - 1.0 * forward + 0.9 * up + 0.35 * side;
+  vtkCamera* camera = impl_->renderer->GetActiveCamera();
+  camera->SetFocalPoint(focal.x(), focal.y(), focal.z());
+  camera->SetPosition(eye.x(), eye.y(), eye.z());
+  camera->SetViewUp(0, 1, 0);
+  // Fit to the content (not the padded grid, which would make everything small).
+  double bounds[6] = {xmin, xmax, 0.0, std::max(ymax, 0.1), zmin, zmax};
+  impl_->renderer->ResetCamera(bounds);
+  camera->Dolly(1.15);
+  impl_->renderer->ResetCameraClippingRange();
+  impl_->render();
+}
+
+}  // namespace fslab::ui
