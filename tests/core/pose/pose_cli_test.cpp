@@ -1,0 +1,134 @@
+// fslab-cli pose on a rendered builtinScene("floor") written as `fslab-cli synth` writes
+// it (writeRenderedScene): the refined rig matches the true poses; bad input exits 2
+// and writes nothing.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/io/json_reader.h"
+#include "core/io/landmarks.h"
+#include "core/io/rig.h"
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+#include "core/util/sha256.h"
+
+namespace fslab {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = M_PI / 180.0;
+
+int run(const std::string& args) {
+  const std::string cmd = std::string(FSLAB_CLI) + " pose " + args + " 2>/dev/null";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+class PoseCliTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::path(FSLAB_BINARY_DIR) / "test-output" / "pose_cli");
+    fs::remove_all(*dir_);
+    fs::create_directories(*dir_);
+    const synth::Scene scene = synth::builtinScene("floor");
+    const synth::RenderedScene rendered = synth::renderScene(scene);
+    synth::writeRenderedScene(*dir_, scene, rendered);
+    truth_ = new Rig(readRig(*dir_ / "rig.json"));
+    // The start: the whole rig 10 cm and 5 degrees off, written beside the masks.
+    Rig start = *truth_;
+    const Eigen::Quaterniond turn(Eigen::AngleAxisd(5 * kDeg, Eigen::Vector3d(0.3, 1, -0.4).normalized()));
+    const Eigen::Vector3d pivot = start.cameras[0].pose->position;
+    for (RigCamera& cam : start.cameras) {
+      cam.pose->orientation = turn * cam.pose->orientation;
+      cam.pose->position = turn * (cam.pose->position - pivot) + pivot + Eigen::Vector3d(0.05, 0.06, -0.06);
+    }
+    writeRig(*dir_ / "start.json", start);
+  }
+  static void TearDownTestSuite() {
+    delete truth_;
+    delete dir_;
+  }
+
+  static std::string p(const std::string& name) { return (*dir_ / name).string(); }
+
+  void expectNearTruth(const Rig& rig) const {
+    for (size_t c = 0; c < truth_->cameras.size(); ++c) {
+      SCOPED_TRACE(truth_->cameras[c].name);
+      EXPECT_LT((rig.cameras[c].pose->position - truth_->cameras[c].pose->position).norm(), 0.005);
+      EXPECT_LT(rig.cameras[c].pose->orientation.angularDistance(truth_->cameras[c].pose->orientation) / kDeg,
+                0.1);
+    }
+  }
+
+  static fs::path* dir_;
+  static Rig* truth_;
+};
+
+fs::path* PoseCliTest::dir_ = nullptr;
+Rig* PoseCliTest::truth_ = nullptr;
+
+TEST_F(PoseCliTest, FromImages) {
+  for (const char* mode : {"", " --joint"}) {
+    SCOPED_TRACE(mode);
+    fs::remove(p("out.json"));
+    ASSERT_EQ(run("--rig " + p("start.json") + " --landmarks " + p("landmarks.json") + " --left " +
+                  p("left.png") + " --right " + p("right.png") + mode + " --out " + p("out.json") +
+                  " --report " + p("report.json")),
+              0);
+    expectNearTruth(readRig(p("out.json")));
+    const nlohmann::json report = parseJsonFile(p("report.json"));
+    EXPECT_EQ(report["subcommand"], "pose");
+    EXPECT_FALSE(report["software"]["version"].get<std::string>().empty());
+    bool saw_left = false;
+    for (const auto& input : report["inputs"]) {
+      EXPECT_EQ(input["sha256"].get<std::string>(), sha256File(input["path"].get<std::string>()));
+      saw_left = saw_left || input["role"] == "left";
+    }
+    EXPECT_TRUE(saw_left);
+    EXPECT_EQ(report["parameters"]["pose"]["joint"].get<bool>(), std::string(mode) == " --joint");
+    EXPECT_GE(report["results"]["residuals"].size(), 16u);
+    for (const auto& r : report["results"]["residuals"]) {
+      if (!r["outlier"].get<bool>()) EXPECT_LT(r["norm_px"].get<double>(), 3.0);
+    }
+    EXPECT_TRUE(report["timings_ms"].contains("detect_and_refine"));
+    EXPECT_TRUE(report["poses"].contains("left"));
+  }
+}
+
+TEST_F(PoseCliTest, FromObservations) {
+  fs::remove(p("out.json"));
+  ASSERT_EQ(run("--rig " + p("start.json") + " --landmarks " + p("landmarks.json") +
+                " --observations " + p("observations.json") + " --out " + p("out.json")),
+            0);
+  expectNearTruth(readRig(p("out.json")));
+}
+
+TEST_F(PoseCliTest, BadInputExitsTwoAndWritesNothing) {
+  fs::remove(p("bad.json"));
+  const std::string base = "--rig " + p("start.json") + " --out " + p("bad.json");
+  // Missing landmarks file.
+  EXPECT_EQ(run(base + " --landmarks " + p("nope.json") + " --observations " + p("observations.json")), 2);
+  // Both observations and images.
+  EXPECT_EQ(run(base + " --landmarks " + p("landmarks.json") + " --observations " +
+                p("observations.json") + " --left " + p("left.png") + " --right " + p("right.png")),
+            2);
+  // Neither.
+  EXPECT_EQ(run(base + " --landmarks " + p("landmarks.json")), 2);
+  // Three observations per camera: too few.
+  Observations obs = readObservations(p("observations.json"));
+  for (auto& [camera, by_id] : obs.cameras)
+    while (by_id.size() > 3) by_id.erase(by_id.begin());
+  writeObservations(p("three.json"), obs);
+  EXPECT_EQ(run(base + " --landmarks " + p("landmarks.json") + " --observations " + p("three.json")), 2);
+  // Not an image.
+  EXPECT_EQ(run(base + " --landmarks " + p("landmarks.json") + " --left " + p("landmarks.json") +
+                " --right " + p("right.png")),
+            2);
+  EXPECT_FALSE(fs::exists(p("bad.json")));
+}
+
+}  // namespace
+}  // namespace fslab
