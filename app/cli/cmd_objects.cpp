@@ -1,0 +1,176 @@
+// fslab-cli objects: 3D measurement of the objects above the background (seed 001) for
+// one stereo pair, one mixed frame or every frame of a recording.
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/cli/command.h"
+#include "app/cli/report.h"
+#include "core/io/image_io.h"
+#include "core/io/recording.h"
+#include "core/io/rig.h"
+#include "core/objects/objects_output.h"
+#include "core/objects/objects_pipeline.h"
+#include "core/util/atomic_file.h"
+#include "core/util/error.h"
+
+namespace fslab::cli {
+namespace {
+
+struct ObjectsArgs {
+  std::string rig, left, right, mixed, recording, params, out, points_out, report;
+  std::vector<std::string> background_left, background_right, background_mixed;
+  bool swap_fields = false;
+};
+
+FrameImages readPair(const std::string& left, const std::string& right, Report* report, const std::string& role) {
+  FrameImages f = FrameImages::pair(readImage(left), readImage(right), left + " / " + right);
+  report->addInput(role + "_left", left);
+  report->addInput(role + "_right", right);
+  return f;
+}
+
+FrameImages readMixed(const std::string& path, Report* report, const std::string& role) {
+  FrameImages f = FrameImages::mixedFrame(readImage(path), path);
+  report->addInput(role + "_mixed", path);
+  return f;
+}
+
+void addTimings(Report* report, const ObjectsTimings& t, const std::string& prefix) {
+  report->addTiming(prefix + "maps", t.maps_ms);
+  report->addTiming(prefix + "rectify", t.rectify_ms);
+  report->addTiming(prefix + "match", t.match_ms);
+  report->addTiming(prefix + "triangulate", t.triangulate_ms);
+  report->addTiming(prefix + "extract", t.extract_ms);
+  report->addTiming(prefix + "total", t.total_ms);
+}
+
+nlohmann::json objectsJson(const std::vector<ObjectModel>& objects) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const ObjectModel& o : objects) {
+    a.push_back({{"id", o.id}, {"X", o.x}, {"Z", o.z}, {"angle_deg", o.angle_deg}, {"major", o.major},
+                 {"minor", o.minor}, {"height", o.height}, {"points", o.points}, {"area", o.area}});
+  }
+  return a;
+}
+
+int runObjects(const ObjectsArgs& a) {
+  const int sources = !a.left.empty() + !a.right.empty() > 0 ? 1 : 0;
+  if (sources + !a.mixed.empty() + !a.recording.empty() != 1) {
+    throw InputError("give exactly one of --left/--right, --mixed or --recording");
+  }
+  if (a.left.empty() != a.right.empty()) throw InputError("--left and --right go together");
+  if (a.background_left.size() != a.background_right.size()) {
+    throw InputError("--background-left and --background-right must be given the same number of times (" +
+                     std::to_string(a.background_left.size()) + " vs " + std::to_string(a.background_right.size()) + ")");
+  }
+  if (a.background_left.empty() && a.background_mixed.empty()) {
+    throw InputError("no background: give --background-left/--background-right or --background-mixed "
+                     "(one or more frames of the empty scene)");
+  }
+
+  Report report("objects");
+  const Rig rig = readRig(a.rig);
+  report.addInput("rig", a.rig);
+  ObjectsParams params;
+  if (!a.params.empty()) {
+    params = readObjectsParams(a.params);
+    report.addInput("params", a.params);
+  }
+  params.check();
+  ObjectsPipeline pipeline(rig, params, a.swap_fields);
+
+  std::vector<FrameImages> background;
+  for (std::size_t i = 0; i < a.background_left.size(); ++i) {
+    background.push_back(readPair(a.background_left[i], a.background_right[i], &report,
+                                  "background[" + std::to_string(i) + "]"));
+  }
+  for (std::size_t i = 0; i < a.background_mixed.size(); ++i) {
+    background.push_back(readMixed(a.background_mixed[i], &report,
+                                   "background[" + std::to_string(a.background_left.size() + i) + "]"));
+  }
+  pipeline.setBackground(background);
+  background.clear();
+
+  // Every frame is computed before anything is written.
+  std::string csv;
+  nlohmann::json per_frame = nlohmann::json::array();
+  std::unique_ptr<ObjectsResult> last;
+  std::size_t frames = 0;
+  if (!a.recording.empty()) {
+    const Recording rec = readRecording(a.recording);
+    report.addInput("recording_frames", rec.dir / "frames.csv");
+    if (rec.frames.empty()) throw InputError(a.recording + ": the recording holds no frames");
+    csv = objectsCsvHeader(true);
+    for (const RecordingFrame& rf : rec.frames) {
+      const FrameImages f = rec.mixed ? FrameImages::mixedFrame(readImage(rf.mixed), rf.mixed.string())
+                                      : FrameImages::pair(readImage(rf.left), readImage(rf.right),
+                                                          rf.left.string() + " / " + rf.right.string());
+      ObjectsResult r = pipeline.process(f);
+      appendObjectsCsvRows(&csv, r.objects, rf.index);
+      per_frame.push_back({{"frame", rf.index}, {"objects", r.objects.size()},
+                           {"points", r.measurement.cloud.size()}, {"total_ms", r.timings.total_ms}});
+      std::cerr << "objects: frame " << rf.index << ": " << r.objects.size() << " objects, "
+                << r.timings.total_ms << " ms\n";
+      last = std::make_unique<ObjectsResult>(std::move(r));
+      ++frames;
+    }
+  } else {
+    const FrameImages f = !a.mixed.empty() ? readMixed(a.mixed, &report, "frame")
+                                           : readPair(a.left, a.right, &report, "frame");
+    last = std::make_unique<ObjectsResult>(pipeline.process(f));
+    csv = objectsCsvHeader(false);
+    appendObjectsCsvRows(&csv, last->objects);
+    frames = 1;
+  }
+
+  writeFileAtomic(a.out, csv);
+  if (!a.points_out.empty()) writeLabelledCloudPly(a.points_out, last->measurement.cloud, last->labels);
+
+  const ObjectsResult& r = *last;
+  std::cerr << "objects: " << r.objects.size() << " objects";
+  for (const ObjectModel& o : r.objects) {
+    std::cerr << "\n  " << o.id << ": X " << o.x << " Z " << o.z << ", " << o.major << " x " << o.minor
+              << " m at " << o.angle_deg << " deg, height " << o.height << " m, " << o.points << " points";
+  }
+  std::cerr << "\n  rectified " << pipeline.rectification().width() << "x" << pipeline.rectification().height()
+            << " px, " << r.measurement.cloud.size() << " points, " << r.timings.total_ms << " ms\n";
+
+  report.setParameters(objectsParamsToJson(params));
+  report.setPoses(rig);
+  addTimings(&report, r.timings, frames > 1 ? "last_frame_" : "");
+  auto& res = report.results();
+  res["rectified_size"] = {pipeline.rectification().width(), pipeline.rectification().height()};
+  res["rect_step_deg"] = pipeline.rectification().stepRad() * 180.0 / M_PI;
+  res["background_filled_fraction"] = pipeline.background().filledFraction();
+  res["frames"] = frames;
+  res["points"] = r.measurement.cloud.size();
+  res["objects"] = objectsJson(r.objects);
+  if (!per_frame.empty()) res["per_frame"] = per_frame;
+  report.write(a.report);
+  return 0;
+}
+
+const bool registered = registerCommand(
+    "objects", "Objects above the background from a fisheye stereo pair or mixed frame (seed 001)",
+    [](CLI::App& sub) -> RunFn {
+      auto a = std::make_shared<ObjectsArgs>();
+      sub.add_option("--rig", a->rig, "rig file (fslab.rig.v1)")->required();
+      sub.add_option("--left", a->left, "left fisheye image");
+      sub.add_option("--right", a->right, "right fisheye image");
+      sub.add_option("--mixed", a->mixed, "mixed frame: left camera in even rows, right in odd rows");
+      sub.add_option("--recording", a->recording, "recording folder: objects per frame");
+      sub.add_option("--background-left", a->background_left, "empty-scene left image (repeatable)");
+      sub.add_option("--background-right", a->background_right, "empty-scene right image (repeatable)");
+      sub.add_option("--background-mixed", a->background_mixed, "empty-scene mixed frame (repeatable)");
+      sub.add_flag("--swap-fields", a->swap_fields, "mixed frames: left camera in the odd rows");
+      sub.add_option("--params", a->params, "objects parameters (fslab.objects.v1)");
+      sub.add_option("--out", a->out, "objects CSV")->required();
+      sub.add_option("--points-out", a->points_out, "labelled point cloud PLY");
+      sub.add_option("--report", a->report, "report JSON");
+      return [a] { return runObjects(*a); };
+    });
+
+}  // namespace
+}  // namespace fslab::cli

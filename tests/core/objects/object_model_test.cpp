@@ -1,0 +1,95 @@
+// Object models and clustering: the footprint ellipse of a rectangle has the spec's
+// equal-moment axes (full major = 4 sqrt(L^2 / 12) = 1.155 L), headings follow the spec's
+// convention, the height ignores stray points above the top, and clustering separates
+// objects farther apart than the threshold and drops small lumps.
+#include "core/objects/object_model.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/objects/clustering.h"
+
+namespace fslab {
+namespace {
+
+// Points on the top (and sides) of a box: footprint centre (cx, cz), length along the
+// heading yaw (from +Z toward +X), width across.
+std::vector<Eigen::Vector3d> boxPoints(double cx, double cz, double length, double width, double yaw_deg,
+                                       double height, double spacing) {
+  std::vector<Eigen::Vector3d> pts;
+  const double yaw = yaw_deg * M_PI / 180;
+  const Eigen::Vector2d along(std::sin(yaw), std::cos(yaw)), across(std::cos(yaw), -std::sin(yaw));
+  for (double s = -length / 2 + spacing / 2; s < length / 2; s += spacing) {
+    for (double w = -width / 2 + spacing / 2; w < width / 2; w += spacing) {
+      const Eigen::Vector2d xz = Eigen::Vector2d(cx, cz) + s * along + w * across;
+      pts.emplace_back(xz.x(), height, xz.y());
+    }
+  }
+  return pts;
+}
+
+TEST(ObjectModel, RectangleHasTheEqualMomentEllipse) {
+  for (double yaw : {0.0, 30.0, -60.0, 90.0}) {
+    const auto pts = boxPoints(1.0, -2.0, 2.0, 0.8, yaw, 1.2, 0.01);
+    const std::vector<double> heights(pts.size(), 1.2);
+    const ObjectModel m = fitObjectModel(pts, heights, ModelOptions{});
+    EXPECT_NEAR(m.x, 1.0, 0.02) << yaw;
+    EXPECT_NEAR(m.z, -2.0, 0.02) << yaw;
+    EXPECT_NEAR(m.major, 2.0 * 2 / std::sqrt(3.0), 0.03) << yaw;  // 1.155 L
+    EXPECT_NEAR(m.minor, 0.8 * 2 / std::sqrt(3.0), 0.03) << yaw;
+    const double expected = yaw > 89 ? 90.0 : yaw;  // (-90, 90]
+    EXPECT_NEAR(m.angle_deg, expected, 1.0) << yaw;
+    EXPECT_NEAR(m.area, 1.6, 0.08) << yaw;
+    EXPECT_NEAR(m.height, 1.2, 1e-9);
+  }
+}
+
+TEST(ObjectModel, DiscAxesAreItsDiameterAndGapsAreClosed) {
+  std::vector<Eigen::Vector3d> pts;
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-0.25, 0.25);
+  while (pts.size() < 600) {  // sparse: ~1 point per 2 cm cell, holes everywhere
+    const double x = u(rng), z = u(rng);
+    if (x * x + z * z <= 0.0625) pts.emplace_back(3 + x, 1.7, z);
+  }
+  const ObjectModel m = fitObjectModel(pts, std::vector<double>(pts.size(), 1.7), ModelOptions{});
+  EXPECT_NEAR(m.major, 0.5, 0.05);  // the disc's equal-moment ellipse is itself
+  EXPECT_NEAR(m.minor, 0.5, 0.05);
+  EXPECT_NEAR(m.area, M_PI * 0.0625, 0.025);
+}
+
+TEST(ObjectModel, HeightIsTheTopSurfaceNotItsStrayPoints) {
+  auto pts = boxPoints(0, 0, 1, 1, 0, 1.0, 0.02);
+  std::vector<double> h;
+  std::mt19937 rng(1);
+  std::normal_distribution<double> noise(0, 0.01);
+  for (std::size_t i = 0; i < pts.size(); ++i) h.push_back(1.0 + noise(rng));
+  for (int i = 0; i < 20; ++i) h[i * 50] = 1.6;  // 0.8% stray matches far above
+  const ObjectModel m = fitObjectModel(pts, h, ModelOptions{});
+  EXPECT_NEAR(m.height, 1.0, 0.01);
+}
+
+TEST(Clustering, SeparatesObjectsAndDropsSmallLumps) {
+  auto a = boxPoints(0, 0, 1, 1, 0, 1.0, 0.03);
+  auto b = boxPoints(0, 1.2, 1, 1, 0, 1.0, 0.03);  // 0.2 m gap
+  std::vector<Eigen::Vector3d> pts = a;
+  pts.insert(pts.end(), b.begin(), b.end());
+  for (int i = 0; i < 5; ++i) pts.emplace_back(5 + 0.02 * i, 1, 5);  // a lump of 5
+  pts.emplace_back(-5, 1, -5);                                         // an isolated point
+  const Clusters c = clusterPoints(pts, 0.1, 20);
+  ASSERT_EQ(c.count, 2);
+  EXPECT_NE(c.labels[0], c.labels[a.size()]);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(c.labels[i], c.labels[0]);
+  for (std::size_t i = pts.size() - 6; i < pts.size(); ++i) EXPECT_EQ(c.labels[i], -1);
+  // The gap closes below the threshold: one cluster.
+  EXPECT_EQ(clusterPoints(pts, 0.25, 20).count, 1);
+  // Support: the isolated point has no neighbours; surface points have several.
+  const std::vector<bool> keep = supportedPoints(pts, 0.05, 2);
+  EXPECT_FALSE(keep.back());
+  EXPECT_TRUE(keep[10]);
+}
+
+}  // namespace
+}  // namespace fslab

@@ -1,0 +1,156 @@
+// fslab-cli objects: the objects CSV as the spec writes it, the PLY, --recording with a
+// frame column, the report, and exit code 2 with a message for bad input.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/objects/mixed_frame.h"
+#include "core/objects/objects_output.h"
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+
+namespace fslab {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path& dir() {
+  static const fs::path d = [] {
+    const fs::path p = fs::path(FSLAB_BINARY_DIR) / "objects_cli_test";
+    fs::remove_all(p);
+    fs::create_directories(p);
+    const synth::Scene road = synth::builtinScene("road"), bg = synth::builtinScene("road-background");
+    synth::writeRenderedScene(p / "road", road, synth::renderScene(road));
+    synth::writeRenderedScene(p / "bg", bg, synth::renderScene(bg));
+    for (const char* s : {"road", "bg"}) {
+      const cv::Mat l = cv::imread((p / s / "left.png").string(), cv::IMREAD_GRAYSCALE);
+      const cv::Mat r = cv::imread((p / s / "right.png").string(), cv::IMREAD_GRAYSCALE);
+      cv::imwrite((p / s / "mixed.png").string(), makeMixedFrame(l, r));
+      cv::imwrite((p / s / "odd.png").string(), makeMixedFrame(l, r).rowRange(0, 959));
+    }
+    return p;
+  }();
+  return d;
+}
+
+struct Run {
+  int rc;
+  std::string err;
+};
+
+Run cli(const std::string& args) {
+  const fs::path err = dir() / "stderr.txt";
+  const std::string cmd = std::string(FSLAB_CLI) + " objects " + args + " 2> " + err.string();
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream s;
+  s << in.rdbuf();
+  return {WEXITSTATUS(status), s.str()};
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string path(const std::string& rel) { return (dir() / rel).string(); }
+
+std::string stereoArgs() {
+  return "--rig " + path("road/rig.json") + " --left " + path("road/left.png") + " --right " +
+         path("road/right.png") + " --background-left " + path("bg/left.png") + " --background-right " +
+         path("bg/right.png");
+}
+
+TEST(ObjectsCli, WritesTheSpecCsvPlyAndReport) {
+  const Run r = cli(stereoArgs() + " --out " + path("o.csv") + " --points-out " + path("o.ply") +
+                    " --report " + path("report.json"));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::istringstream csv(read(dir() / "o.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "id,X,Z,angle_deg,major,minor,height,points");
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    int id, points;
+    double x, z, a, ma, mi, h;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%lf,%lf,%lf,%d", &id, &x, &z, &a, &ma, &mi, &h, &points), 8)
+        << line;
+    EXPECT_EQ(id, rows);
+    EXPECT_GT(a, -90);
+    EXPECT_LE(a, 90);
+    EXPECT_GE(ma, mi);
+    EXPECT_GT(points, 0);
+  }
+  EXPECT_EQ(rows, 6);
+  PointCloud cloud;
+  std::vector<int> labels;
+  readLabelledCloudPly(dir() / "o.ply", &cloud, &labels);
+  EXPECT_GT(cloud.size(), 100000u);
+  int max_label = 0;
+  for (int l : labels) max_label = std::max(max_label, l);
+  EXPECT_EQ(max_label, 6);
+  const nlohmann::json rep = nlohmann::json::parse(read(dir() / "report.json"));
+  EXPECT_EQ(rep["parameters"]["format"], "fslab.objects.v1");
+  EXPECT_EQ(rep["results"]["objects"].size(), 6u);
+  EXPECT_TRUE(rep["timings_ms"].contains("match"));
+  EXPECT_EQ(rep["results"]["rectified_size"][0], 961);
+}
+
+TEST(ObjectsCli, MixedFramesAndRecording) {
+  const Run mixed = cli("--rig " + path("road/rig.json") + " --mixed " + path("road/mixed.png") +
+                        " --background-mixed " + path("bg/mixed.png") + " --out " + path("m.csv"));
+  ASSERT_EQ(mixed.rc, 0) << mixed.err;
+  EXPECT_EQ(std::count(read(dir() / "m.csv").begin(), read(dir() / "m.csv").end(), '\n'), 7);
+  // A two-frame stereo recording: the CSV gains a leading frame column.
+  const fs::path rec = dir() / "rec";
+  fs::create_directories(rec);
+  std::ofstream(rec / "frames.csv") << "index,t_left_ns,t_right_ns,left,right\n"
+                                    << "0,0,0,../road/left.png,../road/right.png\n"
+                                    << "1,1,1,../bg/left.png,../bg/right.png\n";
+  const Run r = cli("--rig " + path("road/rig.json") + " --recording " + rec.string() + " --background-left " +
+                    path("bg/left.png") + " --background-right " + path("bg/right.png") + " --out " + path("r.csv"));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  std::istringstream csv(read(dir() / "r.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "frame,id,X,Z,angle_deg,major,minor,height,points");
+  int frame0 = 0, frame1 = 0;
+  while (std::getline(csv, line)) (line.rfind("0,", 0) == 0 ? frame0 : frame1)++;
+  EXPECT_EQ(frame0, 6);
+  EXPECT_EQ(frame1, 0);  // the empty scene has no objects
+}
+
+TEST(ObjectsCli, BadInputExitsTwoAndWritesNothing) {
+  const std::string out = " --out " + path("bad.csv");
+  const std::string rig = "--rig " + path("road/rig.json");
+  struct Bad {
+    std::string args, message;
+  };
+  const std::vector<Bad> cases = {
+      {rig + " --left " + path("road/left.png") + " --right " + path("road/right.png"), "no background"},
+      {rig + " --mixed " + path("road/odd.png") + " --background-mixed " + path("bg/mixed.png"), "even number of rows"},
+      {rig + " --mixed " + path("road/mixed.png") + " --background-mixed " + path("bg/odd.png"), "even number of rows"},
+      {rig + " --left " + path("road/left.png") + " --right " + path("road/mixed.png").replace(
+           path("road/mixed.png").size() - 9, 9, "odd.png") + " --background-left " + path("bg/left.png") +
+           " --background-right " + path("bg/right.png"), "right image is"},
+      {rig + " --left " + path("road/nope.png") + " --right " + path("road/right.png") + " --background-left " +
+           path("bg/left.png") + " --background-right " + path("bg/right.png"), "nope.png"},
+      {rig + " --left " + path("road/left.png") + " --right " + path("road/right.png") + " --background-left " +
+           path("bg/left.png"), "same number"},
+  };
+  for (const Bad& b : cases) {
+    const Run r = cli(b.args + out);
+    EXPECT_EQ(r.rc, 2) << b.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(b.message), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir() / "bad.csv"));
+  }
+}
+
+}  // namespace
+}  // namespace fslab

@@ -1,0 +1,122 @@
+// Accuracy of the objects pipeline (seed 001) on the synthetic road scene: a 170-degree
+// equidistant pair, 0.5 m baseline, 4 m above the road, 960 x 960 px, with a car, a
+// motorcycle, a bicycle, three pedestrians and darkened shadow patches. Truth: each
+// label's footprint (the union of its boxes / cylinders) sampled on a fine grid and its
+// equal-moment ellipse (synth::objectTruths; a rectangle's full major axis is 1.155 x its
+// length), and the greatest top. The tolerances: every object found and nothing
+// else; height +-5 cm (mixed frames +-8 cm); centroid within 10 cm; axes within 15%.
+#include "core/objects/objects_pipeline.h"
+
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include <gtest/gtest.h>
+
+#include "core/objects/mixed_frame.h"
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+#include "core/synth/truth.h"
+#include "core/util/error.h"
+
+namespace fslab {
+namespace {
+
+// Each 960^2 render takes seconds: once per scene per test binary.
+const synth::RenderedScene& rendered(const std::string& name) {
+  static std::map<std::string, synth::RenderedScene> cache;
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache.find(name);
+  if (it == cache.end()) {
+    synth::Scene scene = synth::builtinScene(name == "shadows-only" ? "road-background" : name);
+    if (name == "shadows-only") {  // the road's shadow patches, darker still, and no objects
+      scene.shadows = synth::builtinScene("road").shadows;
+      for (auto& s : scene.shadows) s.factor = 0.35;
+    }
+    it = cache.emplace(name, synth::renderScene(scene)).first;
+  }
+  return it->second;
+}
+
+FrameImages frameOf(const synth::RenderedScene& r, bool mixed) {
+  return mixed ? FrameImages::mixedFrame(makeMixedFrame(r.left, r.right)) : FrameImages::pair(r.left, r.right);
+}
+
+ObjectsResult run(const std::string& scene, bool mixed) {
+  const synth::RenderedScene& bg = rendered("road-background");
+  ObjectsPipeline pipeline(bg.rig, ObjectsParams{});
+  pipeline.setBackground(std::vector<FrameImages>{frameOf(bg, mixed)});
+  return pipeline.process(frameOf(rendered(scene), mixed));
+}
+
+void expectEveryObjectFound(const ObjectsResult& r, double height_tol) {
+  const std::vector<synth::ObjectTruth> truths = synth::objectTruths(synth::builtinScene("road"));
+  ASSERT_EQ(truths.size(), 6u);
+  EXPECT_EQ(r.objects.size(), truths.size()) << "every object found and nothing else";
+  std::vector<bool> used(r.objects.size(), false);
+  for (const synth::ObjectTruth& t : truths) {
+    int best = -1;
+    double best_d = 0.5;  // a match lies within half a metre
+    for (std::size_t i = 0; i < r.objects.size(); ++i) {
+      const double d = std::hypot(r.objects[i].x - t.x, r.objects[i].z - t.z);
+      if (!used[i] && d < best_d) best = static_cast<int>(i), best_d = d;
+    }
+    ASSERT_GE(best, 0) << t.label << " not found";
+    used[best] = true;
+    const ObjectModel& o = r.objects[best];
+    EXPECT_LT(best_d, 0.10) << t.label << " centroid (" << o.x << ", " << o.z << ") vs (" << t.x << ", " << t.z << ")";
+    EXPECT_NEAR(o.height, t.height, height_tol) << t.label;
+    EXPECT_NEAR(o.major, t.major, 0.15 * t.major) << t.label;
+    EXPECT_NEAR(o.minor, t.minor, 0.15 * t.minor) << t.label;
+    if (t.major > 1.3 * t.minor) {  // a heading is defined: within 5 degrees
+      double da = std::fmod(std::abs(o.angle_deg - t.angle_deg), 180.0);
+      EXPECT_LT(std::min(da, 180 - da), 5.0) << t.label;
+    }
+  }
+}
+
+TEST(ObjectsPipeline, RoadSceneStereoPair) {
+  const ObjectsResult r = run("road", false);
+  expectEveryObjectFound(r, 0.05);
+  // The cloud carries each point's left fisheye pixel, inside the image.
+  ASSERT_GT(r.measurement.cloud.size(), 100000u);
+  for (std::size_t i = 0; i < r.measurement.cloud.size(); i += 997) {
+    EXPECT_GE(r.measurement.cloud.image_uv[i].x(), 0);
+    EXPECT_LE(r.measurement.cloud.image_uv[i].y(), 959);
+  }
+}
+
+TEST(ObjectsPipeline, RoadSceneMixedFrames) { expectEveryObjectFound(run("road", true), 0.08); }
+
+TEST(ObjectsPipeline, ShadowsAreNotObjects) {
+  // The road scene's shadow patches lie next to the car and a pedestrian: no object may
+  // have its centroid in a patch away from the true objects.
+  const ObjectsResult road = run("road", false);
+  const synth::Scene scene = synth::builtinScene("road");
+  for (const ObjectModel& o : road.objects) {
+    EXPECT_GT(scene.heightAt(o.x, o.z), 0.5) << "object " << o.id << " at (" << o.x << ", " << o.z
+                                            << ") is not on a true object";
+  }
+  // Darker patches alone on the empty road: nothing at all.
+  const ObjectsResult shadows = run("shadows-only", false);
+  EXPECT_EQ(shadows.objects.size(), 0u);
+  int above = 0;
+  for (int label : shadows.labels) above += label != 0;
+  EXPECT_LT(above, 200) << "points above the background in a scene without objects";
+}
+
+TEST(ObjectsPipeline, BadInputIsAnInputError) {
+  const synth::RenderedScene& bg = rendered("road-background");
+  ObjectsPipeline pipeline(bg.rig, ObjectsParams{});
+  EXPECT_THROW(pipeline.process(FrameImages::pair(bg.left, bg.right)), InputError);  // no background
+  EXPECT_THROW(pipeline.setBackground(std::vector<FrameImages>{}), InputError);
+  cv::Mat small;
+  cv::resize(bg.right, small, {480, 480});
+  EXPECT_THROW(pipeline.measure(FrameImages::pair(bg.left, small)), InputError);
+  EXPECT_THROW(pipeline.measure(FrameImages::mixedFrame(bg.left.rowRange(0, 959))), InputError);
+  EXPECT_THROW(pipeline.measure(FrameImages::pair(cv::Mat(), bg.right)), InputError);
+}
+
+}  // namespace
+}  // namespace fslab
