@@ -208,6 +208,17 @@ void SceneView3D::Impl::rebuild() {
   // useless shape), a triangle on the image's top edge (-y), and the frame's axes.
   cameras_shown = 0;
   const unsigned char cam_colors[2][3] = {{255, 140, 60}, {90, 200, 255}};
+  // Labels sit above each camera, pushed away from the rig's centre so that the names
+  // of cameras a baseline apart do not overlap.
+  Vec3 rig_centre = Vec3::Zero();
+  int posed = 0;
+  for (const RigCamera& cam : rig.cameras) {
+    if (cam.pose) {
+      rig_centre += cam.pose->position;
+      ++posed;
+    }
+  }
+  if (posed > 0) rig_centre /= posed;
   for (const RigCamera& cam : rig.cameras) {
     if (!cam.pose) continue;
     const unsigned char* col = cam_colors[cameras_shown % 2];
@@ -229,10 +240,21 @@ void SceneView3D::Impl::rebuild() {
     glyph.add(o, pose.worldFromCam(Vec3(0, kAxisLength, 0)), green);
     glyph.add(o, pose.worldFromCam(Vec3(0, 0, kAxisLength)), blue);
     addProp(glyph.actor(2.0));
-    addProp(label(cam.name, o + Vec3(0, 0.3, 0), col[0] / 255.0, col[1] / 255.0, col[2] / 255.0));
+    Vec3 outward = o - rig_centre;
+    outward.y() = 0;
+    if (outward.norm() > 1e-6) outward = 0.15 * outward.normalized();
+    addProp(label(cam.name, o + outward + Vec3(0, 0.25, 0), col[0] / 255.0, col[1] / 255.0, col[2] / 255.0));
     ++cameras_shown;
   }
 
+  // Landmarks: a sphere with its id, and a line down to the base plane that shows
+  // where it stands.
+  LineBuilder drops;
+  const unsigned char drop_color[3] = {150, 130, 60};
+  for (const Landmark& lm : landmarks.landmarks) {
+    drops.add(lm.position, Vec3(lm.position.x(), 0, lm.position.z()), drop_color);
+  }
+  if (!landmarks.landmarks.empty()) addProp(drops.actor(1.0));
   for (const Landmark& lm : landmarks.landmarks) {
     vtkNew<vtkSphereSource> sphere;
     sphere->SetCenter(lm.position.x(), lm.position.y(), lm.position.z());
@@ -316,7 +338,6 @@ void SceneView3D::resetCamera() {
   // Fit to the content (not the padded grid, which would make everything small).
   double bounds[6] = {xmin, xmax, 0.0, std::max(ymax, 0.1), zmin, zmax};
   impl_->renderer->ResetCamera(bounds);
-  camera->Dolly(1.15);
   impl_->renderer->ResetCameraClippingRange();
   impl_->render();
 }
