@@ -12,6 +12,8 @@
 #include "core/io/floor_params.h"
 #include "core/io/image_io.h"
 #include "core/io/landmarks.h"
+#include "core/io/recording.h"
+#include "core/pose/detect_and_refine.h"
 #include "core/io/rig.h"
 #include "core/pose/pose_estimator.h"
 #include "core/util/atomic_file.h"
@@ -30,11 +32,21 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+struct FramePaths {
+  std::optional<long> index;  // set for recordings
+  std::filesystem::path left, right;
+};
+
 int runFloor(const FloorArgs& a) {
-  if (!a.recording.empty()) throw InputError("--recording: not available in this build yet");
-  if (a.left.empty() || a.right.empty()) throw InputError("give --left and --right (or --recording)");
+  const bool from_recording = !a.recording.empty();
+  if (from_recording && (!a.left.empty() || !a.right.empty()))
+    throw InputError("give either --left/--right or --recording, not both");
+  if (!from_recording && (a.left.empty() || a.right.empty()))
+    throw InputError("give --left and --right (or --recording)");
   if (!a.observations.empty() && a.landmarks.empty())
     throw InputError("--observations needs --landmarks");
+  if (from_recording && (!a.rectified_left.empty() || !a.rectified_right.empty() || !a.disparity.empty()))
+    throw InputError("--rectified-left/--rectified-right/--disparity are for a single pair, not --recording");
 
   Report report("floor");
   Rig rig = readRig(a.rig);
@@ -51,37 +63,87 @@ int runFloor(const FloorArgs& a) {
   }
   params.check();
 
-  const cv::Mat left_image = readImage(a.left);
-  const cv::Mat right_image = readImage(a.right);
-  report.addInput("left", a.left);
-  report.addInput("right", a.right);
+  std::vector<FramePaths> frames;
+  if (from_recording) {
+    const Recording rec = readRecording(a.recording);
+    report.addInput("recording", std::filesystem::path(a.recording) / "frames.csv");
+    if (rec.mixed)
+      throw InputError(a.recording + ": a mixed-frame recording; floor heights need a stereo recording");
+    if (rec.frames.empty()) throw InputError(a.recording + ": the recording has no frames");
+    for (const RecordingFrame& f : rec.frames) frames.push_back({f.index, f.left, f.right});
+  } else {
+    frames.push_back({std::nullopt, a.left, a.right});
+    report.addInput("left", a.left);
+    report.addInput("right", a.right);
+  }
 
-  // Section II: refine the approximate poses from the landmarks first.
+  // Section II: the rig's poses are the approximate start, refined from the landmarks;
+  // on a recording each frame starts from the previous frame's pose.
+  std::optional<PoseTracker> tracker;
+  std::optional<Observations> observations;
   if (!a.landmarks.empty()) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const Landmarks landmarks = readLandmarks(a.landmarks);
+    Landmarks landmarks = readLandmarks(a.landmarks);
     report.addInput("landmarks", a.landmarks);
-    if (a.observations.empty())
-      throw InputError("--landmarks without --observations: marker detection is not available in this build yet");
-    const Observations obs = readObservations(a.observations);
-    report.addInput("observations", a.observations);
-    PoseResult pose = refineRigPose(rig, landmarks, obs.cameras, PoseOptions{});
-    rig = pose.rig;
-    report.results()["pose_rms_px"] = pose.rms_px;
-    report.addTiming("pose", msSince(t0));
+    if (!a.observations.empty()) {
+      observations = readObservations(a.observations);
+      report.addInput("observations", a.observations);
+    }
+    tracker.emplace(rig, std::move(landmarks));
   }
 
   FloorPipeline pipeline;
-  pipeline.configure(rig.left(), rig.right(), params);
   FloorRunOptions run;
   run.dense = !a.disparity.empty();
-  run.grid = !a.grid_out.empty();
-  const FloorResult result = pipeline.process(left_image, right_image, run);
+  run.grid = !a.grid_out.empty() && !from_recording;
+  std::string csv = floorCsvHeader(from_recording);
+  nlohmann::json per_frame = nlohmann::json::array();
+  FloorResult result;
+  double pose_ms = 0, total_ms = 0;
+  size_t valid = 0, samples = 0;
+  for (const FramePaths& f : frames) {
+    const cv::Mat left_image = readImage(f.left);
+    const cv::Mat right_image = readImage(f.right);
+    nlohmann::json frame_report;
+    if (f.index) frame_report["frame"] = *f.index;
+    if (tracker) {
+      const auto t0 = std::chrono::steady_clock::now();
+      if (observations) {
+        const ObservationSet* obs = &observations->cameras;
+        if (f.index) {
+          const auto it = observations->frames.find(*f.index);
+          if (it != observations->frames.end()) obs = &it->second;
+          else if (!observations->frames.empty())
+            throw InputError(a.observations + ": no observations for frame " + std::to_string(*f.index));
+        }
+        const PoseResult pose = tracker->update(*obs);
+        frame_report["pose_rms_px"] = pose.rms_px;
+      } else {
+        const DetectResult det = tracker->update(CameraImages{{"left", left_image}, {"right", right_image}});
+        frame_report["pose_rms_px"] = det.pose.rms_px;
+        frame_report["landmarks_detected"] = det.observations.count("left") ? det.observations.at("left").size() : 0;
+      }
+      rig = tracker->rig();
+      pose_ms += msSince(t0);
+    }
+    pipeline.configure(rig.left(), rig.right(), params);
+    result = pipeline.process(left_image, right_image, run);
+    appendFloorCsvRows(&csv, result.samples, f.index);
+    size_t frame_valid = 0;
+    for (const FloorSample& s : result.samples) frame_valid += s.valid;
+    valid += frame_valid;
+    samples += result.samples.size();
+    total_ms += result.timings.total_ms;
+    frame_report["valid_fraction"] = result.valid_fraction;
+    if (from_recording) {
+      per_frame.push_back(frame_report);
+      std::cerr << "frame " << *f.index << ": " << frame_valid << "/" << result.samples.size() << " matched\n";
+    } else {
+      for (auto& [k, v] : frame_report.items()) report.results()[k] = v;
+    }
+  }
   const FloorRectification& rect = *result.rect;
 
   // Everything is computed: now write, each file atomically.
-  std::string csv = floorCsvHeader(false);
-  appendFloorCsvRows(&csv, result.samples);
   writeFileAtomic(a.out, csv);
   if (result.grid) writeFileAtomic(a.grid_out, heightGridCsv(*result.grid));
   if (!a.rectified_left.empty()) writePngAtomic(a.rectified_left, result.rect_left);
@@ -89,27 +151,28 @@ int runFloor(const FloorArgs& a) {
   if (!a.disparity.empty()) writePngAtomic(a.disparity, disparityImage(result.disparity, params.searchRangePx()));
   if (!a.rig_out.empty()) writeRig(a.rig_out, rig);
 
-  size_t valid = 0;
-  for (const FloorSample& s : result.samples) valid += s.valid;
+  const double valid_fraction = samples ? double(valid) / samples : 0.0;
   std::cerr << "floor: psize " << rect.psize() * 1000.0 << " mm, rectified " << rect.width() << "x"
-            << rect.height() << " px, search +-" << params.searchRangePx() << " px, " << valid << "/"
-            << result.samples.size() << " samples matched (" << result.valid_fraction * 100.0 << "%), "
-            << result.timings.total_ms << " ms\n";
+            << rect.height() << " px, search +-" << params.searchRangePx() << " px, " << valid << "/" << samples
+            << " samples matched (" << valid_fraction * 100.0 << "%) over " << frames.size() << " frame(s)\n";
 
   report.setParameters(floorParamsToJson(params));
   report.setPoses(rig);
+  if (tracker) report.addTiming("pose", pose_ms);
   report.addTiming("maps", result.timings.maps_ms);
   report.addTiming("rectify", result.timings.rectify_ms);
   report.addTiming("match", result.timings.match_ms);
   report.addTiming("heights", result.timings.heights_ms);
-  report.addTiming("total", result.timings.total_ms);
+  report.addTiming("total", total_ms + pose_ms);
   auto& r = report.results();
   r["psize"] = rect.psize();
   r["rectified_size"] = {rect.width(), rect.height()};
   r["search_range_px"] = params.searchRangePx();
-  r["valid_fraction"] = result.valid_fraction;
-  r["samples"] = result.samples.size();
+  r["valid_fraction"] = valid_fraction;
+  r["samples"] = samples;
   r["valid_samples"] = valid;
+  r["frames"] = frames.size();
+  if (from_recording) r["per_frame"] = per_frame;
   report.write(a.report);
   return 0;
 }
