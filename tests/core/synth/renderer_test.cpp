@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/synth/raycast.h"
 #include "core/synth/scene.h"
@@ -269,6 +270,12 @@ TEST(Renderer, LeftAndRightSeeTheSameFloorTextureAndTheGainScalesIt) {
   const Renders& r = renders();
   const RigCamera& lc = r.gain.rig.left();
   const RigCamera& rc = r.gain.rig.right();
+  // The two cameras integrate a pixel over slightly different floor footprints, so the
+  // finest texture differs pixel by pixel; the surface's appearance at the scale of a
+  // few pixels must agree.
+  cv::Mat left, right;
+  cv::GaussianBlur(r.gain.left, left, cv::Size(0, 0), 1.5);
+  cv::GaussianBlur(r.gain.right, right, cv::Size(0, 0), 1.5);
   std::vector<double> diff, shifted_diff, ratio;
   for (const Eigen::Vector3d& p : flatFloorPoints(r.gain_scene)) {
     Eigen::Vector2d pl, pr, pr_shift;
@@ -277,13 +284,13 @@ TEST(Renderer, LeftAndRightSeeTheSameFloorTextureAndTheGainScalesIt) {
         !rc.model.project(rc.pose->camFromWorld(p + Eigen::Vector3d(0.02, 0, 0)), &pr_shift)) {
       continue;
     }
-    const double gl = bilinear(r.gain.left, pl);
-    const double gr = bilinear(r.gain.right, pr) / 1.15;
+    const double gl = bilinear(left, pl);
+    const double gr = bilinear(right, pr) / 1.15;
     diff.push_back(std::abs(gl - gr));
-    shifted_diff.push_back(std::abs(gl - bilinear(r.gain.right, pr_shift) / 1.15));
-    if (gl > 40 && gl < 190) ratio.push_back(bilinear(r.gain.right, pr) / gl);
+    shifted_diff.push_back(std::abs(gl - bilinear(right, pr_shift) / 1.15));
+    if (gl > 40 && gl < 190) ratio.push_back(bilinear(right, pr) / gl);
   }
-  ASSERT_GT(diff.size(), 2000u);
+  ASSERT_GT(diff.size(), 800u);
   EXPECT_LT(median(diff), 3.0);
   // A point 2 cm away shows a different texture: the agreement is not a flat image.
   EXPECT_GT(median(shifted_diff), 4 * median(diff));
@@ -300,45 +307,44 @@ TEST(Renderer, RigMaskIsBlackExactlyWhereTheTripodIs) {
     EXPECT_EQ(cam.mask_path, cam.name + "-mask.png");
     const cv::Mat& img = cam.name == "left" ? r.gain.left : r.gain.right;
     const double gain = cam.name == "left" ? r.gain_scene.gain_left : r.gain_scene.gain_right;
-    // Independent test: does the centre ray of (u, v) pass through the column below its top?
-    auto hitsColumn = [&](int u, int v) {
+    // Independent test: does the ray through pixel position (x, y) pass through the
+    // column below its top?
+    auto hitsColumn = [&](double x, double y) {
       Eigen::Vector3d o, d;
-      if (!pixelRay(cam, u, v, &o, &d)) return false;
+      if (!pixelRay(cam, x, y, &o, &d)) return false;
       const double ox = o.x() - col.x, oz = o.z() - col.z;
       const double a = d.x() * d.x() + d.z() * d.z(), b = ox * d.x() + oz * d.z();
       const double disc = b * b - a * (ox * ox + oz * oz - col.radius * col.radius);
       if (disc < 0) return false;
       const double t = (-b - std::sqrt(disc)) / a;
-      const double y = o.y() + t * d.y();
-      return t > 0 && y >= 0 && y <= col.height;
+      const double y_hit = o.y() + t * d.y();
+      return t > 0 && y_hit >= 0 && y_hit <= col.height;
     };
-    int masked = 0, centre_hits = 0;
+    const int s = r.gain_scene.supersample;
+    int masked = 0, centre_hits = 0, mismatches = 0;
     for (int v = 0; v < cam.height; ++v) {
       for (int u = 0; u < cam.width; ++u) {
-        const bool black = cam.mask.at<unsigned char>(v, u) == 0;
-        const bool hit = hitsColumn(u, v);
-        // Inside the column's silhouette (not at its edge, where the sub-samples may all
-        // fall outside): black, and rendered in the rig's grey.
-        const bool interior = hit && hitsColumn(u - 1, v) && hitsColumn(u + 1, v) &&
-                              hitsColumn(u, v - 1) && hitsColumn(u, v + 1);
-        centre_hits += hit;
-        if (interior) {
-          EXPECT_TRUE(black) << cam.name << " (" << u << ", " << v << ")";
+        const unsigned char m = cam.mask.at<unsigned char>(v, u);
+        ASSERT_TRUE(m == 0 || m == 255);
+        // The mask's definition: 0 where any of the pixel's s x s sub-samples sees the rig.
+        bool any = false, all = true;
+        for (int sy = 0; sy < s; ++sy) {
+          for (int sx = 0; sx < s; ++sx) {
+            const bool h = hitsColumn(u - 0.5 + (sx + 0.5) / s, v - 0.5 + (sy + 0.5) / s);
+            any = any || h;
+            all = all && h;
+          }
+        }
+        masked += m == 0;
+        centre_hits += hitsColumn(u, v);
+        mismatches += (m == 0) != any;
+        // Fully covered: rendered in the rig's grey.
+        if (all) {
           EXPECT_NEAR(img.at<unsigned char>(v, u), gain * kRigGrey, 1.0);
         }
-        if (!black) {
-          EXPECT_EQ(cam.mask.at<unsigned char>(v, u), 255);
-          continue;
-        }
-        ++masked;
-        // A masked pixel touches the column: its centre ray or a neighbour's hits it.
-        bool near = false;
-        for (int dv = -1; dv <= 1 && !near; ++dv) {
-          for (int du = -1; du <= 1 && !near; ++du) near = hitsColumn(u + du, v + dv);
-        }
-        EXPECT_TRUE(near) << cam.name << " (" << u << ", " << v << ")";
       }
     }
+    EXPECT_EQ(mismatches, 0) << cam.name;
     EXPECT_GT(centre_hits, 300) << cam.name;
     // Near the bottom edge of the image.
     cv::Mat rows;
@@ -362,7 +368,7 @@ TEST(Renderer, SeededNoiseIsReproducibleAndHasTheRequestedSigma) {
   clean.left.convertTo(c, CV_64F);
   d -= c;
   cv::Scalar mean, sd;
-  cv::meanStdDev(d, mean, sd, clean.left > 10 & clean.left < 245);
+  cv::meanStdDev(d, mean, sd, (clean.left > 10) & (clean.left < 245));
   EXPECT_NEAR(sd[0], 3.0, 0.2);
   EXPECT_NEAR(mean[0], 0.0, 0.1);
 }

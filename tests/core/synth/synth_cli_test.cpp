@@ -21,12 +21,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct CliRun {
   int exit_code;
   std::string err;
 };
 
-Run runCli(const std::string& args) {
+CliRun runCli(const std::string& args) {
   const fs::path err = fs::temp_directory_path() / ("synth_cli_err_" + std::to_string(::getpid()));
   const std::string cmd = std::string(FSLAB_CLI) + " " + args + " 2> " + err.string();
   const int status = std::system(cmd.c_str());
@@ -49,7 +49,7 @@ class SynthCli : public ::testing::Test {
 };
 
 TEST_F(SynthCli, FloorSceneFolderReadsBackThroughCoreIo) {
-  const Run run = runCli("synth --scene floor --out " + (dir_ / "floor").string());
+  const CliRun run = runCli("synth --scene floor --out " + (dir_ / "floor").string());
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const fs::path d = dir_ / "floor";
   const Rig rig = readRig(d / "rig.json");  // loads and checks the masks
@@ -99,7 +99,7 @@ TEST_F(SynthCli, SceneFileIsRendered) {
   }
   fs::create_directories(dir_);
   std::ofstream(dir_ / "scene.json") << sceneToJson(s).dump(2);
-  const Run run = runCli("synth --scene " + (dir_ / "scene.json").string() + " --out " +
+  const CliRun run = runCli("synth --scene " + (dir_ / "scene.json").string() + " --out " +
                          (dir_ / "out").string() + " --supersample 1");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const cv::Mat img = cv::imread((dir_ / "out" / "right.png").string(), cv::IMREAD_UNCHANGED);
@@ -108,7 +108,7 @@ TEST_F(SynthCli, SceneFileIsRendered) {
 }
 
 TEST_F(SynthCli, UnknownSceneOrBadFileExitsWith2) {
-  Run run = runCli("synth --scene flor --out " + (dir_ / "x").string());
+  CliRun run = runCli("synth --scene flor --out " + (dir_ / "x").string());
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("unknown scene 'flor'"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(dir_ / "x"));
