@@ -1,8 +1,9 @@
 # Unit tests of core/capture: pairing, mixed frames, recording and replay, MJPEG and YUYV
-# decoding, the camera sources' fault handling, SOURCE strings, the synthetic source.
+# decoding, the camera sources' fault handling, SOURCE strings, the synthetic source,
+# and fslab-cli cameras / record.
 fslab_add_test(capture_unit_test
   SOURCES pairing_test.cpp mixed_test.cpp recording_test.cpp v4l2_decode_test.cpp
-          camera_source_test.cpp source_spec_test.cpp synthetic_source_test.cpp
+          camera_source_test.cpp source_spec_test.cpp synthetic_source_test.cpp cli_test.cpp
   DEPS fslab_capture)
 
 # Against real GigE Vision peers: arv-fake-gv-camera-0.8 processes in a private network
