@@ -91,7 +91,9 @@ TEST_F(PoseCliTest, FromImages) {
     EXPECT_EQ(report["parameters"]["pose"]["joint"].get<bool>(), std::string(mode) == " --joint");
     EXPECT_GE(report["results"]["residuals"].size(), 16u);
     for (const auto& r : report["results"]["residuals"]) {
-      if (!r["outlier"].get<bool>()) EXPECT_LT(r["norm_px"].get<double>(), 3.0);
+      if (!r["outlier"].get<bool>()) {
+        EXPECT_LT(r["norm_px"].get<double>(), 3.0);
+      }
     }
     EXPECT_TRUE(report["timings_ms"].contains("detect_and_refine"));
     EXPECT_TRUE(report["poses"].contains("left"));
