@@ -70,6 +70,7 @@ StereoMeasurement ObjectsPipeline::measure(const FrameImages& frame) {
   cv::Mat left, right;
   if (mixed) {
     const cv::Mat grey = toGrey(frame.mixed, frame.name + " (mixed)");
+    if (grey.rows % 2 != 0) splitMixedFrame(grey, swap_fields_, frame.name);  // throws: odd height
     if (grey.cols != left_.width || grey.rows != left_.height || left_.width != right_.width ||
         left_.height != right_.height) {
       throw InputError(frame.name + ": mixed frame is " + sizeText(grey) + ", the rig's cameras are " +

@@ -36,12 +36,12 @@ const fs::path& dir() {
   return d;
 }
 
-struct Run {
+struct CliRun {
   int rc;
   std::string err;
 };
 
-Run cli(const std::string& args) {
+CliRun cli(const std::string& args) {
   const fs::path err = dir() / "stderr.txt";
   const std::string cmd = std::string(FSLAB_CLI) + " objects " + args + " 2> " + err.string();
   const int status = std::system(cmd.c_str());
@@ -67,7 +67,7 @@ std::string stereoArgs() {
 }
 
 TEST(ObjectsCli, WritesTheSpecCsvPlyAndReport) {
-  const Run r = cli(stereoArgs() + " --out " + path("o.csv") + " --points-out " + path("o.ply") +
+  const CliRun r = cli(stereoArgs() + " --out " + path("o.csv") + " --points-out " + path("o.ply") +
                     " --report " + path("report.json"));
   ASSERT_EQ(r.rc, 0) << r.err;
   std::istringstream csv(read(dir() / "o.csv"));
@@ -103,17 +103,18 @@ TEST(ObjectsCli, WritesTheSpecCsvPlyAndReport) {
 }
 
 TEST(ObjectsCli, MixedFramesAndRecording) {
-  const Run mixed = cli("--rig " + path("road/rig.json") + " --mixed " + path("road/mixed.png") +
+  const CliRun mixed = cli("--rig " + path("road/rig.json") + " --mixed " + path("road/mixed.png") +
                         " --background-mixed " + path("bg/mixed.png") + " --out " + path("m.csv"));
   ASSERT_EQ(mixed.rc, 0) << mixed.err;
-  EXPECT_EQ(std::count(read(dir() / "m.csv").begin(), read(dir() / "m.csv").end(), '\n'), 7);
+  const std::string m = read(dir() / "m.csv");
+  EXPECT_EQ(std::count(m.begin(), m.end(), '\n'), 7);
   // A two-frame stereo recording: the CSV gains a leading frame column.
   const fs::path rec = dir() / "rec";
   fs::create_directories(rec);
   std::ofstream(rec / "frames.csv") << "index,t_left_ns,t_right_ns,left,right\n"
                                     << "0,0,0,../road/left.png,../road/right.png\n"
                                     << "1,1,1,../bg/left.png,../bg/right.png\n";
-  const Run r = cli("--rig " + path("road/rig.json") + " --recording " + rec.string() + " --background-left " +
+  const CliRun r = cli("--rig " + path("road/rig.json") + " --recording " + rec.string() + " --background-left " +
                     path("bg/left.png") + " --background-right " + path("bg/right.png") + " --out " + path("r.csv"));
   ASSERT_EQ(r.rc, 0) << r.err;
   std::istringstream csv(read(dir() / "r.csv"));
@@ -136,16 +137,15 @@ TEST(ObjectsCli, BadInputExitsTwoAndWritesNothing) {
       {rig + " --left " + path("road/left.png") + " --right " + path("road/right.png"), "no background"},
       {rig + " --mixed " + path("road/odd.png") + " --background-mixed " + path("bg/mixed.png"), "even number of rows"},
       {rig + " --mixed " + path("road/mixed.png") + " --background-mixed " + path("bg/odd.png"), "even number of rows"},
-      {rig + " --left " + path("road/left.png") + " --right " + path("road/mixed.png").replace(
-           path("road/mixed.png").size() - 9, 9, "odd.png") + " --background-left " + path("bg/left.png") +
-           " --background-right " + path("bg/right.png"), "right image is"},
+      {rig + " --left " + path("road/left.png") + " --right " + path("road/odd.png") + " --background-left " +
+           path("bg/left.png") + " --background-right " + path("bg/right.png"), "right image is"},
       {rig + " --left " + path("road/nope.png") + " --right " + path("road/right.png") + " --background-left " +
            path("bg/left.png") + " --background-right " + path("bg/right.png"), "nope.png"},
       {rig + " --left " + path("road/left.png") + " --right " + path("road/right.png") + " --background-left " +
            path("bg/left.png"), "same number"},
   };
   for (const Bad& b : cases) {
-    const Run r = cli(b.args + out);
+    const CliRun r = cli(b.args + out);
     EXPECT_EQ(r.rc, 2) << b.args << "\n" << r.err;
     EXPECT_NE(r.err.find(b.message), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir() / "bad.csv"));

@@ -12,6 +12,7 @@
 #include <mutex>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/objects/mixed_frame.h"
 #include "core/synth/renderer.h"
