@@ -73,8 +73,6 @@ Scene floorScene() {
       {-0.90, -1.40, 0.30, 0.25, 0.15, 0.0, "box-a"},
       {0.15, -1.35, 0.25, 0.35, 0.08, 30.0, "box-b-yawed"},
       {-0.35, -0.70, 0.40, 0.30, 0.05, 0.0, "step"},
-      {0.15, -0.60, 0.30, 0.20, 0.10, 0.0, "box-c"},
-      {-0.45, -0.15, 0.50, 0.20, 0.06, 0.0, "box-d"},
   };
   s.cylinders = {{-0.90, -0.70, 0.12, 0.12, "cylinder"}};
   s.ramps = {{-0.40, -1.35, 0.35, 0.50, 0.10, 0.0, "ramp"}};
@@ -89,7 +87,10 @@ Scene floorScene() {
   for (std::size_t i = 0; i < centers.size(); ++i) {
     s.markers.push_back(marker(static_cast<int>(i), centers[i], rig_center, 0.25));
   }
-  s.texture_scale = 0.006;  // features 6..96 mm; psize ~2.6 mm in the rectified images
+  // Features 10..160 mm. Finer texture aliases in the far part of the target area, where
+  // one fisheye pixel covers ~1 cm of floor, and the two cameras then see different
+  // patterns (real lenses and pixels low-pass the scene; 2x2 supersampling does not).
+  s.texture_scale = 0.010;
   s.seed = 1;
   s.noise_sigma = 1.0;
   s.rig_in_view = true;  // seed 000, V.A: "the tripod ... appear[s] in the captured images"

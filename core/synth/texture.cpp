@@ -61,23 +61,16 @@ double noise3(double x, double y, double z, const Octave& o) {
 
 // Sum of equally weighted octaves (each centred on 0) -> grey. One octave of value
 // noise has a standard deviation near 0.2; the gain below puts the sum's +-1 sigma at
-// about +-0.8 of the grey half-range, so most of the surface is far from mid-grey.
+// about +-0.5 of the grey half-range: well textured, but without the near-binary edges
+// whose bilinear resampling differs between two cameras by more than real floors do.
 double toGrey(double sum) {
   const double n = sum / std::sqrt(static_cast<double>(kTextureOctaves));
   const double mid = 0.5 * (kTextureGreyMin + kTextureGreyMax);
   const double half = 0.5 * (kTextureGreyMax - kTextureGreyMin);
-  return mid + half * std::tanh(5.5 * n);
+  return mid + half * std::tanh(2.5 * n);
 }
 
 }  // namespace
-
-std::uint64_t mixHash(std::uint64_t x) {
-  // splitmix64 finaliser
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 SurfaceTexture::SurfaceTexture(double scale, std::uint32_t seed) {
   for (int k = 0; k < kTextureOctaves; ++k) {

@@ -125,7 +125,10 @@ TEST(FloorPipeline, ZeroMeanCostsHoldWithGainDifference) {
   for (MatchCost cost : {MatchCost::kZssd, MatchCost::kZncc}) {
     FloorParams params = paperParams();
     params.cost = cost;
-    if (cost == MatchCost::kZncc) params.corr_thresh = kZnccDefaultCorrThresh;
+    // zncc at its default. zssd removes the brightness offset but not the gain: a 15%
+    // gain scales the patch's contrast, adding 0.15^2 x its variance (~35 grey levels^2
+    // on this texture) to every cost, so its threshold is raised by that much.
+    params.corr_thresh = cost == MatchCost::kZncc ? kZnccDefaultCorrThresh : 85.0;
     const Stats s = evaluate(scene, runPipeline(r, params));
     expectPaperFigures(s, std::string(matchCostName(cost)));
   }
