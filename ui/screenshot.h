@@ -1,6 +1,8 @@
-// Screenshots of whole windows. QWidget::grab() does not capture what OpenGL widgets
-// (the VTK 3D view) draw, so their framebuffers are grabbed separately and painted over
-// the grab at their place.
+// Screenshots of whole windows, OpenGL content (the VTK 3D view) included. Qt 5.15's
+// QWidget::grab() already draws QOpenGLWidget children from their framebuffers (measured
+// here: the same PNG with and without the step below), but that is not promised for every
+// platform and widget setup (native child windows, other Qt versions), so each visible
+// QOpenGLWidget's grabFramebuffer() is painted over its place as well.
 #pragma once
 
 #include <filesystem>

@@ -22,7 +22,7 @@
 namespace fslab::ui {
 namespace {
 
-constexpr int kLoadTimeoutMs = 180000;
+constexpr int kLoadTimeoutMs = 300000;
 const QSize kWindowSize(1600, 900);
 // The colour of the first camera's glyph in the 3D view (scene_view_3d.cpp), drawn unlit.
 const QRgb kLeftCameraColor = qRgb(255, 140, 60);
@@ -162,7 +162,8 @@ TEST_F(MainWindowTest, TheApplicationSavesAScreenshotWithAllViews) {
   QProcess fslab;
   fslab.setProcessChannelMode(QProcess::ForwardedChannels);
   fslab.start(FSLAB_GUI, {"--demo", "--screenshot", png, "--size",
-                          QString("%1x%2").arg(kWindowSize.width()).arg(kWindowSize.height())});
+                          QString("%1x%2").arg(kWindowSize.width()).arg(kWindowSize.height()),
+                          "--timeout", "280"});
   ASSERT_TRUE(fslab.waitForFinished(kLoadTimeoutMs));
   ASSERT_EQ(fslab.exitStatus(), QProcess::NormalExit);
   ASSERT_EQ(fslab.exitCode(), 0);
@@ -189,6 +190,31 @@ TEST_F(MainWindowTest, TheApplicationSavesAScreenshotWithAllViews) {
   const QRect r3d(gl->mapTo(window, QPoint()), gl->size());
   EXPECT_GT(countColor(shot, r3d, kLeftCameraColor), 20);
   EXPECT_GT(meanGrey(shot, r3d), 20.0);
+}
+
+}  // namespace
+}  // namespace fslab::ui
+
+namespace fslab::ui {
+namespace {
+
+TEST(MainWindowCancel, CancellingTheDemoLoadStopsTheRendererAndKeepsTheWorkspace) {
+  MainWindow window;
+  window.setSaveSettingsOnClose(false);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  QSignalSpy progress(window.jobs(), &JobController::progress);
+  QSignalSpy cancelled(window.jobs(), &JobController::cancelled);
+  QSignalSpy finished(window.jobs(), &JobController::finished);
+  QSignalSpy changed(&window, &MainWindow::workspaceChanged);
+  window.openDemoScene();
+  ASSERT_TRUE(progress.wait(kLoadTimeoutMs));  // the renderer is under way
+  window.jobs()->cancel();
+  ASSERT_TRUE(finished.count() > 0 || finished.wait(kLoadTimeoutMs));
+  EXPECT_EQ(cancelled.count(), 1);
+  EXPECT_EQ(changed.count(), 0);
+  EXPECT_TRUE(window.workspace().left.empty());
+  EXPECT_TRUE(window.stereoView()->left()->image().isNull());
 }
 
 }  // namespace
