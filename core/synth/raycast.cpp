@@ -204,7 +204,8 @@ bool SceneRaycaster::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
     for (std::size_t i = 0; i < cylinders.size(); ++i) {
       const Cylinder& c = cylinders[i];
       const Eigen::Vector3d center(c.x, c.height / 2, c.z);
-      if (!mayHit(center, std::hypot(c.radius, c.height / 2), o, d, hit->t)) continue;
+      const double bound = std::sqrt(c.radius * c.radius + 0.25 * c.height * c.height);
+      if (!mayHit(center, bound, o, d, hit->t)) continue;
       double t;
       Eigen::Vector3d n;
       if (castCylinder(c, o, d, hit->t, &t, &n)) {

@@ -39,7 +39,12 @@ class SurfaceTexture {
   Octave floor_[kTextureOctaves], solid_[kTextureOctaves];
 };
 
-// A well-mixed 64-bit hash (also seeds the sensor-noise generators).
-std::uint64_t mixHash(std::uint64_t x);
+// A well-mixed 64-bit hash (splitmix64's finaliser); also seeds the noise generators.
+inline std::uint64_t mixHash(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
 
 }  // namespace fslab::synth
