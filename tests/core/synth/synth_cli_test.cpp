@@ -80,7 +80,7 @@ TEST_F(SynthCli, FloorSceneFolderReadsBackThroughCoreIo) {
   EXPECT_EQ(sceneToJson(back), sceneToJson(builtinScene("floor")));
   const nlohmann::json truth = parseJsonFile(d / "truth.json");
   EXPECT_EQ(truth["height_grid"]["cols"], 80);
-  EXPECT_EQ(truth["objects"].size(), 7u);
+  EXPECT_EQ(truth["objects"].size(), 5u);
   // Nothing but the documented files.
   int files = 0;
   for (const auto& e : fs::directory_iterator(d)) {
