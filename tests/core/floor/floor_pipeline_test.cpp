@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "core/pose/detect_and_refine.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
 #include "core/util/error.h"
@@ -157,6 +158,91 @@ TEST(FloorPipeline, DenseAndSampledAgree) {
   }
   ASSERT_GT(errs.size(), 1000u);
   EXPECT_LE(Stats::quantile(errs, 0.9), 0.002);
+}
+
+// A rig variant of the floor scene: Table 1 positions and a roll about the optical axis.
+synth::Scene posedScene(const Eigen::Vector3d& left, const Eigen::Vector3d& right, double roll_deg) {
+  synth::Scene scene = floorScene();
+  for (RigCamera& cam : scene.rig.cameras) {
+    cam.pose->position = cam.name == "left" ? left : right;
+    cam.pose->orientation = cam.pose->orientation * Eigen::Quaterniond(Eigen::AngleAxisd(
+                                                        roll_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
+  }
+  return scene;
+}
+
+// Fig. 12: the same floor measured from three poses like Table 1 (the third rolled).
+TEST(FloorPipeline, ThreePosesAgree) {
+  const synth::Scene scenes[3] = {
+      floorScene(),
+      posedScene({-0.240, 1.204, -1.626}, {-0.394, 1.212, -1.619}, 0.0),
+      posedScene({-0.251, 1.209, -1.427}, {-0.404, 1.206, -1.422}, 3.0),
+  };
+  std::vector<HeightGrid> grids;
+  for (int i = 0; i < 3; ++i) {
+    const synth::RenderedScene& r = rendered("floor-pose" + std::to_string(i + 1), scenes[i]);
+    FloorPipeline pipeline;
+    pipeline.configure(r.rig.left(), r.rig.right(), paperParams());
+    grids.push_back(*pipeline.process(r.left, r.right, {.dense = true, .grid = true}).grid);
+  }
+  for (int other : {1, 2}) {
+    double sq = 0;
+    int n = 0;
+    for (size_t k = 0; k < grids[0].cells.size(); ++k) {
+      const HeightCell &a = grids[0].cells[k], &b = grids[other].cells[k];
+      if (a.count < 5 || b.count < 5) continue;
+      if (classify(scenes[0], a.center_xz.x(), a.center_xz.y()) == Region::kEdge) continue;
+      sq += (a.mean - b.mean) * (a.mean - b.mean);
+      ++n;
+    }
+    ASSERT_GT(n, 2000) << "pose " << other + 1;
+    const double rms = std::sqrt(sq / n);
+    std::printf("pose 1 vs pose %d: %d cells, RMS %.2f mm\n", other + 1, n, rms * 1000);
+    EXPECT_LE(rms, 0.003) << "pose " << other + 1;
+  }
+}
+
+// The same scene through other lens models, each with a 214-degree field of view.
+TEST(FloorPipeline, OtherLensModels) {
+  struct Lens {
+    const char* name;
+    ModelType type;
+    double f;
+    std::vector<double> coeffs;
+  };
+  const Lens lenses[] = {
+      {"kannala_brandt", ModelType::kKannalaBrandt, 420.0, {-0.01, 0.001, 0.0, 0.0}},
+      {"polynomial", ModelType::kPolynomial, 433.0, {1.0, 0.0, -0.02, 0.003}},
+      {"equisolid", ModelType::kEquisolid, 477.0, {}},
+  };
+  for (const Lens& lens : lenses) {
+    synth::Scene scene = floorScene();
+    for (RigCamera& cam : scene.rig.cameras) {
+      cam.model.type = lens.type;
+      cam.model.fx = cam.model.fy = lens.f;
+      cam.model.coeffs = lens.coeffs;
+      cam.model.validate();
+    }
+    const Stats s = evaluate(scene, runPipeline(rendered(std::string("floor-") + lens.name, scene), paperParams()));
+    expectPaperFigures(s, lens.name);
+  }
+}
+
+// Section II first: poses refined from the landmarks detected in the images, starting
+// 10 cm and 5 degrees off.
+TEST(FloorPipeline, PosesRefinedFromLandmarks) {
+  const synth::Scene scene = floorScene();
+  const synth::RenderedScene& r = rendered("floor", scene);
+  Rig start = r.rig;
+  for (RigCamera& cam : start.cameras) {
+    cam.pose->position += Eigen::Vector3d(0.06, -0.05, 0.06);
+    cam.pose->orientation = cam.pose->orientation *
+                            Eigen::Quaterniond(Eigen::AngleAxisd(5.0 * M_PI / 180.0, Eigen::Vector3d(1, 1, 0).normalized()));
+  }
+  const DetectResult det = detectAndRefine(start, r.landmarks, {{"left", r.left}, {"right", r.right}});
+  const Stats s = evaluate(scene, runPipeline(r, paperParams(), &det.pose.rig));
+  ASSERT_GT(s.top.size(), 30u);
+  EXPECT_LE(Stats::quantile(s.top, 0.5), 0.003);
 }
 
 TEST(FloorPipeline, TargetAreaPartlyOutsideTheView) {

@@ -1,0 +1,153 @@
+// fslab-cli floor end to end on `fslab-cli synth` output: the files the spec promises,
+// and exit code 2 with nothing written for bad input.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int run(const std::string& args) {
+  const std::string cmd = std::string(FSLAB_CLI) + " " + args + " 2>/tmp/fslab-floor-cli-stderr.txt";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class FloorCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("fslab-floor-cli-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    ASSERT_EQ(run("synth --scene floor --out " + (dir_ / "scene").string()), 0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  static fs::path writeParams(const std::string& name, const std::string& body) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << body;
+    return p;
+  }
+  static std::string inputs() {
+    const fs::path s = dir_ / "scene";
+    return "--rig " + (s / "rig.json").string() + " --left " + (s / "left.png").string() + " --right " +
+           (s / "right.png").string();
+  }
+  static inline fs::path dir_;
+};
+
+const char* kParams = R"({"format": "fslab.floor.v1",
+  "target_area": {"center": [-0.4, 0.0, -1.0], "width": 1.6, "length": 2.0, "direction_deg": 0.0}})";
+
+TEST_F(FloorCli, WritesHeightsGridDisparityAndReport) {
+  const fs::path params = writeParams("params.json", kParams);
+  const fs::path out = dir_ / "heights.csv", grid = dir_ / "grid.csv", disp = dir_ / "disp.png",
+                 report = dir_ / "report.json", rl = dir_ / "rl.png";
+  ASSERT_EQ(run("floor " + inputs() + " --params " + params.string() + " --out " + out.string() + " --grid-out " +
+                grid.string() + " --disparity " + disp.string() + " --rectified-left " + rl.string() +
+                " --report " + report.string()),
+            0);
+  std::istringstream csv(slurp(out));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "u,v,valid,disparity,X,Y,Z,height_approx");
+  int rows = 0, valid = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    int u, v, ok;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%d,%d,%d", &u, &v, &ok), 3) << line;
+    EXPECT_EQ(u % 20, 0);
+    EXPECT_EQ(v % 20, 0);
+    if (ok) {
+      ++valid;
+      double d, x, y, z, approx;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%*d,%*d,%*d,%lf,%lf,%lf,%lf,%lf", &d, &x, &y, &z, &approx), 5) << line;
+      EXPECT_NEAR(approx, d * 0.02, 1e-6);
+      EXPECT_NEAR(y, approx, 0.03);  // near the cameras the approximation is close (Fig. 11)
+    } else {
+      EXPECT_EQ(line.substr(line.size() - 5), ",,,,,") << line;
+    }
+  }
+  EXPECT_GT(rows, 1000);
+  EXPECT_GT(valid, rows * 3 / 4);
+
+  EXPECT_EQ(slurp(grid).substr(0, 27), "X,Z,count,mean,min,max,std\n");
+
+  const auto r = nlohmann::json::parse(slurp(report));
+  const auto& res = r["results"];
+  EXPECT_NEAR(res["psize"].get<double>(), 0.00259, 0.00002);
+  const int w = res["rectified_size"][0], h = res["rectified_size"][1];
+  EXPECT_EQ(res["search_range_px"].get<int>(), 10);
+  EXPECT_NEAR(res["valid_fraction"].get<double>(), double(valid) / rows, 1e-9);
+  EXPECT_EQ(r["parameters"]["patch_size"].get<int>(), 31);
+  EXPECT_EQ(r["inputs"].size(), 4u);  // rig, params, left, right
+  for (const auto& in : r["inputs"]) EXPECT_EQ(in["sha256"].get<std::string>().size(), 64u);
+  EXPECT_TRUE(r["timings_ms"].contains("match"));
+  EXPECT_TRUE(r["poses"].contains("left"));
+
+  // Fig. 8(c): grey 128 = 0 on the floor, 0 = no match, the rectified size.
+  const cv::Mat d = cv::imread(disp.string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_EQ(d.cols, w);
+  ASSERT_EQ(d.rows, h);
+  const cv::Mat l = cv::imread(rl.string(), cv::IMREAD_GRAYSCALE);
+  EXPECT_EQ(l.size(), d.size());
+  int floor_grey = 0, matched = 0;
+  for (int v = 0; v < h; v += 7)
+    for (int u = 0; u < w; u += 7) {
+      const int g = d.at<uchar>(v, u);
+      if (g) ++matched;
+      if (g >= 127 && g <= 129) ++floor_grey;
+    }
+  EXPECT_GT(floor_grey, matched / 2);
+}
+
+TEST_F(FloorCli, BadParametersExitTwoAndWriteNothing) {
+  const std::string area = R"("target_area": {"center": [-0.4, 0.0, -1.0], "width": 1.6, "length": 2.0})";
+  const std::pair<const char*, std::string> bad[] = {
+      {"even patch", std::string(R"({"format": "fslab.floor.v1", )") + area + R"(, "patch_size": 30})"},
+      {"zero resolution", std::string(R"({"format": "fslab.floor.v1", )") + area + R"(, "height_resolution": 0})"},
+      {"non-finite", std::string(R"({"format": "fslab.floor.v1", )") + area + R"(, "max_height": 1e999})"},
+      {"unseen target", R"({"format": "fslab.floor.v1", "target_area": {"center": [-0.4, 0.0, -40.0], "width": 1.0, "length": 1.0}})"},
+      {"truncated", std::string(R"({"format": "fslab.floor.v1", )") + area},
+  };
+  for (const auto& [what, body] : bad) {
+    const fs::path params = writeParams("bad.json", body);
+    const fs::path out = dir_ / "bad.csv";
+    EXPECT_EQ(run("floor " + inputs() + " --params " + params.string() + " --out " + out.string()), 2) << what;
+    EXPECT_FALSE(fs::exists(out)) << what;
+    EXPECT_FALSE(slurp("/tmp/fslab-floor-cli-stderr.txt").empty()) << what;
+  }
+}
+
+TEST_F(FloorCli, BadImagesExitTwo) {
+  const fs::path params = writeParams("params.json", kParams);
+  const fs::path s = dir_ / "scene", out = dir_ / "img.csv";
+  // A truncated PNG.
+  const std::string png = slurp(s / "left.png");
+  std::ofstream(dir_ / "truncated.png", std::ios::binary).write(png.data(), png.size() / 3);
+  // An image of the wrong size.
+  cv::imwrite((dir_ / "small.png").string(), cv::Mat(100, 100, CV_8U, cv::Scalar(7)));
+  for (const std::string left : {"truncated.png", "small.png", "missing.png"}) {
+    EXPECT_EQ(run("floor --rig " + (s / "rig.json").string() + " --left " + (dir_ / left).string() + " --right " +
+                  (s / "right.png").string() + " --params " + params.string() + " --out " + out.string()),
+              2)
+        << left;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_NE(slurp("/tmp/fslab-floor-cli-stderr.txt").find(left), std::string::npos) << left;
+  }
+}
+
+}  // namespace
