@@ -16,42 +16,46 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // Per-pixel patch statistics of one image: patch fully seen, sum, and 1/sqrt(n^2 var).
 struct PatchStats {
-  cv::Mat ok;        // CV_8UC1
-  cv::Mat sum;       // CV_32SC1, sum of the patch
-  cv::Mat sumsq;     // CV_64FC1, sum of squares
-  cv::Mat inv_norm;  // CV_32FC1, 1 / sqrt(n * sumsq - sum^2), 0 for a flat patch
+  cv::Mat ok;            // CV_8UC1, nonzero where the whole patch is inside and seen
+  cv::Mat sumf, sumsqf;  // CV_32FC1, sums of the patch's values and squares
+  cv::Mat inv_norm;      // CV_32FC1, 1 / sqrt(n * sumsq - sum^2), 0 for a flat patch
+  cv::Mat penalty;       // CV_32FC1, 0 where ok, kBig elsewhere
 };
 
 PatchStats patchStats(const cv::Mat& image, const cv::Mat& valid, int r) {
-  const int n = (2 * r + 1) * (2 * r + 1);
-  cv::Mat isum, isq, ivalid;
-  cv::integral(image, isum, isq, CV_32S, CV_64F);
-  cv::Mat valid01 = valid != 0;
-  valid01 /= 255;
-  cv::integral(valid01, ivalid, CV_32S);
+  const int k = 2 * r + 1, n = k * k;
+  // Box sums by OpenCV's separable filter; exact for 8-bit data (integers below 2^24).
+  cv::Mat img, sq, seen;
+  image.convertTo(img, CV_32F);
+  cv::multiply(img, img, sq);
+  cv::Mat(valid != 0).convertTo(seen, CV_32F, 1.0 / 255);
   PatchStats s;
-  s.ok = cv::Mat::zeros(image.size(), CV_8UC1);
-  s.sum = cv::Mat::zeros(image.size(), CV_32SC1);
-  s.sumsq = cv::Mat::zeros(image.size(), CV_64FC1);
+  cv::boxFilter(img, s.sumf, CV_32F, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  cv::boxFilter(sq, s.sumsqf, CV_32F, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  cv::Mat count;
+  cv::boxFilter(seen, count, CV_32F, {k, k}, {-1, -1}, false, cv::BORDER_CONSTANT);
+  s.ok = count > n - 0.5f;
+  // Patches reaching past the image border are not fully seen.
+  s.ok.rowRange(0, r).setTo(0);
+  s.ok.rowRange(image.rows - r, image.rows).setTo(0);
+  s.ok.colRange(0, r).setTo(0);
+  s.ok.colRange(image.cols - r, image.cols).setTo(0);
+  cv::Mat var = s.sumsqf * float(n) - s.sumf.mul(s.sumf);
   s.inv_norm = cv::Mat::zeros(image.size(), CV_32FC1);
-  for (int y = r; y < image.rows - r; ++y) {
-    for (int x = r; x < image.cols - r; ++x) {
-      const int y0 = y - r, y1 = y + r + 1, x0 = x - r, x1 = x + r + 1;
-      const int count = ivalid.at<int>(y1, x1) - ivalid.at<int>(y0, x1) - ivalid.at<int>(y1, x0) +
-                        ivalid.at<int>(y0, x0);
-      if (count != n) continue;
-      const int sum = isum.at<int>(y1, x1) - isum.at<int>(y0, x1) - isum.at<int>(y1, x0) + isum.at<int>(y0, x0);
-      const double sq = isq.at<double>(y1, x1) - isq.at<double>(y0, x1) - isq.at<double>(y1, x0) +
-                        isq.at<double>(y0, x0);
-      const double var = n * sq - double(sum) * sum;
-      s.ok.at<unsigned char>(y, x) = 1;
-      s.sum.at<int>(y, x) = sum;
-      s.sumsq.at<double>(y, x) = sq;
-      s.inv_norm.at<float>(y, x) = var > n ? static_cast<float>(1.0 / std::sqrt(var)) : 0.f;
-    }
+  for (int y = 0; y < image.rows; ++y) {
+    const float* v = var.ptr<float>(y);
+    const unsigned char* ok = s.ok.ptr<unsigned char>(y);
+    float* inv = s.inv_norm.ptr<float>(y);
+    for (int x = 0; x < image.cols; ++x) inv[x] = ok[x] && v[x] > n ? 1.0f / std::sqrt(v[x]) : 0.0f;
   }
+  s.penalty = cv::Mat(image.size(), CV_32FC1, cv::Scalar(1e30f));
+  s.penalty.setTo(0, s.ok);
   return s;
 }
+
+// Costs above this are "no cost" (a patch not fully seen); finite so that the update
+// loops stay branch-free and vectorise.
+constexpr float kBig = 1e30f;
 
 class BandMatcher : public cv::ParallelLoopBody {
  public:
@@ -70,11 +74,11 @@ class BandMatcher : public cv::ParallelLoopBody {
     const int y0 = std::max(r, b * band_), y1 = std::min(H - r, (b + 1) * band_);
     if (y0 >= y1) return;
     const int rows = y1 - y0;
-    std::vector<float> prev(rows * W, kInf), cur(rows * W, kInf), best(rows * W, kInf),
-        before(rows * W, kInf), after(rows * W, kInf), best_right(rows * W, kInf);
-    std::vector<int> best_d(rows * W, -1), best_right_d(rows * W, -1);
-    std::vector<int> col(W);
+    std::vector<float> prev(rows * W, kBig), best(rows * W, kInf), before(rows * W, kBig),
+        after(rows * W, kBig), best_right(rows * W, kInf), cost(W);
+    std::vector<int> best_d(rows * W, -1), best_right_d(rows * W, -1), col(W), prefix(W + 1);
     const bool zncc = o_.cost == MatchCost::kZncc, zssd = o_.cost == MatchCost::kZssd;
+    const float fn = static_cast<float>(n), inv_n = 1.0f / n;
 
     for (int d = 0; d <= D && d + 2 * r < W; ++d) {
       // Vertical sums of L(y, x) R(y, x - d) over the patch rows of y0.
@@ -82,56 +86,60 @@ class BandMatcher : public cv::ParallelLoopBody {
       for (int yy = y0 - r; yy <= y0 + r; ++yy) addRow(yy, d, +1, col.data());
       for (int y = y0; y < y1; ++y) {
         const int row = (y - y0) * W;
-        const unsigned char* okl = sl_.ok.ptr<unsigned char>(y);
-        const unsigned char* okr = sr_.ok.ptr<unsigned char>(y);
-        const double* sqa = sl_.sumsq.ptr<double>(y);
-        const double* sqb = sr_.sumsq.ptr<double>(y);
-        const int* suma = sl_.sum.ptr<int>(y);
-        const int* sumb = sr_.sum.ptr<int>(y);
-        const float* inva = sl_.inv_norm.ptr<float>(y);
-        const float* invb = sr_.inv_norm.ptr<float>(y);
-        int s = 0;
-        for (int x = d; x < d + 2 * r; ++x) s += col[x];
-        for (int x = d + r; x < W - r; ++x) {
-          s += col[x + r];
-          const int xr = x - d;
-          float c = kInf;
-          if (okl[x] && okr[xr]) {
-            const int sa = suma[x], sb = sumb[xr];
-            if (zncc) {
-              const float il = inva[x], ir = invb[xr];
-              if (il > 0 && ir > 0) {
-                const double num = double(n) * s - double(sa) * sb;
-                c = static_cast<float>(1.0 - num * il * ir);
-              }
-            } else {
-              double ssd = sqa[x] + sqb[xr] - 2.0 * s;
-              if (zssd) ssd -= double(sa - sb) * (sa - sb) / n;
-              c = static_cast<float>(ssd / n);
-            }
+        const float* pl = sl_.penalty.ptr<float>(y);
+        const float* pr = sr_.penalty.ptr<float>(y);
+        const float* sa = sl_.sumf.ptr<float>(y);
+        const float* sb = sr_.sumf.ptr<float>(y);
+        const float* qa = sl_.sumsqf.ptr<float>(y);
+        const float* qb = sr_.sumsqf.ptr<float>(y);
+        const float* ia = sl_.inv_norm.ptr<float>(y);
+        const float* ib = sr_.inv_norm.ptr<float>(y);
+        prefix[0] = 0;
+        for (int x = 0; x < W; ++x) prefix[x + 1] = prefix[x] + col[x];
+        const int x0 = d + r, x1 = W - r;
+        // Costs of this row at disparity d (vectorisable).
+        if (zncc) {
+          for (int x = x0; x < x1; ++x) {
+            const float s = static_cast<float>(prefix[x + r + 1] - prefix[x - r]);
+            cost[x] = 1.0f - (fn * s - sa[x] * sb[x - d]) * ia[x] * ib[x - d] + pl[x] + pr[x - d];
           }
-          s -= col[x - r];
-          const int i = row + x;
-          cur[i] = c;
-          if (best_d[i] == d - 1 && d > 0) after[i] = c;
-          if (c < best[i]) {
-            best[i] = c;
-            best_d[i] = d;
-            before[i] = d > 0 ? prev[i] : kInf;
-            after[i] = kInf;
+        } else {
+          for (int x = x0; x < x1; ++x) {
+            const float s = static_cast<float>(prefix[x + r + 1] - prefix[x - r]);
+            float ssd = qa[x] + qb[x - d] - 2.0f * s;
+            if (zssd) ssd -= (sa[x] - sb[x - d]) * (sa[x] - sb[x - d]) * inv_n;
+            cost[x] = ssd * inv_n + pl[x] + pr[x - d];
           }
-          if (c < best_right[row + xr]) {
-            best_right[row + xr] = c;
-            best_right_d[row + xr] = d;
-          }
+        }
+        // Winner-take-all updates, left and right (vectorisable selects).
+        float* bst = best.data() + row;
+        float* bef = before.data() + row;
+        float* aft = after.data() + row;
+        float* prv = prev.data() + row;
+        int* bd = best_d.data() + row;
+        float* bstr = best_right.data() + row - d;
+        int* bdr = best_right_d.data() + row - d;
+        for (int x = x0; x < x1; ++x) {
+          const float c = cost[x];
+          aft[x] = bd[x] == d - 1 ? c : aft[x];
+          const bool better = c < bst[x];
+          bef[x] = better ? prv[x] : bef[x];
+          aft[x] = better ? kBig : aft[x];
+          bd[x] = better ? d : bd[x];
+          bst[x] = better ? c : bst[x];
+          prv[x] = c;
+        }
+        for (int x = x0; x < x1; ++x) {
+          const float c = cost[x];
+          const bool better = c < bstr[x];
+          bdr[x] = better ? d : bdr[x];
+          bstr[x] = better ? c : bstr[x];
         }
         if (y + 1 < y1) {
           addRow(y - r, d, -1, col.data());
           addRow(y + r + 1, d, +1, col.data());
         }
       }
-      std::swap(prev, cur);
-      std::fill(cur.begin(), cur.end(), kInf);
     }
 
     for (int y = y0; y < y1; ++y) {
@@ -141,12 +149,13 @@ class BandMatcher : public cv::ParallelLoopBody {
         const int i = row + x, d = best_d[i];
         if (d < 0 || d >= D) continue;
         const float c = best[i];
+        if (c >= kBig / 2) continue;
         const bool pass = zncc ? (1.0f - c) >= o_.corr_thresh : c <= o_.corr_thresh;
         if (!pass) continue;
         const int xr = x - d;
         if (std::abs(best_right_d[row + xr] - d) > o_.lr_tolerance) continue;
         double disparity = d;
-        if (o_.subpixel && std::isfinite(before[i]) && std::isfinite(after[i])) {
+        if (o_.subpixel && before[i] < kBig / 2 && after[i] < kBig / 2) {
           const double denom = before[i] - 2.0 * c + after[i];
           if (denom > 0) disparity += std::clamp((before[i] - after[i]) / (2.0 * denom), -0.5, 0.5);
         }
@@ -158,12 +167,12 @@ class BandMatcher : public cv::ParallelLoopBody {
   // col[x] += sign * L(yy, x) R(yy, x - d) for x in [d, W).
   void addRow(int yy, int d, int sign, int* col) const {
     const unsigned char* l = left_.ptr<unsigned char>(yy);
-    const unsigned char* rr = right_.ptr<unsigned char>(yy);
+    const unsigned char* rr = right_.ptr<unsigned char>(yy) - d;
     const int W = left_.cols;
     if (sign > 0) {
-      for (int x = d; x < W; ++x) col[x] += int(l[x]) * rr[x - d];
+      for (int x = d; x < W; ++x) col[x] += int(l[x]) * int(rr[x]);
     } else {
-      for (int x = d; x < W; ++x) col[x] -= int(l[x]) * rr[x - d];
+      for (int x = d; x < W; ++x) col[x] -= int(l[x]) * int(rr[x]);
     }
   }
 

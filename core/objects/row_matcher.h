@@ -12,9 +12,10 @@
 // (left-right check) and, with subpixel, refined by the parabola through the costs at
 // d - 1, d, d + 1. Best disparities at the top of the range are rejected (the true one
 // may lie beyond it). Patches never use pixels a camera does not see.
-// Implementation: exact integer sums — per row band and disparity, vertical running sums
-// of L * R, then horizontal running sums; patch sums of L and L^2 from integral images.
-// Row bands run in parallel.
+// Implementation: per row band and disparity, exact integer running sums of L * R
+// (vertical, then a horizontal prefix sum); patch sums of L and L^2 by box filters; the
+// cost and winner-take-all loops are branch-free so that they vectorise. Row bands run
+// in parallel.
 #pragma once
 
 #include <opencv2/core.hpp>
