@@ -12,6 +12,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <limits>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -187,7 +188,7 @@ void BM_ConventionalPipeline(benchmark::State& state) {
       if (truth > 0.005) top_err.push_back(err);
     }
   auto median = [](std::vector<double> v) {
-    if (v.empty()) return NAN;
+    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
@@ -212,7 +213,7 @@ void BM_OursGridAccuracy(benchmark::State& state) {
     if (truth > 0.005) top_err.push_back(std::abs(c.mean - truth));
   }
   auto median = [](std::vector<double> v) {
-    if (v.empty()) return NAN;
+    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
   };
