@@ -168,17 +168,19 @@ std::string checkGrid(const std::vector<Eigen::Vector2d>& px, int cols, int rows
 
 namespace {
 
-// Refines each corner with a window a third of its distance to the nearest neighbour
+// Refines each corner with a window a fraction of its distance to the nearest neighbour
 // (corners shrink toward a fisheye's edge), and rejects the detection if a corner moves
 // further than its window.
-bool refineCorners(const cv::Mat& grey, std::vector<cv::Point2f>* corners, std::string* reason) {
+bool refineCorners(const cv::Mat& grey, const DetectOptions& opt, std::vector<cv::Point2f>* corners,
+                   std::string* reason) {
   const int n = static_cast<int>(corners->size());
   for (int i = 0; i < n; ++i) {
     double nearest = HUGE_VAL;
     for (int j = 0; j < n; ++j) {
       if (j != i) nearest = std::min(nearest, cv::norm((*corners)[i] - (*corners)[j]));
     }
-    const int win = std::clamp(static_cast<int>(nearest / 3.0), 2, 11);
+    const int win = std::clamp(static_cast<int>(nearest * opt.subpix_window_fraction), 2,
+                               std::max(2, opt.subpix_max_half_window));
     std::vector<cv::Point2f> one = {(*corners)[i]};
     cv::cornerSubPix(grey, one, cv::Size(win, win), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.001));
@@ -199,7 +201,7 @@ BoardDetection detectCheckerboard(const cv::Mat& grey, const BoardSpec& b, const
   // which copes better with strong distortion and blur.
   bool found = cv::findChessboardCorners(grey, pattern, corners,
                                          cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
-  if (found) found = refineCorners(grey, &corners, &d.reason);
+  if (found) found = refineCorners(grey, opt, &corners, &d.reason);
   if (!found || !checkGrid([&] {
         std::vector<Eigen::Vector2d> p;
         for (const auto& c : corners) p.emplace_back(c.x, c.y);
@@ -254,6 +256,11 @@ BoardDetection detectCharuco(const cv::Mat& grey, const BoardSpec& b, const Dete
                std::to_string(opt.min_charuco_corners);
     return d;
   }
+  // OpenCV refines with one window for all corners; refine again with per-corner windows
+  // that stay inside the white margin around the markers (1/8 of a square on usual boards).
+  DetectOptions inner = opt;
+  inner.subpix_window_fraction = std::min(opt.subpix_window_fraction, 0.5 * (b.square_m - b.marker_m) / b.square_m);
+  if (!refineCorners(grey, inner, &corners, &d.reason)) return d;
   for (size_t i = 0; i < ids.size(); ++i) {
     d.ids.push_back(ids[i]);
     d.pixels.emplace_back(corners[i].x, corners[i].y);

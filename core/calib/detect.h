@@ -36,6 +36,10 @@ std::optional<ImageCircle> detectImageCircle(const cv::Mat& image, const ImageCi
 
 struct DetectOptions {
   int min_charuco_corners = 6;
+  // Checkerboard sub-pixel refinement: each corner's half window is this fraction of its
+  // distance to the nearest corner, clamped to [2, subpix_max_half_window] px.
+  double subpix_window_fraction = 1.0 / 3.0;
+  int subpix_max_half_window = 11;
   // Rejection of bad checkerboard detections: neighbouring grid steps along a row or
   // column may differ in length by at most this factor and in direction by this angle;
   // every cell must keep the orientation of the board.

@@ -70,13 +70,37 @@ std::vector<double> numbers(const cv::FileNode& n, const std::string& where, con
   return v;
 }
 
+// PyYAML (Kalibr) writes a block sequence at its key's indentation ("key:\n  - [..]" under
+// "  key:"), which OpenCV's reader rejects; indent such items by two more spaces.
+std::string indentSequences(const std::string& text) {
+  std::istringstream in(text);
+  std::string out, line;
+  int key_indent = -1;  // indentation of the last "key:" line without a value
+  while (std::getline(in, line)) {
+    const size_t ind = line.find_first_not_of(' ');
+    if (ind == std::string::npos) {
+      out += line + "\n";
+      continue;
+    }
+    if (static_cast<int>(ind) == key_indent && line[ind] == '-') {
+      out += "  " + line + "\n";
+      continue;
+    }
+    std::string trimmed = line.substr(ind);
+    while (!trimmed.empty() && (trimmed.back() == ' ' || trimmed.back() == '\r')) trimmed.pop_back();
+    key_indent = (!trimmed.empty() && trimmed.back() == ':') ? static_cast<int>(ind) : -1;
+    out += line + "\n";
+  }
+  return out;
+}
+
 cv::FileStorage openStorage(const fs::path& path, bool kalibr) {
   if (!fs::exists(path)) throw InputError(path.string() + ": no such file");
   cv::FileStorage f;
   try {
     if (kalibr) {
       // Kalibr writes plain YAML; OpenCV's reader wants its header line.
-      f.open("%YAML:1.0\n" + readFile(path), cv::FileStorage::READ | cv::FileStorage::MEMORY);
+      f.open("%YAML:1.0\n" + indentSequences(readFile(path)), cv::FileStorage::READ | cv::FileStorage::MEMORY);
     } else {
       f.open(path.string(), cv::FileStorage::READ);
     }
@@ -154,7 +178,7 @@ Rig readOpenCv(const fs::path& path) {
     right_from_left.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R.data());
     right_from_left.translation() = Eigen::Vector3d(T[0], T[1], T[2]);
     const Eigen::Matrix3d Rm = right_from_left.linear();
-    if ((Rm * Rm.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || Rm.determinant() < 0) {
+    if ((Rm * Rm.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-5 || Rm.determinant() < 0) {
       throw InputError(where + "R: not a rotation matrix");
     }
     rig.cameras[1].pose = poseFromWorldFromCam(right_from_left.inverse());
@@ -258,7 +282,7 @@ Rig readKalibr(const fs::path& path) {
       Eigen::Matrix4d M = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(T.data());
       Eigen::Isometry3d cur_from_prev(M);
       const Eigen::Matrix3d R = cur_from_prev.linear();
-      if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0) {
+      if ((R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-5 || R.determinant() < 0) {
         throw InputError(where + "T_cn_cnm1: not a rigid transform");
       }
       world_from_prev = world_from_prev * cur_from_prev.inverse();

@@ -103,7 +103,7 @@ CalibData detectCalibData(const std::vector<fs::path>& left, const std::vector<f
       const BoardDetection d = detectBoard(grey, board, options);
       rep.cameras[c].push_back({files[i].string(), d.found, d.reason, static_cast<int>(d.pixels.size())});
       if (d.found) data.views[i].cameras[c] = toObservation(d, board);
-      data.views[i].name = files[i].filename().string();
+      if (c == 0) data.views[i].name = files[i].filename().string();
       if (progress) progress(++done, total);
     }
   }

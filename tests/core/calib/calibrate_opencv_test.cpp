@@ -7,6 +7,8 @@
 // reproduced by Debian's OpenCV 4.6). gen1 and gen2 differ by < 1e-6 px in K and < 2e-7
 // in D, so the tolerances of the brief (K 1e-3 px, D 1e-5) hold for both; the test checks
 // both. cv::fisheye itself runs as a peer on the same input.
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -102,7 +104,13 @@ TEST(CalibrateOpenCV, LeftCameraMatchesFisheyeCalibrate) {
   EXPECT_NEAR(r.cameras[0].rms_px, static_cast<double>(ev["fisheyeTest_EstimateUncertainties"]["rms"]), 1e-7);
   EXPECT_TRUE(r.dropped_views.empty());
   EXPECT_EQ(r.cameras[0].views_used, 34);
-  ::testing::Test::RecordProperty("fx_minus_gen1", std::to_string(m.fx - vec(ev["fisheyeTest_Calibration"]["gen1"]["K"])[0]));
+  {
+    const auto K1 = vec(ev["fisheyeTest_Calibration"]["gen1"]["K"]);
+    const auto D1 = vec(ev["fisheyeTest_Calibration"]["gen1"]["D"]);
+    std::printf("left vs gen1: dfx %.3g dfy %.3g dcx %.3g dcy %.3g px, dk %.3g %.3g %.3g %.3g, rms %.15f\n",
+                m.fx - K1[0], m.fy - K1[4], m.cx - K1[2], m.cy - K1[5], m.coeffs[0] - D1[0],
+                m.coeffs[1] - D1[1], m.coeffs[2] - D1[2], m.coeffs[3] - D1[3], r.cameras[0].rms_px);
+  }
 
   // Peer: cv::fisheye::calibrate on the same input, with the suite's flags and criteria.
   std::vector<std::vector<cv::Point3d>> obj;
@@ -141,6 +149,19 @@ TEST(CalibrateOpenCV, StereoMatchesFisheyeStereoCalibrate) {
   const std::vector<double> R = vec(s["R"]), T = vec(s["T"]);
   for (int i = 0; i < 9; ++i) EXPECT_NEAR((*r.R)(i / 3, i % 3), R[i], 1e-5) << "R" << i;
   for (int i = 0; i < 3; ++i) EXPECT_NEAR((*r.T)(i), T[i], 1e-5) << "T" << i;
+  {
+    double dk = 0, dd = 0, dr = 0, dt = 0;
+    for (int c = 0; c < 2; ++c) {
+      const auto K = vec(s[c ? "K2" : "K1"]), D = vec(s[c ? "D2" : "D1"]);
+      const CameraModel& m = r.cameras[c].model;
+      for (double d : {m.fx - K[0], m.fy - K[4], m.cx - K[2], m.cy - K[5]}) dk = std::max(dk, std::fabs(d));
+      for (int i = 0; i < 4; ++i) dd = std::max(dd, std::fabs(m.coeffs[i] - D[i]));
+    }
+    for (int i = 0; i < 9; ++i) dr = std::max(dr, std::fabs((*r.R)(i / 3, i % 3) - R[i]));
+    for (int i = 0; i < 3; ++i) dt = std::max(dt, std::fabs((*r.T)(i) - T[i]));
+    std::printf("stereo vs asserted: max |dK| %.3g px, |dD| %.3g, |dR| %.3g, |dT| %.3g m, rms %.15f\n", dk, dd, dr,
+                dt, r.stereo_rms_px);
+  }
 
   // Peer: cv::fisheye::stereoCalibrate, criteria of the suite.
   std::vector<std::vector<cv::Point3d>> obj;

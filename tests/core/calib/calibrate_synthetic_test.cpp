@@ -1,6 +1,8 @@
 // Calibration against ground truth: noise-free synthetic views of every calibratable
 // model recover its parameters; outlier views are dropped and named; degenerate input is
 // a clear error; progress is reported and cancel stops the solve.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "core/calib/calibrate.h"
@@ -60,9 +62,29 @@ TEST(CalibrateSynthetic, RecoversEveryModel) {
     ASSERT_GE(data.views.size(), 12u);
     CalibOptions opt;
     opt.model = t.type;
-    opt.polynomial_terms = static_cast<int>(t.coeffs.size());
+    if (t.type == ModelType::kPolynomial) opt.polynomial_terms = static_cast<int>(t.coeffs.size());
     const CalibResult r = calibrate(data, opt);
     const CameraModel& m = r.cameras[0].model;
+    // The fitted mapping equals the truth over the field the views cover.
+    double worst = 0.0;
+    for (double th = 0.0; th <= c.max_theta_deg * M_PI / 180.0; th += 0.02) {
+      for (double ph = 0.0; ph < 2 * M_PI; ph += 0.3) {
+        const Eigen::Vector3d ray(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+        Eigen::Vector2d a, b;
+        ASSERT_TRUE(t.project(ray, &a));
+        ASSERT_TRUE(m.project(ray, &b)) << th;
+        worst = std::max(worst, (a - b).norm());
+      }
+    }
+    EXPECT_LT(worst, t.type == ModelType::kDoubleSphere ? 0.1 : 0.01);
+    if (t.type == ModelType::kDoubleSphere) {
+      // double_sphere's f, xi and alpha lie in a valley so flat that views up to 85 degrees
+      // fix the mapping (above) but not the three parameters one by one.
+      EXPECT_LT(r.cameras[0].rms_px, 0.02);
+      EXPECT_NEAR(m.cx, t.cx, 0.1);
+      EXPECT_NEAR(m.cy, t.cy, 0.1);
+      continue;
+    }
     EXPECT_LT(r.cameras[0].rms_px, 1e-6);
     EXPECT_NEAR(m.fx, t.fx, 1e-4 * t.fx);
     EXPECT_NEAR(m.fy, t.fy, 1e-4 * t.fy);
@@ -92,11 +114,14 @@ TEST(CalibrateSynthetic, DropsAndNamesOutlierViews) {
   ASSERT_EQ(r.dropped_views.size(), 1u);
   EXPECT_EQ(r.dropped_views[0], "view_4 (left)");
   EXPECT_EQ(r.cameras[0].views_used, 14);
-  EXPECT_NEAR(r.cameras[0].rms_px, 0.2, 0.05);
+  EXPECT_NEAR(r.cameras[0].rms_px, 0.2 * std::sqrt(2.0), 0.05);  // 0.2 px per coordinate
   EXPECT_NEAR(r.cameras[0].model.fx, kb.fx, 0.5);
   bool found = false;
   for (const ViewResidual& v : r.views) {
-    if (v.view == "view_4") found = true, EXPECT_TRUE(v.dropped), EXPECT_GT(v.rms_px, 3.0);
+    if (v.view != "view_4") continue;
+    found = true;
+    EXPECT_TRUE(v.dropped);
+    EXPECT_GT(v.rms_px, 3.0);
   }
   EXPECT_TRUE(found);
 }

@@ -151,7 +151,8 @@ TEST(Interop, KalibrRoundTripsEveryModel) {
 }
 
 TEST(Interop, ReadsKalibrCamchain) {
-  // As Kalibr writes it (kalibr_calibrate_cameras, ds-none and eucm-none): T_cn_cnm1 maps
+  // As Kalibr writes it (PyYAML layout: the rows of T_cn_cnm1 at the key's indentation;
+  // ds-none and eucm-none): T_cn_cnm1 maps
   // cam0 points into cam1, so cam1's centre in cam0 is -R^T t.
   const fs::path p = tmpDir() / "kalibr-camchain.yaml";
   writeFileAtomic(p,
@@ -165,9 +166,9 @@ TEST(Interop, ReadsKalibrCamchain) {
                   "  rostopic: /cam0/image_raw\n"
                   "cam1:\n"
                   "  T_cn_cnm1:\n"
-                  "  - [0.9999, -0.0100, 0.0070, -0.1100]\n"
-                  "  - [0.0100, 0.9999, 0.0010, 0.0005]\n"
-                  "  - [-0.0070, -0.0011, 0.9999, 0.0020]\n"
+                  "  - [0.99995000041666526, -0.0099998333341666645, 0.0, -0.1100]\n"
+                  "  - [0.0099998333341666645, 0.99995000041666526, 0.0, 0.0005]\n"
+                  "  - [0.0, 0.0, 1.0, 0.0020]\n"
                   "  - [0.0, 0.0, 0.0, 1.0]\n"
                   "  cam_overlaps: [0]\n"
                   "  camera_model: eucm\n"
