@@ -79,12 +79,26 @@ class BandMatcher : public cv::ParallelLoopBody {
     std::vector<int> best_d(rows * W, -1), best_right_d(rows * W, -1), col(W), prefix(W + 1);
     const bool zncc = o_.cost == MatchCost::kZncc, zssd = o_.cost == MatchCost::kZssd;
     const float fn = static_cast<float>(n), inv_n = 1.0f / n;
+    // Columns where any left patch of the band is seen (the corners of a fisheye
+    // rectification are outside every lens); nothing else is computed.
+    int seen0 = W, seen1 = 0;
+    for (int y = y0; y < y1; ++y) {
+      const unsigned char* ok = sl_.ok.ptr<unsigned char>(y);
+      for (int x = 0; x < W; ++x) {
+        if (ok[x]) seen0 = std::min(seen0, x), seen1 = std::max(seen1, x + 1);
+      }
+    }
+    if (seen0 >= seen1) return;
 
     for (int d = 0; d <= D && d + 2 * r < W; ++d) {
       // Vertical sums of L(y, x) R(y, x - d) over the patch rows of y0.
       std::fill(col.begin(), col.end(), 0);
-      for (int yy = y0 - r; yy <= y0 + r; ++yy) addRow(yy, d, +1, col.data());
+      for (int yy = y0 - r; yy <= y0 + r; ++yy) addRow(yy, d, +1, col.data(), seen0 - r, seen1 + r);
       for (int y = y0; y < y1; ++y) {
+        if (y > y0) {  // slide the vertical sums down one row
+          addRow(y - 1 - r, d, -1, col.data(), seen0 - r, seen1 + r);
+          addRow(y + r, d, +1, col.data(), seen0 - r, seen1 + r);
+        }
         const int row = (y - y0) * W;
         const float* pl = sl_.penalty.ptr<float>(y);
         const float* pr = sr_.penalty.ptr<float>(y);
@@ -94,9 +108,10 @@ class BandMatcher : public cv::ParallelLoopBody {
         const float* qb = sr_.sumsqf.ptr<float>(y);
         const float* ia = sl_.inv_norm.ptr<float>(y);
         const float* ib = sr_.inv_norm.ptr<float>(y);
-        prefix[0] = 0;
-        for (int x = 0; x < W; ++x) prefix[x + 1] = prefix[x] + col[x];
-        const int x0 = d + r, x1 = W - r;
+        const int x0 = std::max(d + r, seen0), x1 = std::min(W - r, seen1);
+        if (x0 >= x1) continue;
+        prefix[x0 - r] = 0;
+        for (int x = x0 - r; x < x1 + r; ++x) prefix[x + 1] = prefix[x] + col[x];
         // Costs of this row at disparity d (vectorisable).
         if (zncc) {
           for (int x = x0; x < x1; ++x) {
@@ -135,10 +150,6 @@ class BandMatcher : public cv::ParallelLoopBody {
           bdr[x] = better ? d : bdr[x];
           bstr[x] = better ? c : bstr[x];
         }
-        if (y + 1 < y1) {
-          addRow(y - r, d, -1, col.data());
-          addRow(y + r + 1, d, +1, col.data());
-        }
       }
     }
 
@@ -165,14 +176,15 @@ class BandMatcher : public cv::ParallelLoopBody {
   }
 
   // col[x] += sign * L(yy, x) R(yy, x - d) for x in [d, W).
-  void addRow(int yy, int d, int sign, int* col) const {
+  void addRow(int yy, int d, int sign, int* col, int begin, int end) const {
     const unsigned char* l = left_.ptr<unsigned char>(yy);
     const unsigned char* rr = right_.ptr<unsigned char>(yy) - d;
-    const int W = left_.cols;
+    begin = std::max(begin, d);
+    end = std::min(end, left_.cols);
     if (sign > 0) {
-      for (int x = d; x < W; ++x) col[x] += int(l[x]) * int(rr[x]);
+      for (int x = begin; x < end; ++x) col[x] += int(l[x]) * int(rr[x]);
     } else {
-      for (int x = d; x < W; ++x) col[x] -= int(l[x]) * int(rr[x]);
+      for (int x = begin; x < end; ++x) col[x] -= int(l[x]) * int(rr[x]);
     }
   }
 
