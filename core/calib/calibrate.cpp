@@ -92,10 +92,8 @@ std::vector<double> polynomialFromKb(const std::vector<double>& kb, int n, doubl
   return p;
 }
 
-double maxObservedTheta(ModelType type, const std::vector<double>& intr,
-                        const std::vector<PoseVec>& poses,
-                        const std::vector<const BoardObservation*>& obs) {
-  (void)type, (void)intr;
+// The largest incidence angle of a board corner over the views.
+double maxObservedTheta(const std::vector<PoseVec>& poses, const std::vector<const BoardObservation*>& obs) {
   double best = 0.0;
   for (size_t v = 0; v < obs.size(); ++v) {
     double R[9];
@@ -262,7 +260,7 @@ class Calibrator {
       // the kannala_brandt optimum.
       std::vector<double> kb = startFromEquidistant(ModelType::kKannalaBrandt, equi, 0);
       solveMono(ModelType::kKannalaBrandt, &kb, &fit->poses, obs, settings(stage + " (kb start)"));
-      const double max_theta = maxObservedTheta(opt_.model, kb, fit->poses, obs);
+      const double max_theta = maxObservedTheta(fit->poses, obs);
       fit->intr = polynomialFromKb(kb, opt_.polynomial_terms, max_theta);
     } else if (fit->intr.size() == 4 && opt_.model != ModelType::kEquidistant) {
       fit->intr = startFromEquidistant(opt_.model, equi, opt_.polynomial_terms);

@@ -4,3 +4,4 @@ fslab_add_test(calibrate_opencv_test SOURCES calibrate_opencv_test.cpp DEPS fsla
 fslab_add_test(calibrate_ros_test SOURCES calibrate_ros_test.cpp DEPS fslab_calib)
 fslab_add_test(detect_test SOURCES detect_test.cpp DEPS fslab_calib)
 fslab_add_test(interop_test SOURCES interop_test.cpp DEPS fslab_calib)
+fslab_add_test(calibrate_cli_test SOURCES calibrate_cli_test.cpp DEPS fslab_calib)

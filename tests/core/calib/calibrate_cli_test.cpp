@@ -1,0 +1,89 @@
+// `fslab-cli calibrate` end to end: OpenCV's fisheye point files in, a rig (world = left
+// camera) and a report with the rms as OpenCV returns it and per-view errors out; images
+// with --board; bad input exits 2 and writes nothing.
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/io/rig.h"
+#include "core/util/atomic_file.h"
+
+namespace fslab {
+namespace {
+namespace fs = std::filesystem;
+
+#ifdef FSLAB_CLI
+const fs::path kData = fs::path(FSLAB_TEST_DATA_DIR) / "calib";
+const std::string kJy = (kData / "opencv_fisheye_calib3_stereo_from_JY").string();
+
+fs::path tmpDir() {
+  const fs::path d = fs::path(FSLAB_BINARY_DIR) / "tmp" / "calibrate_cli_test";
+  fs::create_directories(d);
+  return d;
+}
+
+int run(const std::string& args) {
+  const int rc = std::system((std::string(FSLAB_CLI) + " " + args + " 2>/dev/null").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(CalibrateCli, StereoFromPointFiles) {
+  const fs::path rig_path = tmpDir() / "jy_rig.json", report_path = tmpDir() / "jy_report.json";
+  ASSERT_EQ(run("calibrate --model kannala_brandt --points-left " + kJy + "/left.xml --points-right " + kJy +
+                "/right.xml --object-points " + kJy + "/object.xml --image-size 1280x800 --out " +
+                rig_path.string() + " --report " + report_path.string()),
+            0);
+  const Rig rig = readRig(rig_path);
+  ASSERT_EQ(rig.cameras.size(), 2u);
+  // cv::fisheye::stereoCalibrate's K1, K2 (expected_values.yaml) and the left camera as world.
+  EXPECT_NEAR(rig.left().model.fx, 561.195925927249, 1e-3);
+  EXPECT_NEAR(rig.right().model.cx, 678.971652040359, 1e-3);
+  EXPECT_NEAR(rig.left().pose->position.norm(), 0.0, 1e-15);
+  EXPECT_NEAR(rig.right().pose->position.x(), 0.0994, 1e-3);
+  const nlohmann::json rep = nlohmann::json::parse(readFile(report_path));
+  EXPECT_EQ(rep["subcommand"], "calibrate");
+  EXPECT_EQ(rep["inputs"].size(), 3u);
+  EXPECT_NEAR(rep["results"]["rms_px"].get<double>(), 0.3271361330321668, 1e-6);  // OpenCV 4.6's return
+  EXPECT_NEAR(rep["results"]["cameras"][0]["rms_px"].get<double>(), 0.263782587133546, 1e-7);
+  EXPECT_EQ(rep["results"]["views"].size(), 68u);
+  EXPECT_EQ(rep["results"]["views"][0]["residuals_px"].size(), 48u);
+  EXPECT_TRUE(rep["results"]["dropped_views"].empty());
+  EXPECT_TRUE(rep["poses"].contains("right"));
+}
+
+TEST(CalibrateCli, MonoFromImages) {
+  const std::string ros = (kData / "ros_image_pipeline_pr439_fisheye_stereo").string();
+  const fs::path rig_path = tmpDir() / "ros_rig.json", report_path = tmpDir() / "ros_report.json";
+  ASSERT_EQ(run("calibrate --model eucm --images-left '" + ros + "/left-00*.png' --board checkerboard:8x6:0.039 "
+                "--out " + rig_path.string() + " --report " + report_path.string()),
+            0);
+  const Rig rig = readRig(rig_path);
+  ASSERT_EQ(rig.cameras.size(), 1u);
+  EXPECT_EQ(rig.cameras[0].model.type, ModelType::kEucm);
+  EXPECT_NEAR(rig.cameras[0].model.fx, 290.7, 3.0);  // eucm fx is close to the ROS (kannala_brandt) one
+  const nlohmann::json rep = nlohmann::json::parse(readFile(report_path));
+  EXPECT_GE(rep["results"]["detection"]["left"]["found"].get<int>(), 12);
+  EXPECT_GT(rep["results"]["rms_px"].get<double>(), 0.1);
+}
+
+TEST(CalibrateCli, BadInputExits2AndWritesNothing) {
+  const fs::path out = tmpDir() / "never.json";
+  fs::remove(out);
+  const std::string pts = "--points-left " + kJy + "/left.xml --object-points " + kJy + "/object.xml ";
+  EXPECT_EQ(run("calibrate --model kannala_brandt " + pts + "--image-size 1280 --out " + out.string()), 2);
+  EXPECT_EQ(run("calibrate --model fancy " + pts + "--image-size 1280x800 --out " + out.string()), 2);
+  EXPECT_EQ(run("calibrate --model ocam " + pts + "--image-size 1280x800 --out " + out.string()), 2);
+  EXPECT_EQ(run("calibrate --model kannala_brandt --points-left " + kJy + "/left.xml --object-points " + kJy +
+                "/missing.xml --image-size 1280x800 --out " + out.string()),
+            2);
+  EXPECT_EQ(run("calibrate --model kannala_brandt --images-left '/nonexistent/*.png' --board checkerboard:8x6:0.03 "
+                "--out " + out.string()),
+            2);
+  EXPECT_FALSE(fs::exists(out));
+}
+#endif
+
+}  // namespace
+}  // namespace fslab
