@@ -9,6 +9,10 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 fslab_add_library(ui
   SOURCES
     app_setup.cpp
+    floor_controller.cpp
+    floor_export.cpp
+    floor_params_panel.cpp
+    floor_results_view.cpp
     image_view.cpp
     job_controller.cpp
     main_window.cpp
@@ -17,7 +21,8 @@ fslab_add_library(ui
     workspace.cpp
     screenshot.cpp
     stereo_view.cpp
-  DEPS fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
+    target_area_view.cpp
+  DEPS fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
   PRIVATE_DEPS Qt5::OpenGL ${VTK_LIBRARIES})
 set_target_properties(fslab_ui PROPERTIES AUTOMOC ON)
 # VTK's object factories (OpenGL2 render window, FreeType text) register through autoinit.

@@ -101,6 +101,18 @@ const std::vector<ImageMarker>& ImageView::markers(const QString& layer) const {
   return it == layers_.end() ? kNoMarkers : it->second;
 }
 
+void ImageView::setOutlines(const QString& layer, std::vector<ImageOutline> outlines) {
+  if (outlines.empty()) outline_layers_.erase(layer);
+  else outline_layers_[layer] = std::move(outlines);
+  update();
+}
+
+const std::vector<ImageOutline>& ImageView::outlines(const QString& layer) const {
+  static const std::vector<ImageOutline> kNone;
+  auto it = outline_layers_.find(layer);
+  return it == outline_layers_.end() ? kNone : it->second;
+}
+
 void ImageView::setMarkersVisible(bool visible) {
   markers_visible_ = visible;
   update();
@@ -180,6 +192,17 @@ void ImageView::paintEvent(QPaintEvent*) {
     p.setPen(QPen(QColor(0, 200, 255, 200), 1.5, Qt::DashLine));
     p.setBrush(Qt::NoBrush);
     p.drawPolygon(mapped);
+  }
+  for (const auto& [layer, outlines] : outline_layers_) {
+    for (const ImageOutline& o : outlines) {
+      QPolygonF mapped;
+      mapped.reserve(o.points.size());
+      for (const QPointF& q : o.points) mapped << widgetFromImage(q);
+      p.setPen(QPen(o.color, 2.0));
+      p.setBrush(Qt::NoBrush);
+      if (o.closed) p.drawPolygon(mapped);
+      else p.drawPolyline(mapped);
+    }
   }
   if (markers_visible_) {
     QFont font = p.font();

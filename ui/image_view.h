@@ -36,6 +36,13 @@ struct ImageMarker {
   Shape shape = Shape::kCircle;
 };
 
+// A polyline drawn over the image (image coordinates), e.g. the target area's outline.
+struct ImageOutline {
+  QPolygonF points;
+  QColor color = Qt::magenta;
+  bool closed = false;
+};
+
 // Converts a CV_8UC1 (grey) or CV_8UC3 (BGR) image to a QImage that owns its pixels.
 // Throws InputError for other types.
 QImage qimageFromMat(const cv::Mat& image);
@@ -65,6 +72,9 @@ class ImageView : public QWidget {
   void clearMarkers(const QString& layer);
   const std::vector<ImageMarker>& markers(const QString& layer) const;
   void setMarkersVisible(bool visible);
+  // Outlines, in named layers like the markers (drawn under them).
+  void setOutlines(const QString& layer, std::vector<ImageOutline> outlines);
+  const std::vector<ImageOutline>& outlines(const QString& layer) const;
 
   // View transform.
   double scale() const { return scale_; }  // widget px per image px
@@ -113,6 +123,7 @@ class ImageView : public QWidget {
   QPixmap pixmap_;
   QPolygonF circle_;
   std::map<QString, std::vector<ImageMarker>> layers_;
+  std::map<QString, std::vector<ImageOutline>> outline_layers_;
   bool circle_visible_ = true;
   bool markers_visible_ = true;
 

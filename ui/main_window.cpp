@@ -5,6 +5,7 @@
 #include <QCloseEvent>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -15,12 +16,17 @@
 #include <QToolButton>
 
 #include "core/util/error.h"
+#include "ui/floor_controller.h"
+#include "ui/floor_export.h"
+#include "ui/floor_params_panel.h"
+#include "ui/floor_results_view.h"
 #include "ui/image_view.h"
 #include "ui/job_controller.h"
 #include "ui/overlays.h"
 #include "ui/scene_view_3d.h"
 #include "ui/screenshot.h"
 #include "ui/stereo_view.h"
+#include "ui/target_area_view.h"
 
 namespace fslab::ui {
 namespace {
@@ -30,6 +36,7 @@ constexpr int kProgressDelayMs = 300;
 
 const QColor kObservedColor(255, 220, 40);
 const QColor kPredictedColor(80, 255, 120);
+const QColor kTargetAreaColor(255, 60, 220);
 
 }  // namespace
 
@@ -38,12 +45,14 @@ MainWindow::MainWindow(QWidget* parent)
       stereo_(new StereoView),
       scene_(new SceneView3D),
       scene_dock_(new QDockWidget(tr("3D scene"))),
-      jobs_(new JobController(this)) {
+      jobs_(new JobController(this)),
+      floor_(new FloorController(this)) {
   setWindowTitle("fslab");
   setCentralWidget(stereo_);
   scene_dock_->setObjectName("sceneDock");
   scene_dock_->setWidget(scene_);
   addDockWidget(Qt::RightDockWidgetArea, scene_dock_);
+  createFloorDocks();
   createMenus();
   createStatusBar();
   resize(1600, 900);
@@ -63,6 +72,17 @@ void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
   open_demo_action_ = file->addAction(tr("Open &demo scene"), this, &MainWindow::openDemoScene);
   open_demo_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+D")));
+  file->addSeparator();
+  file->addAction(tr("Export &heights CSV…"), this, [this]() {
+    exportDialog(tr("Export heights CSV"), "heights.csv", tr("CSV files (*.csv)"), &exportHeightsCsv);
+  });
+  file->addAction(tr("Export &grid CSV…"), this, [this]() {
+    exportDialog(tr("Export grid CSV"), "grid.csv", tr("CSV files (*.csv)"), &exportGridCsv);
+  });
+  file->addAction(tr("Export &disparity PNG…"), this, [this]() {
+    exportDialog(tr("Export disparity PNG"), "disparity.png", tr("PNG images (*.png)"), &exportDisparityPng);
+  });
+  file->addSeparator();
   file->addAction(tr("Save &screenshot…"), this, &MainWindow::saveScreenshotDialog);
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
@@ -82,9 +102,14 @@ void MainWindow::createMenus() {
   view->addSeparator();
   view->addAction(tr("&Reset 3D view"), scene_, &SceneView3D::resetCamera);
   view->addAction(scene_dock_->toggleViewAction());
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+    if (dock != scene_dock_) view->addAction(dock->toggleViewAction());
+  }
 }
 
 void MainWindow::createStatusBar() {
+  floor_label_ = new QLabel;
+  statusBar()->addWidget(floor_label_, 1);
   pixel_label_ = new QLabel;
   pixel_label_->setMinimumWidth(300);
   progress_bar_ = new QProgressBar;
@@ -150,6 +175,21 @@ void MainWindow::setWorkspace(Workspace workspace) {
   scene_->setLandmarks(workspace_.landmarks);
   scene_->setTargetArea(workspace_.target_area);
   scene_->resetCamera();
+  top_view_->setRig(workspace_.rig);
+  top_view_->setTargetArea(workspace_.target_area);
+  results_->clear();
+  floor_label_->clear();
+  try {
+    floor_->setInput(workspace_.left, workspace_.right, workspace_.rig);
+    if (workspace_.target_area) {
+      FloorParams params = params_panel_->params();
+      params.target_area = *workspace_.target_area;
+      params_panel_->setParams(params);
+      floor_->request(params_panel_->params());
+    }
+  } catch (const std::exception& e) {
+    floor_label_->setText(tr("Floor heights: %1").arg(QString::fromStdString(e.what())));
+  }
   emit workspaceChanged();
 }
 
@@ -184,6 +224,82 @@ void MainWindow::showPixel(const QString& camera, const QPointF& pixel) {
   QString text = tr("%1  (u, v) = (%2, %3)").arg(camera).arg(pixel.x(), 0, 'f', 1).arg(pixel.y(), 0, 'f', 1);
   if (image.valid(p)) text += tr("  grey %1").arg(qGray(image.pixel(p)));
   pixel_label_->setText(text);
+}
+
+void MainWindow::createFloorDocks() {
+  params_panel_ = new FloorParamsPanel;
+  top_view_ = new TargetAreaView;
+  results_ = new FloorResultsView;
+  auto addDock = [this](QWidget* w, const QString& title, const QString& name, Qt::DockWidgetArea area) {
+    auto* dock = new QDockWidget(title);
+    dock->setObjectName(name);
+    dock->setWidget(w);
+    addDockWidget(area, dock);
+    return dock;
+  };
+  QDockWidget* params = addDock(params_panel_, tr("Floor parameters"), "floorParamsDock", Qt::LeftDockWidgetArea);
+  QDockWidget* top = addDock(top_view_, tr("Target area (top view)"), "targetAreaDock", Qt::LeftDockWidgetArea);
+  QDockWidget* results = addDock(results_, tr("Rectified images and disparity"), "floorResultsDock", Qt::BottomDockWidgetArea);
+  resizeDocks({params, top}, {300, 300}, Qt::Horizontal);
+  resizeDocks({results}, {280}, Qt::Vertical);
+
+  connect(params_panel_, &FloorParamsPanel::paramsChanged, floor_, &FloorController::request);
+  connect(params_panel_, &FloorParamsPanel::paramsChanged, this, [this](const FloorParams& p) {
+    top_view_->setTargetArea(p.target_area);
+  });
+  connect(params_panel_, &FloorParamsPanel::invalidParams, this,
+          [this](const QString& message) {
+            statusBar()->clearMessage();
+            floor_label_->setText(tr("Invalid parameters: %1").arg(message));
+          });
+  // A drag step goes through the panel, so fields, check() and the request stay one path.
+  connect(top_view_, &TargetAreaView::targetAreaChanged, params_panel_, &FloorParamsPanel::setTargetArea);
+  connect(floor_, &FloorController::resultReady, this, &MainWindow::showFloorComputation);
+  connect(floor_, &FloorController::failed, this, [this](const QString& message) {
+    statusBar()->clearMessage();
+    floor_label_->setText(tr("Floor heights failed: %1").arg(message));
+  });
+}
+
+void MainWindow::showFloorComputation() {
+  const auto& c = floor_->latest();
+  if (!c) return;
+  results_->showComputation(c);
+  statusBar()->clearMessage();  // a temporary message would hide the floor line
+  floor_label_->setText(FloorController::statusLine(*c));
+  const TargetArea& area = c->params.target_area;
+  scene_->setTargetArea(area);
+  for (const char* name : {"left", "right"}) {
+    std::vector<ImageOutline> outlines;
+    if (const RigCamera* cam = workspace_.rig.find(name)) {
+      for (QPolygonF& piece : targetAreaOutline(*cam, area)) outlines.push_back({std::move(piece), kTargetAreaColor, false});
+    }
+    stereo_->view(name)->setOutlines("target_area", std::move(outlines));
+  }
+}
+
+QString MainWindow::floorStatus() const { return floor_label_->text(); }
+
+bool MainWindow::busy() const { return jobs_->busy() || floor_->busy() || floor_->hasPending(); }
+
+void MainWindow::exportDialog(const QString& title, const QString& name, const QString& filter,
+                              void (*write)(const FloorComputation&, const std::filesystem::path&)) {
+  const auto c = floor_->latest();
+  if (!c) {
+    QMessageBox::information(this, title, tr("No floor heights yet: open a scene first."));
+    return;
+  }
+  QSettings settings;
+  const QString dir = settings.value("export/folder").toString();
+  const QString path = QFileDialog::getSaveFileName(this, title, dir.isEmpty() ? name : dir + "/" + name, filter);
+  if (path.isEmpty()) return;
+  settings.setValue("export/folder", QFileInfo(path).absolutePath());
+  try {
+    write(*c, path.toStdString());
+    statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
+  } catch (const std::exception& e) {
+    QMessageBox::warning(this, title, QString::fromStdString(e.what()));
+  }
 }
 
 QImage MainWindow::grabScreenshot() { return grabWithGl(this); }

@@ -4,6 +4,8 @@
 // workspace and starts jobs through the JobController.
 #pragma once
 
+#include <filesystem>
+
 #include <QMainWindow>
 #include <QString>
 
@@ -18,9 +20,14 @@ class QToolButton;
 
 namespace fslab::ui {
 
+class FloorController;
+struct FloorComputation;
+class FloorParamsPanel;
+class FloorResultsView;
 class JobController;
 class SceneView3D;
 class StereoView;
+class TargetAreaView;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -32,6 +39,14 @@ class MainWindow : public QMainWindow {
   StereoView* stereoView() const { return stereo_; }
   SceneView3D* sceneView() const { return scene_; }
   JobController* jobs() const { return jobs_; }
+  FloorController* floor() const { return floor_; }
+  FloorParamsPanel* floorParamsPanel() const { return params_panel_; }
+  TargetAreaView* targetAreaView() const { return top_view_; }
+  FloorResultsView* floorResultsView() const { return results_; }
+  // The floor status line (psize, rectified size, valid share, stage timings).
+  QString floorStatus() const;
+  // A job or a floor computation is running or pending.
+  bool busy() const;
   const Workspace& workspace() const { return workspace_; }
 
   // Shows `workspace`: images, image circles and landmark markers in the stereo view,
@@ -64,12 +79,22 @@ class MainWindow : public QMainWindow {
   void createStatusBar();
   void showOverlays();
   void saveScreenshotDialog();
+  void createFloorDocks();
+  void showFloorComputation();
+  // Runs `write(path)` for the latest floor result after a save dialog.
+  void exportDialog(const QString& title, const QString& name, const QString& filter,
+                    void (*write)(const FloorComputation&, const std::filesystem::path&));
   void showPixel(const QString& camera, const QPointF& pixel);
 
   StereoView* stereo_;
   SceneView3D* scene_;
   QDockWidget* scene_dock_;
   JobController* jobs_;
+  FloorController* floor_;
+  FloorParamsPanel* params_panel_ = nullptr;
+  TargetAreaView* top_view_ = nullptr;
+  FloorResultsView* results_ = nullptr;
+  QLabel* floor_label_ = nullptr;
   Workspace workspace_;
   bool save_settings_ = true;
 

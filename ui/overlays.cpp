@@ -1,5 +1,6 @@
 #include "ui/overlays.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -41,6 +42,45 @@ std::vector<ImageMarker> predictionMarkers(const RigCamera& camera, const Landma
     }
   }
   return markers;
+}
+
+std::vector<Eigen::Vector3d> targetAreaCorners(const TargetArea& area) {
+  const double th = area.direction_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector3d along(std::sin(th), 0.0, std::cos(th));
+  const Eigen::Vector3d across(std::cos(th), 0.0, -std::sin(th));  // along x (+Y)
+  const Eigen::Vector3d c(area.center.x(), 0.0, area.center.z());
+  const double hw = area.width / 2, hl = area.length / 2;
+  return {c - hw * across - hl * along, c + hw * across - hl * along,
+          c + hw * across + hl * along, c - hw * across + hl * along};
+}
+
+std::vector<QPolygonF> targetAreaOutline(const RigCamera& camera, const TargetArea& area,
+                                         double step) {
+  std::vector<QPolygonF> pieces;
+  if (!camera.pose) return pieces;
+  const std::vector<Eigen::Vector3d> corners = targetAreaCorners(area);
+  QPolygonF piece;
+  auto flush = [&]() {
+    if (piece.size() > 1) pieces.push_back(piece);
+    piece.clear();
+  };
+  for (int e = 0; e < 4; ++e) {
+    const Eigen::Vector3d& a = corners[e];
+    const Eigen::Vector3d& b = corners[(e + 1) % 4];
+    const int n = std::max(2, int(std::ceil((b - a).norm() / step)));
+    for (int i = (e == 0 ? 0 : 1); i <= n; ++i) {
+      const Eigen::Vector3d w = a + (b - a) * (double(i) / n);
+      Eigen::Vector2d pixel;
+      if (camera.model.project(camera.pose->camFromWorld(w), &pixel)) {
+        piece << QPointF(pixel.x(), pixel.y());
+      } else {
+        flush();
+      }
+    }
+  }
+  flush();
+  // One unbroken loop: first and last points coincide (corner 0); the caller draws it open.
+  return pieces;
 }
 
 }  // namespace fslab::ui

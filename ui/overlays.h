@@ -11,6 +11,7 @@
 #include <QPolygonF>
 
 #include "core/camera/camera_model.h"
+#include "core/io/floor_params.h"
 #include "core/io/landmarks.h"
 #include "core/io/rig.h"
 #include "ui/image_view.h"
@@ -31,5 +32,15 @@ std::vector<ImageMarker> observationMarkers(
 // has no pose), labelled with the landmark's id.
 std::vector<ImageMarker> predictionMarkers(const RigCamera& camera, const Landmarks& landmarks,
                                            const QColor& color);
+
+// The target area's outline in `camera`'s image: each edge sampled every `step` metres
+// (fisheye lines curve), through the camera's pose and model. Where points do not
+// project (behind the camera, outside max theta) the outline is split into pieces.
+std::vector<QPolygonF> targetAreaOutline(const RigCamera& camera, const TargetArea& area,
+                                         double step = 0.01);
+
+// The four corners of the area on Y = 0, in order around it:
+// centre -+ width/2 across, -+ length/2 along (sin θf, 0, cos θf).
+std::vector<Eigen::Vector3d> targetAreaCorners(const TargetArea& area);
 
 }  // namespace fslab::ui

@@ -1,12 +1,16 @@
 // fslab: the Qt application.
 //
 //   fslab [--demo] [--screenshot FILE.png] [--size WxH] [--timeout S]
+//         [--export-heights FILE.csv] [--export-grid FILE.csv] [--export-disparity FILE.png]
 //
 // --demo opens the built-in synthetic scene "floor" (core/synth). --screenshot saves the
 // whole window, 3D view included, once it is shown and the scene (with --demo) has loaded
 // and drawn, then exits: 0 when the PNG was written, 1 on failure or after --timeout
 // seconds, 2 for bad arguments. Screenshots use a fixed window size (--size, default
 // 1600x900) and neither read nor write the saved window layout, so they are repeatable.
+// The --export-* options (with --demo) compute the floor heights once with the default
+// parameters over the scene's target area, write the files exactly as `fslab-cli floor`
+// does (--out, --grid-out, --disparity) and exit: 0 when written, 1 on failure.
 #include <cstdio>
 
 #include <QApplication>
@@ -16,6 +20,8 @@
 #include <QWindow>
 
 #include "ui/app_setup.h"
+#include "ui/floor_controller.h"
+#include "ui/floor_export.h"
 #include "ui/job_controller.h"
 #include "ui/main_window.h"
 
@@ -26,11 +32,11 @@ void fail(const QString& message, int code) {
   QCoreApplication::exit(code);
 }
 
-// Saves the screenshot as soon as the window is exposed and no job is running (so the
-// status bar shows the finished state); the 3D view renders when its framebuffer is
-// grabbed, so the picture is complete.
+// Saves the screenshot as soon as the window is exposed and no job or floor computation
+// is running or pending (so the status bar and the floor views show the finished state);
+// the 3D view renders when its framebuffer is grabbed, so the picture is complete.
 void saveWhenExposed(fslab::ui::MainWindow* window, const QString& path) {
-  if (!window->windowHandle() || !window->windowHandle()->isExposed() || window->jobs()->busy()) {
+  if (!window->windowHandle() || !window->windowHandle()->isExposed() || window->busy()) {
     QTimer::singleShot(50, window, [window, path]() { saveWhenExposed(window, path); });
     return;
   }
@@ -42,6 +48,30 @@ void saveWhenExposed(fslab::ui::MainWindow* window, const QString& path) {
   } catch (const std::exception& e) {
     fail(QString::fromStdString(e.what()), 1);
   }
+}
+
+struct Exports {
+  QString heights, grid, disparity;
+  bool any() const { return !heights.isEmpty() || !grid.isEmpty() || !disparity.isEmpty(); }
+};
+
+// Writes the requested files from the first floor result, then exits.
+void exportWhenComputed(fslab::ui::MainWindow* window, const Exports& ex) {
+  fslab::ui::FloorController* floor = window->floor();
+  QObject::connect(floor, &fslab::ui::FloorController::resultReady, window,
+                   [ex](std::shared_ptr<const fslab::ui::FloorComputation> c) {
+                     try {
+                       if (!ex.heights.isEmpty()) fslab::ui::exportHeightsCsv(*c, ex.heights.toStdString());
+                       if (!ex.grid.isEmpty()) fslab::ui::exportGridCsv(*c, ex.grid.toStdString());
+                       if (!ex.disparity.isEmpty()) fslab::ui::exportDisparityPng(*c, ex.disparity.toStdString());
+                       std::fprintf(stderr, "fslab: %s\n", qPrintable(fslab::ui::FloorController::statusLine(*c)));
+                       QCoreApplication::exit(0);
+                     } catch (const std::exception& e) {
+                       fail(QString::fromStdString(e.what()), 1);
+                     }
+                   });
+  QObject::connect(floor, &fslab::ui::FloorController::failed, window,
+                   [](const QString& message) { fail(message, 1); });
 }
 
 }  // namespace
@@ -64,11 +94,29 @@ int main(int argc, char** argv) {
                                 "1600x900");
   const QCommandLineOption timeout("timeout", "Give up --screenshot after S seconds (default 60).",
                                    "S", "60");
-  parser.addOptions({demo, screenshot, size, timeout});
+  const QCommandLineOption export_heights("export-heights", "With --demo: write the heights CSV and exit.",
+                                          "FILE.csv");
+  const QCommandLineOption export_grid("export-grid", "With --demo: write the grid CSV and exit.", "FILE.csv");
+  const QCommandLineOption export_disparity("export-disparity", "With --demo: write the disparity PNG and exit.",
+                                            "FILE.png");
+  parser.addOptions({demo, screenshot, size, timeout, export_heights, export_grid, export_disparity});
   parser.process(app);
 
   fslab::ui::MainWindow window;
   const bool shoot = parser.isSet(screenshot);
+  const Exports exports{parser.value(export_heights), parser.value(export_grid), parser.value(export_disparity)};
+  if (exports.any()) {
+    if (!parser.isSet(demo) || shoot) {
+      std::fprintf(stderr, "fslab: --export-* need --demo and exclude --screenshot\n");
+      return 2;
+    }
+    window.setSaveSettingsOnClose(false);
+    QObject::connect(window.jobs(), &fslab::ui::JobController::failed, &window,
+                     [](const QString&, const QString& message) { fail(message, 1); });
+    exportWhenComputed(&window, exports);
+    window.openDemoScene();
+    return app.exec();
+  }
   if (shoot) {
     const auto m = QRegularExpression("^(\\d+)x(\\d+)$").match(parser.value(size));
     bool ok = false;

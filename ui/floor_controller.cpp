@@ -1,0 +1,92 @@
+#include "ui/floor_controller.h"
+
+#include "ui/job_controller.h"
+
+namespace fslab::ui {
+
+struct FloorController::Input {
+  cv::Mat left, right;
+  RigCamera left_cam, right_cam;
+};
+
+FloorController::FloorController(QObject* parent)
+    : QObject(parent), jobs_(new JobController(this)), pipeline_(std::make_shared<FloorPipeline>()) {
+  qRegisterMetaType<std::shared_ptr<const fslab::ui::FloorComputation>>();
+  qRegisterMetaType<fslab::FloorParams>();
+  connect(jobs_, &JobController::failed, this, [this](const QString&, const QString& message) {
+    emit failed(message);
+  });
+  // finished() follows success, failure and cancellation alike: the next request runs then.
+  connect(jobs_, &JobController::finished, this, [this]() { startNext(); });
+}
+
+FloorController::~FloorController() = default;
+
+bool FloorController::busy() const { return jobs_->busy(); }
+
+void FloorController::setInput(const cv::Mat& left, const cv::Mat& right, const Rig& rig) {
+  auto input = std::make_shared<Input>();
+  input->left = left;
+  input->right = right;
+  // Throws InputError for a rig that is not a stereo rig.
+  input->left_cam = rig.left();
+  input->right_cam = rig.right();
+  input_ = std::move(input);
+  if (pending_) ++dropped_;
+  pending_.reset();
+  latest_.reset();
+  // A running job keeps the old pipeline; the new input gets fresh maps.
+  pipeline_ = std::make_shared<FloorPipeline>();
+}
+
+void FloorController::request(const FloorParams& params) {
+  if (!input_) return;
+  if (pending_) ++dropped_;
+  pending_ = params;
+  if (!jobs_->busy()) startNext();
+}
+
+void FloorController::startNext() {
+  if (!pending_ || !input_) {
+    if (!jobs_->busy()) emit idle();
+    return;
+  }
+  const FloorParams params = *pending_;
+  pending_.reset();
+  auto input = input_;
+  auto pipeline = pipeline_;
+  emit computing(params);
+  jobs_->start<FloorComputation>(
+      tr("Floor heights"),
+      [input, pipeline, params](const JobContext&) {
+        // configure() reuses the maps unless the geometry changed (floor_pipeline.h).
+        pipeline->configure(input->left_cam, input->right_cam, params);
+        FloorRunOptions run;
+        run.dense = true;
+        run.grid = true;
+        return FloorComputation{params, pipeline->process(input->left, input->right, run)};
+      },
+      [this, input](FloorComputation& c) {
+        ++completed_;
+        if (input != input_) return;  // computed for an input since replaced
+        latest_ = std::make_shared<const FloorComputation>(std::move(c));
+        emit resultReady(latest_);
+      });
+}
+
+QString FloorController::statusLine(const FloorComputation& c) {
+  const FloorResult& r = c.result;
+  const FloorTimings& t = r.timings;
+  return tr("psize %1 mm · rectified %2x%3 px · valid %4 % · maps %5 / rectify %6 / match %7 / "
+            "heights %8 ms")
+      .arg(r.rect->psize() * 1000.0, 0, 'f', 2)
+      .arg(r.rect->width())
+      .arg(r.rect->height())
+      .arg(r.valid_fraction * 100.0, 0, 'f', 1)
+      .arg(t.maps_ms, 0, 'f', 0)
+      .arg(t.rectify_ms, 0, 'f', 0)
+      .arg(t.match_ms, 0, 'f', 0)
+      .arg(t.heights_ms, 0, 'f', 0);
+}
+
+}  // namespace fslab::ui

@@ -1,0 +1,82 @@
+// Live floor heights for the GUI: every parameter change runs FloorPipeline on a worker
+// thread (its own JobController, so it never blocks the window or the scene loader),
+// dense, with the world grid, for the views. Requests are coalesced latest-wins: while a
+// computation runs only the newest request is remembered, and it runs when the current
+// one is done; the ones in between are dropped, never queued.
+//
+// The pipeline keeps its sampling maps between runs and rebuilds them only when the
+// target area, height_resolution or patch_size change (floor_pipeline.h).
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include <QMetaType>
+#include <QObject>
+#include <QString>
+
+#include "core/floor/floor_pipeline.h"
+#include "core/io/floor_params.h"
+#include "core/io/rig.h"
+
+namespace fslab::ui {
+
+class JobController;
+
+// One finished computation: the parameters it ran with and what it produced.
+struct FloorComputation {
+  FloorParams params;
+  FloorResult result;
+};
+
+class FloorController : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit FloorController(QObject* parent = nullptr);
+  ~FloorController() override;
+
+  // The stereo pair and rig to measure; drops any pending request and the cached maps.
+  // Nothing is computed until request().
+  void setInput(const cv::Mat& left, const cv::Mat& right, const Rig& rig);
+  bool hasInput() const { return input_ != nullptr; }
+
+  bool busy() const;
+  bool hasPending() const { return pending_.has_value(); }
+  // Runs completed so far, and requests dropped because a newer one replaced them.
+  int completedRuns() const { return completed_; }
+  int droppedRequests() const { return dropped_; }
+
+  // The latest successful computation, if any.
+  const std::shared_ptr<const FloorComputation>& latest() const { return latest_; }
+
+  // "psize 4.21 mm · rectified 381x476 px · valid 92.3 % · maps 120 / rectify 3 / match 80 / heights 2 ms"
+  static QString statusLine(const FloorComputation& c);
+
+ public slots:
+  void request(const fslab::FloorParams& params);
+
+ signals:
+  void computing(const fslab::FloorParams& params);
+  void resultReady(std::shared_ptr<const fslab::ui::FloorComputation> computation);
+  void failed(const QString& message);
+  // No computation running and none pending.
+  void idle();
+
+ private:
+  struct Input;
+  void startNext();
+
+  JobController* jobs_;
+  std::shared_ptr<const Input> input_;
+  std::shared_ptr<FloorPipeline> pipeline_;
+  std::optional<FloorParams> pending_;
+  std::shared_ptr<const FloorComputation> latest_;
+  int completed_ = 0;
+  int dropped_ = 0;
+};
+
+}  // namespace fslab::ui
+
+Q_DECLARE_METATYPE(fslab::FloorParams)
+Q_DECLARE_METATYPE(std::shared_ptr<const fslab::ui::FloorComputation>)
