@@ -15,3 +15,9 @@ fslab_add_test(main_window_test SOURCES main_window_test.cpp qt_gtest_main.cpp
 # The screenshot test runs the real application binary.
 add_dependencies(main_window_test fslab)
 target_compile_definitions(main_window_test PRIVATE FSLAB_GUI="$<TARGET_FILE:fslab>")
+
+# The floor workflow: compares the GUI's exports with the CLI and runs the real app.
+fslab_add_test(floor_gui_test SOURCES floor_gui_test.cpp qt_gtest_main.cpp
+  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)
+add_dependencies(floor_gui_test fslab fslab-cli)
+target_compile_definitions(floor_gui_test PRIVATE FSLAB_GUI="$<TARGET_FILE:fslab>")

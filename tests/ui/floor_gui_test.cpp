@@ -1,0 +1,214 @@
+// The GUI's floor workflow driven through the real widgets: the demo scene's floor
+// heights come back from the worker while the event loop keeps running, exports are
+// byte-identical to `fslab-cli floor` on the same inputs, panel edits and top-view drags
+// change the measured target area (stale requests dropped), and invalid parameters show
+// a message instead of computing.
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QMouseEvent>
+#include <QProcess>
+#include <QSignalSpy>
+#include <QSpinBox>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
+#include <gtest/gtest.h>
+
+#include "core/io/floor_params.h"
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+#include "ui/floor_controller.h"
+#include "ui/floor_export.h"
+#include "ui/floor_params_panel.h"
+#include "ui/image_view.h"
+#include "ui/job_controller.h"
+#include "ui/main_window.h"
+#include "ui/overlays.h"
+#include "ui/stereo_view.h"
+#include "ui/target_area_view.h"
+
+namespace fslab::ui {
+namespace {
+
+constexpr int kTimeoutMs = 300000;
+
+QByteArray readAll(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return {};
+  return f.readAll();
+}
+
+// Same sample pixels and the same measured first point: the same target area.
+bool sameSamples(const FloorComputation& a, const FloorComputation& b) {
+  return a.result.samples.size() == b.result.samples.size() && !a.result.samples.empty() &&
+         a.result.samples.front().point == b.result.samples.front().point;
+}
+
+// Waits until the controller is idle; returns its latest computation.
+std::shared_ptr<const FloorComputation> settle(MainWindow* w) {
+  EXPECT_TRUE(QTest::qWaitFor([w]() { return !w->floor()->busy() && !w->floor()->hasPending(); }, kTimeoutMs));
+  return w->floor()->latest();
+}
+
+void sendMouse(QWidget* w, QEvent::Type type, const QPointF& pos, Qt::MouseButtons buttons) {
+  QMouseEvent e(type, pos, w->mapToGlobal(pos.toPoint()), type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton,
+                buttons, Qt::NoModifier);
+  QApplication::sendEvent(w, &e);
+}
+
+class FloorGuiTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    window = new MainWindow;
+    window->setSaveSettingsOnClose(false);
+    window->resize(1600, 900);
+    window->show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(window));
+    QSignalSpy loaded(window, &MainWindow::workspaceChanged);
+    window->openDemoScene();
+    ASSERT_TRUE(loaded.wait(kTimeoutMs));
+    first = settle(window);
+  }
+  static void TearDownTestSuite() {
+    delete window;
+    window = nullptr;
+    first.reset();
+  }
+  static MainWindow* window;
+  static std::shared_ptr<const FloorComputation> first;
+};
+
+MainWindow* FloorGuiTest::window = nullptr;
+std::shared_ptr<const FloorComputation> FloorGuiTest::first;
+
+TEST_F(FloorGuiTest, FirstResultShowsInTheViewsAndStatusLine) {
+  ASSERT_TRUE(first);
+  EXPECT_FALSE(first->result.samples.empty());
+  EXPECT_GT(first->result.valid_fraction, 0.5);
+  EXPECT_TRUE(window->floorStatus().startsWith("psize ")) << window->floorStatus().toStdString();
+  // The target area outline in the left fisheye image starts at corner 0's projection.
+  const RigCamera& left = window->workspace().rig.left();
+  const auto& outlines = window->stereoView()->left()->outlines("target_area");
+  ASSERT_FALSE(outlines.empty());
+  Eigen::Vector2d corner;
+  ASSERT_TRUE(left.model.project(left.pose->camFromWorld(targetAreaCorners(first->params.target_area)[0]), &corner));
+  EXPECT_NEAR(outlines[0].points.front().x(), corner.x(), 1e-9);
+  EXPECT_NEAR(outlines[0].points.front().y(), corner.y(), 1e-9);
+  EXPECT_GT(outlines[0].points.size(), 100);  // edges sampled finely: fisheye lines curve
+}
+
+TEST_F(FloorGuiTest, ExportsEqualTheCliOutputByteForByte) {
+  ASSERT_TRUE(first);
+  QTemporaryDir dir;
+  const std::string d = dir.path().toStdString();
+  const Workspace& w = window->workspace();
+  synth::writeRenderedScene(d, synth::builtinScene("floor"),
+                            synth::RenderedScene{w.left, w.right, w.rig, w.landmarks, w.observations});
+  writeFloorParams(d + "/floor.json", first->params);
+  exportHeightsCsv(*first, d + "/gui_heights.csv");
+  exportGridCsv(*first, d + "/gui_grid.csv");
+  exportDisparityPng(*first, d + "/gui_disparity.png");
+
+  QProcess cli;
+  cli.start(FSLAB_CLI, {"floor", "--rig", dir.filePath("rig.json"), "--left", dir.filePath("left.png"), "--right",
+                        dir.filePath("right.png"), "--params", dir.filePath("floor.json"), "--out",
+                        dir.filePath("cli_heights.csv"), "--grid-out", dir.filePath("cli_grid.csv"), "--disparity",
+                        dir.filePath("cli_disparity.png")});
+  ASSERT_TRUE(cli.waitForFinished(kTimeoutMs));
+  ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+  for (const char* name : {"heights.csv", "grid.csv", "disparity.png"}) {
+    const QByteArray gui = readAll(dir.filePath(QString("gui_") + name));
+    ASSERT_FALSE(gui.isEmpty()) << name;
+    EXPECT_TRUE(gui == readAll(dir.filePath(QString("cli_") + name))) << name;
+  }
+
+  // The application's headless hook writes the same file (the demo's default parameters
+  // are the first computation's).
+  QProcess app;
+  app.start(FSLAB_GUI, {"--demo", "--export-heights", dir.filePath("app_heights.csv")});
+  ASSERT_TRUE(app.waitForFinished(kTimeoutMs));
+  ASSERT_EQ(app.exitCode(), 0) << app.readAllStandardError().toStdString();
+  EXPECT_TRUE(readAll(dir.filePath("app_heights.csv")) == readAll(dir.filePath("cli_heights.csv")));
+}
+
+TEST_F(FloorGuiTest, PanelEditChangesTheResultWhileTheEventLoopRuns) {
+  FloorParamsPanel* panel = window->floorParamsPanel();
+  QDoubleSpinBox* cx = panel->doubleField("center_x");
+  ASSERT_TRUE(cx);
+  const auto before = settle(window);
+  const int dropped = window->floor()->droppedRequests();
+  int ticks = 0;
+  QTimer timer;
+  QObject::connect(&timer, &QTimer::timeout, [&ticks]() { ++ticks; });
+  timer.start(1);
+  // Three edits in a row: the middle one is stale by the time the first is done.
+  cx->setValue(-0.30);
+  cx->setValue(-0.25);
+  cx->setValue(-0.20);
+  EXPECT_TRUE(window->floor()->busy());
+  const auto after = settle(window);
+  timer.stop();
+  EXPECT_GT(ticks, 0);  // the GUI thread kept turning while the worker computed
+  EXPECT_GE(window->floor()->droppedRequests(), dropped + 1);
+  ASSERT_TRUE(after);
+  EXPECT_DOUBLE_EQ(after->params.target_area.center.x(), -0.20);
+  EXPECT_FALSE(sameSamples(*after, *before));
+  // The 3D/top views follow the measured area.
+  ASSERT_TRUE(window->targetAreaView()->targetArea());
+  EXPECT_DOUBLE_EQ(window->targetAreaView()->targetArea()->center.x(), -0.20);
+}
+
+TEST_F(FloorGuiTest, DraggingTheTopViewMovesAndResizesTheArea) {
+  TargetAreaView* top = window->targetAreaView();
+  const auto before = settle(window);
+  const TargetArea a0 = before->params.target_area;
+  // Move: press at the centre, drag 20 px right and 10 px down (+X, +Z).
+  const QPointF c = top->widgetFromFloor(a0.center.x(), a0.center.z());
+  sendMouse(top, QEvent::MouseButtonPress, c, Qt::LeftButton);
+  for (int i = 1; i <= 4; ++i) sendMouse(top, QEvent::MouseMove, c + QPointF(5 * i, 2.5 * i), Qt::LeftButton);
+  sendMouse(top, QEvent::MouseButtonRelease, c + QPointF(20, 10), Qt::NoButton);
+  const Eigen::Vector2d moved = top->floorFromWidget(c + QPointF(20, 10)) - top->floorFromWidget(c);
+  auto after = settle(window);
+  ASSERT_TRUE(after);
+  EXPECT_NEAR(after->params.target_area.center.x(), a0.center.x() + moved.x(), 1e-3);  // panel: 3 decimals
+  EXPECT_NEAR(after->params.target_area.center.z(), a0.center.z() + moved.y(), 1e-3);
+  EXPECT_GT(moved.x(), 0.05);
+  EXPECT_FALSE(sameSamples(*after, *before));
+
+  // Resize: drag corner 2 outward; corner 0 stays.
+  const TargetArea a1 = after->params.target_area;
+  const Eigen::Vector3d fixed = targetAreaCorners(a1)[0];
+  const QPointF h = top->cornerHandles()[2];
+  sendMouse(top, QEvent::MouseButtonPress, h, Qt::LeftButton);
+  sendMouse(top, QEvent::MouseMove, h + QPointF(10, 10), Qt::LeftButton);
+  sendMouse(top, QEvent::MouseButtonRelease, h + QPointF(10, 10), Qt::NoButton);
+  after = settle(window);
+  const TargetArea a2 = after->params.target_area;
+  EXPECT_GT(a2.width, a1.width + 0.05);
+  EXPECT_GT(a2.length, a1.length + 0.05);
+  EXPECT_NEAR(targetAreaCorners(a2)[0].x(), fixed.x(), 2e-3);
+  EXPECT_NEAR(targetAreaCorners(a2)[0].z(), fixed.z(), 2e-3);
+  EXPECT_GT(after->result.samples.size(), before->result.samples.size());
+}
+
+TEST_F(FloorGuiTest, InvalidParametersShowAMessageAndComputeNothing) {
+  FloorParamsPanel* panel = window->floorParamsPanel();
+  settle(window);
+  const int runs = window->floor()->completedRuns();
+  QSpinBox* patch = panel->intField("patch_size");
+  ASSERT_TRUE(patch);
+  patch->setValue(30);
+  EXPECT_TRUE(panel->errorText().contains("patch_size")) << panel->errorText().toStdString();
+  EXPECT_TRUE(window->floorStatus().contains("patch_size"));
+  EXPECT_FALSE(window->floor()->busy());
+  QTest::qWait(50);
+  EXPECT_EQ(window->floor()->completedRuns(), runs);
+  patch->setValue(31);
+  EXPECT_TRUE(panel->errorText().isEmpty());
+  settle(window);
+  EXPECT_EQ(window->floor()->completedRuns(), runs + 1);
+}
+
+}  // namespace
+}  // namespace fslab::ui
