@@ -28,6 +28,7 @@ struct ObjectsParams {
   bool subpixel = true;         // parabola through the costs around the best disparity
   double lr_tolerance = 1.0;    // px, left-right consistency
   int sample = 2;               // px step of the rectified pixels triangulated into points
+                                // (object regions: every matched pixel)
   double min_range = 1.0;       // m, points nearer to an optical centre are dropped: along
                                 // the baseline (the rectification's poles) any stray match
                                 // triangulates next to the rig
@@ -39,12 +40,12 @@ struct ObjectsParams {
   double max_range = 12.0;       // m, horizontal distance from the rig's centre measured
   // --- clustering (section 4.1)
   double support_radius = 0.06;   // m, a point needs min_support others this near ...
-  int min_support = 2;            // ... or it is a stray match (dropped before clustering)
+  int min_support = 4;            // ... or it is a stray match (dropped before clustering)
   double cluster_distance = 0.1;  // m, points closer than this join one cluster
-  int min_points = 80;            // clusters with fewer points are dropped (small lumps)
+  int min_points = 300;           // clusters with fewer points are dropped (small lumps)
   // --- models (section 4.2, Fig. 7)
   double footprint_cell = 0.02;     // m, ground-grid cell of the footprint
-  int footprint_min_points = 1;     // points a footprint cell needs to count as occupied
+  int footprint_min_points = 2;     // points a footprint cell needs to count as occupied
   double footprint_close = 0.2;     // m, gaps narrower than twice this are closed
   double height_percentile = 98.0;  // the top: this percentile of the points' heights ...
   double top_band = 0.1;            // m, ... and the median of the points this far below it

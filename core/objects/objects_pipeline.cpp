@@ -94,6 +94,7 @@ StereoMeasurement ObjectsPipeline::measure(const FrameImages& frame) {
   }
   const Maps& m = maps(mixed);
   StereoMeasurement out;
+  out.mixed = mixed;
   out.timings.maps_ms = last_maps_ms_;
   auto t = Clock::now();
   out.rect_left = applyCorrection(left, m.left);
@@ -142,18 +143,36 @@ ObjectsResult ObjectsPipeline::extract(StereoMeasurement measurement) const {
   const auto t0 = Clock::now();
   ObjectsResult r;
   r.measurement = std::move(measurement);
-  const PointCloud& cloud = r.measurement.cloud;
+  PointCloud& cloud = r.measurement.cloud;
+  // Object regions are triangulated at every matched pixel (the rest of the cloud stays on
+  // the sample grid): small, far objects keep enough points for their footprints.
+  const std::unique_ptr<Maps>& maps = r.measurement.mixed ? mixed_maps_ : stereo_maps_;
+  const double range2 = params_.max_range * params_.max_range;
+  auto isCandidate = [&](const Eigen::Vector3d& p, double h) {
+    const double dx = p.x() - center_xz_.x(), dz = p.z() - center_xz_.y();
+    return h > params_.min_height && h <= params_.max_height && dx * dx + dz * dz <= range2;
+  };
+  if (params_.sample > 1 && maps && !r.measurement.disparity.empty()) {
+    cv::Mat mask = cv::Mat::zeros(r.measurement.disparity.size(), CV_8UC1);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const Eigen::Vector3d& p = cloud.points[i];
+      if (isCandidate(p, p.y() - background_.heightAt(p.x(), p.z()))) {
+        mask.at<unsigned char>(static_cast<int>(cloud.rect_uv[i].y()), static_cast<int>(cloud.rect_uv[i].x())) = 255;
+      }
+    }
+    const int k = 2 * params_.sample - 1;
+    cv::dilate(mask, mask, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
+    triangulateMasked(rect_, maps->left, r.measurement.disparity, mask, params_.sample, params_.min_range, &cloud);
+  }
   r.height.resize(cloud.size());
   r.labels.assign(cloud.size(), 0);
   // Object points: above the background by more than min_height, inside the measured area.
   std::vector<int> index;
   std::vector<Eigen::Vector3d> candidates;
-  const double range2 = params_.max_range * params_.max_range;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d& p = cloud.points[i];
     r.height[i] = p.y() - background_.heightAt(p.x(), p.z());
-    const double dx = p.x() - center_xz_.x(), dz = p.z() - center_xz_.y();
-    if (r.height[i] > params_.min_height && r.height[i] <= params_.max_height && dx * dx + dz * dz <= range2) {
+    if (isCandidate(p, r.height[i])) {
       index.push_back(static_cast<int>(i));
       candidates.push_back(p);
     }

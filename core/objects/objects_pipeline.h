@@ -38,7 +38,8 @@ struct ObjectsTimings {
 struct StereoMeasurement {
   cv::Mat rect_left, rect_right;  // CV_8UC1 correction images
   cv::Mat disparity;              // CV_32FC1, NaN where no match
-  PointCloud cloud;
+  PointCloud cloud;               // the `sample` grid (object regions densified by extract)
+  bool mixed = false;             // measured from a mixed frame
   ObjectsTimings timings;
 };
 

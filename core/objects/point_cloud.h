@@ -33,4 +33,10 @@ std::optional<Eigen::Vector3d> closestPointMidpoint(const Eigen::Vector3d& origi
 PointCloud triangulate(const LonglatRectification& rect, const CorrectionMaps& left_maps,
                        const cv::Mat& disparity, int sample, double min_range = 0);
 
+// Appends the matched pixels where `mask` (CV_8UC1) is set and that are not on the
+// `sample` grid (those are in the cloud already).
+void triangulateMasked(const LonglatRectification& rect, const CorrectionMaps& left_maps,
+                       const cv::Mat& disparity, const cv::Mat& mask, int sample, double min_range,
+                       PointCloud* cloud);
+
 }  // namespace fslab

@@ -102,9 +102,24 @@ TEST(ObjectsPipeline, ShadowsAreNotObjects) {
   // Darker patches alone on the empty road: nothing at all.
   const ObjectsResult shadows = run("shadows-only", false);
   EXPECT_EQ(shadows.objects.size(), 0u);
-  int above = 0;
-  for (int label : shadows.labels) above += label != 0;
-  EXPECT_LT(above, 200) << "points above the background in a scene without objects";
+  // And the patches' points all lie on the background: at most 0.2% of them stand above it
+  // (stray matches, also found elsewhere on the road).
+  const std::vector<synth::Shadow> patches = synth::builtinScene("road").shadows;
+  int inside = 0, above = 0;
+  for (std::size_t i = 0; i < shadows.labels.size(); ++i) {
+    const Eigen::Vector3d& p = shadows.measurement.cloud.points[i];
+    for (const synth::Shadow& sh : patches) {
+      const double yaw = sh.yaw_deg * M_PI / 180, dx = p.x() - sh.x, dz = p.z() - sh.z;
+      const double along = dx * std::sin(yaw) + dz * std::cos(yaw), across = dx * std::cos(yaw) - dz * std::sin(yaw);
+      if (std::abs(along) <= sh.length / 2 && std::abs(across) <= sh.width / 2) {
+        ++inside;
+        above += shadows.labels[i] != 0;
+        break;
+      }
+    }
+  }
+  ASSERT_GT(inside, 1000);
+  EXPECT_LT(above, 0.002 * inside) << above << " of " << inside << " shadow-patch points above the background";
 }
 
 TEST(ObjectsPipeline, BadInputIsAnInputError) {
