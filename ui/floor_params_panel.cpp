@@ -58,7 +58,17 @@ FloorParamsPanel::FloorParamsPanel(QWidget* parent) : QWidget(parent), form_(new
 
   setParams(FloorParams{});
   connect(subpixel_, &QCheckBox::toggled, this, &FloorParamsPanel::edited);
-  connect(cost_, qOverload<int>(&QComboBox::currentIndexChanged), this, &FloorParamsPanel::edited);
+  connect(cost_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this]() {
+    // corr_thresh means a different thing for zncc (a correlation, not a squared
+    // difference): switching between the two kinds starts from that kind's default.
+    const bool zncc = MatchCost(cost_->currentData().toInt()) == MatchCost::kZncc;
+    if (!silent_ && zncc != (corr_->value() <= 1.0)) {
+      silent_ = true;
+      corr_->setValue(zncc ? kZnccDefaultCorrThresh : FloorParams{}.corr_thresh);
+      silent_ = false;
+    }
+    edited();
+  });
 }
 
 QDoubleSpinBox* FloorParamsPanel::addDouble(const QString& key, const QString& label, double min,

@@ -3,6 +3,7 @@
 // with the whole set when FloorParams::check() accepts it; otherwise the panel shows
 // check()'s message (it names the key) and emits invalidParams(message) instead.
 //
+// Switching the cost between zncc and ssd/zssd resets corr_thresh to that kind's default.
 // Lengths are shown in the units a lab user thinks in: the target area in metres,
 // height_resolution and grid_cell in millimetres; the FloorParams are always metres.
 #pragma once

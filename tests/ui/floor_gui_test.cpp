@@ -4,6 +4,7 @@
 // change the measured target area (stale requests dropped), and invalid parameters show
 // a message instead of computing.
 #include <QApplication>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QMouseEvent>
@@ -208,6 +209,22 @@ TEST_F(FloorGuiTest, InvalidParametersShowAMessageAndComputeNothing) {
   EXPECT_TRUE(panel->errorText().isEmpty());
   settle(window);
   EXPECT_EQ(window->floor()->completedRuns(), runs + 1);
+}
+
+TEST_F(FloorGuiTest, SwitchingToZnccStartsFromItsThreshold) {
+  FloorParamsPanel* panel = window->floorParamsPanel();
+  settle(window);
+  panel->costField()->setCurrentIndex(panel->costField()->findText("zncc"));
+  EXPECT_TRUE(panel->errorText().isEmpty()) << panel->errorText().toStdString();
+  auto c = settle(window);
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->params.cost, MatchCost::kZncc);
+  EXPECT_DOUBLE_EQ(c->params.corr_thresh, kZnccDefaultCorrThresh);
+  EXPECT_GT(c->result.valid_fraction, 0.3);
+  panel->costField()->setCurrentIndex(panel->costField()->findText("ssd"));
+  c = settle(window);
+  EXPECT_EQ(c->params.cost, MatchCost::kSsd);
+  EXPECT_DOUBLE_EQ(c->params.corr_thresh, 50.0);
 }
 
 }  // namespace
