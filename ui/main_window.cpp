@@ -238,9 +238,12 @@ void MainWindow::createFloorDocks() {
     return dock;
   };
   QDockWidget* params = addDock(params_panel_, tr("Floor parameters"), "floorParamsDock", Qt::LeftDockWidgetArea);
-  QDockWidget* top = addDock(top_view_, tr("Target area (top view)"), "targetAreaDock", Qt::LeftDockWidgetArea);
+  // Under the 3D view: both show the floor, and the top view needs height to drag in.
+  QDockWidget* top = addDock(top_view_, tr("Target area (top view)"), "targetAreaDock", Qt::RightDockWidgetArea);
+  splitDockWidget(scene_dock_, top, Qt::Vertical);
   QDockWidget* results = addDock(results_, tr("Rectified images and disparity"), "floorResultsDock", Qt::BottomDockWidgetArea);
-  resizeDocks({params, top}, {300, 300}, Qt::Horizontal);
+  resizeDocks({params}, {290}, Qt::Horizontal);
+  resizeDocks({scene_dock_, top}, {340, 260}, Qt::Vertical);
   resizeDocks({results}, {280}, Qt::Vertical);
 
   connect(params_panel_, &FloorParamsPanel::paramsChanged, floor_, &FloorController::request);

@@ -94,14 +94,14 @@ void TargetAreaView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(28, 30, 34));
   p.setRenderHint(QPainter::Antialiasing, true);
-  // 0.5 m grid; the world axes through the origin brighter.
+  // 0.5 m grid; the world axes through the origin in the 3D view's colours (X red, Z blue).
   const Eigen::Vector2d lo = floorFromWidget(QPointF(0, 0)), hi = floorFromWidget(QPointF(width(), height()));
   for (double x = std::floor(lo.x() * 2) / 2; x <= hi.x(); x += 0.5) {
-    p.setPen(QPen(std::abs(x) < 1e-9 ? QColor(200, 80, 80) : QColor(60, 62, 68), 1));
+    p.setPen(QPen(std::abs(x) < 1e-9 ? QColor(80, 120, 220) : QColor(60, 62, 68), 1));
     p.drawLine(widgetFromFloor(x, lo.y()), widgetFromFloor(x, hi.y()));
   }
   for (double z = std::floor(lo.y() * 2) / 2; z <= hi.y(); z += 0.5) {
-    p.setPen(QPen(std::abs(z) < 1e-9 ? QColor(80, 120, 220) : QColor(60, 62, 68), 1));
+    p.setPen(QPen(std::abs(z) < 1e-9 ? QColor(200, 80, 80) : QColor(60, 62, 68), 1));
     p.drawLine(widgetFromFloor(lo.x(), z), widgetFromFloor(hi.x(), z));
   }
   p.setPen(QColor(170, 170, 170));
