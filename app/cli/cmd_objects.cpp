@@ -56,8 +56,8 @@ nlohmann::json objectsJson(const std::vector<ObjectModel>& objects) {
 }
 
 int runObjects(const ObjectsArgs& a) {
-  const int sources = !a.left.empty() + !a.right.empty() > 0 ? 1 : 0;
-  if (sources + !a.mixed.empty() + !a.recording.empty() != 1) {
+  const bool pair = !a.left.empty() || !a.right.empty();
+  if (int(pair) + int(!a.mixed.empty()) + int(!a.recording.empty()) != 1) {
     throw InputError("give exactly one of --left/--right, --mixed or --recording");
   }
   if (a.left.empty() != a.right.empty()) throw InputError("--left and --right go together");
