@@ -25,6 +25,7 @@ namespace {
 struct FloorArgs {
   std::string rig, left, right, recording, params, landmarks, observations;
   std::string rig_out, out, grid_out, report;
+  bool joint = false;
   std::string rectified_left, rectified_right, disparity;
 };
 
@@ -88,7 +89,9 @@ int runFloor(const FloorArgs& a) {
       observations = readObservations(a.observations);
       report.addInput("observations", a.observations);
     }
-    tracker.emplace(rig, std::move(landmarks));
+    DetectOptions detect;
+    detect.pose.joint = a.joint;
+    tracker.emplace(rig, std::move(landmarks), detect);
   }
 
   FloorPipeline pipeline;
@@ -101,8 +104,9 @@ int runFloor(const FloorArgs& a) {
   double pose_ms = 0, total_ms = 0;
   size_t valid = 0, samples = 0;
   for (const FramePaths& f : frames) {
-    const cv::Mat left_image = readImage(f.left);
-    const cv::Mat right_image = readImage(f.right);
+    // Checked against the rig here so that a message names the file.
+    const cv::Mat left_image = toGrey8(readImage(f.left), rig.left(), f.left.string());
+    const cv::Mat right_image = toGrey8(readImage(f.right), rig.right(), f.right.string());
     nlohmann::json frame_report;
     if (f.index) frame_report["frame"] = *f.index;
     if (tracker) {
@@ -188,6 +192,7 @@ const bool registered = registerCommand(
       sub.add_option("--params", a->params, "floor parameters (fslab.floor.v1)");
       sub.add_option("--landmarks", a->landmarks, "landmarks: refine the rig's poses first");
       sub.add_option("--observations", a->observations, "landmark observations (else detected)");
+      sub.add_flag("--joint", a->joint, "keep the rig's left-right relation fixed while refining");
       sub.add_option("--rig-out", a->rig_out, "write the rig with the poses used");
       sub.add_option("--out", a->out, "heights CSV")->required();
       sub.add_option("--grid-out", a->grid_out, "world-grid height map CSV");

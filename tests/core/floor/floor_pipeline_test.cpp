@@ -233,15 +233,24 @@ TEST(FloorPipeline, OtherLensModels) {
 TEST(FloorPipeline, PosesRefinedFromLandmarks) {
   const synth::Scene scene = floorScene();
   const synth::RenderedScene& r = rendered("floor", scene);
+  // The whole rig moved rigidly: 10 cm, and 5 degrees about its left camera.
   Rig start = r.rig;
+  const Eigen::Quaterniond delta(Eigen::AngleAxisd(5.0 * M_PI / 180.0, Eigen::Vector3d(1, 1, 0).normalized()));
+  const Eigen::Vector3d pivot = r.rig.left().pose->position;
   for (RigCamera& cam : start.cameras) {
-    cam.pose->position += Eigen::Vector3d(0.06, -0.05, 0.06);
-    cam.pose->orientation = cam.pose->orientation *
-                            Eigen::Quaterniond(Eigen::AngleAxisd(5.0 * M_PI / 180.0, Eigen::Vector3d(1, 1, 0).normalized()));
+    cam.pose->position = delta * (cam.pose->position - pivot) + pivot + Eigen::Vector3d(0.06, -0.05, 0.06);
+    cam.pose->orientation = delta * cam.pose->orientation;
   }
-  const DetectResult det = detectAndRefine(start, r.landmarks, {{"left", r.left}, {"right", r.right}});
+  // Joint mode: the calibrated left-right relation is kept (seed 000: "fisheye stereo is
+  // precisely calibrated in advance"). Heights hang on the relative pose — one pixel of
+  // disparity is 20 mm of height but only 2.6 mm on the floor — and two independent
+  // refinements leave ~0.02 degrees between the cameras, worth ~7 mm on object tops.
+  DetectOptions options;
+  options.pose.joint = true;
+  const DetectResult det = detectAndRefine(start, r.landmarks, {{"left", r.left}, {"right", r.right}}, options);
   const Stats s = evaluate(scene, runPipeline(r, paperParams(), &det.pose.rig));
   ASSERT_GT(s.top.size(), 30u);
+  std::printf("joint landmark pose: top median %.2f mm\n", 1000 * Stats::quantile(s.top, 0.5));
   EXPECT_LE(Stats::quantile(s.top, 0.5), 0.003);
 }
 
