@@ -13,6 +13,7 @@ namespace fslab::ui {
 namespace {
 
 constexpr double kHandlePx = 7.0;
+constexpr double kRotateOffsetPx = 18.0;  // rotation handle beyond the area's edge
 constexpr double kMinSide = 0.05;  // m: the smallest width or length a drag makes
 
 Eigen::Vector2d xz(const Eigen::Vector3d& p) { return {p.x(), p.z()}; }
@@ -82,6 +83,14 @@ std::vector<QPointF> TargetAreaView::cornerHandles() const {
   return out;
 }
 
+QPointF TargetAreaView::rotationHandle() const {
+  if (!area_) return {};
+  Eigen::Vector2d across, along;
+  axes(*area_, &across, &along);
+  const Eigen::Vector2d h = xz(area_->center) + along * (area_->length / 2 + kRotateOffsetPx / scale_);
+  return widgetFromFloor(h.x(), h.y());
+}
+
 bool TargetAreaView::insideArea(const Eigen::Vector2d& p) const {
   if (!area_) return false;
   Eigen::Vector2d across, along;
@@ -120,8 +129,9 @@ void TargetAreaView::paintEvent(QPaintEvent*) {
   // The length axis, from the centre toward +length/2.
   Eigen::Vector2d across, along;
   axes(*area_, &across, &along);
-  const Eigen::Vector2d c = xz(area_->center), tip = c + along * area_->length / 2;
-  p.drawLine(widgetFromFloor(c.x(), c.y()), widgetFromFloor(tip.x(), tip.y()));
+  const Eigen::Vector2d c = xz(area_->center);
+  p.drawLine(widgetFromFloor(c.x(), c.y()), rotationHandle());
+  p.drawEllipse(rotationHandle(), kHandlePx / 2 + 1, kHandlePx / 2 + 1);
   p.setBrush(QColor(255, 60, 220));
   for (const QPointF& h : poly) p.drawRect(QRectF(h - QPointF(kHandlePx / 2, kHandlePx / 2), QSizeF(kHandlePx, kHandlePx)));
 }
@@ -142,6 +152,11 @@ void TargetAreaView::mousePressEvent(QMouseEvent* e) {
       return;
     }
   }
+  const QPointF r = e->localPos() - rotationHandle();
+  if (std::hypot(r.x(), r.y()) <= kHandlePx) {
+    drag_ = Drag::kRotate;
+    return;
+  }
   const Eigen::Vector2d p = floorFromWidget(e->localPos());
   if (insideArea(p)) {
     drag_ = Drag::kMove;
@@ -157,6 +172,11 @@ void TargetAreaView::mouseMoveEvent(QMouseEvent* e) {
   if (drag_ == Drag::kMove) {
     const Eigen::Vector2d c = area_start_xz_ + (p - drag_start_xz_);
     a.center = Eigen::Vector3d(c.x(), 0.0, c.y());
+  } else if (drag_ == Drag::kRotate) {
+    // along = (sin θf, cos θf) in (X, Z): θf points the length axis at the cursor.
+    const Eigen::Vector2d d = p - xz(a.center);
+    if (d.norm() < 1e-6) return;
+    a.direction_deg = std::atan2(d.x(), d.y()) * 180.0 / std::numbers::pi;
   } else {
     Eigen::Vector2d across, along;
     axes(a, &across, &along);

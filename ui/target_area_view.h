@@ -3,7 +3,8 @@
 // target area rectangle, its length axis, the cameras' positions and a 0.5 m grid.
 //
 // Mouse: drag inside the rectangle to move it; drag one of its four corner handles to
-// resize it with the opposite corner fixed (the direction stays). Every drag step emits
+// resize it with the opposite corner fixed (the direction stays); drag the round handle
+// beyond the end of the length axis to rotate it about its centre. Every drag step emits
 // targetAreaChanged(). The scale is fixed while dragging; fitView() frames the content.
 #pragma once
 
@@ -35,6 +36,8 @@ class TargetAreaView : public QWidget {
   Eigen::Vector2d floorFromWidget(const QPointF& p) const;  // (X, Z)
   // The area's corners in widget pixels (targetAreaCorners() order).
   std::vector<QPointF> cornerHandles() const;
+  // The rotation handle, beyond the +length/2 end of the length axis.
+  QPointF rotationHandle() const;
 
   QSize sizeHint() const override { return {320, 320}; }
   QSize minimumSizeHint() const override { return {160, 160}; }
@@ -53,7 +56,7 @@ class TargetAreaView : public QWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
 
  private:
-  enum class Drag { kNone, kMove, kCorner };
+  enum class Drag { kNone, kMove, kCorner, kRotate };
   bool insideArea(const Eigen::Vector2d& xz) const;
 
   std::optional<TargetArea> area_;

@@ -193,6 +193,30 @@ TEST_F(FloorGuiTest, DraggingTheTopViewMovesAndResizesTheArea) {
   EXPECT_GT(after->result.samples.size(), before->result.samples.size());
 }
 
+TEST_F(FloorGuiTest, DraggingTheRotationHandleTurnsTheArea) {
+  TargetAreaView* top = window->targetAreaView();
+  const auto before = settle(window);
+  const TargetArea a0 = before->params.target_area;
+  const QPointF c = top->widgetFromFloor(a0.center.x(), a0.center.z());
+  const QPointF h = top->rotationHandle();
+  // Swing the handle a quarter turn about the centre: to the +X side of the centre.
+  const double r = QLineF(c, h).length();
+  const QPointF target = top->widgetFromFloor(a0.center.x() + 1.0, a0.center.z());
+  const QPointF end = c + (target - c) * (r / QLineF(c, target).length());
+  sendMouse(top, QEvent::MouseButtonPress, h, Qt::LeftButton);
+  sendMouse(top, QEvent::MouseMove, (h + end) / 2, Qt::LeftButton);
+  sendMouse(top, QEvent::MouseMove, end, Qt::LeftButton);
+  sendMouse(top, QEvent::MouseButtonRelease, end, Qt::NoButton);
+  const auto after = settle(window);
+  ASSERT_TRUE(after);
+  // The length axis (sin θf, 0, cos θf) now points along +X: θf = 90°.
+  EXPECT_NEAR(after->params.target_area.direction_deg, a0.direction_deg + 90.0, 0.1);
+  EXPECT_NEAR(after->params.target_area.center.x(), a0.center.x(), 1e-9);
+  EXPECT_FALSE(sameSamples(*after, *before));
+  window->floorParamsPanel()->doubleField("direction_deg")->setValue(a0.direction_deg);
+  settle(window);
+}
+
 TEST_F(FloorGuiTest, InvalidParametersShowAMessageAndComputeNothing) {
   FloorParamsPanel* panel = window->floorParamsPanel();
   settle(window);
