@@ -73,9 +73,10 @@ void MainWindow::createMenus() {
   open_demo_action_ = file->addAction(tr("Open &demo scene"), this, &MainWindow::openDemoScene);
   open_demo_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+D")));
   file->addSeparator();
-  file->addAction(tr("Export &heights CSV…"), this, [this]() {
+  QAction* export_heights = file->addAction(tr("Export &heights CSV…"), this, [this]() {
     exportDialog(tr("Export heights CSV"), "heights.csv", tr("CSV files (*.csv)"), &exportHeightsCsv);
   });
+  export_heights->setShortcut(QKeySequence(QStringLiteral("Ctrl+E")));
   file->addAction(tr("Export &grid CSV…"), this, [this]() {
     exportDialog(tr("Export grid CSV"), "grid.csv", tr("CSV files (*.csv)"), &exportGridCsv);
   });

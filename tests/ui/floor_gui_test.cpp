@@ -244,7 +244,8 @@ TEST_F(FloorGuiTest, SwitchingToZnccStartsFromItsThreshold) {
   ASSERT_TRUE(c);
   EXPECT_EQ(c->params.cost, MatchCost::kZncc);
   EXPECT_DOUBLE_EQ(c->params.corr_thresh, kZnccDefaultCorrThresh);
-  EXPECT_GT(c->result.valid_fraction, 0.3);
+  EXPECT_GT(c->result.valid_fraction, 0.3) << c->params.target_area.center.transpose() << " "
+                                            << c->params.target_area.width << " " << c->params.target_area.length;
   panel->costField()->setCurrentIndex(panel->costField()->findText("ssd"));
   c = settle(window);
   EXPECT_EQ(c->params.cost, MatchCost::kSsd);
