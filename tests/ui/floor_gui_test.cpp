@@ -235,6 +235,24 @@ TEST_F(FloorGuiTest, InvalidParametersShowAMessageAndComputeNothing) {
   EXPECT_EQ(window->floor()->completedRuns(), runs + 1);
 }
 
+TEST_F(FloorGuiTest, APipelineErrorShowsItsMessageAndKeepsTheLastResult) {
+  FloorParamsPanel* panel = window->floorParamsPanel();
+  const auto before = settle(window);
+  QSignalSpy failed(window->floor(), &FloorController::failed);
+  // Valid for check(), but the demo's cameras are only 1.2 m above the floor: the
+  // rectification refuses a max_height above them.
+  panel->doubleField("max_height")->setValue(1.5);
+  settle(window);
+  ASSERT_EQ(failed.size(), 1);
+  EXPECT_TRUE(window->floorStatus().contains("above the base plane")) << window->floorStatus().toStdString();
+  EXPECT_EQ(window->floor()->latest(), before);
+  panel->doubleField("max_height")->setValue(0.2);
+  const auto again = settle(window);
+  ASSERT_TRUE(again);
+  EXPECT_NE(again, before);
+  EXPECT_TRUE(sameSamples(*again, *before));
+}
+
 TEST_F(FloorGuiTest, SwitchingToZnccStartsFromItsThreshold) {
   FloorParamsPanel* panel = window->floorParamsPanel();
   settle(window);
