@@ -84,6 +84,10 @@ class RowMatcher {
         rss_[u] = MatchContext::box(c_.right_sqsum, u, v, half);
       }
     }
+    if (!zero_mean) {
+      computeSsdCosts(n);
+      return;
+    }
     for (int di = 0; di < c_.ndisp; ++di) {
       const int d = di - range;
       const int* cs = colsum_.data() + static_cast<size_t>(di) * w;
@@ -122,6 +126,57 @@ class RowMatcher {
     }
   }
 
+  // SSD costs of a row: box sums from prefix sums, then patches that touch an unseen
+  // pixel are set to kNoCost — branch-free loops the compiler vectorises.
+  void computeSsdCosts(double n) {
+    const int w = c_.w, half = c_.half, range = c_.range;
+    const float inv_n = static_cast<float>(1.0 / n);
+    // bad_right_[x + range]: the right patch at x is unusable (x may be out of the image).
+    bad_right_.assign(w + 2 * range, 1);
+    for (int u = half; u < w - half; ++u) bad_right_[u + range] = !right_ok_[u];
+    for (int u = 0; u < w; ++u) bad_left_[u] = (u < half || u >= w - half || !left_ok_[u]) ? 1 : 0;
+    for (int di = 0; di < c_.ndisp; ++di) {
+      const int* cs = colsum_.data() + static_cast<size_t>(di) * w;
+      float* cost = cost_.data() + static_cast<size_t>(di) * w;
+      prefix_[0] = 0;
+      for (int u = 0; u < w; ++u) prefix_[u + 1] = prefix_[u] + cs[u];
+      const unsigned char* bad_r = bad_right_.data() + di;  // bad_right_[u + d + range]
+      for (int u = half; u < w - half; ++u) {
+        const float box = static_cast<float>(prefix_[u + half + 1] - prefix_[u - half]) * inv_n;
+        cost[u] = (bad_left_[u] | bad_r[u]) ? kNoCost : box;
+      }
+      for (int u = 0; u < half; ++u) cost[u] = kNoCost;
+      for (int u = std::max(half, w - half); u < w; ++u) cost[u] = kNoCost;
+    }
+  }
+
+  // Forward and backward argmins of a row over all disparities (first minimum wins, as
+  // a scan in increasing disparity finds it).
+  void argmins() {
+    const int w = c_.w, range = c_.range;
+    fwd_cost_.assign(w, kNoCost);
+    fwd_di_.assign(w, -1);
+    back_cost_.assign(w, kNoCost);
+    back_di_.assign(w, -1);
+    for (int di = 0; di < c_.ndisp; ++di) {
+      const float* cost = cost_.data() + static_cast<size_t>(di) * w;
+      for (int u = 0; u < w; ++u) {
+        const bool better = cost[u] < fwd_cost_[u];
+        fwd_cost_[u] = better ? cost[u] : fwd_cost_[u];
+        fwd_di_[u] = better ? di : fwd_di_[u];
+      }
+      // Right pixel r is compared with left pixel l = r - d.
+      const int d = di - range;
+      const int r0 = std::max(0, d), r1 = std::min(w, w + d);
+      const float* shifted = cost - d;  // shifted[r] = cost[r - d]
+      for (int r = r0; r < r1; ++r) {
+        const bool better = shifted[r] < back_cost_[r];
+        back_cost_[r] = better ? shifted[r] : back_cost_[r];
+        back_di_[r] = better ? di : back_di_[r];
+      }
+    }
+  }
+
   // Decides the matches of row v at the given columns (section IV.A).
   void decide(int v, int u_begin, int u_step, cv::Mat* disparity) {
     const int w = c_.w, range = c_.range, ndisp = c_.ndisp;
@@ -129,29 +184,18 @@ class RowMatcher {
     float* out = disparity->ptr<float>(v);
     const double accept = c_.opt.cost == MatchCost::kZncc ? 1.0 - c_.opt.corr_thresh : c_.opt.corr_thresh;
     auto cost_at = [&](int di, int u) { return cost_[static_cast<size_t>(di) * w + u]; };
+    argmins();
     for (int u = u_begin; u < w; u += u_step) {
       if (!tgt[u]) continue;
       // Forward: best right pixel for left pixel u.
-      int best = -1;
-      float best_cost = kNoCost;
-      for (int di = 0; di < ndisp; ++di) {
-        const float cst = cost_at(di, u);
-        if (cst < best_cost) { best_cost = cst; best = di; }
-      }
+      const int best = fwd_di_[u];
+      const float best_cost = fwd_cost_[u];
       if (best < 0) continue;
       const bool pass = c_.opt.cost == MatchCost::kZncc ? best_cost <= accept : best_cost < accept;
       if (!pass) continue;
-      // Backward: best left pixel for the candidate right pixel r = u + d.
+      // Backward: the best left pixel for the candidate right pixel r = u + d must be u.
       const int r = u + best - range;
-      int back = -1;
-      float back_cost = kNoCost;
-      for (int di = 0; di < ndisp; ++di) {
-        const int l = r - (di - range);
-        if (l < 0 || l >= w) continue;
-        const float cst = cost_at(di, l);
-        if (cst < back_cost) { back_cost = cst; back = di; }
-      }
-      if (back != best) continue;
+      if (back_di_[r] != best) continue;
       double disp = best - range;
       if (c_.opt.subpixel && best > 0 && best < ndisp - 1) {
         const double cm = cost_at(best - 1, u), c0 = best_cost, cp = cost_at(best + 1, u);
@@ -182,7 +226,10 @@ class RowMatcher {
   std::vector<int> colsum_;
   std::vector<float> cost_;
   std::vector<int> prefix_;
-  std::vector<unsigned char> left_ok_, right_ok_;
+  std::vector<unsigned char> left_ok_, right_ok_, bad_right_;
+  std::vector<unsigned char> bad_left_ = std::vector<unsigned char>(c_.w, 1);
+  std::vector<float> fwd_cost_, back_cost_;
+  std::vector<int> fwd_di_, back_di_;
   std::vector<double> ls_, lss_, rs_, rss_;
 };
 
