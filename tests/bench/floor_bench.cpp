@@ -138,6 +138,17 @@ void BM_ConventionalPipeline(benchmark::State& state) {
   cv::Mat R1, R2, P1, P2, Q;
   cv::fisheye::stereoRectify(K1, D, K2, D, size, Rcv, Tcv, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, out_size,
                              0.0, 1.0);
+  // stereoRectify's automatic focal length comes from the image border, which for a
+  // 214-degree lens lies beyond 90 degrees and has no pinhole image: keep its rotations
+  // and choose the pinhole views a user would: 1024^2, +-60 degrees.
+  {
+    const double f = 0.5 * out_size.width / std::tan(60.0 * M_PI / 180.0);
+    const double c = 0.5 * (out_size.width - 1);
+    const double baseline = trl.norm();
+    P1 = (cv::Mat_<double>(3, 4) << f, 0, c, 0, 0, f, c, 0, 0, 0, 1, 0);
+    P2 = (cv::Mat_<double>(3, 4) << f, 0, c, -f * baseline, 0, f, c, 0, 0, 0, 1, 0);
+    Q = (cv::Mat_<double>(4, 4) << 1, 0, 0, -c, 0, 1, 0, -c, 0, 0, 0, f, 0, 0, 1.0 / baseline, 0);
+  }
   cv::Mat m1x, m1y, m2x, m2y;
   cv::fisheye::initUndistortRectifyMap(K1, D, R1, P1, out_size, CV_32FC1, m1x, m1y);
   cv::fisheye::initUndistortRectifyMap(K2, D, R2, P2, out_size, CV_32FC1, m2x, m2y);
