@@ -142,14 +142,7 @@ ordered_json floorParamsToOrderedJson(const FloorParams& p) {
 
 json floorParamsToJson(const FloorParams& params) { return json(floorParamsToOrderedJson(params)); }
 
-FloorParams readFloorParams(const fs::path& path) {
-  const json j = parseJsonFile(path);
-  try {
-    return floorParamsFromJson(j);
-  } catch (const InputError& e) {
-    rethrowWithPrefix(e, path.string() + ": ");
-  }
-}
+FloorParams readFloorParams(const fs::path& path) { return readJsonFileAs(path, floorParamsFromJson); }
 
 void writeFloorParams(const fs::path& path, const FloorParams& params) {
   params.check();  // never write a file that cannot be read back

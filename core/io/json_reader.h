@@ -23,6 +23,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "core/util/error.h"
+
 namespace fslab {
 
 // Parses a whole file as JSON; InputError "<path>: not valid JSON: <what> at line L,
@@ -47,6 +49,18 @@ std::string joinIndex(const std::string& path, std::size_t index);
 // Rethrows an InputError from a nested check with `prefix` ("cameras[1].model.") in front.
 // Use: try { model.validate(); } catch (const InputError& e) { rethrowWithPrefix(e, ...); }
 [[noreturn]] void rethrowWithPrefix(const std::exception& e, const std::string& prefix);
+
+// Parses a JSON file and converts it with `from_json`; InputErrors get the file's path
+// as prefix ("rig.json: cameras[1].model.fx: must be > 0"). Every file reader uses it.
+template <typename F>
+auto readJsonFileAs(const std::filesystem::path& path, F&& from_json) {
+  const nlohmann::json j = parseJsonFile(path);
+  try {
+    return from_json(j);
+  } catch (const InputError& e) {
+    rethrowWithPrefix(e, path.string() + ": ");
+  }
+}
 
 // A view of one JSON value with its key path. Cheap to copy (holds a pointer).
 class JsonReader {

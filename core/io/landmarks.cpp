@@ -144,15 +144,6 @@ ordered_json observationsToOrderedJson(const Observations& obs) {
   return j;
 }
 
-template <typename T>
-T readWith(const fs::path& path, T (*from_json)(const json&)) {
-  const json j = parseJsonFile(path);
-  try {
-    return from_json(j);
-  } catch (const InputError& e) {
-    rethrowWithPrefix(e, path.string() + ": ");
-  }
-}
 
 }  // namespace
 
@@ -225,13 +216,13 @@ json observationsToJson(const Observations& observations) {
   return json(observationsToOrderedJson(observations));
 }
 
-Landmarks readLandmarks(const fs::path& path) { return readWith(path, &landmarksFromJson); }
+Landmarks readLandmarks(const fs::path& path) { return readJsonFileAs(path, &landmarksFromJson); }
 
 void writeLandmarks(const fs::path& path, const Landmarks& landmarks) {
   writeFileAtomic(path, dumpJsonPretty(landmarksToOrderedJson(landmarks)));
 }
 
-Observations readObservations(const fs::path& path) { return readWith(path, &observationsFromJson); }
+Observations readObservations(const fs::path& path) { return readJsonFileAs(path, &observationsFromJson); }
 
 void writeObservations(const fs::path& path, const Observations& observations) {
   writeFileAtomic(path, dumpJsonPretty(observationsToOrderedJson(observations)));

@@ -267,12 +267,7 @@ Rig rigFromJson(const json& j, const fs::path& base_dir, bool load_masks) {
 json rigToJson(const Rig& rig) { return json(rigToOrderedJson(rig)); }
 
 Rig readRig(const fs::path& path) {
-  const json j = parseJsonFile(path);
-  try {
-    return rigFromJson(j, path.parent_path(), true);
-  } catch (const InputError& e) {
-    rethrowWithPrefix(e, path.string() + ": ");
-  }
+  return readJsonFileAs(path, [&](const json& j) { return rigFromJson(j, path.parent_path(), true); });
 }
 
 void writeRig(const fs::path& path, const Rig& rig) {

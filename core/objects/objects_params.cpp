@@ -168,14 +168,7 @@ ordered_json toOrdered(const ObjectsParams& p) {
 
 json objectsParamsToJson(const ObjectsParams& params) { return json(toOrdered(params)); }
 
-ObjectsParams readObjectsParams(const fs::path& path) {
-  const json j = parseJsonFile(path);
-  try {
-    return objectsParamsFromJson(j);
-  } catch (const InputError& e) {
-    rethrowWithPrefix(e, path.string() + ": ");
-  }
-}
+ObjectsParams readObjectsParams(const fs::path& path) { return readJsonFileAs(path, objectsParamsFromJson); }
 
 void writeObjectsParams(const fs::path& path, const ObjectsParams& params) {
   params.check();
