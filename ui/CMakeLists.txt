@@ -15,14 +15,16 @@ fslab_add_library(ui
     floor_results_view.cpp
     image_view.cpp
     job_controller.cpp
+    landmark_panel.cpp
     main_window.cpp
     overlays.cpp
+    pose_controller.cpp
     scene_view_3d.cpp
     workspace.cpp
     screenshot.cpp
     stereo_view.cpp
     target_area_view.cpp
-  DEPS fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
+  DEPS fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
   PRIVATE_DEPS Qt5::OpenGL ${VTK_LIBRARIES})
 set_target_properties(fslab_ui PROPERTIES AUTOMOC ON)
 # VTK's object factories (OpenGL2 render window, FreeType text) register through autoinit.

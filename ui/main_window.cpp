@@ -22,6 +22,7 @@
 #include "ui/floor_results_view.h"
 #include "ui/image_view.h"
 #include "ui/job_controller.h"
+#include "ui/landmark_panel.h"
 #include "ui/overlays.h"
 #include "ui/scene_view_3d.h"
 #include "ui/screenshot.h"
@@ -53,6 +54,7 @@ MainWindow::MainWindow(QWidget* parent)
   scene_dock_->setWidget(scene_);
   addDockWidget(Qt::RightDockWidgetArea, scene_dock_);
   createFloorDocks();
+  createLandmarkDock();
   createMenus();
   createStatusBar();
   resize(1600, 900);
@@ -88,6 +90,12 @@ void MainWindow::createMenus() {
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
+
+  QMenu* pose = menuBar()->addMenu(tr("&Pose"));
+  pose->addAction(landmark_panel_->undoAction());
+  pose->addAction(landmark_panel_->redoAction());
+  pose->addSeparator();
+  pose->addAction(landmark_panel_->solveAction());
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   QAction* fit = view->addAction(tr("&Fit images to window"), stereo_, &StereoView::fitToWindow);
@@ -180,6 +188,7 @@ void MainWindow::setWorkspace(Workspace workspace) {
   top_view_->setTargetArea(workspace_.target_area);
   results_->clear();
   floor_label_->clear();
+  landmark_panel_->setWorkspace(workspace_);
   try {
     floor_->setInput(workspace_.left, workspace_.right, workspace_.rig);
     if (workspace_.target_area) {
@@ -192,6 +201,36 @@ void MainWindow::setWorkspace(Workspace workspace) {
     floor_label_->setText(tr("Floor heights: %1").arg(QString::fromStdString(e.what())));
   }
   emit workspaceChanged();
+}
+
+void MainWindow::createLandmarkDock() {
+  landmark_panel_ = new LandmarkPanel(stereo_);
+  auto* dock = new QDockWidget(tr("Landmarks"));
+  dock->setObjectName("landmarksDock");
+  dock->setWidget(landmark_panel_);
+  addDockWidget(Qt::LeftDockWidgetArea, dock);
+  connect(landmark_panel_, &LandmarkPanel::observationsChanged, this, [this]() {
+    workspace_.observations.cameras = landmark_panel_->observations();
+    showOverlays();
+  });
+  connect(landmark_panel_, &LandmarkPanel::rigSolved, this,
+          [this]() { applyRig(landmark_panel_->rig()); });
+  connect(landmark_panel_, &LandmarkPanel::poseFailed, this, [this](const QString& message) {
+    statusBar()->showMessage(tr("Pose solve failed: %1").arg(message), 10000);
+  });
+}
+
+void MainWindow::applyRig(const Rig& rig) {
+  workspace_.rig = rig;
+  showOverlays();
+  scene_->setRig(workspace_.rig);
+  top_view_->setRig(workspace_.rig);
+  try {
+    floor_->setInput(workspace_.left, workspace_.right, workspace_.rig);
+    if (workspace_.target_area) floor_->request(params_panel_->params());
+  } catch (const std::exception& e) {
+    floor_label_->setText(tr("Floor heights: %1").arg(QString::fromStdString(e.what())));
+  }
 }
 
 void MainWindow::showOverlays() {

@@ -25,6 +25,7 @@ struct FloorComputation;
 class FloorParamsPanel;
 class FloorResultsView;
 class JobController;
+class LandmarkPanel;
 class SceneView3D;
 class StereoView;
 class TargetAreaView;
@@ -43,6 +44,7 @@ class MainWindow : public QMainWindow {
   FloorParamsPanel* floorParamsPanel() const { return params_panel_; }
   TargetAreaView* targetAreaView() const { return top_view_; }
   FloorResultsView* floorResultsView() const { return results_; }
+  LandmarkPanel* landmarkPanel() const { return landmark_panel_; }
   // The floor status line (psize, rectified size, valid share, stage timings).
   QString floorStatus() const;
   // A job or a floor computation is running or pending.
@@ -81,6 +83,9 @@ class MainWindow : public QMainWindow {
   void saveScreenshotDialog();
   void createFloorDocks();
   void showFloorComputation();
+  void createLandmarkDock();
+  // A new rig pose (a pose solve): overlays, 3D view, top view and floor heights follow.
+  void applyRig(const Rig& rig);
   // Runs `write(path)` for the latest floor result after a save dialog.
   void exportDialog(const QString& title, const QString& name, const QString& filter,
                     void (*write)(const FloorComputation&, const std::filesystem::path&));
@@ -94,6 +99,7 @@ class MainWindow : public QMainWindow {
   FloorParamsPanel* params_panel_ = nullptr;
   TargetAreaView* top_view_ = nullptr;
   FloorResultsView* results_ = nullptr;
+  LandmarkPanel* landmark_panel_ = nullptr;
   QLabel* floor_label_ = nullptr;
   Workspace workspace_;
   bool save_settings_ = true;

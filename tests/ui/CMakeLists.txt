@@ -21,3 +21,7 @@ fslab_add_test(floor_gui_test SOURCES floor_gui_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)
 add_dependencies(floor_gui_test fslab fslab-cli)
 target_compile_definitions(floor_gui_test PRIVATE FSLAB_GUI="$<TARGET_FILE:fslab>")
+
+# Landmark picking by mouse and the pose solve in the GUI.
+fslab_add_test(landmark_pick_test SOURCES landmark_pick_test.cpp qt_gtest_main.cpp
+  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)

@@ -1,0 +1,308 @@
+#include "ui/landmark_panel.h"
+
+#include <cmath>
+#include <limits>
+
+#include <QAction>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QUndoCommand>
+#include <QUndoStack>
+#include <QVBoxLayout>
+#include <opencv2/imgproc.hpp>
+
+#include "core/pose/marker_detector.h"
+#include "ui/image_view.h"
+#include "ui/pose_controller.h"
+#include "ui/stereo_view.h"
+
+namespace fslab::ui {
+namespace {
+
+enum Column { kId, kX, kY, kZ, kLeft, kRight, kResidual, kOutlier, kColumns };
+
+// One pick: the observation before and after; undo restores the one before.
+class PickCommand : public QUndoCommand {
+ public:
+  PickCommand(LandmarkPanel* panel, QString camera, QString id,
+              std::optional<Eigen::Vector2d> before, std::optional<Eigen::Vector2d> after)
+      : panel_(panel), camera_(std::move(camera)), id_(std::move(id)), before_(before),
+        after_(after) {
+    setText(QObject::tr("pick %1 in %2").arg(id_, camera_));
+  }
+  void undo() override { panel_->setObservation(camera_, id_, before_); }
+  void redo() override { panel_->setObservation(camera_, id_, after_); }
+
+ private:
+  LandmarkPanel* panel_;
+  QString camera_, id_;
+  std::optional<Eigen::Vector2d> before_, after_;
+};
+
+QTableWidgetItem* readOnlyItem(const QString& text) {
+  auto* item = new QTableWidgetItem(text);
+  item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+  return item;
+}
+
+}  // namespace
+
+LandmarkPanel::LandmarkPanel(StereoView* views, QWidget* parent)
+    : QWidget(parent),
+      views_(views),
+      table_(new QTableWidget(0, kColumns)),
+      status_(new QLabel),
+      undo_(new QUndoStack(this)),
+      pose_(new PoseController(this)) {
+  table_->setHorizontalHeaderLabels(
+      {tr("id"), tr("X"), tr("Y"), tr("Z"), tr("left"), tr("right"), tr("residual px"), tr("outlier")});
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->verticalHeader()->setVisible(false);
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+
+  solve_action_ = new QAction(tr("&Solve pose"), this);
+  solve_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+P")));
+  connect(solve_action_, &QAction::triggered, this, &LandmarkPanel::solvePose);
+  undo_action_ = undo_->createUndoAction(this, tr("&Undo pick"));
+  undo_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+Z")));
+  redo_action_ = undo_->createRedoAction(this, tr("&Redo pick"));
+  redo_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+Z")));
+
+  auto* solve_button = new QPushButton(tr("Solve pose"));
+  connect(solve_button, &QPushButton::clicked, solve_action_, &QAction::trigger);
+  status_->setWordWrap(true);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(table_);
+  layout->addWidget(solve_button);
+  layout->addWidget(status_);
+
+  connect(pose_, &PoseController::solved, this, &LandmarkPanel::onSolved);
+  connect(pose_, &PoseController::failed, this, [this](const QString& message) {
+    status_->setText(tr("Pose: %1").arg(message));
+    emit poseFailed(message);
+  });
+  connect(views_, &StereoView::pixelClicked, this, &LandmarkPanel::pick);
+}
+
+LandmarkPanel::~LandmarkPanel() = default;
+
+QString LandmarkPanel::statusText() const { return status_->text(); }
+
+void LandmarkPanel::setWorkspace(const Workspace& workspace) {
+  landmarks_ = workspace.landmarks;
+  rig_ = workspace.rig;
+  observations_ = workspace.observations.cameras;
+  left_ = workspace.left;
+  right_ = workspace.right;
+  result_.reset();
+  undo_->clear();
+  status_->clear();
+  fillTable();
+  showResiduals();
+}
+
+void LandmarkPanel::setRig(const Rig& rig) { rig_ = rig; }
+
+QString LandmarkPanel::selectedLandmark() const {
+  const auto rows = table_->selectionModel()->selectedRows();
+  if (rows.isEmpty()) return {};
+  return table_->item(rows.front().row(), kId)->text();
+}
+
+void LandmarkPanel::selectLandmark(const QString& id) {
+  for (int r = 0; r < table_->rowCount(); ++r) {
+    if (table_->item(r, kId)->text() == id) {
+      table_->selectRow(r);
+      return;
+    }
+  }
+  table_->clearSelection();
+}
+
+cv::Mat LandmarkPanel::grayImage(const QString& camera) const {
+  const cv::Mat& image = camera == "left" ? left_ : right_;
+  if (image.empty() || image.type() == CV_8UC1) return image;
+  cv::Mat gray;
+  cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  return gray;
+}
+
+void LandmarkPanel::pick(const QString& camera, const QPointF& pixel) {
+  const RigCamera* cam = rig_.find(camera.toStdString());
+  if (!cam) return;
+  const Eigen::Vector2d click(pixel.x(), pixel.y());
+  QString id = selectedLandmark();
+
+  // Predictions from the current pose: the selected landmark keeps the click when its
+  // prediction is near (or nothing is); otherwise the nearest prediction wins.
+  std::optional<Eigen::Vector3d> predicted_ray;
+  if (cam->pose) {
+    const Landmark* nearest = nullptr;
+    double nearest_d = kSnapRadiusPx;
+    Eigen::Vector3d nearest_ray = Eigen::Vector3d::Zero();
+    bool selected_near = false;
+    Eigen::Vector3d selected_ray = Eigen::Vector3d::Zero();
+    for (const Landmark& l : landmarks_.landmarks) {
+      const Eigen::Vector3d ray = cam->pose->camFromWorld(l.position);
+      Eigen::Vector2d p;
+      if (!cam->model.project(ray, &p)) continue;
+      const double d = (p - click).norm();
+      if (d > kSnapRadiusPx) continue;
+      if (QString::fromStdString(l.id) == id) {
+        selected_near = true;
+        selected_ray = ray;
+      }
+      if (d <= nearest_d) {
+        nearest_d = d;
+        nearest = &l;
+        nearest_ray = ray;
+      }
+    }
+    if (selected_near) {
+      predicted_ray = selected_ray;
+    } else if (nearest) {
+      id = QString::fromStdString(nearest->id);
+      predicted_ray = nearest_ray;
+    }
+  }
+  const Landmark* landmark = landmarks_.find(id.toStdString());
+  if (!landmark) {
+    status_->setText(tr("Select a landmark in the table, or click near a prediction."));
+    return;
+  }
+
+  Eigen::Vector2d stored = click;
+  QString how = tr("clicked");
+  if (landmark->marker) {
+    Eigen::Vector3d ray = Eigen::Vector3d::Zero();
+    if (predicted_ray) {
+      ray = *predicted_ray;
+    } else if (!cam->model.unproject(click, &ray)) {
+      ray = Eigen::Vector3d::Zero();
+    }
+    if (ray.squaredNorm() > 0) {
+      MarkerDetectOptions opts;
+      opts.search_radius_px = 2 * kSnapRadiusPx;
+      try {
+        const cv::Mat gray = grayImage(camera);
+        if (!gray.empty()) {
+          const auto found = detectMarkerNear(gray, cam->model, *landmark->marker, ray, opts);
+          // The marker the user meant lies near the click.
+          if (found && (*found - click).norm() <= kSnapRadiusPx) {
+            stored = *found;
+            how = tr("marker");
+          }
+        }
+      } catch (const std::exception&) {
+        // Unsupported marker: the click stands.
+      }
+    }
+  }
+
+  std::optional<Eigen::Vector2d> before;
+  const auto cam_it = observations_.find(camera.toStdString());
+  if (cam_it != observations_.end()) {
+    const auto it = cam_it->second.find(landmark->id);
+    if (it != cam_it->second.end()) before = it->second;
+  }
+  undo_->push(new PickCommand(this, camera, id, before, stored));
+  status_->setText(tr("%1 in %2: (%3, %4) px, %5")
+                       .arg(id, camera)
+                       .arg(stored.x(), 0, 'f', 2)
+                       .arg(stored.y(), 0, 'f', 2)
+                       .arg(how));
+}
+
+void LandmarkPanel::setObservation(const QString& camera, const QString& id,
+                                   const std::optional<Eigen::Vector2d>& pixel) {
+  auto& obs = observations_[camera.toStdString()];
+  if (pixel) {
+    obs[id.toStdString()] = *pixel;
+  } else {
+    obs.erase(id.toStdString());
+  }
+  fillTable();
+  emit observationsChanged();
+}
+
+void LandmarkPanel::solvePose() {
+  if (pose_->busy()) return;
+  PoseOptions options;
+  options.joint = true;
+  ObservationSet picked;
+  for (const auto& [camera, obs] : observations_) {
+    if (!obs.empty()) picked[camera] = obs;
+  }
+  status_->setText(tr("Solving pose…"));
+  pose_->solve(rig_, landmarks_, picked, options);
+}
+
+void LandmarkPanel::onSolved() {
+  result_ = pose_->latest();
+  rig_ = result_->rig;
+  int outliers = 0;
+  for (const LandmarkResidual& r : result_->residuals) outliers += r.outlier ? 1 : 0;
+  status_->setText(tr("Pose solved: rms %1 px, %2 outliers%3")
+                       .arg(result_->rms_px, 0, 'f', 3)
+                       .arg(outliers)
+                       .arg(result_->converged ? QString() : tr(", not converged")));
+  fillTable();
+  showResiduals();
+  emit rigSolved();
+}
+
+void LandmarkPanel::fillTable() {
+  const QString selected = selectedLandmark();
+  table_->setRowCount(static_cast<int>(landmarks_.landmarks.size()));
+  auto observed = [this](const char* camera, const std::string& id) {
+    const auto it = observations_.find(camera);
+    return it != observations_.end() && it->second.count(id) > 0;
+  };
+  for (int r = 0; r < table_->rowCount(); ++r) {
+    const Landmark& l = landmarks_.landmarks[r];
+    table_->setItem(r, kId, readOnlyItem(QString::fromStdString(l.id)));
+    for (int k = 0; k < 3; ++k) {
+      table_->setItem(r, kX + k, readOnlyItem(QString::number(l.position[k], 'f', 3)));
+    }
+    table_->setItem(r, kLeft, readOnlyItem(observed("left", l.id) ? tr("yes") : QString()));
+    table_->setItem(r, kRight, readOnlyItem(observed("right", l.id) ? tr("yes") : QString()));
+    // The worst residual of this landmark over the cameras of the last solve.
+    double worst = -1;
+    bool outlier = false;
+    if (result_) {
+      for (const LandmarkResidual& res : result_->residuals) {
+        if (res.landmark_id != l.id || !res.projects) continue;
+        worst = std::max(worst, res.norm_px);
+        outlier = outlier || res.outlier;
+      }
+    }
+    table_->setItem(r, kResidual, readOnlyItem(worst >= 0 ? QString::number(worst, 'f', 2) : QString()));
+    table_->setItem(r, kOutlier, readOnlyItem(outlier ? tr("outlier") : QString()));
+    for (int c = 0; c < kColumns; ++c) {
+      table_->item(r, c)->setBackground(outlier ? QColor(255, 150, 150) : QBrush());
+    }
+  }
+  if (!selected.isEmpty()) selectLandmark(selected);
+}
+
+void LandmarkPanel::showResiduals() {
+  for (const char* camera : {"left", "right"}) {
+    std::vector<ImageOutline> lines;
+    if (result_) {
+      for (const LandmarkResidual& r : result_->residuals) {
+        if (r.camera != camera || !r.projects) continue;
+        ImageOutline line;
+        const Eigen::Vector2d tip = r.observed + kResidualScale * r.residual;
+        line.points << QPointF(r.observed.x(), r.observed.y()) << QPointF(tip.x(), tip.y());
+        line.color = r.outlier ? Qt::red : Qt::green;
+        lines.push_back(std::move(line));
+      }
+    }
+    views_->view(camera)->setOutlines("residuals", std::move(lines));
+  }
+}
+
+}  // namespace fslab::ui

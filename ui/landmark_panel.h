@@ -1,0 +1,108 @@
+// The "Landmarks" dock: the workspace's landmarks in a table (id, X, Y, Z, observed in
+// left / right, residual, outlier), picking of their pixels in the fisheye images, and
+// the rig pose solve from them (seed 000, section II).
+//
+// A click in a camera's image assigns a landmark: the selected row's landmark if its
+// predicted pixel (from the current rig pose) is within snap radius of the click or no
+// prediction is, else the landmark whose prediction is nearest. When that landmark has a
+// marker, the marker is looked for near the prediction (near the click when there is no
+// prediction) and its centre is stored instead of the clicked pixel. Picks go through a
+// QUndoStack.
+//
+// Residuals are predicted - observed (pose_estimator.h); they are drawn as lines from
+// the observation, scaled by kResidualScale so that pixel-sized errors are visible.
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include <Eigen/Core>
+#include <QString>
+#include <QWidget>
+
+#include "core/io/landmarks.h"
+#include "core/io/rig.h"
+#include "core/pose/pose_estimator.h"
+#include "ui/workspace.h"
+
+class QAction;
+class QLabel;
+class QTableWidget;
+class QUndoStack;
+
+namespace fslab::ui {
+
+class PoseController;
+class StereoView;
+
+class LandmarkPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  static constexpr double kSnapRadiusPx = 25.0;
+  static constexpr double kResidualScale = 10.0;
+
+  // Draws its "residuals" outlines into `views`' image views.
+  explicit LandmarkPanel(StereoView* views, QWidget* parent = nullptr);
+  ~LandmarkPanel() override;
+
+  // Takes the landmarks, rig, images and observations; clears the undo history and
+  // residuals.
+  void setWorkspace(const Workspace& workspace);
+  // A new rig pose (after a solve elsewhere, or ours); keeps the picks.
+  void setRig(const Rig& rig);
+
+  const ObservationSet& observations() const { return observations_; }
+  const Rig& rig() const { return rig_; }
+  QTableWidget* table() const { return table_; }
+  QUndoStack* undoStack() const { return undo_; }
+  PoseController* poseController() const { return pose_; }
+  QAction* solveAction() const { return solve_action_; }
+  QAction* undoAction() const { return undo_action_; }
+  QAction* redoAction() const { return redo_action_; }
+  QString statusText() const;
+
+  // The id a click assigns (the selected row); empty when none.
+  QString selectedLandmark() const;
+  void selectLandmark(const QString& id);
+
+  // Sets (pixel) or removes (nullopt) one observation without undo; emits
+  // observationsChanged(). Used by the undo commands.
+  void setObservation(const QString& camera, const QString& id,
+                      const std::optional<Eigen::Vector2d>& pixel);
+
+ public slots:
+  // A click at `pixel` (image coordinates) in `camera`'s image; see the file comment.
+  void pick(const QString& camera, const QPointF& pixel);
+  // Starts refineRigPose (joint: the rig's left-right relation stays fixed) on a worker.
+  void solvePose();
+
+ signals:
+  void observationsChanged();
+  // A solve succeeded; rig() holds the solved rig.
+  void rigSolved();
+  void poseFailed(const QString& message);
+
+ private:
+  void fillTable();
+  void showResiduals();
+  void onSolved();
+  cv::Mat grayImage(const QString& camera) const;
+
+  StereoView* views_;
+  QTableWidget* table_;
+  QLabel* status_;
+  QUndoStack* undo_;
+  PoseController* pose_;
+  QAction* solve_action_;
+  QAction* undo_action_;
+  QAction* redo_action_;
+
+  Landmarks landmarks_;
+  Rig rig_;
+  ObservationSet observations_;
+  cv::Mat left_, right_;
+  std::shared_ptr<const PoseResult> result_;  // residuals of the last solve shown
+};
+
+}  // namespace fslab::ui
