@@ -100,6 +100,18 @@ TEST(LandmarkPick, ClickedLandmarksSolveTheTruePoseAndUndoRemovesThePick) {
             truth.observations.cameras.at("right").size() - 1);
   panel->redoAction()->trigger();
   EXPECT_EQ(panel->observations().at("right").count(last), 1u);
+
+  // With no row selected a click snaps to the landmark predicted nearest (the solved
+  // pose predicts well now).
+  panel->undoAction()->trigger();
+  panel->selectLandmark(QString());
+  ASSERT_TRUE(panel->selectedLandmark().isEmpty());
+  const Eigen::Vector2d true_px = truth.observations.cameras.at("right").at(last);
+  ImageView* right = window.stereoView()->right();
+  QTest::mouseClick(right, Qt::LeftButton, Qt::NoModifier,
+                    right->widgetFromImage(QPointF(true_px.x() + 3, true_px.y() - 3)).toPoint());
+  ASSERT_EQ(panel->observations().at("right").count(last), 1u) << panel->statusText().toStdString();
+  EXPECT_LT((panel->observations().at("right").at(last) - true_px).norm(), 1.0);
 }
 
 TEST(LandmarkPick, TooFewPicksShowTheSolverMessage) {
