@@ -8,6 +8,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/input_error.h"
+
 #include "core/io/json_reader.h"
 #include "core/util/error.h"
 
@@ -19,15 +21,7 @@ using nlohmann::json;
 
 const fs::path kData = fs::path(FSLAB_TEST_DATA_DIR) / "io";
 
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using fslab::testing::errorOf;
 
 void expectSame(const FloorParams& a, const FloorParams& b) {
   EXPECT_EQ(a.target_area.center, b.target_area.center);

@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/input_error.h"
+
 #include "core/util/error.h"
 
 namespace fslab {
@@ -16,15 +18,7 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 
 // The message of the InputError that `f` throws ("" if it throws none).
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using fslab::testing::errorOf;
 
 TEST(ParseJson, TruncatedTextNamesFileLineAndColumn) {
   const std::string msg = errorOf([] { (void)parseJsonText("{\"a\": [1, 2,\n  3", "x.json"); });

@@ -7,6 +7,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/support/input_error.h"
 #include <opencv2/aruco.hpp>
 
 #include "core/io/json_reader.h"
@@ -22,15 +24,7 @@ using ::testing::HasSubstr;
 const fs::path kData = fs::path(FSLAB_TEST_DATA_DIR) / "io";
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using fslab::testing::errorOf;
 
 fs::path scratchDir() {
   const fs::path dir = fs::path(FSLAB_BINARY_DIR) / "io_landmarks_test";

@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/input_error.h"
+
 #include "core/io/json_reader.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -22,15 +24,7 @@ using ::testing::HasSubstr;
 
 const fs::path kData = fs::path(FSLAB_TEST_DATA_DIR) / "io";
 
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using fslab::testing::errorOf;
 
 // The spec's example rig (tests/data/io/rig_example.json) as JSON.
 json exampleRig() { return parseJsonFile(kData / "rig_example.json"); }
