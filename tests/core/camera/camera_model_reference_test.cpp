@@ -16,15 +16,9 @@
 namespace fslab {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
-
-Eigen::Vector3d rayAt(double theta, double phi) {
-  return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
-}
-
-double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
+using test::angleBetween;
+using test::kDeg;
+using test::rayAt;
 
 std::vector<Eigen::Vector3d> rayGrid(double max_theta, int n_theta, int n_phi) {
   std::vector<Eigen::Vector3d> rays;

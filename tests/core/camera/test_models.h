@@ -1,6 +1,8 @@
 // Realistic parameter sets for every camera model, shared by the camera tests.
 #pragma once
 
+#include <cmath>
+
 #include <string>
 #include <vector>
 
@@ -8,6 +10,18 @@
 #include "core/camera/ocam_import.h"
 
 namespace fslab::test {
+
+// A unit ray at incidence theta and azimuth phi (rad), and the angle between two rays.
+constexpr double kDeg = M_PI / 180.0;
+
+inline Eigen::Vector3d rayAt(double theta, double phi) {
+  return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+}
+
+inline double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
 
 inline std::string ocamSamplePath() {
   return FSLAB_TEST_DATA_DIR "/ocamcalib_fisheye_sample/calib_results_fisheye.txt";
