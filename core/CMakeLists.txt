@@ -1,10 +1,10 @@
 # The processing library: no Qt, no VTK. One library per folder, linked downward only:
-#   util -> camera -> io -> synth | pose -> floor -> (objects, capture)
+#   util -> camera -> io -> synth | pose -> floor -> (objects, capture) -> session
 add_subdirectory(util)
 add_subdirectory(camera)
 add_subdirectory(io)
 add_subdirectory(synth)
-foreach(sub pose floor objects capture calib)
+foreach(sub pose floor objects capture calib session)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
@@ -12,7 +12,7 @@ endforeach()
 
 # Everything the entry points need, as one target.
 add_library(fslab_core INTERFACE)
-foreach(lib util camera io synth pose floor objects capture calib)
+foreach(lib util camera io synth pose floor objects capture calib session)
   if(TARGET fslab_${lib})
     target_link_libraries(fslab_core INTERFACE fslab_${lib})
   endif()
