@@ -9,6 +9,7 @@
 #include "app/cli/command.h"
 #include "app/cli/report.h"
 #include "core/calib/calibrate.h"
+#include "core/calib/report.h"
 #include "core/calib/views.h"
 #include "core/io/rig.h"
 #include "core/util/error.h"
@@ -25,46 +26,6 @@ struct CalibrateArgs {
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-nlohmann::json residualsJson(const calib::ViewResidual& v) {
-  nlohmann::json r = nlohmann::json::array();
-  for (const auto& e : v.residuals) {
-    if (e.allFinite()) {
-      r.push_back({e.x(), e.y()});
-    } else {
-      r.push_back(nullptr);
-    }
-  }
-  return r;
-}
-
-nlohmann::json detectionJson(const calib::DetectionReport& d, int num_cameras) {
-  nlohmann::json j = nlohmann::json::object();
-  const char* names[2] = {"left", "right"};
-  for (int c = 0; c < num_cameras; ++c) {
-    nlohmann::json failed = nlohmann::json::array();
-    int found = 0;
-    for (const auto& im : d.cameras[c]) {
-      if (im.found) {
-        ++found;
-      } else {
-        failed.push_back({{"image", im.path}, {"reason", im.reason}});
-      }
-    }
-    nlohmann::json cam = {{"images", d.cameras[c].size()}, {"found", found}, {"failed", failed}};
-    if (d.circles[c]) {
-      const auto& ci = *d.circles[c];
-      cam["image_circle"] = {{"centre", {ci.centre.x(), ci.centre.y()}}, {"radius", ci.radius},
-                             {"arc_deg", ci.arc_deg}, {"rms_px", ci.rms_px},
-                             {"used_as_principal_point_start", d.circle_used[c]}};
-    } else {
-      cam["image_circle"] = nullptr;
-    }
-    j[names[c]] = cam;
-  }
-  j["right_grids_reversed"] = d.right_reordered;
-  return j;
 }
 
 int runCalibrate(const CalibrateArgs& a) {
@@ -87,18 +48,11 @@ int runCalibrate(const CalibrateArgs& a) {
   auto t0 = std::chrono::steady_clock::now();
   calib::CalibData data;
   calib::DetectionReport detection;
-  nlohmann::json params = {{"model", a.model},
-                           {"polynomial_terms", opt.polynomial_terms},
-                           {"min_views", opt.min_views},
-                           {"min_points_per_view", opt.min_points_per_view},
-                           {"min_tilt_spread_deg", opt.min_tilt_spread_deg},
-                           {"drop_outliers", opt.drop_outliers},
-                           {"outlier_factor", opt.outlier_factor},
-                           {"outlier_min_px", opt.outlier_min_px}};
+  nlohmann::json params;
   if (from_images) {
     if (a.board.empty()) throw InputError("--board is required with --images-left");
     const calib::BoardSpec board = calib::BoardSpec::parse(a.board);
-    params["board"] = board.toString();
+    params = calib::calibParametersJson(opt, &board);
     const auto left = calib::expandImageArgs(a.images_left);
     const auto right = a.images_right.empty() ? std::vector<std::filesystem::path>{}
                                               : calib::expandImageArgs(a.images_right);
@@ -120,6 +74,7 @@ int runCalibrate(const CalibrateArgs& a) {
       throw InputError("--points-left needs --object-points and --image-size WxH");
     }
     const Eigen::Vector2i size = calib::parseImageSize(a.image_size);
+    params = calib::calibParametersJson(opt, nullptr);
     params["image_size"] = {size.x(), size.y()};
     data = calib::loadPointFiles(a.points_left, a.points_right, a.object_points, size);
     report.addInput("points_left", a.points_left);
@@ -145,39 +100,7 @@ int runCalibrate(const CalibrateArgs& a) {
   const Rig rig = result.toRig();
   writeRig(a.out, rig);
   report.setPoses(rig);
-  nlohmann::json& res = report.results();
-  res["rms_px"] = data.num_cameras == 2 ? result.stereo_rms_px : result.cameras[0].rms_px;
-  res["rms_definition"] = "sqrt(sum of squared corner errors / number of corners), as cv::fisheye::"
-                          + std::string(data.num_cameras == 2 ? "stereoCalibrate" : "calibrate") + " returns it";
-  nlohmann::json cams = nlohmann::json::array();
-  for (size_t c = 0; c < result.cameras.size(); ++c) {
-    cams.push_back({{"name", rig.cameras[c].name},
-                    {"rms_px", result.cameras[c].rms_px},
-                    {"views_used", result.cameras[c].views_used},
-                    {"model", cameraModelToJson(result.cameras[c].model)}});
-  }
-  res["cameras"] = cams;
-  if (result.R) {
-    std::vector<double> R(9);
-    for (int i = 0; i < 9; ++i) R[i] = (*result.R)(i / 3, i % 3);
-    res["stereo"] = {{"rms_px", result.stereo_rms_px},
-                     {"R", R},
-                     {"T", {result.T->x(), result.T->y(), result.T->z()}},
-                     {"convention", "X_right = R X_left + T (cv::fisheye::stereoCalibrate)"}};
-  }
-  nlohmann::json views = nlohmann::json::array();
-  for (const auto& v : result.views) {
-    views.push_back({{"view", v.view},
-                     {"camera", v.camera == 0 ? "left" : "right"},
-                     {"rms_px", v.rms_px},
-                     {"max_px", v.max_px},
-                     {"dropped", v.dropped},
-                     {"corner_ids", v.corner_ids},
-                     {"residuals_px", residualsJson(v)}});
-  }
-  res["views"] = views;
-  res["dropped_views"] = result.dropped_views;
-  if (from_images) res["detection"] = detectionJson(detection, data.num_cameras);
+  report.results() = calib::calibResultsJson(data, result, rig, from_images ? &detection : nullptr);
   report.addTiming("write", msSince(t0));
   report.addTiming("total", msSince(t_start));
   report.write(a.report);
