@@ -12,7 +12,8 @@ namespace {
 
 constexpr SessionSource::Kind kKinds[] = {SessionSource::Kind::kBuiltin,
                                           SessionSource::Kind::kImages,
-                                          SessionSource::Kind::kRecording};
+                                          SessionSource::Kind::kRecording,
+                                          SessionSource::Kind::kLive};
 
 fs::path resolve(const std::string& written, const fs::path& base_dir) {
   const fs::path p(written);
@@ -43,7 +44,7 @@ SessionSource readSource(const JsonReader& r, const fs::path& base_dir) {
       known = true;
     }
   }
-  if (!known) kind.fail("unknown source kind '" + name + "' (known: builtin, images, recording)");
+  if (!known) kind.fail("unknown source kind '" + name + "' (known: builtin, images, recording, live)");
   switch (s.kind) {
     case SessionSource::Kind::kBuiltin:
       r.allowKeys({"kind", "scene"});
@@ -63,6 +64,11 @@ SessionSource readSource(const JsonReader& r, const fs::path& base_dir) {
         if (s.frame < 0) r.member("frame").fail("must be >= 0, got " + std::to_string(s.frame));
       }
       break;
+    case SessionSource::Kind::kLive:
+      r.allowKeys({"kind", "spec"});
+      s.spec = r.string("spec");
+      if (s.spec.empty()) r.member("spec").fail("must not be empty");
+      break;
   }
   return s;
 }
@@ -81,6 +87,9 @@ json sourceToJson(const SessionSource& s, const fs::path& base_dir) {
       j["path"] = relativeToDir(s.recording, base_dir).generic_string();
       j["frame"] = s.frame;
       break;
+    case SessionSource::Kind::kLive:
+      j["spec"] = s.spec;
+      break;
   }
   return j;
 }
@@ -92,6 +101,7 @@ std::string sessionSourceKindName(SessionSource::Kind kind) {
     case SessionSource::Kind::kBuiltin: return "builtin";
     case SessionSource::Kind::kImages: return "images";
     case SessionSource::Kind::kRecording: return "recording";
+    case SessionSource::Kind::kLive: return "live";
   }
   return "?";
 }

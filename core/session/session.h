@@ -1,6 +1,6 @@
 // Session files — fslab.session.v1 (spec, "Sessions"; keys in docs/sessions.md): what a
 // GUI session needs to come back exactly as it was — the source (a built-in scene, a
-// stereo pair of image files, or one frame of a recording), the rig with its solved
+// stereo pair of image files, one frame of a recording, or live cameras), the rig with its solved
 // poses, the landmarks, the observations picked or corrected by hand, and the floor and
 // object parameters. Each part is the same JSON document its own file would hold (the
 // rig a fslab.rig.v1 document, …), nested under its key, so one reader checks both.
@@ -27,15 +27,16 @@ namespace fslab {
 inline constexpr const char* kSessionFormat = "fslab.session.v1";
 
 struct SessionSource {
-  enum class Kind { kBuiltin, kImages, kRecording };
+  enum class Kind { kBuiltin, kImages, kRecording, kLive };
   Kind kind = Kind::kBuiltin;
   std::string scene = "floor";              // kBuiltin: core/synth builtinScene name
   std::filesystem::path left, right;        // kImages: absolute after reading
   std::filesystem::path recording;          // kRecording: the folder, absolute after reading
   long frame = 0;                           // kRecording: frames.csv index shown
+  std::string spec;                         // kLive: a SOURCE string (spec, "Command line")
 };
 
-std::string sessionSourceKindName(SessionSource::Kind kind);  // "builtin", "images", "recording"
+std::string sessionSourceKindName(SessionSource::Kind kind);  // "builtin", "images", "recording", "live"
 
 struct Session {
   SessionSource source;

@@ -123,6 +123,13 @@ TEST_F(SessionTest, BuiltinAndRecordingSources) {
   r = readSession(path);
   EXPECT_EQ(r.source.recording, dir_ / "rec");
   EXPECT_EQ(r.source.frame, 17);
+
+  s.source.kind = SessionSource::Kind::kLive;
+  s.source.spec = "aravis:Aravis-Fake-GV01,Aravis-Fake-GV02";
+  writeSession(path, s);
+  r = readSession(path);
+  EXPECT_EQ(r.source.kind, SessionSource::Kind::kLive);
+  EXPECT_EQ(r.source.spec, s.source.spec);
 }
 
 TEST_F(SessionTest, BadFilesNameTheProblem) {
