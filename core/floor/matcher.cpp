@@ -1,6 +1,8 @@
 #include "core/floor/matcher.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -8,6 +10,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 namespace fslab {
 
@@ -34,6 +40,7 @@ struct MatchContext {
   cv::Mat left_bad_sum, right_bad_sum;  // integral images of invalid pixels (CV_32S)
   cv::Mat left_sum, left_sqsum, right_sum, right_sqsum;  // CV_64F integrals (zero-mean costs)
   const cv::Mat& targets;
+  cv::Mat left_valid, right_valid;     // CV_8UC1, nonzero where seen
 
   static double box(const cv::Mat& integral, int u, int v, int half) {
     using T = double;
@@ -233,6 +240,256 @@ class RowMatcher {
   std::vector<double> ls_, lss_, rs_, rss_;
 };
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#define FSLAB_SSD_AVX2 1
+#define FSLAB_TARGET_AVX2 __attribute__((target("avx2")))
+
+bool cpuHasAvx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+// Number of low key bits that hold the disparity index.
+int keyBits(int ndisp) {
+  int bits = 0;
+  while ((1 << bits) < ndisp) ++bits;
+  return bits;
+}
+
+// The ssd matcher on AVX2 for up to 8 * NV disparities. Column sums are stored
+// disparity-minor ([u][8 NV] int32), so a column's update and the box sum's slide along
+// the row each take NV vector operations for all disparities. Each cost becomes a key
+// (ssd << bits) | di — or INT_MAX where a patch is not fully valid — so that one integer
+// min over disparities gives the least cost and, on a tie, the lowest disparity, as the
+// portable path's scan in increasing disparity does. The backward argmin runs in the
+// same pass: lane j of a rolling state holds the best key so far of right pixel
+// r = u + j - range; after column u, lane 0 is complete and the state moves down a lane.
+template <int NV>
+class SsdRowKernel {
+ public:
+  static constexpr int kLanes = 8 * NV;
+
+  explicit SsdRowKernel(const MatchContext& c)
+      : c_(c),
+        bits_(keyBits(c.ndisp)),
+        pad_(c.range + kLanes),
+        colsum_(static_cast<size_t>(c.w) * kLanes, 0),
+        keys_(c_.opt.subpixel ? static_cast<size_t>(c.w) * kLanes : 0),
+        fwd_(c.w, kInvalid),
+        back_(c.w + 2 * pad_, kInvalid),
+        mask_left_(c.w, kInvalid),
+        mask_right_(c.w + 2 * pad_, kInvalid),
+        inv_n_(static_cast<float>(1.0 / (static_cast<double>(c.opt.patch_size) * c.opt.patch_size))) {
+    for (int j = 0; j < kLanes; ++j) lane_di_[j] = j < c.ndisp ? j : kInvalid;
+  }
+
+  // Whether the keys fit in int32 for these options.
+  static bool fits(const MatchContext& c) {
+    const long long n = static_cast<long long>(c.opt.patch_size) * c.opt.patch_size;
+    return c.ndisp <= kLanes && (n * 255 * 255) < (1LL << (31 - keyBits(c.ndisp)));
+  }
+
+  FSLAB_TARGET_AVX2 void initColumnSums(int v) {
+    std::fill(colsum_.begin(), colsum_.end(), 0);
+    std::fill(bad_left_.begin(), bad_left_.end(), 0);
+    std::fill(bad_right_.begin(), bad_right_.end(), 0);
+    for (int y = v - c_.half; y <= v + c_.half; ++y) updateColumns(y, -1);
+  }
+  FSLAB_TARGET_AVX2 void advanceColumnSums(int v) { updateColumns(v + c_.half, v - c_.half - 1); }
+
+  // Forward and backward best keys of row v.
+  FSLAB_TARGET_AVX2 void rowKeys(int v) {
+    rowMasks(v);
+    const int w = c_.w, half = c_.half, range = c_.range, bits = bits_;
+    const __m256i invalid = _mm256_set1_epi32(kInvalid);
+    const __m256i down = _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 0);
+    __m256i lane_di[NV], box[NV], state[NV];
+    for (int k = 0; k < NV; ++k) {
+      lane_di[k] = load(lane_di_ + 8 * k);
+      box[k] = _mm256_setzero_si256();
+      state[k] = invalid;
+      for (int x = 0; x <= 2 * half; ++x) box[k] = _mm256_add_epi32(box[k], load(col(x) + 8 * k));
+    }
+    std::fill(back_.begin(), back_.end(), kInvalid);
+    // Local pointers: the stores below must not make the compiler reload them.
+    const int32_t* __restrict cs = colsum_.data();
+    const int32_t* __restrict mask_left = mask_left_.data();
+    const int32_t* __restrict mask_right = mask_right_.data();
+    int32_t* __restrict keys = keys_.empty() ? nullptr : keys_.data();
+    int32_t* __restrict fwd = fwd_.data();
+    int32_t* __restrict back = back_.data() + pad_ - range;  // back[u] is right pixel u - range
+    for (int u = half; u < w - half; ++u) {
+      __m256i key[NV];
+      const __m256i left_bad = _mm256_set1_epi32(mask_left[u]);
+      const int32_t* enter = cs + static_cast<size_t>(u + half) * kLanes;
+      const int32_t* leave = cs + static_cast<size_t>(u - half - 1) * kLanes;
+      for (int k = 0; k < NV; ++k) {
+        if (u > half) box[k] = _mm256_add_epi32(box[k], _mm256_sub_epi32(load(enter + 8 * k), load(leave + 8 * k)));
+        const __m256i bad = _mm256_or_si256(left_bad, load(mask_right + u + 8 * k));
+        key[k] = _mm256_or_si256(_mm256_or_si256(_mm256_slli_epi32(box[k], bits), lane_di[k]), bad);
+        if (keys) store(keys + static_cast<size_t>(u) * kLanes + 8 * k, key[k]);
+        state[k] = _mm256_min_epi32(state[k], key[k]);
+      }
+      __m256i m = key[0];
+      for (int k = 1; k < NV; ++k) m = _mm256_min_epi32(m, key[k]);
+      m = _mm256_min_epi32(m, _mm256_permute2x128_si256(m, m, 1));
+      m = _mm256_min_epi32(m, _mm256_shuffle_epi32(m, 0x4E));
+      m = _mm256_min_epi32(m, _mm256_shuffle_epi32(m, 0xB1));
+      fwd[u] = _mm256_cvtsi256_si32(m);
+      back[u] = _mm256_cvtsi256_si32(state[0]);
+      __m256i moved[NV];
+      for (int k = 0; k < NV; ++k) moved[k] = _mm256_permutevar8x32_epi32(state[k], down);
+      for (int k = 0; k + 1 < NV; ++k) state[k] = _mm256_blend_epi32(moved[k], moved[k + 1], 0x80);
+      state[NV - 1] = _mm256_blend_epi32(moved[NV - 1], invalid, 0x80);
+    }
+    // The right pixels whose last candidate was the row's last left pixel.
+    alignas(32) int32_t rest[kLanes];
+    for (int k = 0; k < NV; ++k) store(rest + 8 * k, state[k]);
+    for (int j = 0; j < c_.ndisp; ++j) back_[pad_ + w - half + j - range] = rest[j];
+  }
+
+  // Decides the matches of row v at the given columns (section IV.A).
+  void decide(int v, int u_step, cv::Mat* disparity) const {
+    const int w = c_.w, half = c_.half, range = c_.range, ndisp = c_.ndisp;
+    const int32_t di_mask = (1 << bits_) - 1;
+    const auto* tgt = c_.targets.ptr<unsigned char>(v);
+    float* out = disparity->ptr<float>(v);
+    const double accept = c_.opt.corr_thresh;
+    auto cost_of = [&](int32_t key) {
+      return key == kInvalid ? kNoCost : static_cast<float>(key >> bits_) * inv_n_;
+    };
+    for (int u = 0; u < w; u += u_step) {
+      if (!tgt[u] || u < half || u >= w - half) continue;
+      const int32_t fk = fwd_[u];
+      if (fk == kInvalid) continue;
+      const int best = fk & di_mask;
+      const float best_cost = cost_of(fk);
+      if (!(best_cost < accept)) continue;
+      const int r = u + best - range;
+      if ((back_[pad_ + r] & di_mask) != best || back_[pad_ + r] == kInvalid) continue;
+      double disp = best - range;
+      if (c_.opt.subpixel && best > 0 && best < ndisp - 1) {
+        const int32_t* k = keys_.data() + static_cast<size_t>(u) * kLanes;
+        const double cm = cost_of(k[best - 1]), c0 = best_cost, cp = cost_of(k[best + 1]);
+        const double denom = cm - 2.0 * c0 + cp;
+        if (std::isfinite(cm) && std::isfinite(cp) && denom > 0.0)
+          disp += std::clamp(0.5 * (cm - cp) / denom, -0.5, 0.5);
+      }
+      out[u] = static_cast<float>(disp);
+    }
+  }
+
+ private:
+  static constexpr int32_t kInvalid = std::numeric_limits<int32_t>::max();
+
+  FSLAB_TARGET_AVX2 static __m256i load(const int32_t* p) {
+    return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+  }
+  FSLAB_TARGET_AVX2 static void store(int32_t* p, __m256i x) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), x);
+  }
+  FSLAB_TARGET_AVX2 static __m256i load8(const unsigned char* p) {
+    return _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
+  }
+  int32_t* col(int u) { return colsum_.data() + static_cast<size_t>(u) * kLanes; }
+
+  // Adds row y_add's squared differences to the column sums and, if y_sub >= 0, removes
+  // row y_sub's: (a - b)^2 - (c - e)^2 = (a - b - c + e)(a - b + c - e), one multiply.
+  FSLAB_TARGET_AVX2 void updateColumns(int y_add, int y_sub) {
+    const int w = c_.w;
+    countInvalid(c_.left_valid, y_add, y_sub, bad_left_.data());
+    countInvalid(c_.right_valid, y_add, y_sub, bad_right_.data());
+    const unsigned char* la = c_.left.ptr<unsigned char>(y_add);
+    const unsigned char* ra = c_.right_padded.ptr<unsigned char>(y_add);
+    if (y_sub < 0) {
+      for (int u = 0; u < w; ++u) {
+        const __m256i l = _mm256_set1_epi32(la[u]);
+        int32_t* cs = col(u);
+        for (int k = 0; k < NV; ++k) {
+          const __m256i d = _mm256_sub_epi32(l, load8(ra + u + 8 * k));
+          store(cs + 8 * k, _mm256_add_epi32(load(cs + 8 * k), _mm256_mullo_epi32(d, d)));
+        }
+      }
+      return;
+    }
+    const unsigned char* ls = c_.left.ptr<unsigned char>(y_sub);
+    const unsigned char* rs = c_.right_padded.ptr<unsigned char>(y_sub);
+    for (int u = 0; u < w; ++u) {
+      const __m256i l_add = _mm256_set1_epi32(la[u]), l_sub = _mm256_set1_epi32(ls[u]);
+      int32_t* cs = col(u);
+      for (int k = 0; k < NV; ++k) {
+        const __m256i da = _mm256_sub_epi32(l_add, load8(ra + u + 8 * k));
+        const __m256i ds = _mm256_sub_epi32(l_sub, load8(rs + u + 8 * k));
+        const __m256i delta = _mm256_mullo_epi32(_mm256_sub_epi32(da, ds), _mm256_add_epi32(da, ds));
+        store(cs + 8 * k, _mm256_add_epi32(load(cs + 8 * k), delta));
+      }
+    }
+  }
+
+  // Per column, the number of invalid pixels in the patch's rows (like the column sums).
+  FSLAB_TARGET_AVX2 void countInvalid(const cv::Mat& valid, int y_add, int y_sub, int32_t* count) const {
+    const unsigned char* a = valid.ptr<unsigned char>(y_add);
+    if (y_sub < 0) {
+      for (int u = 0; u < c_.w; ++u) count[u] += a[u] == 0;
+      return;
+    }
+    const unsigned char* s = valid.ptr<unsigned char>(y_sub);
+    for (int u = 0; u < c_.w; ++u) count[u] += static_cast<int32_t>(a[u] == 0) - static_cast<int32_t>(s[u] == 0);
+  }
+
+  // mask[u] for u in [half, w - half): 0 where the patch at u is fully valid, INT_MAX
+  // otherwise (OR-ed into the keys).
+  void patchMask(const std::vector<int32_t>& count, int32_t* mask) const {
+    const int w = c_.w, half = c_.half;
+    int32_t bad = 0;
+    for (int x = 0; x <= 2 * half; ++x) bad += count[x];
+    for (int u = half; u < w - half; ++u) {
+      if (u > half) bad += count[u + half] - count[u - half - 1];
+      mask[u] = -static_cast<int32_t>(bad != 0) & kInvalid;  // branch-free
+    }
+  }
+
+  // mask_left_[u], mask_right_[x + range]: whether the left patch at u and the right patch
+  // at x are usable (x outside [half, w - half) stays INT_MAX).
+  void rowMasks(int) {
+    patchMask(bad_left_, mask_left_.data());
+    patchMask(bad_right_, mask_right_.data() + c_.range);
+  }
+
+  const MatchContext& c_;
+  const int bits_, pad_;
+  std::vector<int32_t> colsum_, keys_, fwd_, back_, mask_left_, mask_right_;
+  std::vector<int32_t> bad_left_ = std::vector<int32_t>(c_.w, 0), bad_right_ = std::vector<int32_t>(c_.w, 0);
+  alignas(32) int32_t lane_di_[kLanes];
+  const float inv_n_;
+};
+
+// Runs the AVX2 kernel over the sampled rows [i0, i1).
+template <int NV>
+void matchRowsAvx2(const MatchContext& c, int v_first, int step, int i0, int i1, cv::Mat* disparity) {
+  SsdRowKernel<NV> k(c);
+  for (int i = i0; i < i1; ++i) {
+    const int v = v_first + i * step;
+    if (step == 1 && i > i0) k.advanceColumnSums(v); else k.initColumnSums(v);
+    k.rowKeys(v);
+    k.decide(v, step, disparity);
+  }
+}
+
+// How many 8-lane vectors the AVX2 kernel needs for these options (0: not usable).
+int avx2Vectors(const MatchContext& c) {
+  if (!c.opt.vectorised || c.opt.cost != MatchCost::kSsd || !cpuHasAvx2()) return 0;
+  const int nv = (c.ndisp + 7) / 8;
+  switch (nv) {
+    case 1: return SsdRowKernel<1>::fits(c) ? 1 : 0;
+    case 2: return SsdRowKernel<2>::fits(c) ? 2 : 0;
+    case 3: return SsdRowKernel<3>::fits(c) ? 3 : 0;
+    case 4: return SsdRowKernel<4>::fits(c) ? 4 : 0;
+    default: return 0;
+  }
+}
+#endif  // FSLAB_SSD_AVX2
+
 void checkInputs(const cv::Mat& left, const cv::Mat& right, const cv::Mat& left_valid,
                  const cv::Mat& right_valid, const cv::Mat& targets, const MatchOptions& o) {
   if (left.empty() || right.empty()) throw InputError("matching: an image is empty");
@@ -260,10 +517,18 @@ cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::
   if (w < options.patch_size || h < options.patch_size) return disparity;
 
   MatchContext c{options, w, h, half, options.search_range, 2 * options.search_range + 1,
-                 left, {}, {}, {}, {}, {}, {}, {}, targets};
-  cv::copyMakeBorder(right, c.right_padded, 0, 0, c.range, c.range, cv::BORDER_CONSTANT, 0);
-  cv::integral(left_valid == 0, c.left_bad_sum, CV_32S);
-  cv::integral(right_valid == 0, c.right_bad_sum, CV_32S);
+                 left, {}, {}, {}, {}, {}, {}, {}, targets, left_valid, right_valid};
+  // Extra zero columns on the right for the AVX2 kernel's disparity lanes past ndisp.
+  cv::copyMakeBorder(right, c.right_padded, 0, 0, c.range, c.range + 32, cv::BORDER_CONSTANT, 0);
+#ifdef FSLAB_SSD_AVX2
+  const int nv = avx2Vectors(c);
+#else
+  const int nv = 0;
+#endif
+  if (nv == 0) {  // the AVX2 kernel counts invalid pixels itself
+    cv::integral(left_valid == 0, c.left_bad_sum, CV_32S);
+    cv::integral(right_valid == 0, c.right_bad_sum, CV_32S);
+  }
   if (options.cost != MatchCost::kSsd) {
     cv::integral(left, c.left_sum, c.left_sqsum, CV_64F, CV_64F);
     cv::integral(right, c.right_sum, c.right_sqsum, CV_64F, CV_64F);
@@ -276,10 +541,19 @@ cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::
   const int nrows = (v_end - v_first + step - 1) / step;
   const int nstripes = std::max(1, std::min(cv::getNumThreads(), nrows));
   cv::parallel_for_(cv::Range(0, nstripes), [&](const cv::Range& stripes) {
-    RowMatcher m(c);
     for (int s = stripes.start; s < stripes.end; ++s) {
       const int i0 = static_cast<int>(static_cast<long long>(nrows) * s / nstripes);
       const int i1 = static_cast<int>(static_cast<long long>(nrows) * (s + 1) / nstripes);
+#ifdef FSLAB_SSD_AVX2
+      switch (nv) {
+        case 1: matchRowsAvx2<1>(c, v_first, step, i0, i1, &disparity); continue;
+        case 2: matchRowsAvx2<2>(c, v_first, step, i0, i1, &disparity); continue;
+        case 3: matchRowsAvx2<3>(c, v_first, step, i0, i1, &disparity); continue;
+        case 4: matchRowsAvx2<4>(c, v_first, step, i0, i1, &disparity); continue;
+        default: break;
+      }
+#endif
+      RowMatcher m(c);
       for (int i = i0; i < i1; ++i) {
         const int v = v_first + i * step;
         // Dense: slide the column sums down one row; sampled: rows are far apart.

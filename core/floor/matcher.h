@@ -17,7 +17,11 @@
 // patch and the whole right patch are valid. Implementation: per row, per disparity,
 // running column sums of squared differences (exact integers), a horizontal running sum,
 // and box sums of intensities from integral images for the zero-mean costs. Rows are
-// split over the available cores.
+// split over the available cores. For ssd on a CPU with AVX2 (checked at run time; the
+// build stays baseline x86-64) a kernel keeps the column sums disparity-minor, slides the
+// box sum along the row with all disparities in registers, and takes the forward and the
+// backward argmins of one cost volume in the same pass (keys cost << bits | disparity, so
+// one integer min gives the least cost and, on a tie, the first disparity).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -33,6 +37,9 @@ struct MatchOptions {
   double corr_thresh = 50.0;    // ssd/zssd: max mean squared difference; zncc: min correlation
   bool subpixel = true;
   int sample = 1;               // match only pixels whose u and v are multiples of this
+  // Use the AVX2 SSD kernel when the CPU has AVX2 and the cost is ssd (same results as
+  // the portable path, which tests compare it with); false forces the portable path.
+  bool vectorised = true;
 
   static MatchOptions fromFloorParams(const FloorParams& params);
 };

@@ -13,8 +13,10 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/floor/floor_pipeline.h"
@@ -43,8 +45,23 @@ Fixture& fixture() {
   return f;
 }
 
+// Runs a benchmark on state.range(0) threads of OpenCV's pool (0: OpenCV's default, all
+// cores), restoring the default afterwards; labels the run with the count.
+class ThreadCount {
+ public:
+  explicit ThreadCount(benchmark::State& state) : saved_(cv::getNumThreads()) {
+    if (state.range(0) > 0) cv::setNumThreads(static_cast<int>(state.range(0)));
+    state.SetLabel(std::to_string(cv::getNumThreads()) + " thread(s)");
+  }
+  ~ThreadCount() { cv::setNumThreads(saved_); }
+
+ private:
+  int saved_;
+};
+
 void BM_FloorMatchDense(benchmark::State& state) {
   Fixture& f = fixture();
+  ThreadCount threads(state);
   MatchOptions o = MatchOptions::fromFloorParams(f.params);
   o.sample = 1;
   const auto& maps = *f.rectified.maps;
@@ -55,10 +72,11 @@ void BM_FloorMatchDense(benchmark::State& state) {
   }
   state.counters["pixels"] = f.rectified.rect_left.total();
 }
-BENCHMARK(BM_FloorMatchDense)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FloorMatchDense)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_StereoBM(benchmark::State& state) {
   Fixture& f = fixture();
+  ThreadCount threads(state);
   auto bm = cv::StereoBM::create(32, 31);
   bm->setMinDisparity(-16);
   cv::Mat disp;
@@ -67,7 +85,7 @@ void BM_StereoBM(benchmark::State& state) {
     benchmark::DoNotOptimize(disp.data);
   }
 }
-BENCHMARK(BM_StereoBM)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StereoBM)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_StereoSGBM(benchmark::State& state) {
   Fixture& f = fixture();

@@ -172,6 +172,45 @@ TEST(Matcher, NeverUsesInvalidPixelsAndHonoursSample) {
     }
 }
 
+// The AVX2 ssd kernel (used when the CPU has it) and the portable path give the same
+// disparities, bit for bit, with unseen pixels, sampling and subpixel on and off.
+TEST(Matcher, VectorisedKernelEqualsPortablePath) {
+  const cv::Mat left = randomTexture(260, 140, 21);
+  cv::Mat right = shifted(left, [](int u, int v) { return u < 90 ? 0.4 : (u < 170 ? 3.7 - 0.01 * v : -6.2); });
+  right(cv::Rect(0, 100, 260, 12)).setTo(90);  // a textureless band: ties everywhere
+  cv::Mat lvalid(left.size(), CV_8U, cv::Scalar(255)), rvalid = lvalid.clone();
+  cv::circle(lvalid, {40, 30}, 9, cv::Scalar(0), cv::FILLED);
+  cv::circle(rvalid, {200, 70}, 14, cv::Scalar(0), cv::FILLED);
+  rvalid(cv::Rect(0, 0, 260, 3)).setTo(0);
+  cv::Mat targets = lvalid.clone();
+  targets(cv::Rect(120, 0, 7, 140)).setTo(0);
+  struct Case { int patch, range, sample; bool subpixel; double thresh; };
+  for (const Case& k : {Case{31, 10, 1, true, 50}, Case{31, 10, 1, false, 50}, Case{11, 5, 1, true, 120},
+                        Case{9, 15, 3, true, 400}, Case{15, 3, 1, true, 1e9}, Case{3, 12, 1, false, 30}}) {
+    MatchOptions o;
+    o.patch_size = k.patch;
+    o.search_range = k.range;
+    o.sample = k.sample;
+    o.subpixel = k.subpixel;
+    o.corr_thresh = k.thresh;
+    o.vectorised = false;
+    const cv::Mat portable = matchBidirectional(left, right, lvalid, rvalid, targets, o);
+    o.vectorised = true;
+    const cv::Mat fast = matchBidirectional(left, right, lvalid, rvalid, targets, o);
+    int matched = 0;
+    for (int v = 0; v < left.rows; ++v)
+      for (int u = 0; u < left.cols; ++u) {
+        const float a = portable.at<float>(v, u), b = fast.at<float>(v, u);
+        ASSERT_EQ(std::isnan(a), std::isnan(b)) << "patch " << k.patch << " at " << u << "," << v;
+        if (!std::isnan(a)) {
+          ASSERT_EQ(a, b) << "patch " << k.patch << " at " << u << "," << v;
+          ++matched;
+        }
+      }
+    EXPECT_GT(matched, 100) << "patch " << k.patch;
+  }
+}
+
 TEST(Matcher, RejectsBadInput) {
   const cv::Mat a(50, 50, CV_8U, cv::Scalar(0)), b(40, 50, CV_8U, cv::Scalar(0));
   MatchOptions o;
