@@ -350,6 +350,12 @@ class SsdRowKernel {
 
   // Decides the matches of row v at the given columns (section IV.A).
   void decide(int v, int u_step, cv::Mat* disparity) const {
+    if (u_step == 1) decideDense(v, disparity); else decideRange(v, 0, c_.w, u_step, disparity);
+  }
+
+ private:
+  // decide at u = u_begin, u_begin + u_step, ... below u_end.
+  void decideRange(int v, int u_begin, int u_end, int u_step, cv::Mat* disparity) const {
     const int w = c_.w, half = c_.half, range = c_.range, ndisp = c_.ndisp;
     const int32_t di_mask = (1 << bits_) - 1;
     const auto* tgt = c_.targets.ptr<unsigned char>(v);
@@ -358,7 +364,7 @@ class SsdRowKernel {
     auto cost_of = [&](int32_t key) {
       return key == kInvalid ? kNoCost : static_cast<float>(key >> bits_) * inv_n_;
     };
-    for (int u = 0; u < w; u += u_step) {
+    for (int u = u_begin; u < u_end; u += u_step) {
       if (!tgt[u] || u < half || u >= w - half) continue;
       const int32_t fk = fwd_[u];
       if (fk == kInvalid) continue;
@@ -379,8 +385,83 @@ class SsdRowKernel {
     }
   }
 
- private:
+  // decide for every column (u_step 1), eight columns at a time; the same decisions and
+  // the same double arithmetic as decide, lane by lane.
+  FSLAB_TARGET_AVX2 void decideDense(int v, cv::Mat* disparity) const {
+    const int w = c_.w, half = c_.half, range = c_.range, ndisp = c_.ndisp;
+    const auto* tgt = c_.targets.ptr<unsigned char>(v);
+    float* out = disparity->ptr<float>(v);
+    const __m256i invalid = _mm256_set1_epi32(kInvalid), di_mask = _mm256_set1_epi32((1 << bits_) - 1);
+    const __m256i zero = _mm256_setzero_si256(), one = _mm256_set1_epi32(1);
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i last = _mm256_set1_epi32(ndisp - 1), stride = _mm256_set1_epi32(kLanes);
+    const __m128i bits = _mm_cvtsi32_si128(bits_);
+    const __m256 inv_n = _mm256_set1_ps(inv_n_);
+    const __m256d accept = _mm256_set1_pd(c_.opt.corr_thresh);
+    const __m256d half_d = _mm256_set1_pd(0.5), neg_half_d = _mm256_set1_pd(-0.5), zero_d = _mm256_setzero_pd();
+    const int32_t* back = back_.data() + pad_ - range;
+    const bool subpixel = c_.opt.subpixel;
+    int u = half;
+    for (; u + 8 <= w - half; u += 8) {
+      const __m256i fk = load(fwd_.data() + u);
+      const __m256i best = _mm256_and_si256(fk, di_mask);
+      const __m256i u_vec = _mm256_add_epi32(_mm256_set1_epi32(u), lanes);
+      const __m256 cost = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sra_epi32(fk, bits)), inv_n);
+      // Targets, a valid forward cost, the threshold (in double, as decide compares).
+      __m256i ok = _mm256_cmpgt_epi32(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(tgt + u))), zero);
+      ok = _mm256_andnot_si256(_mm256_cmpeq_epi32(fk, invalid), ok);
+      const __m256d c0_lo = _mm256_cvtps_pd(_mm256_castps256_ps128(cost));
+      const __m256d c0_hi = _mm256_cvtps_pd(_mm256_extractf128_ps(cost, 1));
+      const __m256i pass = _mm256_castpd_si256(_mm256_permute4x64_pd(
+          _mm256_castsi256_pd(packMasks(_mm256_cmp_pd(c0_lo, accept, _CMP_LT_OQ), _mm256_cmp_pd(c0_hi, accept, _CMP_LT_OQ))), 0xD8));
+      ok = _mm256_and_si256(ok, pass);
+      if (_mm256_testz_si256(ok, ok)) continue;
+      // Backward: the best left pixel of right pixel u + best - range must be u.
+      const __m256i bk = _mm256_mask_i32gather_epi32(invalid, back, _mm256_add_epi32(u_vec, best), ok, 4);
+      ok = _mm256_and_si256(ok, _mm256_cmpeq_epi32(_mm256_and_si256(bk, di_mask), best));
+      const __m256i base = _mm256_sub_epi32(best, _mm256_set1_epi32(range));
+      __m256d disp_lo = _mm256_cvtepi32_pd(_mm256_castsi256_si128(base));
+      __m256d disp_hi = _mm256_cvtepi32_pd(_mm256_extracti128_si256(base, 1));
+      if (subpixel) {
+        __m256i sub = _mm256_and_si256(ok, _mm256_and_si256(_mm256_cmpgt_epi32(best, zero), _mm256_cmpgt_epi32(last, best)));
+        const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(u_vec, stride), best);
+        const __m256i km = _mm256_mask_i32gather_epi32(invalid, keys_.data(), _mm256_sub_epi32(at, one), sub, 4);
+        const __m256i kp = _mm256_mask_i32gather_epi32(invalid, keys_.data(), _mm256_add_epi32(at, one), sub, 4);
+        sub = _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpeq_epi32(km, invalid), _mm256_cmpeq_epi32(kp, invalid)), sub);
+        if (!_mm256_testz_si256(sub, sub)) {
+          const __m256 cm = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sra_epi32(km, bits)), inv_n);
+          const __m256 cp = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sra_epi32(kp, bits)), inv_n);
+          disp_lo = _mm256_add_pd(disp_lo, subpixelOffset(_mm256_cvtps_pd(_mm256_castps256_ps128(cm)), c0_lo,
+                                                          _mm256_cvtps_pd(_mm256_castps256_ps128(cp)),
+                                                          widen(_mm256_castsi256_si128(sub)), half_d, neg_half_d, zero_d));
+          disp_hi = _mm256_add_pd(disp_hi, subpixelOffset(_mm256_cvtps_pd(_mm256_extractf128_ps(cm, 1)), c0_hi,
+                                                          _mm256_cvtps_pd(_mm256_extractf128_ps(cp, 1)),
+                                                          widen(_mm256_extracti128_si256(sub, 1)), half_d, neg_half_d, zero_d));
+        }
+      }
+      const __m256 disp = _mm256_set_m128(_mm256_cvtpd_ps(disp_hi), _mm256_cvtpd_ps(disp_lo));
+      _mm256_storeu_ps(out + u, _mm256_blendv_ps(_mm256_loadu_ps(out + u), disp, _mm256_castsi256_ps(ok)));
+    }
+    decideRange(v, u, w - half, 1, disparity);
+  }
+
   static constexpr int32_t kInvalid = std::numeric_limits<int32_t>::max();
+
+  // Two 4 x 64-bit masks as one 8 x 32-bit mask (lanes in order after permute 0xD8).
+  FSLAB_TARGET_AVX2 static __m256i packMasks(__m256d lo, __m256d hi) {
+    return _mm256_packs_epi32(_mm256_castpd_si256(lo), _mm256_castpd_si256(hi));
+  }
+  // Four 32-bit mask lanes as 64-bit mask lanes.
+  FSLAB_TARGET_AVX2 static __m256d widen(__m128i mask) { return _mm256_castsi256_pd(_mm256_cvtepi32_epi64(mask)); }
+  // The parabola's vertex offset clamp(0.5 (cm - cp) / denom, -0.5, 0.5) where `use` and
+  // denom = cm - 2 c0 + cp > 0, else 0.
+  FSLAB_TARGET_AVX2 static __m256d subpixelOffset(__m256d cm, __m256d c0, __m256d cp, __m256d use, __m256d half,
+                                                  __m256d neg_half, __m256d zero) {
+    const __m256d denom = _mm256_add_pd(_mm256_sub_pd(cm, _mm256_add_pd(c0, c0)), cp);
+    const __m256d x = _mm256_div_pd(_mm256_mul_pd(half, _mm256_sub_pd(cm, cp)), denom);
+    const __m256d clamped = _mm256_min_pd(_mm256_max_pd(x, neg_half), half);
+    return _mm256_blendv_pd(zero, clamped, _mm256_and_pd(use, _mm256_cmp_pd(denom, zero, _CMP_GT_OQ)));
+  }
 
   FSLAB_TARGET_AVX2 static __m256i load(const int32_t* p) {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
@@ -427,33 +508,35 @@ class SsdRowKernel {
   }
 
   // Per column, the number of invalid pixels in the patch's rows (like the column sums).
-  FSLAB_TARGET_AVX2 void countInvalid(const cv::Mat& valid, int y_add, int y_sub, int32_t* count) const {
-    const unsigned char* a = valid.ptr<unsigned char>(y_add);
+  FSLAB_TARGET_AVX2 void countInvalid(const cv::Mat& valid, int y_add, int y_sub, int32_t* __restrict count) const {
+    const unsigned char* __restrict a = valid.ptr<unsigned char>(y_add);
     if (y_sub < 0) {
       for (int u = 0; u < c_.w; ++u) count[u] += a[u] == 0;
       return;
     }
-    const unsigned char* s = valid.ptr<unsigned char>(y_sub);
+    const unsigned char* __restrict s = valid.ptr<unsigned char>(y_sub);
     for (int u = 0; u < c_.w; ++u) count[u] += static_cast<int32_t>(a[u] == 0) - static_cast<int32_t>(s[u] == 0);
   }
 
-  // mask[u] for u in [half, w - half): 0 where the patch at u is fully valid, INT_MAX
-  // otherwise (OR-ed into the keys).
-  void patchMask(const std::vector<int32_t>& count, int32_t* mask) const {
-    const int w = c_.w, half = c_.half;
-    int32_t bad = 0;
-    for (int x = 0; x <= 2 * half; ++x) bad += count[x];
-    for (int u = half; u < w - half; ++u) {
-      if (u > half) bad += count[u + half] - count[u - half - 1];
-      mask[u] = -static_cast<int32_t>(bad != 0) & kInvalid;  // branch-free
-    }
-  }
-
-  // mask_left_[u], mask_right_[x + range]: whether the left patch at u and the right patch
-  // at x are usable (x outside [half, w - half) stays INT_MAX).
+  // mask_left_[u], mask_right_[x + range] for u, x in [half, w - half): 0 where the left
+  // patch at u (the right patch at x) is fully valid, INT_MAX otherwise (OR-ed into the
+  // keys; x outside that range stays INT_MAX). Branch-free, both sums in one loop.
   void rowMasks(int) {
-    patchMask(bad_left_, mask_left_.data());
-    patchMask(bad_right_, mask_right_.data() + c_.range);
+    const int w = c_.w, half = c_.half;
+    const int32_t* __restrict cl = bad_left_.data();
+    const int32_t* __restrict cr = bad_right_.data();
+    int32_t* __restrict ml = mask_left_.data();
+    int32_t* __restrict mr = mask_right_.data() + c_.range;
+    int32_t bad_l = 0, bad_r = 0;
+    for (int x = 0; x < 2 * half; ++x) bad_l += cl[x], bad_r += cr[x];
+    for (int u = half; u < w - half; ++u) {
+      bad_l += cl[u + half];
+      bad_r += cr[u + half];
+      ml[u] = -static_cast<int32_t>(bad_l != 0) & kInvalid;
+      mr[u] = -static_cast<int32_t>(bad_r != 0) & kInvalid;
+      bad_l -= cl[u - half];
+      bad_r -= cr[u - half];
+    }
   }
 
   const MatchContext& c_;
