@@ -7,6 +7,7 @@ namespace fslab::ui {
 struct FloorController::Input {
   cv::Mat left, right;
   RigCamera left_cam, right_cam;
+  int generation = 0;  // setInput() count: results of an older rig are dropped
 };
 
 FloorController::FloorController(QObject* parent)
@@ -31,12 +32,21 @@ void FloorController::setInput(const cv::Mat& left, const cv::Mat& right, const 
   // Throws InputError for a rig that is not a stereo rig.
   input->left_cam = rig.left();
   input->right_cam = rig.right();
+  input->generation = input_ ? input_->generation + 1 : 0;
   input_ = std::move(input);
   if (pending_) ++dropped_;
   pending_.reset();
   latest_.reset();
   // A running job keeps the old pipeline; the new input gets fresh maps.
   pipeline_ = std::make_shared<FloorPipeline>();
+}
+
+void FloorController::setImages(const cv::Mat& left, const cv::Mat& right) {
+  if (!input_) return;
+  auto input = std::make_shared<Input>(*input_);
+  input->left = left;
+  input->right = right;
+  input_ = std::move(input);
 }
 
 void FloorController::request(const FloorParams& params) {
@@ -68,7 +78,9 @@ void FloorController::startNext() {
       },
       [this, input](FloorComputation& c) {
         ++completed_;
-        if (input != input_) return;  // computed for an input since replaced
+        // Computed for a rig since replaced: dropped. A newer frame of the same rig does
+        // not drop it (live frames arrive faster than they are measured).
+        if (!input_ || input->generation != input_->generation) return;
         latest_ = std::make_shared<const FloorComputation>(std::move(c));
         emit resultReady(latest_);
       });

@@ -40,6 +40,9 @@ class FloorController : public QObject {
   // Nothing is computed until request().
   void setInput(const cv::Mat& left, const cv::Mat& right, const Rig& rig);
   bool hasInput() const { return input_ != nullptr; }
+  // A new pair for the same rig (a live or recorded frame): the maps and the latest
+  // result stay, so the next request only rectifies and matches. Needs an input.
+  void setImages(const cv::Mat& left, const cv::Mat& right);
 
   bool busy() const;
   bool hasPending() const { return pending_.has_value(); }

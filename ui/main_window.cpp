@@ -4,6 +4,12 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QInputDialog>
+#include <QMimeData>
+#include <QSpinBox>
+#include <QToolBar>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
@@ -23,9 +29,12 @@
 #include "ui/image_view.h"
 #include "ui/job_controller.h"
 #include "ui/landmark_panel.h"
+#include "ui/live_source.h"
+#include "core/synth/scene.h"
 #include "ui/overlays.h"
 #include "ui/scene_view_3d.h"
 #include "ui/screenshot.h"
+#include "ui/session_manager.h"
 #include "ui/stereo_view.h"
 #include "ui/target_area_view.h"
 
@@ -47,8 +56,11 @@ MainWindow::MainWindow(QWidget* parent)
       scene_(new SceneView3D),
       scene_dock_(new QDockWidget(tr("3D scene"))),
       jobs_(new JobController(this)),
-      floor_(new FloorController(this)) {
+      floor_(new FloorController(this)),
+      sessions_(new SessionManager(this)),
+      live_(new LiveSource(this)) {
   setWindowTitle("fslab");
+  setAcceptDrops(true);
   setCentralWidget(stereo_);
   scene_dock_->setObjectName("sceneDock");
   scene_dock_->setWidget(scene_);
@@ -56,6 +68,7 @@ MainWindow::MainWindow(QWidget* parent)
   createFloorDocks();
   createLandmarkDock();
   createMenus();
+  createFrameToolBar();
   createStatusBar();
   resize(1600, 900);
   resizeDocks({scene_dock_}, {520}, Qt::Horizontal);
@@ -72,8 +85,27 @@ MainWindow::~MainWindow() = default;
 
 void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
+  QAction* open_session = file->addAction(tr("&Open session…"), sessions_, &SessionManager::openSessionDialog);
+  open_session->setShortcut(QKeySequence::Open);
+  sessions_->attachRecentMenu(file->addMenu(tr("Open &recent")));
+  QAction* save = file->addAction(tr("&Save session"), sessions_, &SessionManager::saveCurrent);
+  save->setShortcut(QKeySequence::Save);
+  QAction* save_as = file->addAction(tr("Save session &as…"), sessions_, &SessionManager::saveSessionDialog);
+  save_as->setShortcut(QKeySequence::SaveAs);
+  file->addSeparator();
   open_demo_action_ = file->addAction(tr("Open &demo scene"), this, &MainWindow::openDemoScene);
   open_demo_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+D")));
+  file->addAction(tr("Open demo &road scene"), this, [this]() { openBuiltinScene("road"); });
+  QAction* images = file->addAction(tr("Open stereo &images…"), sessions_, &SessionManager::openImagesDialog);
+  images->setShortcut(QKeySequence(QStringLiteral("Ctrl+I")));
+  images->setStatusTip(tr("Open a left and a right image; the rig is asked for when none is open"));
+  file->addAction(tr("Open re&cording…"), sessions_, &SessionManager::openRecordingDialog);
+  QAction* live = file->addAction(tr("Open &live cameras…"), this, &MainWindow::openLiveSourceDialog);
+  live->setShortcut(QKeySequence(QStringLiteral("Ctrl+L")));
+  file->addAction(tr("S&top live cameras"), this, &MainWindow::stopLiveSource);
+  file->addSeparator();
+  file->addAction(tr("Open ri&g…"), sessions_, &SessionManager::openRigDialog);
+  file->addAction(tr("Open land&marks…"), sessions_, &SessionManager::openLandmarksDialog);
   file->addSeparator();
   QAction* export_heights = file->addAction(tr("Export &heights CSV…"), this, [this]() {
     exportDialog(tr("Export heights CSV"), "heights.csv", tr("CSV files (*.csv)"), &exportHeightsCsv);
@@ -162,6 +194,7 @@ void MainWindow::createStatusBar() {
           [this](const QString& title) { statusBar()->showMessage(title + tr(": cancelled"), 4000); });
   connect(jobs_, &JobController::failed, this, [this](const QString& title, const QString& msg) {
     statusBar()->showMessage(title + tr(" failed: ") + msg, 15000);
+    if (interactive_) QMessageBox::warning(this, title, msg);
   });
 }
 
@@ -174,6 +207,7 @@ void MainWindow::openBuiltinScene(const QString& name) {
 }
 
 void MainWindow::setWorkspace(Workspace workspace) {
+  live_->stop();
   workspace_ = std::move(workspace);
   setWindowTitle(workspace_.title.empty() ? QString("fslab")
                                           : QString::fromStdString(workspace_.title) + " — fslab");
@@ -191,7 +225,11 @@ void MainWindow::setWorkspace(Workspace workspace) {
   landmark_panel_->setWorkspace(workspace_);
   try {
     floor_->setInput(workspace_.left, workspace_.right, workspace_.rig);
-    if (workspace_.target_area) {
+    if (workspace_.floor_params) {
+      params_panel_->setParams(*workspace_.floor_params);
+      top_view_->setTargetArea(workspace_.floor_params->target_area);
+      floor_->request(params_panel_->params());
+    } else if (workspace_.target_area) {
       FloorParams params = params_panel_->params();
       params.target_area = *workspace_.target_area;
       params_panel_->setParams(params);
@@ -200,7 +238,135 @@ void MainWindow::setWorkspace(Workspace workspace) {
   } catch (const std::exception& e) {
     floor_label_->setText(tr("Floor heights: %1").arg(QString::fromStdString(e.what())));
   }
+  const bool recording = workspace_.source.kind == SessionSource::Kind::kRecording;
+  frame_bar_->setVisible(recording);
+  if (recording) {
+    const QSignalBlocker block(frame_spin_);
+    frame_spin_->setRange(0, int(std::max<long>(0, workspace_.recording_frames - 1)));
+    frame_spin_->setValue(int(workspace_.source.frame));
+  }
   emit workspaceChanged();
+}
+
+void MainWindow::setLandmarks(const Landmarks& landmarks) {
+  workspace_.landmarks = landmarks;
+  landmark_panel_->setWorkspace(workspace_);
+  scene_->setLandmarks(workspace_.landmarks);
+  showOverlays();
+}
+
+void MainWindow::setObservations(const Observations& observations) {
+  workspace_.observations = observations;
+  landmark_panel_->setWorkspace(workspace_);
+  showOverlays();
+}
+
+void MainWindow::applyFloorParams(const FloorParams& params) {
+  params_panel_->setParams(params);
+  workspace_.target_area = params.target_area;
+  top_view_->setTargetArea(params.target_area);
+  floor_->request(params_panel_->params());
+}
+
+std::optional<FloorParams> MainWindow::currentFloorParams() const {
+  if (!workspace_.target_area && !floor_->latest()) return std::nullopt;
+  return params_panel_->params();
+}
+
+void MainWindow::showFrame(const cv::Mat& left, const cv::Mat& right, long index) {
+  try {
+    if (const RigCamera* cam = workspace_.rig.find("left")) checkImageMatchesRig(left, *cam, "the left image");
+    if (const RigCamera* cam = workspace_.rig.find("right")) checkImageMatchesRig(right, *cam, "the right image");
+  } catch (const std::exception& e) {
+    stopLiveSource();
+    statusBar()->showMessage(tr("Frame %1: %2").arg(index).arg(QString::fromStdString(e.what())), 15000);
+    return;
+  }
+  const bool first = workspace_.left.empty();
+  workspace_.left = left;
+  workspace_.right = right;
+  if (workspace_.source.kind == SessionSource::Kind::kRecording) workspace_.source.frame = index;
+  stereo_->left()->setImage(left);
+  stereo_->right()->setImage(right);
+  if (first) stereo_->fitToWindow();
+  if (workspace_.rig.cameras.empty()) return;
+  try {
+    if (floor_->hasInput()) {
+      floor_->setImages(left, right);
+    } else {
+      floor_->setInput(left, right, workspace_.rig);
+    }
+    if (currentFloorParams()) floor_->request(params_panel_->params());
+  } catch (const std::exception& e) {
+    floor_label_->setText(tr("Floor heights: %1").arg(QString::fromStdString(e.what())));
+  }
+}
+
+void MainWindow::openLiveSourceDialog() {
+  QSettings settings;
+  bool ok = false;
+  const QString spec = QInputDialog::getText(
+      this, tr("Open live cameras"),
+      tr("Source (aravis:LEFT_ID,RIGHT_ID · v4l2:/dev/videoA,/dev/videoB · recording:DIR · "
+         "synthetic:floor):"),
+      QLineEdit::Normal, settings.value("live/spec", "synthetic:floor").toString(), &ok);
+  if (!ok || spec.trimmed().isEmpty()) return;
+  settings.setValue("live/spec", spec.trimmed());
+  openLiveSource(spec.trimmed());
+}
+
+void MainWindow::openLiveSource(const QString& spec) {
+  const std::string text = spec.toStdString();
+  if (workspace_.rig.cameras.empty() && spec.startsWith("synthetic:")) {
+    // A built-in scene's own rig and landmarks: the demo needs nothing else.
+    try {
+      const synth::Scene scene = synth::builtinScene(text.substr(10));
+      Workspace w;
+      w.rig = scene.rig;
+      w.landmarks = scene.landmarks();
+      TargetArea area;
+      area.center = Eigen::Vector3d(scene.truth_area.x, 0.0, scene.truth_area.z);
+      area.width = scene.truth_area.width;
+      area.length = scene.truth_area.length;
+      w.target_area = area;
+      w.title = "live: " + text;
+      setWorkspace(std::move(w));
+    } catch (const std::exception&) {
+      // A scene file: its rig comes with the frames' size check below.
+    }
+  }
+  workspace_.source.kind = SessionSource::Kind::kLive;
+  workspace_.source.spec = text;
+  setWindowTitle(tr("live: %1 — fslab").arg(spec));
+  live_->open(spec);
+  statusBar()->showMessage(tr("Opening %1…").arg(spec), 4000);
+}
+
+void MainWindow::stopLiveSource() {
+  if (!live_->running()) return;
+  live_->stop();
+  const LiveStats st = live_->stats();
+  statusBar()->showMessage(tr("Live source stopped: %1 pairs, %2 shown, %3 skipped for display, %4 dropped by the source")
+                               .arg(st.pairs).arg(st.shown).arg(st.skipped).arg(st.dropped), 10000);
+}
+
+void MainWindow::createFrameToolBar() {
+  frame_bar_ = addToolBar(tr("Recording"));
+  frame_bar_->setObjectName("recordingToolBar");
+  frame_bar_->addWidget(new QLabel(tr(" Frame ")));
+  frame_spin_ = new QSpinBox;
+  frame_spin_->setToolTip(tr("The recording's frame shown (frames.csv index); PgUp/PgDown step"));
+  frame_bar_->addWidget(frame_spin_);
+  frame_bar_->hide();
+  connect(frame_spin_, qOverload<int>(&QSpinBox::valueChanged), this,
+          [this](int frame) { sessions_->showRecordingFrame(frame); });
+  connect(live_, &LiveSource::frameReady, this, &MainWindow::showFrame);
+  connect(live_, &LiveSource::message, this, [this](const QString& m) { statusBar()->showMessage(m, 10000); });
+  connect(live_, &LiveSource::failed, this, [this](const QString& m) {
+    statusBar()->showMessage(tr("Live source: %1").arg(m), 15000);
+    if (interactive_) QMessageBox::warning(this, tr("Live source"), m);
+  });
+  connect(live_, &LiveSource::ended, this, [this]() { statusBar()->showMessage(tr("Live source ended"), 10000); });
 }
 
 void MainWindow::createLandmarkDock() {
@@ -369,12 +535,27 @@ void MainWindow::restoreSettings() {
   restoreState(settings.value("mainWindow/state").toByteArray());
 }
 
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  if (event->mimeData()->hasUrls()) event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  QStringList paths;
+  for (const QUrl& url : event->mimeData()->urls()) {
+    if (url.isLocalFile()) paths << url.toLocalFile();
+  }
+  if (paths.isEmpty()) return;
+  event->acceptProposedAction();
+  sessions_->openFiles(paths);
+}
+
 void MainWindow::closeEvent(QCloseEvent* event) {
   if (save_settings_) {
     QSettings settings;
     settings.setValue("mainWindow/geometry", saveGeometry());
     settings.setValue("mainWindow/state", saveState());
   }
+  live_->stop();
   jobs_->cancel();
   event->accept();
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 
 #include <QMainWindow>
 #include <QString>
@@ -15,7 +16,9 @@ class QAction;
 class QDockWidget;
 class QLabel;
 class QProgressBar;
+class QSpinBox;
 class QTimer;
+class QToolBar;
 class QToolButton;
 
 namespace fslab::ui {
@@ -26,7 +29,9 @@ class FloorParamsPanel;
 class FloorResultsView;
 class JobController;
 class LandmarkPanel;
+class LiveSource;
 class SceneView3D;
+class SessionManager;
 class StereoView;
 class TargetAreaView;
 
@@ -45,6 +50,8 @@ class MainWindow : public QMainWindow {
   TargetAreaView* targetAreaView() const { return top_view_; }
   FloorResultsView* floorResultsView() const { return results_; }
   LandmarkPanel* landmarkPanel() const { return landmark_panel_; }
+  SessionManager* sessions() const { return sessions_; }
+  LiveSource* live() const { return live_; }
   // The floor status line (psize, rectified size, valid share, stage timings).
   QString floorStatus() const;
   // A job or a floor computation is running or pending.
@@ -54,6 +61,27 @@ class MainWindow : public QMainWindow {
   // Shows `workspace`: images, image circles and landmark markers in the stereo view,
   // rig, landmarks and target area in the 3D view. Emits workspaceChanged().
   void setWorkspace(Workspace workspace);
+
+  // A new rig (a pose solve, a rig file): overlays, 3D view, top view and heights follow.
+  void applyRig(const Rig& rig);
+  void setLandmarks(const Landmarks& landmarks);
+  void setObservations(const Observations& observations);
+  // Shows `params` in the panel and recomputes (the target area in the top view too).
+  void applyFloorParams(const FloorParams& params);
+  // The floor parameters in use, or nullopt before a target area was chosen.
+  std::optional<FloorParams> currentFloorParams() const;
+  // Another pair for the same rig (a recording's frame, a live frame): the images and
+  // the heights follow, the rig, landmarks, picks and parameters stay. A pair of another
+  // size than the rig's is refused with a message.
+  void showFrame(const cv::Mat& left, const cv::Mat& right, long index);
+  // Opens live cameras (or any SOURCE of the spec) with the window's rig; for
+  // "synthetic:floor|road" without a rig, the scene's rig and landmarks.
+  void openLiveSource(const QString& spec);
+  void stopLiveSource();
+
+  // Errors also open a message box (false for --screenshot and tests: status bar only).
+  bool interactive() const { return interactive_; }
+  void setInteractive(bool on) { interactive_ = on; }
 
   // Window geometry and dock state (QSettings). Screenshots and tests leave them alone.
   void restoreSettings();
@@ -75,6 +103,8 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
 
  private:
   void createMenus();
@@ -84,8 +114,8 @@ class MainWindow : public QMainWindow {
   void createFloorDocks();
   void showFloorComputation();
   void createLandmarkDock();
-  // A new rig pose (a pose solve): overlays, 3D view, top view and floor heights follow.
-  void applyRig(const Rig& rig);
+  void createFrameToolBar();
+  void openLiveSourceDialog();
   // Runs `write(path)` for the latest floor result after a save dialog.
   void exportDialog(const QString& title, const QString& name, const QString& filter,
                     void (*write)(const FloorComputation&, const std::filesystem::path&));
@@ -103,6 +133,11 @@ class MainWindow : public QMainWindow {
   QLabel* floor_label_ = nullptr;
   Workspace workspace_;
   bool save_settings_ = true;
+  bool interactive_ = true;
+  SessionManager* sessions_ = nullptr;
+  LiveSource* live_ = nullptr;
+  QToolBar* frame_bar_ = nullptr;
+  QSpinBox* frame_spin_ = nullptr;
 
   QAction* open_demo_action_ = nullptr;
   QLabel* pixel_label_ = nullptr;

@@ -1,9 +1,15 @@
 #include "ui/workspace.h"
 
+#include <algorithm>
+
+#include "core/io/image_io.h"
+#include "core/io/recording.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
+#include "core/util/error.h"
 
 namespace fslab::ui {
+namespace fs = std::filesystem;
 
 Workspace builtinSceneWorkspace(const std::string& name,
                                 const std::function<void(double)>& progress) {
@@ -22,7 +28,131 @@ Workspace builtinSceneWorkspace(const std::string& name,
   area.width = scene.truth_area.width;    // along X
   area.length = scene.truth_area.length;  // along Z (direction 0)
   w.target_area = area;
+  w.source.kind = SessionSource::Kind::kBuiltin;
+  w.source.scene = name;
   return w;
+}
+
+void checkImageMatchesRig(const cv::Mat& image, const RigCamera& cam, const std::string& name) {
+  if (image.cols != cam.width || image.rows != cam.height) {
+    throw InputError(name + " is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                     " px, the rig's camera '" + cam.name + "' is " + std::to_string(cam.width) +
+                     "x" + std::to_string(cam.height) + " px");
+  }
+}
+
+namespace {
+
+void setPair(Workspace& w, const fs::path& left, const fs::path& right, const Rig& rig) {
+  w.left = readGreyImage(left);
+  w.right = readGreyImage(right);
+  checkImageMatchesRig(w.left, rig.left(), left.string());
+  checkImageMatchesRig(w.right, rig.right(), right.string());
+  w.rig = rig;
+}
+
+}  // namespace
+
+Workspace imagesWorkspace(const fs::path& left, const fs::path& right, const Rig& rig,
+                          const Landmarks& landmarks) {
+  Workspace w;
+  setPair(w, left, right, rig);
+  w.landmarks = landmarks;
+  w.title = left.filename().string() + " + " + right.filename().string();
+  w.source.kind = SessionSource::Kind::kImages;
+  w.source.left = fs::absolute(left);
+  w.source.right = fs::absolute(right);
+  return w;
+}
+
+Workspace recordingWorkspace(const fs::path& dir, long frame, const std::optional<Rig>& rig,
+                             const Landmarks& landmarks) {
+  const Recording rec = readRecording(dir);
+  if (rec.mixed) {
+    throw InputError(dir.string() + ": a mixed-frame recording; floor heights need a stereo recording");
+  }
+  if (rec.frames.empty()) throw InputError(dir.string() + ": the recording holds no frames");
+  const auto it = std::find_if(rec.frames.begin(), rec.frames.end(),
+                               [&](const RecordingFrame& f) { return f.index == frame; });
+  if (it == rec.frames.end()) {
+    throw InputError(dir.string() + ": no frame " + std::to_string(frame) + " (frames " +
+                     std::to_string(rec.frames.front().index) + " to " +
+                     std::to_string(rec.frames.back().index) + ")");
+  }
+  Rig use;
+  if (rig) {
+    use = *rig;
+  } else if (rec.session.is_object() && rec.session.contains("rig")) {
+    try {
+      use = rigFromJson(rec.session["rig"], dir);
+    } catch (const InputError& e) {
+      throw InputError((dir / "session.json").string() + ": rig." + e.what());
+    }
+  } else {
+    throw InputError(dir.string() + ": the recording's session.json holds no rig; open a rig file first");
+  }
+  Workspace w;
+  setPair(w, it->left, it->right, use);
+  w.landmarks = landmarks;
+  w.title = dir.filename().string() + " frame " + std::to_string(frame);
+  w.source.kind = SessionSource::Kind::kRecording;
+  w.source.recording = fs::absolute(dir);
+  w.source.frame = frame;
+  w.recording_frames = static_cast<long>(rec.frames.size());
+  return w;
+}
+
+Workspace sessionWorkspace(const Session& s, const std::function<void(double)>& progress) {
+  Workspace w;
+  switch (s.source.kind) {
+    case SessionSource::Kind::kBuiltin: {
+      w = builtinSceneWorkspace(s.source.scene, progress);
+      if (s.rig) {
+        // The session's poses; the scene's rendered masks where the session names none.
+        Rig rig = *s.rig;
+        for (RigCamera& cam : rig.cameras) {
+          const RigCamera* rendered = w.rig.find(cam.name);
+          if (cam.mask.empty() && rendered && rendered->width == cam.width &&
+              rendered->height == cam.height) {
+            cam.mask = rendered->mask;
+          }
+        }
+        w.rig = std::move(rig);
+      }
+      break;
+    }
+    case SessionSource::Kind::kImages:
+      if (!s.rig) throw InputError("the session's source is image files but it holds no rig");
+      w = imagesWorkspace(s.source.left, s.source.right, *s.rig);
+      break;
+    case SessionSource::Kind::kRecording:
+      w = recordingWorkspace(s.source.recording, s.source.frame, s.rig);
+      break;
+    case SessionSource::Kind::kLive:
+      if (s.rig) w.rig = *s.rig;
+      w.source = s.source;
+      w.title = "live: " + s.source.spec;
+      break;
+  }
+  if (!s.landmarks.landmarks.empty()) w.landmarks = s.landmarks;
+  if (!s.observations.cameras.empty()) w.observations = s.observations;
+  if (s.floor) {
+    w.floor_params = s.floor;
+    w.target_area = s.floor->target_area;
+  }
+  w.objects_params = s.objects;
+  return w;
+}
+
+Session sessionOf(const Workspace& w, const std::optional<FloorParams>& floor) {
+  Session s;
+  s.source = w.source;
+  if (!w.rig.cameras.empty()) s.rig = w.rig;
+  s.landmarks = w.landmarks;
+  s.observations = w.observations;
+  s.floor = floor;
+  s.objects = w.objects_params;
+  return s;
 }
 
 }  // namespace fslab::ui

@@ -1,6 +1,7 @@
 // What the main window shows: one stereo pair with its rig and landmarks. Plain data,
-// built by whoever loads it (the built-in demo scene, later files and sessions) and
-// handed to the window in one piece on the GUI thread.
+// built by whoever loads it (a built-in scene, image files, a recording's frame, a live
+// source's frame or a session file; the loaders below run in jobs) and handed to the
+// window in one piece on the GUI thread.
 #pragma once
 
 #include <functional>
@@ -9,9 +10,13 @@
 
 #include <opencv2/core.hpp>
 
+#include <filesystem>
+
+#include "core/io/floor_params.h"
 #include "core/io/landmarks.h"
 #include "core/io/rig.h"
-#include "core/io/floor_params.h"
+#include "core/objects/objects_params.h"
+#include "core/session/session.h"
 
 namespace fslab::ui {
 
@@ -22,6 +27,10 @@ struct Workspace {
   Landmarks landmarks;
   Observations observations;  // picked or detected pixels; `cameras` only for now
   std::optional<TargetArea> target_area;
+  SessionSource source;                    // where the pair came from (saved in sessions)
+  std::optional<FloorParams> floor_params;  // a session's parameters, applied on show
+  std::optional<ObjectsParams> objects_params;
+  long recording_frames = 0;               // a recording: its number of frames
 };
 
 // Renders the built-in synthetic scene `name` (core/synth) into a workspace. Slow (a
@@ -29,5 +38,28 @@ struct Workspace {
 // unknown name, or whatever the progress callback throws (Cancelled).
 Workspace builtinSceneWorkspace(const std::string& name,
                                 const std::function<void(double)>& progress);
+
+// A stereo pair of image files measured with `rig` (cameras "left" and "right"). Throws
+// InputError naming the file: unreadable, not an image, or not the rig camera's size.
+Workspace imagesWorkspace(const std::filesystem::path& left, const std::filesystem::path& right,
+                          const Rig& rig, const Landmarks& landmarks = {});
+
+// Frame `frame` (a frames.csv index) of a stereo recording; the rig is `rig` if given,
+// else the one the recording's session.json holds. InputError for a mixed recording, an
+// index the recording does not have, or no rig anywhere.
+Workspace recordingWorkspace(const std::filesystem::path& dir, long frame,
+                             const std::optional<Rig>& rig, const Landmarks& landmarks = {});
+
+// Everything a session file names: its source loaded as above (a live source's session
+// gives no images: the window opens the source), then the session's rig, landmarks,
+// picks and parameters on top.
+Workspace sessionWorkspace(const Session& session, const std::function<void(double)>& progress);
+
+// The session that reopens `w`, with the floor parameters in use (nullopt: none yet).
+Session sessionOf(const Workspace& w, const std::optional<FloorParams>& floor);
+
+// Image and rig sizes agree: InputError "left.png is 640x480 px, the rig's camera 'left'
+// is 1536x1536 px".
+void checkImageMatchesRig(const cv::Mat& image, const RigCamera& cam, const std::string& name);
 
 }  // namespace fslab::ui

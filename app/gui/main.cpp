@@ -1,20 +1,26 @@
 // fslab: the Qt application.
 //
-//   fslab [--demo] [--screenshot FILE.png] [--size WxH] [--timeout S]
+//   fslab [--demo | --session FILE] [--screenshot FILE.png] [--size WxH] [--timeout S]
 //         [--export-heights FILE.csv] [--export-grid FILE.csv] [--export-disparity FILE.png]
+//         [FILE...]
 //
-// --demo opens the built-in synthetic scene "floor" (core/synth). --screenshot saves the
+// --demo opens the built-in synthetic scene "floor" (core/synth); --session a session
+// file (fslab.session.v1, docs/sessions.md). FILE... are opened as if dropped on the
+// window (a session, a rig, landmarks, two images, a recording folder). --screenshot saves the
 // whole window, 3D view included, once it is shown and the scene (with --demo) has loaded
 // and drawn, then exits: 0 when the PNG was written, 1 on failure or after --timeout
 // seconds, 2 for bad arguments. Screenshots use a fixed window size (--size, default
 // 1600x900) and neither read nor write the saved window layout, so they are repeatable.
-// The --export-* options (with --demo) compute the floor heights once with the default
+// The --export-* options (with --demo or --session) compute the floor heights once with the default
 // parameters over the scene's target area, write the files exactly as `fslab-cli floor`
 // does (--out, --grid-out, --disparity) and exit: 0 when written, 1 on failure.
 #include <cstdio>
+#include <optional>
+#include <string>
 
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QIcon>
 #include <QRegularExpression>
 #include <QTimer>
 #include <QWindow>
@@ -24,6 +30,7 @@
 #include "ui/floor_export.h"
 #include "ui/job_controller.h"
 #include "ui/main_window.h"
+#include "ui/session_manager.h"
 
 namespace {
 
@@ -74,14 +81,37 @@ void exportWhenComputed(fslab::ui::MainWindow* window, const Exports& ex) {
                    [](const QString& message) { fail(message, 1); });
 }
 
+// QGuiApplication takes "-session ID" / "--session ID" for X11 session management out
+// of argv before any parser sees it: ours is taken out first.
+std::optional<QString> takeSessionArgument(int& argc, char** argv) {
+  std::optional<QString> value;
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if ((arg == "--session" || arg == "-session") && i + 1 < argc) {
+      value = QString::fromLocal8Bit(argv[++i]);
+    } else if (arg.rfind("--session=", 0) == 0) {
+      value = QString::fromLocal8Bit(argv[i] + 10);
+    } else {
+      argv[out++] = argv[i];
+    }
+  }
+  argc = out;
+  argv[argc] = nullptr;
+  return value;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   fslab::ui::prepareApplication();
+  const std::optional<QString> session_file = takeSessionArgument(argc, argv);
   QApplication app(argc, argv);
   QApplication::setOrganizationName("fslab");
   QApplication::setApplicationName("fslab");
   QApplication::setApplicationVersion(FSLAB_VERSION);
+  QApplication::setDesktopFileName("io.github.fslab.Fslab");  // resources/*.desktop
+  QApplication::setWindowIcon(QIcon(":/icons/fslab-256.png"));  // resources/fslab.qrc
 
   QCommandLineParser parser;
   parser.setApplicationDescription("fslab — fisheye stereo floor heights and 3D measurement");
@@ -99,22 +129,42 @@ int main(int argc, char** argv) {
   const QCommandLineOption export_grid("export-grid", "With --demo: write the grid CSV and exit.", "FILE.csv");
   const QCommandLineOption export_disparity("export-disparity", "With --demo: write the disparity PNG and exit.",
                                             "FILE.png");
-  parser.addOptions({demo, screenshot, size, timeout, export_heights, export_grid, export_disparity});
+  const QCommandLineOption session("session", "Open the session FILE (fslab.session.v1).", "FILE");
+  parser.addOptions({demo, session, screenshot, size, timeout, export_heights, export_grid, export_disparity});
+  parser.addPositionalArgument("files", "Files to open, as if dropped on the window.", "[FILE...]");
   parser.process(app);
+  if (parser.isSet(demo) && session_file) {
+    std::fprintf(stderr, "fslab: --demo and --session exclude each other\n");
+    return 2;
+  }
 
   fslab::ui::MainWindow window;
   const bool shoot = parser.isSet(screenshot);
+  const bool load = parser.isSet(demo) || session_file.has_value();
+  // Opens what the command line names; the window shows it when the job is done.
+  auto open = [&]() {
+    if (session_file) {
+      window.sessions()->openSession(*session_file);
+    } else if (parser.isSet(demo)) {
+      window.openDemoScene();
+    } else if (!parser.positionalArguments().isEmpty()) {
+      window.sessions()->openFiles(parser.positionalArguments());
+    }
+  };
   const Exports exports{parser.value(export_heights), parser.value(export_grid), parser.value(export_disparity)};
   if (exports.any()) {
-    if (!parser.isSet(demo) || shoot) {
-      std::fprintf(stderr, "fslab: --export-* need --demo and exclude --screenshot\n");
+    if (!load || shoot) {
+      std::fprintf(stderr, "fslab: --export-* need --demo or --session and exclude --screenshot\n");
       return 2;
     }
     window.setSaveSettingsOnClose(false);
+    window.setInteractive(false);
     QObject::connect(window.jobs(), &fslab::ui::JobController::failed, &window,
                      [](const QString&, const QString& message) { fail(message, 1); });
     exportWhenComputed(&window, exports);
-    window.openDemoScene();
+    QObject::connect(window.sessions(), &fslab::ui::SessionManager::error, &window,
+                     [](const QString& message) { fail(message, 1); });
+    QTimer::singleShot(0, &window, open);  // in the event loop: a failure can exit
     return app.exec();
   }
   if (shoot) {
@@ -132,6 +182,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     window.setSaveSettingsOnClose(false);
+    window.setInteractive(false);
     window.resize(m.captured(1).toInt(), m.captured(2).toInt());
     QTimer::singleShot(int(seconds * 1000), &window, [seconds]() {
       fail(QString("--screenshot: timed out after %1 s").arg(seconds), 1);
@@ -142,7 +193,7 @@ int main(int argc, char** argv) {
   window.show();
 
   const QString shot_path = parser.value(screenshot);
-  if (parser.isSet(demo)) {
+  if (load) {
     if (shoot) {
       QObject::connect(&window, &fslab::ui::MainWindow::workspaceChanged, &window,
                        [&window, shot_path]() {
@@ -152,10 +203,13 @@ int main(int argc, char** argv) {
                        });
       QObject::connect(window.jobs(), &fslab::ui::JobController::failed, &window,
                        [](const QString&, const QString& message) { fail(message, 1); });
+      QObject::connect(window.sessions(), &fslab::ui::SessionManager::error, &window,
+                       [](const QString& message) { fail(message, 1); });
     }
-    window.openDemoScene();
-  } else if (shoot) {
-    QTimer::singleShot(0, &window, [&window, shot_path]() { saveWhenExposed(&window, shot_path); });
+    QTimer::singleShot(0, &window, open);  // in the event loop: a failure can exit
+  } else {
+    if (shoot) QTimer::singleShot(0, &window, [&window, shot_path]() { saveWhenExposed(&window, shot_path); });
+    QTimer::singleShot(0, &window, open);  // in the event loop: a failure can exit
   }
   return app.exec();
 }

@@ -1,0 +1,94 @@
+// Opening and saving what the main window shows: session files (fslab.session.v1), a
+// stereo pair of image files with a rig, a recording's frames, rig / landmark /
+// parameter files, recent sessions and files dropped on the window. Loading runs in the
+// window's job controller (progress, cancel); errors are messages naming the file.
+// The window stays the owner of what is shown: this class only builds workspaces and
+// hands them over through MainWindow::setWorkspace().
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+#include <QObject>
+#include <QString>
+#include <QStringList>
+
+#include "core/session/session.h"
+
+class QMenu;
+class QWidget;
+
+namespace fslab::ui {
+
+class JobContext;
+class MainWindow;
+struct Workspace;
+
+class SessionManager : public QObject {
+  Q_OBJECT
+
+ public:
+  explicit SessionManager(MainWindow* window);
+
+  // The session file the window shows ("" when none was opened or saved).
+  QString currentPath() const { return current_path_; }
+
+  // Recent session files, newest first (QSettings "session/recent", at most 10).
+  QStringList recentSessions() const;
+  // Fills `menu` with the recent sessions (rebuilt whenever they change).
+  void attachRecentMenu(QMenu* menu);
+
+  // What a dropped or opened file is: a session, rig, landmarks, observations or floor
+  // parameters file (by its "format"), an image, or a recording folder.
+  enum class FileKind { kSession, kRig, kLandmarks, kObservations, kFloorParams, kImage, kRecording, kUnknown };
+  static FileKind classify(const QString& path);
+
+ public slots:
+  // Loads the session in a job; the window shows it when done. Errors: a message box
+  // (or, with `quiet`, only the jobs' failed signal — for --session and tests).
+  void openSession(const QString& path);
+  // Saves the window's state; false (after a message) when it cannot be written.
+  bool saveSession(const QString& path);
+  // Dialogs.
+  void openSessionDialog();
+  bool saveSessionDialog();  // Save as
+  bool saveCurrent();        // Save (asks for a name the first time)
+  void openImagesDialog();
+  void openRecordingDialog();
+  void openRigDialog();
+  void openLandmarksDialog();
+  // Opens a pair of images with the current rig, a recording folder with its own rig.
+  void openImages(const QString& left, const QString& right, const QString& rig_path = {});
+  void openRecording(const QString& dir);
+  // Shows another frame of the open recording (the rig, landmarks and picks stay).
+  void showRecordingFrame(long frame);
+  // Files dropped on the window: each is opened by its kind; two images make a pair
+  // (the one whose name holds "right", or else the second, is the right image).
+  void openFiles(const QStringList& paths);
+
+ signals:
+  void sessionSaved(const QString& path);
+  // Something could not be opened or saved (the message names the file and problem).
+  void error(const QString& message);
+  void recentChanged();
+
+ private:
+  bool startLoad(const QString& title, std::function<Workspace(const JobContext&)> work,
+                 std::function<void(Workspace&)> done);
+  void addRecent(const QString& path);
+  void rebuildRecentMenu();
+  void showError(const QString& title, const QString& message);
+  QString lastFolder(const char* key) const;
+  void rememberFolder(const char* key, const QString& path);
+  void applyRig(const QString& path);
+  void applyLandmarks(const QString& path);
+  void applyObservations(const QString& path);
+  void applyFloorParams(const QString& path);
+
+  MainWindow* window_;
+  QString current_path_;
+  QMenu* recent_menu_ = nullptr;
+};
+
+}  // namespace fslab::ui
