@@ -18,8 +18,9 @@ packages=(
   qtbase5-dev libqt5opengl5-dev libqt5svg5-dev libvtk9-dev libvtk9-qt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth libgl1-mesa-dri
-  # packaging checks
-  dpkg-dev file appstream desktop-file-utils
+  # packaging checks (tests/installer), and rsvg-convert for the icon's PNGs
+  # (resources/icons/render.sh)
+  dpkg-dev file appstream desktop-file-utils librsvg2-bin
 )
 
 missing=()

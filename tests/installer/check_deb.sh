@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# Builds the .deb from a build folder with cpack, into a temporary folder, and checks it:
+# the binaries, the desktop entry, the icons, the AppStream metadata and the docs are in
+# it where they belong; its control fields (name, version, maintainer, description, a
+# Depends line naming Qt 5, VTK, OpenCV and Aravis); the desktop entry and the
+# metadata validate; and fslab-cli and fslab run from the extracted tree.
+#
+#   check_deb.sh BUILD_DIR SOURCE_DIR VERSION CPACK
+set -euo pipefail
+build=$1 src=$2 version=$3 cpack=$4
+id=io.github.fslab.Fslab
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+check() {  # check DESCRIPTION COMMAND...: runs the command, counts a failure
+  local what=$1; shift
+  if "$@" >"$tmp/check.out" 2>&1; then
+    echo "ok    $what"
+  else
+    echo "FAIL  $what"; sed 's/^/      /' "$tmp/check.out"; failures=$((failures + 1))
+  fi
+}
+has_line() { grep -qxF -- "$1" "$2"; }
+
+# Build the package (cpack runs the install rules into its own staging folder below -B).
+if ! (cd "$build" && "$cpack" -G DEB -B "$tmp/out" --config CPackConfig.cmake) >"$tmp/cpack.log" 2>&1; then
+  cat "$tmp/cpack.log"; echo "FAIL  cpack -G DEB"; exit 1
+fi
+arch=$(dpkg --print-architecture)
+deb=$tmp/out/fslab_${version}_${arch}.deb
+check "cpack wrote fslab_${version}_${arch}.deb" test -f "$deb"
+[ -f "$deb" ] || exit 1
+echo "      $(du -h "$deb" | cut -f1) $(basename "$deb")"
+
+# Contents: `dpkg-deb -c` lists "mode owner size date time ./path".
+dpkg-deb -c "$deb" >"$tmp/contents"
+awk '{print $6}' "$tmp/contents" | sed 's|^\./|/|' >"$tmp/files"
+for f in /usr/bin/fslab /usr/bin/fslab-cli; do
+  check "$f is there and executable" grep -qE "^-rwxr-xr-x .* \.$f\$" "$tmp/contents"
+done
+check "desktop entry" has_line /usr/share/applications/$id.desktop "$tmp/files"
+check "scalable icon" has_line /usr/share/icons/hicolor/scalable/apps/$id.svg "$tmp/files"
+for s in 48 128 256; do
+  check "${s}x$s icon" has_line /usr/share/icons/hicolor/${s}x$s/apps/$id.png "$tmp/files"
+done
+check "AppStream metainfo" has_line /usr/share/metainfo/$id.metainfo.xml "$tmp/files"
+check "README" has_line /usr/share/doc/fslab/README.md "$tmp/files"
+for md in "$src"/docs/*.md; do
+  check "docs/$(basename "$md")" has_line "/usr/share/doc/fslab/docs/$(basename "$md")" "$tmp/files"
+done
+owned_by_root() { ! awk '$2 != "root/root"' "$tmp/contents" | grep -q .; }
+check "every file owned by root/root" owned_by_root
+
+# Control fields.
+field() { dpkg-deb -f "$deb" "$1"; }
+dpkg-deb -I "$deb" >"$tmp/info"
+check "Package: fslab" test "$(field Package)" = fslab
+check "Version: $version (project VERSION)" test "$(field Version)" = "$version"
+check "Architecture: $arch" test "$(field Architecture)" = "$arch"
+check "Section: science" test "$(field Section)" = science
+check "Maintainer set" grep -qE '^ Maintainer: .+<.+@.+>' "$tmp/info"
+description_ok() {  # a summary line, then a long text of two lines or more that does not repeat it
+  field Description >"$tmp/description"
+  local summary second
+  summary=$(head -1 "$tmp/description"); second=$(sed -n '2s/^ *//p' "$tmp/description")
+  [ -n "$summary" ] && [ "$second" != "$summary" ] && [ "$(wc -l <"$tmp/description")" -ge 3 ]
+}
+check "Description: a summary and a long text" description_ok
+field Depends | tr ',' '\n' | sed 's/^ *//' >"$tmp/depends"
+echo "      Depends: $(field Depends | cut -c1-200)..."
+for lib in libqt5widgets5 libqt5gui5 libqt5core5a libvtk9 libopencv-core libopencv-calib3d \
+           libaravis-0.8-0 libstdc++6; do
+  check "Depends names $lib" grep -q "^$lib" "$tmp/depends"
+done
+
+# Extracted tree: the files validate and the binaries run.
+x=$tmp/root
+dpkg-deb -x "$deb" "$x"
+check "desktop-file-validate" desktop-file-validate "$x/usr/share/applications/$id.desktop"
+check "desktop entry: Exec=fslab %F, Icon=$id, Categories Science;Engineering;" bash -c "
+  grep -qx 'Exec=fslab %F' '$x/usr/share/applications/$id.desktop' &&
+  grep -qx 'Icon=$id' '$x/usr/share/applications/$id.desktop' &&
+  grep -qx 'Categories=Science;Engineering;' '$x/usr/share/applications/$id.desktop'"
+check "appstreamcli validate --no-net" appstreamcli validate --no-net "$x/usr/share/metainfo/$id.metainfo.xml"
+check "metainfo: release $version, launchable $id.desktop" bash -c "
+  grep -qF '<release version=\"$version\"' '$x/usr/share/metainfo/$id.metainfo.xml' &&
+  grep -qF '>$id.desktop</launchable>' '$x/usr/share/metainfo/$id.metainfo.xml'"
+check "scalable icon is SVG" bash -c "file -b '$x/usr/share/icons/hicolor/scalable/apps/$id.svg' | grep -q SVG"
+for s in 48 128 256; do
+  check "${s}x$s icon is a $s x $s PNG" bash -c \
+    "file -b '$x/usr/share/icons/hicolor/${s}x$s/apps/$id.png' | grep -q 'PNG image data, $s x $s'"
+done
+for b in fslab fslab-cli; do
+  check "$b has no RUNPATH into the build folder" bash -c \
+    "! readelf -d '$x/usr/bin/$b' | grep -E 'R(UN)?PATH' | grep -qF '$build'"
+  check "$b is stripped" bash -c "file -b '$x/usr/bin/$b' | grep -q ', stripped'"
+done
+check "fslab-cli --version prints $version" bash -c "'$x/usr/bin/fslab-cli' --version | grep -qF '$version'"
+check "fslab-cli --help exits 0" "$x/usr/bin/fslab-cli" --help
+check "fslab --version prints $version (offscreen)" bash -c \
+  "QT_QPA_PLATFORM=offscreen '$x/usr/bin/fslab' --version | grep -qF '$version'"
+
+if [ "$failures" -ne 0 ]; then
+  echo "$failures check(s) failed"; exit 1
+fi
+echo "all checks passed"
