@@ -9,16 +9,19 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 fslab_add_library(ui
   SOURCES
     app_setup.cpp
+    colormap.cpp
     floor_controller.cpp
     floor_export.cpp
     floor_params_panel.cpp
     floor_results_view.cpp
+    height_map_view.cpp
     image_view.cpp
     job_controller.cpp
     landmark_panel.cpp
     main_window.cpp
     overlays.cpp
     pose_controller.cpp
+    profile_view.cpp
     scene_view_3d.cpp
     workspace.cpp
     screenshot.cpp

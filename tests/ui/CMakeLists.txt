@@ -5,7 +5,7 @@ if(NOT TARGET fslab_ui)
 endif()
 find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
 
-foreach(t image_view job_controller)
+foreach(t image_view job_controller height_map_view profile_view)
   fslab_add_test(${t}_test SOURCES ${t}_test.cpp qt_gtest_main.cpp
     DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 120)
 endforeach()
