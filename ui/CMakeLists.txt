@@ -9,6 +9,10 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 fslab_add_library(ui
   SOURCES
     app_setup.cpp
+    calibration_jobs.cpp
+    calibration_page.cpp
+    calibration_settings.cpp
+    calibration_views.cpp
     colormap.cpp
     floor_controller.cpp
     floor_export.cpp
@@ -27,7 +31,7 @@ fslab_add_library(ui
     screenshot.cpp
     stereo_view.cpp
     target_area_view.cpp
-  DEPS fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
+  DEPS fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
   PRIVATE_DEPS Qt5::OpenGL ${VTK_LIBRARIES})
 set_target_properties(fslab_ui PROPERTIES AUTOMOC ON)
 # VTK's object factories (OpenGL2 render window, FreeType text) register through autoinit.

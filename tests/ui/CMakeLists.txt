@@ -25,3 +25,7 @@ target_compile_definitions(floor_gui_test PRIVATE FSLAB_GUI="$<TARGET_FILE:fslab
 # Landmark picking by mouse and the pose solve in the GUI.
 fslab_add_test(landmark_pick_test SOURCES landmark_pick_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)
+
+# The calibration page on real fisheye stereo pairs: detection, solve, cancel, save.
+fslab_add_test(calibration_page_test SOURCES calibration_page_test.cpp qt_gtest_main.cpp
+  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
