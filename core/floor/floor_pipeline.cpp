@@ -70,10 +70,18 @@ void FloorPipeline::configure(const RigCamera& left, const RigCamera& right, con
     return;
   }
   const auto t0 = std::chrono::steady_clock::now();
+  // New maps into the old ones' buffers when no result holds them (no fresh memory to
+  // fault in); a failed build leaves the pipeline unconfigured.
+  std::shared_ptr<RectificationMaps> maps =
+      maps_ && maps_.use_count() == 1 ? std::move(maps_) : std::make_shared<RectificationMaps>();
+  rect_.reset();
+  maps_.reset();
+  configured_ = false;
   auto rect = std::make_shared<const FloorRectification>(left.pose->position, right.pose->position, params);
-  auto maps = std::make_shared<const RectificationMaps>(buildRectificationMaps(*rect, left, right));
+  buildRectificationMaps(*rect, left, right, maps.get());
   rect_ = std::move(rect);
   maps_ = std::move(maps);
+  configured_ = true;
   last_maps_ms_ = msSince(t0);
 }
 

@@ -48,7 +48,7 @@ struct FloorResult {
 class FloorPipeline {
  public:
   // Throws InputError for a rig without stereo cameras or poses, bad parameters, a
-  // target area neither camera sees.
+  // target area neither camera sees (the pipeline is then not configured).
   void configure(const RigCamera& left, const RigCamera& right, const FloorParams& params);
 
   // Throws InputError when the images do not match the rig (size, type) or were not
@@ -62,7 +62,8 @@ class FloorPipeline {
   RigCamera left_, right_;
   FloorParams params_;
   std::shared_ptr<const FloorRectification> rect_;
-  std::shared_ptr<const RectificationMaps> maps_;
+  // Not const here: a rebuild reuses the buffers of maps no result holds any more.
+  std::shared_ptr<RectificationMaps> maps_;
   double last_maps_ms_ = 0;
   bool configured_ = false;
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -130,63 +131,175 @@ bool FloorRectification::inTargetArea(const Eigen::Vector3d& floor_point) const 
 
 namespace {
 
-// Fills one camera's map and validity for rows [row_begin, row_end).
-void fillCameraRows(const FloorRectification& rect, const RigCamera& cam, int row_begin,
-                    int row_end, cv::Mat* map, cv::Mat* valid) {
-  const int w = rect.width();
-  const Pose& pose = *cam.pose;
-  const Eigen::Matrix3d cam_from_world = pose.orientation.conjugate().toRotationMatrix();
-  Eigen::Matrix3Xd points(3, w);
-  Eigen::Matrix2Xd pixels;
-  std::vector<unsigned char> ok;
-  const bool has_mask = !cam.mask.empty();
-  for (int v = row_begin; v < row_end; ++v) {
+// Sends floor points of rectified pixels through one camera's model.
+class FloorProjector {
+ public:
+  FloorProjector(const FloorRectification& rect, const RigCamera& cam)
+      : rect_(rect), cam_(cam), cam_from_world_(cam.pose->orientation.conjugate().toRotationMatrix()) {}
+
+  // Fisheye pixels of rectified pixels (u[i], v) — one row line, one multiply-add a
+  // pixel; ok[i] = 0 where the model has none.
+  template <typename T>
+  void projectRow(double v, const std::vector<T>& u, Eigen::Matrix2Xd* pixels, std::vector<unsigned char>* ok) {
     Eigen::Vector3d start, step;
-    rect.rowLine(v, &start, &step);
-    const Eigen::Vector3d start_in_cam = cam_from_world * (start - pose.position);
-    const Eigen::Vector3d step_in_cam = cam_from_world * step;
-    for (int u = 0; u < w; ++u) points.col(u) = start_in_cam + u * step_in_cam;
-    cam.model.projectMany(points, &pixels, &ok);
+    rect_.rowLine(v, &start, &step);
+    const Eigen::Vector3d start_in_cam = cam_from_world_ * (start - cam_.pose->position);
+    const Eigen::Vector3d step_in_cam = cam_from_world_ * step;
+    points_.resize(3, static_cast<Eigen::Index>(u.size()));
+    for (size_t i = 0; i < u.size(); ++i) points_.col(static_cast<Eigen::Index>(i)) = start_in_cam + u[i] * step_in_cam;
+    cam_.model.projectMany(points_, pixels, ok);
+  }
+
+ private:
+  const FloorRectification& rect_;
+  const RigCamera& cam_;
+  const Eigen::Matrix3d cam_from_world_;
+  Eigen::Matrix3Xd points_;
+};
+
+// Writes one map entry and its validity: valid where the model projects the point into
+// the image and every pixel that bilinear sampling touches is unmasked.
+void writeEntry(const RigCamera& cam, bool projected, double px, double py, cv::Vec2f* entry, unsigned char* valid) {
+  bool good = projected && px >= 0.0 && py >= 0.0 && px <= cam.width - 1 && py <= cam.height - 1;
+  if (good && !cam.mask.empty()) {
+    const int x0 = static_cast<int>(px), y0 = static_cast<int>(py);
+    const int x1 = std::min(x0 + 1, cam.width - 1), y1 = std::min(y0 + 1, cam.height - 1);
+    good = cam.mask.at<unsigned char>(y0, x0) > 127 && cam.mask.at<unsigned char>(y0, x1) > 127 &&
+           cam.mask.at<unsigned char>(y1, x0) > 127 && cam.mask.at<unsigned char>(y1, x1) > 127;
+  }
+  *entry = good ? cv::Vec2f(static_cast<float>(px), static_cast<float>(py)) : cv::Vec2f(-1.f, -1.f);
+  *valid = good ? 255 : 0;
+}
+
+// Fills one camera's map and validity for the grid band `band` (rows band * step up to
+// the next node row; the last band includes the last row). Nodes every `step` pixels
+// are projected exactly, and so are each cell's centre and edge midpoints; a cell whose
+// nine points all project and whose five midpoints lie within max_error of the bilinear
+// interpolation of its corners is interpolated, any other cell is projected pixel by pixel.
+void fillCameraBand(const FloorRectification& rect, const RigCamera& cam, const MapGrid& grid, int band,
+                    cv::Mat* map, cv::Mat* valid) {
+  const int w = rect.width(), h = rect.height(), step = grid.step;
+  const int v0 = band * step, v1 = std::min(v0 + step, h - 1);
+  const int row_end = v1 == h - 1 ? h : v1;
+  const int ncells = std::max(1, (w - 1 + step - 1) / step);
+  FloorProjector projector(rect, cam);
+  std::vector<int> node_u(ncells + 1);
+  for (int k = 0; k <= ncells; ++k) node_u[k] = std::min(k * step, w - 1);
+
+  // Grid points: per cell corners (4 shared), centre and edge midpoints.
+  std::vector<unsigned char> interpolate(ncells, 0);
+  Eigen::Matrix2Xd node_px;
+  std::vector<unsigned char> node_ok;
+  if (v1 > v0 && w > 1 && step > 1) {
+    // Per row v0, v1 and their middle: the node columns, then the cells' middles.
+    std::vector<double> us(node_u.begin(), node_u.end());
+    for (int k = 0; k < ncells; ++k) us.push_back(0.5 * (node_u[k] + node_u[k + 1]));
+    const Eigen::Index n = static_cast<Eigen::Index>(us.size());
+    node_px.resize(2, 3 * n);
+    node_ok.resize(static_cast<size_t>(3 * n));
+    Eigen::Matrix2Xd row_px;
+    std::vector<unsigned char> row_ok;
+    const double rows[3] = {double(v0), double(v1), 0.5 * (v0 + v1)};
+    for (int i = 0; i < 3; ++i) {
+      projector.projectRow(rows[i], us, &row_px, &row_ok);
+      node_px.middleCols(i * n, n) = row_px;
+      std::copy(row_ok.begin(), row_ok.end(), node_ok.begin() + i * n);
+    }
+    // Top nodes, bottom nodes, vertical edge midpoints; top edge midpoints, bottom edge
+    // midpoints, centres.
+    const int n1 = ncells + 1, nn = static_cast<int>(n), top = 0, bottom = nn, mid = 2 * nn, tmid = n1,
+              bmid = nn + n1, centre = 2 * nn + n1;
+    const double max_sq = grid.max_error * grid.max_error;
+    for (int k = 0; k < ncells; ++k) {
+      const int ids[9] = {top + k, top + k + 1, bottom + k, bottom + k + 1, mid + k, mid + k + 1,
+                          tmid + k, bmid + k, centre + k};
+      bool good = true;
+      for (int id : ids) good = good && node_ok[id];
+      if (!good) continue;
+      const Eigen::Vector2d p00 = node_px.col(top + k), p10 = node_px.col(top + k + 1);
+      const Eigen::Vector2d p01 = node_px.col(bottom + k), p11 = node_px.col(bottom + k + 1);
+      const auto off = [&](int id, const Eigen::Vector2d& interp) { return (node_px.col(id) - interp).squaredNorm(); };
+      good = off(mid + k, 0.5 * (p00 + p01)) <= max_sq && off(mid + k + 1, 0.5 * (p10 + p11)) <= max_sq &&
+             off(tmid + k, 0.5 * (p00 + p10)) <= max_sq && off(bmid + k, 0.5 * (p01 + p11)) <= max_sq &&
+             off(centre + k, 0.25 * (p00 + p10 + p01 + p11)) <= max_sq;
+      interpolate[k] = good;
+    }
+  }
+
+  std::vector<int> exact_u;
+  std::vector<double> px(w), py(w);
+  std::vector<unsigned char> ok(w);
+  Eigen::Matrix2Xd exact_px;
+  std::vector<unsigned char> exact_ok;
+  const int nn = 2 * ncells + 1;  // points per grid row in node_px
+  for (int v = v0; v < row_end; ++v) {
+    exact_u.clear();
+    const double t = v1 > v0 ? double(v - v0) / (v1 - v0) : 0.0;
+    for (int k = 0; k < ncells; ++k) {
+      const int u_begin = node_u[k], u_end = k + 1 == ncells ? w : node_u[k + 1];
+      if (!interpolate[k]) {
+        for (int u = u_begin; u < u_end; ++u) exact_u.push_back(u);
+        continue;
+      }
+      const Eigen::Vector2d a = (1.0 - t) * node_px.col(k) + t * node_px.col(nn + k);
+      const Eigen::Vector2d b = (1.0 - t) * node_px.col(k + 1) + t * node_px.col(nn + k + 1);
+      const double inv = 1.0 / (node_u[k + 1] - node_u[k]);
+      for (int u = u_begin; u < u_end; ++u) {
+        const double s = (u - u_begin) * inv;
+        px[u] = a.x() + s * (b.x() - a.x());
+        py[u] = a.y() + s * (b.y() - a.y());
+        ok[u] = 1;
+      }
+    }
+    if (!exact_u.empty()) {
+      projector.projectRow(v, exact_u, &exact_px, &exact_ok);
+      for (size_t i = 0; i < exact_u.size(); ++i) {
+        const int u = exact_u[i];
+        px[u] = exact_px(0, static_cast<Eigen::Index>(i));
+        py[u] = exact_px(1, static_cast<Eigen::Index>(i));
+        ok[u] = exact_ok[i];
+      }
+    }
     auto* m = map->ptr<cv::Vec2f>(v);
     auto* val = valid->ptr<unsigned char>(v);
-    for (int u = 0; u < w; ++u) {
-      const double px = pixels(0, u), py = pixels(1, u);
-      bool good = ok[u] && px >= 0.0 && py >= 0.0 && px <= cam.width - 1 && py <= cam.height - 1;
-      if (good && has_mask) {
-        // Every pixel that bilinear sampling touches must be unmasked.
-        const int x0 = static_cast<int>(px), y0 = static_cast<int>(py);
-        const int x1 = std::min(x0 + 1, cam.width - 1), y1 = std::min(y0 + 1, cam.height - 1);
-        good = cam.mask.at<unsigned char>(y0, x0) > 127 && cam.mask.at<unsigned char>(y0, x1) > 127 &&
-               cam.mask.at<unsigned char>(y1, x0) > 127 && cam.mask.at<unsigned char>(y1, x1) > 127;
-      }
-      m[u] = good ? cv::Vec2f(static_cast<float>(px), static_cast<float>(py)) : cv::Vec2f(-1.f, -1.f);
-      val[u] = good ? 255 : 0;
-    }
+    for (int u = 0; u < w; ++u) writeEntry(cam, ok[u], px[u], py[u], &m[u], &val[u]);
   }
 }
 
 }  // namespace
 
 RectificationMaps buildRectificationMaps(const FloorRectification& rect, const RigCamera& left,
-                                         const RigCamera& right) {
+                                         const RigCamera& right, const MapGrid& grid) {
+  RectificationMaps maps;
+  buildRectificationMaps(rect, left, right, &maps, grid);
+  return maps;
+}
+
+void buildRectificationMaps(const FloorRectification& rect, const RigCamera& left, const RigCamera& right,
+                            RectificationMaps* out, const MapGrid& grid) {
   for (const RigCamera* cam : {&left, &right}) {
     if (!cam->pose) throw InputError("camera '" + cam->name + "' has no pose");
   }
+  if (grid.step < 1 || !(grid.max_error >= 0.0)) throw InputError("map grid: step must be >= 1 and max_error >= 0");
   const int w = rect.width(), h = rect.height();
-  RectificationMaps maps;
+  RectificationMaps& maps = *out;
   maps.left_map.create(h, w, CV_32FC2);
   maps.right_map.create(h, w, CV_32FC2);
   maps.left_valid.create(h, w, CV_8UC1);
   maps.right_valid.create(h, w, CV_8UC1);
   maps.in_target.create(h, w, CV_8UC1);
-  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
-    fillCameraRows(rect, left, rows.start, rows.end, &maps.left_map, &maps.left_valid);
-    fillCameraRows(rect, right, rows.start, rows.end, &maps.right_map, &maps.right_valid);
-    for (int v = rows.start; v < rows.end; ++v) {
-      auto* t = maps.in_target.ptr<unsigned char>(v);
-      Eigen::Vector3d start, step;
-      rect.rowLine(v, &start, &step);
-      for (int u = 0; u < w; ++u) t[u] = rect.inTargetArea(start + u * step) ? 255 : 0;
+  const int nbands = std::max(1, (h - 1 + grid.step - 1) / grid.step);
+  cv::parallel_for_(cv::Range(0, nbands), [&](const cv::Range& bands) {
+    for (int band = bands.start; band < bands.end; ++band) {
+      fillCameraBand(rect, left, grid, band, &maps.left_map, &maps.left_valid);
+      fillCameraBand(rect, right, grid, band, &maps.right_map, &maps.right_valid);
+      const int v0 = band * grid.step, v1 = std::min(v0 + grid.step, h - 1);
+      for (int v = v0; v < (v1 == h - 1 ? h : v1); ++v) {
+        auto* t = maps.in_target.ptr<unsigned char>(v);
+        Eigen::Vector3d start, step;
+        rect.rowLine(v, &start, &step);
+        for (int u = 0; u < w; ++u) t[u] = rect.inTargetArea(start + u * step) ? 255 : 0;
+      }
     }
   });
   cv::bitwise_and(maps.left_valid, maps.right_valid, maps.usable);
@@ -198,7 +311,6 @@ RectificationMaps buildRectificationMaps(const FloorRectification& rect, const R
                      (left_sees ? "left sees part of it" : "left does not see it") + ", " +
                      (right_sees ? "right sees part of it" : "right does not see it") + ")");
   }
-  return maps;
 }
 
 cv::Mat rectifyImage(const cv::Mat& fisheye, const cv::Mat& map, const cv::Mat& valid) {

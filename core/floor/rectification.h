@@ -85,10 +85,26 @@ struct RectificationMaps {
   cv::Mat usable;               // left_valid & right_valid & in_target
 };
 
+// How the maps are built: the floor point is linear along a row and the fisheye models
+// are smooth, so the projections are computed exactly on a grid of nodes every `step`
+// pixels and interpolated bilinearly in between, where that is within `max_error` px of
+// the exact projection at each cell's centre and edge midpoints; other cells (near the
+// edge of a model's domain, where it bends fast) are projected pixel by pixel. step 1
+// gives the exact maps. tests/core/floor/rectification_test.cpp compares every pixel with
+// the exact maps on the built-in scenes' rigs.
+struct MapGrid {
+  int step = 6;             // px between exactly projected nodes
+  double max_error = 0.02;  // px, the largest interpolation error a cell may show
+};
+
 // Throws InputError if a camera has no pose, or if neither camera sees any of the
 // target area ("target area ... is outside both cameras' views").
 RectificationMaps buildRectificationMaps(const FloorRectification& rect, const RigCamera& left,
-                                         const RigCamera& right);
+                                         const RigCamera& right, const MapGrid& grid = {});
+// The same into `out`, reusing its buffers where the size stays (a new map then costs no
+// fresh memory — page faults are a good part of a map rebuild).
+void buildRectificationMaps(const FloorRectification& rect, const RigCamera& left, const RigCamera& right,
+                            RectificationMaps* out, const MapGrid& grid = {});
 
 // Bilinear resampling of a fisheye image (CV_8UC1) through a map; pixels whose map
 // entry is not valid are 0.

@@ -124,15 +124,22 @@ void BM_FloorRebuildAndDenseFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_FloorRebuildAndDenseFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The maps of both cameras, rebuilt into the same buffers as FloorPipeline does; the
+// argument is MapGrid::step (6: interpolated between exact nodes, the default; 1: every
+// pixel projected exactly).
 void BM_FloorMapsOnly(benchmark::State& state) {
   Fixture& f = fixture();
+  MapGrid grid;
+  grid.step = static_cast<int>(state.range(0));
+  RectificationMaps maps;
   for (auto _ : state) {
     FloorRectification rect(f.r.rig.left().pose->position, f.r.rig.right().pose->position, f.params);
-    RectificationMaps maps = buildRectificationMaps(rect, f.r.rig.left(), f.r.rig.right());
+    buildRectificationMaps(rect, f.r.rig.left(), f.r.rig.right(), &maps, grid);
     benchmark::DoNotOptimize(maps.usable.data);
   }
+  state.SetLabel(grid.step == 1 ? "exact" : "grid " + std::to_string(grid.step));
 }
-BENCHMARK(BM_FloorMapsOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FloorMapsOnly)->Arg(6)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The pipeline a user would otherwise build with OpenCV alone.
 void BM_ConventionalPipeline(benchmark::State& state) {

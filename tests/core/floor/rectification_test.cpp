@@ -2,8 +2,14 @@
 // section III.B.
 #include "core/floor/rectification.h"
 
-#include <gtest/gtest.h>
+#include <algorithm>
+#include <cstdio>
+#include <tuple>
 
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/synth/scene.h"
 #include "core/util/error.h"
 
 namespace fslab {
@@ -112,6 +118,68 @@ TEST(FloorRectification, RejectsDegenerateGeometry) {
   p = paperParams();
   p.height_resolution = 1e-6;  // absurd image size
   EXPECT_THROW(FloorRectification(kTable2[0].left, kTable2[0].right, p), InputError);
+}
+
+}  // namespace
+}  // namespace fslab
+
+namespace fslab {
+namespace {
+
+// The interpolated maps (MapGrid's default) against the exact ones (step 1) on every
+// built-in scene's rig, its truth area as the target area, and a mask over part of the
+// left image: where both are valid the map entries differ by at most max_error px;
+// validity differs only where the exact position lies within max_error of the image
+// border or of the edge of a masked pixel (so interpolation may flip it).
+TEST(RectificationMaps, InterpolatedMapsMatchExactMapsWithinTheBound) {
+  const MapGrid grid;
+  for (const std::string& name : synth::builtinSceneNames()) {
+    const synth::Scene scene = synth::builtinScene(name);
+    RigCamera left = scene.rig.left(), right = scene.rig.right();
+    left.mask = cv::Mat(left.height, left.width, CV_8U, cv::Scalar(255));
+    cv::circle(left.mask, {left.width / 3, left.height / 2}, left.width / 9, cv::Scalar(0), cv::FILLED);
+    FloorParams params;
+    params.target_area = TargetArea{Eigen::Vector3d(scene.truth_area.x, 0.0, scene.truth_area.z),
+                                    scene.truth_area.width, scene.truth_area.length, 0.0};
+    params.height_resolution = name == "floor" ? 0.02 : 0.1;  // road scenes: ~1000 px a side
+    params.patch_size = 31;
+    const FloorRectification rect(left.pose->position, right.pose->position, params);
+    const RectificationMaps exact = buildRectificationMaps(rect, left, right, MapGrid{1, 0.0});
+    const RectificationMaps fast = buildRectificationMaps(rect, left, right, grid);
+    double worst = 0;
+    long compared = 0, flipped = 0;
+    for (const auto& [cam, em, fm, ev, fv] :
+         {std::tuple{&left, &exact.left_map, &fast.left_map, &exact.left_valid, &fast.left_valid},
+          std::tuple{&right, &exact.right_map, &fast.right_map, &exact.right_valid, &fast.right_valid}}) {
+      for (int v = 0; v < rect.height(); ++v)
+        for (int u = 0; u < rect.width(); ++u) {
+          const bool e = ev->at<uchar>(v, u) != 0, f = fv->at<uchar>(v, u) != 0;
+          const cv::Vec2f a = em->at<cv::Vec2f>(v, u), b = fm->at<cv::Vec2f>(v, u);
+          if (e && f) {
+            worst = std::max(worst, double(cv::norm(a - b)));
+            ++compared;
+            continue;
+          }
+          if (e == f) continue;
+          ++flipped;
+          // A flip needs the exact position within the bound of a border or a pixel edge.
+          const cv::Vec2f p = e ? a : b;  // where valid: exact, else the interpolated one
+          const double to_edge = std::min({std::abs(p[0] - std::round(p[0])), std::abs(p[1] - std::round(p[1])),
+                                           std::abs(p[0]), std::abs(p[1]), std::abs(p[0] - (cam->width - 1)),
+                                           std::abs(p[1] - (cam->height - 1))});
+          EXPECT_LE(to_edge, 1.1 * grid.max_error) << name << " at " << u << "," << v;
+        }
+    }
+    std::printf("%s: %dx%d, %ld compared, worst %.5f px, %ld flipped\n", name.c_str(), rect.width(), rect.height(),
+                compared, worst, flipped);
+    EXPECT_GT(compared, 10000) << name;
+    // The bound is checked at each cell's centre and edge midpoints; elsewhere in a cell
+    // the error can exceed it a little; measured with the default grid (6 px, 0.02 px):
+    // floor 0.0158 px, road 0.0139 px, no cell projected pixel by pixel.
+    EXPECT_LE(worst, 1.1 * grid.max_error) << name;
+    EXPECT_LE(flipped, compared / 10000) << name;
+    EXPECT_EQ(cv::countNonZero(exact.in_target != fast.in_target), 0) << name;
+  }
 }
 
 }  // namespace
