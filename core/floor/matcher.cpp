@@ -595,9 +595,13 @@ cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::
                            const MatchOptions& options) {
   checkInputs(left, right, left_valid, right_valid, targets, options);
   const int w = left.cols, h = left.rows;
-  cv::Mat disparity(h, w, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  cv::Mat disparity(h, w, CV_32FC1);  // NaN-filled below, each row band by its own thread
   const int half = options.patch_size / 2;
-  if (w < options.patch_size || h < options.patch_size) return disparity;
+  if (w < options.patch_size || h < options.patch_size) {
+    disparity.setTo(kNaN);
+    return disparity;
+  }
 
   MatchContext c{options, w, h, half, options.search_range, 2 * options.search_range + 1,
                  left, {}, {}, {}, {}, {}, {}, {}, targets, left_valid, right_valid};
@@ -620,13 +624,18 @@ cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::
   const int step = options.sample;
   const int v_first = ((half + step - 1) / step) * step;  // first sampled row with a full patch
   const int v_end = h - half;
-  if (v_first >= v_end) return disparity;
+  if (v_first >= v_end) {
+    disparity.setTo(kNaN);
+    return disparity;
+  }
   const int nrows = (v_end - v_first + step - 1) / step;
   const int nstripes = std::max(1, std::min(cv::getNumThreads(), nrows));
   cv::parallel_for_(cv::Range(0, nstripes), [&](const cv::Range& stripes) {
     for (int s = stripes.start; s < stripes.end; ++s) {
       const int i0 = static_cast<int>(static_cast<long long>(nrows) * s / nstripes);
       const int i1 = static_cast<int>(static_cast<long long>(nrows) * (s + 1) / nstripes);
+      const int row0 = s == 0 ? 0 : v_first + i0 * step, row1 = s + 1 == nstripes ? h : v_first + i1 * step;
+      disparity.rowRange(row0, row1).setTo(kNaN);
 #ifdef FSLAB_SSD_AVX2
       switch (nv) {
         case 1: matchRowsAvx2<1>(c, v_first, step, i0, i1, &disparity); continue;

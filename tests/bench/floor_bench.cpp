@@ -1,10 +1,13 @@
 // Floor pipeline speed beside its OpenCV peers on the same synthetic floor-scene pair
 // (seed 000's setup, 1536^2, 214 degrees):
 //   BM_FloorMatchDense   our bidirectional SSD, patch 31, +-10 px, every usable pixel
+//                        (/threads/vectorised: 0 threads = OpenCV's default, all cores)
 //   BM_StereoBM          cv::StereoBM, minDisparity -16, numDisparities 32, blockSize 31
+//                        (/threads, likewise)
 //   BM_StereoSGBM        cv::StereoSGBM on the same rectified pair
 //   BM_FloorFrame*       remap + match + heights for a whole frame, maps cached
 //   BM_FloorRebuildAndDenseFrame  new target area -> new maps, then a dense frame
+//   BM_FloorMapsOnly/step  the maps alone, interpolated on the default grid or exact
 //   BM_ConventionalPipeline  cv::fisheye stereo rectification to pinhole, StereoSGBM,
 //                        reprojection, transform to world, a height grid; its height
 //                        error on object tops and coverage are reported as counters
@@ -59,11 +62,14 @@ class ThreadCount {
   int saved_;
 };
 
+// The dense match; the second argument 0 forces the portable path (what runs on a CPU
+// without AVX2), 1 lets the AVX2 kernel run where the CPU has it.
 void BM_FloorMatchDense(benchmark::State& state) {
   Fixture& f = fixture();
   ThreadCount threads(state);
   MatchOptions o = MatchOptions::fromFloorParams(f.params);
   o.sample = 1;
+  o.vectorised = state.range(1) != 0;
   const auto& maps = *f.rectified.maps;
   for (auto _ : state) {
     cv::Mat d = matchBidirectional(f.rectified.rect_left, f.rectified.rect_right, maps.left_valid,
@@ -71,8 +77,9 @@ void BM_FloorMatchDense(benchmark::State& state) {
     benchmark::DoNotOptimize(d.data);
   }
   state.counters["pixels"] = f.rectified.rect_left.total();
+  if (!o.vectorised) state.SetLabel(std::to_string(cv::getNumThreads()) + " thread(s), portable");
 }
-BENCHMARK(BM_FloorMatchDense)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FloorMatchDense)->Args({0, 1})->Args({1, 1})->Args({0, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_StereoBM(benchmark::State& state) {
   Fixture& f = fixture();
