@@ -392,9 +392,8 @@ class SsdRowKernel {
     const auto* tgt = c_.targets.ptr<unsigned char>(v);
     float* out = disparity->ptr<float>(v);
     const __m256i invalid = _mm256_set1_epi32(kInvalid), di_mask = _mm256_set1_epi32((1 << bits_) - 1);
-    const __m256i zero = _mm256_setzero_si256(), one = _mm256_set1_epi32(1);
-    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i last = _mm256_set1_epi32(ndisp - 1), stride = _mm256_set1_epi32(kLanes);
+    const __m256i zero = _mm256_setzero_si256();
+    const __m256i last = _mm256_set1_epi32(ndisp - 1);
     const __m128i bits = _mm_cvtsi32_si128(bits_);
     const __m256 inv_n = _mm256_set1_ps(inv_n_);
     const __m256d accept = _mm256_set1_pd(c_.opt.corr_thresh);
@@ -405,7 +404,6 @@ class SsdRowKernel {
     for (; u + 8 <= w - half; u += 8) {
       const __m256i fk = load(fwd_.data() + u);
       const __m256i best = _mm256_and_si256(fk, di_mask);
-      const __m256i u_vec = _mm256_add_epi32(_mm256_set1_epi32(u), lanes);
       const __m256 cost = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sra_epi32(fk, bits)), inv_n);
       // Targets, a valid forward cost, the threshold (in double, as decide compares).
       __m256i ok = _mm256_cmpgt_epi32(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(tgt + u))), zero);
@@ -416,17 +414,27 @@ class SsdRowKernel {
           _mm256_castsi256_pd(packMasks(_mm256_cmp_pd(c0_lo, accept, _CMP_LT_OQ), _mm256_cmp_pd(c0_hi, accept, _CMP_LT_OQ))), 0xD8));
       ok = _mm256_and_si256(ok, pass);
       if (_mm256_testz_si256(ok, ok)) continue;
-      // Backward: the best left pixel of right pixel u + best - range must be u.
-      const __m256i bk = _mm256_mask_i32gather_epi32(invalid, back, _mm256_add_epi32(u_vec, best), ok, 4);
-      ok = _mm256_and_si256(ok, _mm256_cmpeq_epi32(_mm256_and_si256(bk, di_mask), best));
+      // Backward: the best left pixel of right pixel u + best - range must be u. Scalar
+      // loads (faster here than gathers) at best clamped to a disparity, so that lanes
+      // without a match read inside the row too.
+      alignas(32) int32_t best_of[8], bk_of[8];
+      store(best_of, _mm256_min_epi32(best, last));
+      for (int i = 0; i < 8; ++i) bk_of[i] = back[u + i + best_of[i]];
+      ok = _mm256_and_si256(ok, _mm256_cmpeq_epi32(_mm256_and_si256(load(bk_of), di_mask), best));
       const __m256i base = _mm256_sub_epi32(best, _mm256_set1_epi32(range));
       __m256d disp_lo = _mm256_cvtepi32_pd(_mm256_castsi256_si128(base));
       __m256d disp_hi = _mm256_cvtepi32_pd(_mm256_extracti128_si256(base, 1));
       if (subpixel) {
         __m256i sub = _mm256_and_si256(ok, _mm256_and_si256(_mm256_cmpgt_epi32(best, zero), _mm256_cmpgt_epi32(last, best)));
-        const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(u_vec, stride), best);
-        const __m256i km = _mm256_mask_i32gather_epi32(invalid, keys_.data(), _mm256_sub_epi32(at, one), sub, 4);
-        const __m256i kp = _mm256_mask_i32gather_epi32(invalid, keys_.data(), _mm256_add_epi32(at, one), sub, 4);
+        // The neighbours' keys, likewise.
+        alignas(32) int32_t km_of[8], kp_of[8];
+        for (int i = 0; i < 8; ++i) {
+          const int32_t* k = keys_.data() + static_cast<size_t>(u + i) * kLanes + best_of[i];
+          km_of[i] = k[-1];
+          kp_of[i] = k[1];
+        }
+        const __m256i km = _mm256_or_si256(load(km_of), _mm256_andnot_si256(sub, invalid));
+        const __m256i kp = _mm256_or_si256(load(kp_of), _mm256_andnot_si256(sub, invalid));
         sub = _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpeq_epi32(km, invalid), _mm256_cmpeq_epi32(kp, invalid)), sub);
         if (!_mm256_testz_si256(sub, sub)) {
           const __m256 cm = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sra_epi32(km, bits)), inv_n);
