@@ -22,6 +22,7 @@ fslab_add_library(ui
     image_view.cpp
     job_controller.cpp
     landmark_panel.cpp
+    live_source.cpp
     main_window.cpp
     overlays.cpp
     pose_controller.cpp
@@ -29,9 +30,10 @@ fslab_add_library(ui
     scene_view_3d.cpp
     workspace.cpp
     screenshot.cpp
+    session_manager.cpp
     stereo_view.cpp
     target_area_view.cpp
-  DEPS fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
+  DEPS fslab_session fslab_capture fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
   PRIVATE_DEPS Qt5::OpenGL ${VTK_LIBRARIES})
 set_target_properties(fslab_ui PROPERTIES AUTOMOC ON)
 # VTK's object factories (OpenGL2 render window, FreeType text) register through autoinit.

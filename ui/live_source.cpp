@@ -7,6 +7,7 @@
 namespace fslab::ui {
 
 LiveSource::LiveSource(QObject* parent) : QObject(parent), timer_(new QTimer(this)) {
+  qRegisterMetaType<cv::Mat>();
   connect(timer_, &QTimer::timeout, this, &LiveSource::poll);
 }
 

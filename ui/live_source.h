@@ -13,6 +13,7 @@
 #include <optional>
 #include <thread>
 
+#include <QMetaType>
 #include <QObject>
 #include <QString>
 #include <QStringList>
@@ -73,3 +74,5 @@ class LiveSource : public QObject {
 };
 
 }  // namespace fslab::ui
+
+Q_DECLARE_METATYPE(cv::Mat)

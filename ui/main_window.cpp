@@ -324,11 +324,7 @@ void MainWindow::openLiveSource(const QString& spec) {
       Workspace w;
       w.rig = scene.rig;
       w.landmarks = scene.landmarks();
-      TargetArea area;
-      area.center = Eigen::Vector3d(scene.truth_area.x, 0.0, scene.truth_area.z);
-      area.width = scene.truth_area.width;
-      area.length = scene.truth_area.length;
-      w.target_area = area;
+      w.target_area = sceneTargetArea(scene);
       w.title = "live: " + text;
       setWorkspace(std::move(w));
     } catch (const std::exception&) {

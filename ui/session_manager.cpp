@@ -209,7 +209,12 @@ void SessionManager::openImages(const QString& left, const QString& right, const
   Rig rig;
   Landmarks landmarks = window_->workspace().landmarks;
   try {
-    rig = rig_path.isEmpty() ? window_->workspace().rig : readRig(toPath(rig_path));
+    if (rig_path.isEmpty()) {
+      rig = window_->workspace().rig;
+    } else {
+      rig = readRig(toPath(rig_path));
+      resolveMaskPaths(rig, toPath(rig_path).parent_path());
+    }
     rig.left();  // a stereo rig, or a message naming what is missing
     rig.right();
   } catch (const std::exception& e) {
@@ -285,9 +290,7 @@ void SessionManager::applyRig(const QString& path) {
   try {
     Rig rig = readRig(toPath(path));
     // Masks are kept by absolute path: a session saved elsewhere still finds them.
-    for (RigCamera& cam : rig.cameras) {
-      if (!cam.mask_path.empty()) cam.mask_path = (toPath(path).parent_path() / cam.mask_path).lexically_normal().string();
-    }
+    resolveMaskPaths(rig, toPath(path).parent_path());
     const Workspace& w = window_->workspace();
     if (!w.left.empty()) {
       checkImageMatchesRig(w.left, rig.left(), "the left image");

@@ -11,6 +11,14 @@
 namespace fslab::ui {
 namespace fs = std::filesystem;
 
+TargetArea sceneTargetArea(const synth::Scene& scene) {
+  TargetArea area;
+  area.center = Eigen::Vector3d(scene.truth_area.x, 0.0, scene.truth_area.z);
+  area.width = scene.truth_area.width;    // along X
+  area.length = scene.truth_area.length;  // along Z (direction 0)
+  return area;
+}
+
 Workspace builtinSceneWorkspace(const std::string& name,
                                 const std::function<void(double)>& progress) {
   const synth::Scene scene = synth::builtinScene(name);
@@ -20,14 +28,11 @@ Workspace builtinSceneWorkspace(const std::string& name,
   w.left = rendered.left;
   w.right = rendered.right;
   w.rig = std::move(rendered.rig);
+  // The masks are rendered, not files: a session re-renders them (sessionWorkspace).
+  for (RigCamera& cam : w.rig.cameras) cam.mask_path.clear();
   w.landmarks = std::move(rendered.landmarks);
   w.observations = std::move(rendered.observations);
-  // The scene's truth area is the floor scene's target area (seed 000), axis-aligned.
-  TargetArea area;
-  area.center = Eigen::Vector3d(scene.truth_area.x, 0.0, scene.truth_area.z);
-  area.width = scene.truth_area.width;    // along X
-  area.length = scene.truth_area.length;  // along Z (direction 0)
-  w.target_area = area;
+  w.target_area = sceneTargetArea(scene);
   w.source.kind = SessionSource::Kind::kBuiltin;
   w.source.scene = name;
   return w;
@@ -85,6 +90,7 @@ Workspace recordingWorkspace(const fs::path& dir, long frame, const std::optiona
   } else if (rec.session.is_object() && rec.session.contains("rig")) {
     try {
       use = rigFromJson(rec.session["rig"], dir);
+      resolveMaskPaths(use, dir);
     } catch (const InputError& e) {
       throw InputError((dir / "session.json").string() + ": rig." + e.what());
     }

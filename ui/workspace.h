@@ -18,6 +18,10 @@
 #include "core/objects/objects_params.h"
 #include "core/session/session.h"
 
+namespace fslab::synth {
+struct Scene;
+}
+
 namespace fslab::ui {
 
 struct Workspace {
@@ -38,6 +42,10 @@ struct Workspace {
 // unknown name, or whatever the progress callback throws (Cancelled).
 Workspace builtinSceneWorkspace(const std::string& name,
                                 const std::function<void(double)>& progress);
+
+// The scene's truth area as a target area (seed 000's, axis-aligned: width along X,
+// length along Z).
+TargetArea sceneTargetArea(const synth::Scene& scene);
 
 // A stereo pair of image files measured with `rig` (cameras "left" and "right"). Throws
 // InputError naming the file: unreadable, not an image, or not the rig camera's size.

@@ -270,6 +270,14 @@ Rig readRig(const fs::path& path) {
   return readJsonFileAs(path, [&](const json& j) { return rigFromJson(j, path.parent_path(), true); });
 }
 
+void resolveMaskPaths(Rig& rig, const fs::path& base_dir) {
+  for (RigCamera& cam : rig.cameras) {
+    if (!cam.mask_path.empty() && fs::path(cam.mask_path).is_relative()) {
+      cam.mask_path = (fs::absolute(base_dir) / cam.mask_path).lexically_normal().string();
+    }
+  }
+}
+
 void writeRig(const fs::path& path, const Rig& rig) {
   writeFileAtomic(path, dumpJsonPretty(rigToOrderedJson(rig)));
 }

@@ -54,6 +54,9 @@ nlohmann::json cameraModelToJson(const CameraModel& model);
 // Files. Errors are prefixed with the file's path. Writing is atomic; masks are not
 // rewritten (their paths are kept).
 Rig readRig(const std::filesystem::path& path);
+// Makes relative mask paths absolute against `base_dir` (the rig file's folder), so the
+// rig can be written elsewhere (a session) and still name its masks.
+void resolveMaskPaths(Rig& rig, const std::filesystem::path& base_dir);
 void writeRig(const std::filesystem::path& path, const Rig& rig);
 
 }  // namespace fslab

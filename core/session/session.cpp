@@ -115,19 +115,18 @@ fs::path relativeToDir(const fs::path& path, const fs::path& base_dir) {
 Session sessionFromJson(const json& j, const fs::path& base_dir, bool load_masks) {
   const JsonReader r(j);
   r.expectObject();
-  r.allowKeys({"format", "source", "rig", "landmarks", "observations", "floor", "objects", "extra"});
+  // The format first: another fslab file opened as a session says what it is.
   const JsonReader format = r.member("format");
   if (format.asString() != kSessionFormat) {
     format.fail(std::string("expected '") + kSessionFormat + "', got '" + format.asString() + "'");
   }
+  r.allowKeys({"format", "source", "rig", "landmarks", "observations", "floor", "objects", "extra"});
   Session s;
   s.source = readSource(r.member("source"), base_dir);
   if (r.has("rig")) {
     s.rig = nested(r, "rig", [&](const json& v) { return rigFromJson(v, base_dir, load_masks); });
     // In memory, paths are absolute: the session may be saved elsewhere.
-    for (RigCamera& cam : s.rig->cameras) {
-      if (!cam.mask_path.empty()) cam.mask_path = resolve(cam.mask_path, base_dir).string();
-    }
+    resolveMaskPaths(*s.rig, base_dir);
   }
   if (r.has("landmarks")) s.landmarks = nested(r, "landmarks", &landmarksFromJson);
   if (r.has("observations")) s.observations = nested(r, "observations", &observationsFromJson);

@@ -29,3 +29,7 @@ fslab_add_test(landmark_pick_test SOURCES landmark_pick_test.cpp qt_gtest_main.c
 # The calibration page on real fisheye stereo pairs: detection, solve, cancel, save.
 fslab_add_test(calibration_page_test SOURCES calibration_page_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
+
+# Sessions, dropped files, recordings and live sources in the real window.
+fslab_add_test(session_gui_test SOURCES session_gui_test.cpp qt_gtest_main.cpp
+  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)

@@ -1,0 +1,299 @@
+// Sessions and sources in the real window: a demo session with moved target area and a
+// corrected pick is saved and reopened in a fresh window with everything equal (the
+// heights too); a corrupt or wrong-format session file gives a message naming it and
+// leaves the window as it was; dropped files (two images and a rig) open as a pair,
+// an image of the wrong size is refused; a recording opens with its own rig and steps
+// through frames; a recording replayed as a live source feeds the floor heights.
+#include <fstream>
+
+#include <QApplication>
+#include <QDropEvent>
+#include <QMimeData>
+#include <QSignalSpy>
+#include <QSpinBox>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QUrl>
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/io/floor_params.h"
+#include "core/io/json_reader.h"
+#include "core/session/session.h"
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+#include "ui/floor_controller.h"
+#include "ui/floor_params_panel.h"
+#include "ui/job_controller.h"
+#include "ui/landmark_panel.h"
+#include "ui/live_source.h"
+#include "ui/main_window.h"
+#include "ui/session_manager.h"
+#include "ui/workspace.h"
+
+namespace fslab::ui {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr int kTimeoutMs = 300000;
+
+std::shared_ptr<const FloorComputation> settle(MainWindow* w) {
+  EXPECT_TRUE(QTest::qWaitFor(
+      [w]() { return !w->jobs()->busy() && !w->floor()->busy() && !w->floor()->hasPending(); }, kTimeoutMs));
+  return w->floor()->latest();
+}
+
+std::unique_ptr<MainWindow> newWindow() {
+  auto w = std::make_unique<MainWindow>();
+  w->setSaveSettingsOnClose(false);
+  w->setInteractive(false);
+  w->resize(1400, 850);
+  w->show();
+  EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
+  return w;
+}
+
+// Opens `paths` as a drop on the window.
+void drop(MainWindow* w, const QStringList& paths) {
+  auto* mime = new QMimeData;
+  QList<QUrl> urls;
+  for (const QString& p : paths) urls << QUrl::fromLocalFile(p);
+  mime->setUrls(urls);
+  const QPoint at(w->width() / 2, w->height() / 2);
+  QDragEnterEvent enter(at, Qt::CopyAction, mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(w, &enter);
+  ASSERT_TRUE(enter.isAccepted());
+  QDropEvent event(at, Qt::CopyAction, mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(w, &event);
+  delete mime;
+}
+
+class SessionGuiTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir = new QTemporaryDir;
+    const synth::Scene scene = synth::builtinScene("floor");
+    const synth::RenderedScene rendered = synth::renderScene(scene, nullptr);
+    scene_dir = fs::path(dir->path().toStdString()) / "scene";
+    synth::writeRenderedScene(scene_dir, scene, rendered);
+  }
+  static void TearDownTestSuite() {
+    delete dir;
+    dir = nullptr;
+  }
+  static QString path(const fs::path& p) { return QString::fromStdString(p.string()); }
+  static QTemporaryDir* dir;
+  static fs::path scene_dir;
+};
+QTemporaryDir* SessionGuiTest::dir = nullptr;
+fs::path SessionGuiTest::scene_dir;
+
+TEST_F(SessionGuiTest, SavedSessionReopensWithEverythingEqual) {
+  auto a = newWindow();
+  QSignalSpy loaded(a.get(), &MainWindow::workspaceChanged);
+  a->openDemoScene();
+  ASSERT_TRUE(loaded.wait(kTimeoutMs));
+  settle(a.get());
+  // The user moves the target area, changes a parameter and corrects one pick.
+  FloorParams params = a->floorParamsPanel()->params();
+  params.target_area.center.x() = -0.3;
+  params.target_area.direction_deg = 10.0;
+  params.patch_size = 25;
+  a->applyFloorParams(params);
+  a->landmarkPanel()->setObservation("left", "L3", Eigen::Vector2d(700.25, 900.5));
+  const auto before = settle(a.get());
+  ASSERT_TRUE(before);
+  ASSERT_EQ(before->params.patch_size, 25);
+
+  const QString file = QDir(dir->path()).filePath("demo.fslab.json");
+  ASSERT_TRUE(a->sessions()->saveSession(file));
+  EXPECT_EQ(a->sessions()->recentSessions().value(0), QFileInfo(file).absoluteFilePath());
+  const Session saved = readSession(file.toStdString());
+  EXPECT_EQ(saved.source.kind, SessionSource::Kind::kBuiltin);
+  ASSERT_TRUE(saved.floor.has_value());
+  EXPECT_EQ(saved.floor->target_area.center.x(), -0.3);
+  EXPECT_EQ(saved.observations.cameras.at("left").at("L3"), Eigen::Vector2d(700.25, 900.5));
+
+  auto b = newWindow();
+  QSignalSpy reopened(b.get(), &MainWindow::workspaceChanged);
+  b->sessions()->openSession(file);
+  ASSERT_TRUE(reopened.wait(kTimeoutMs));
+  const auto after = settle(b.get());
+  ASSERT_TRUE(after);
+  EXPECT_EQ(floorParamsToJson(after->params), floorParamsToJson(before->params));
+  EXPECT_EQ(rigToJson(b->workspace().rig), rigToJson(a->workspace().rig));
+  EXPECT_EQ(landmarksToJson(b->workspace().landmarks), landmarksToJson(a->workspace().landmarks));
+  EXPECT_EQ(observationsToJson(b->workspace().observations), observationsToJson(a->workspace().observations));
+  EXPECT_EQ(b->landmarkPanel()->observations().at("left").at("L3"), Eigen::Vector2d(700.25, 900.5));
+  // The same images, rig and parameters measure the same heights.
+  ASSERT_EQ(after->result.samples.size(), before->result.samples.size());
+  for (size_t i = 0; i < after->result.samples.size(); i += 7) {
+    EXPECT_EQ(after->result.samples[i].point, before->result.samples[i].point);
+  }
+  EXPECT_EQ(b->sessions()->currentPath(), QFileInfo(file).absoluteFilePath());
+}
+
+TEST_F(SessionGuiTest, CorruptSessionGivesAMessageAndKeepsTheWindow) {
+  auto w = newWindow();
+  drop(w.get(), {path(scene_dir / "left.png"), path(scene_dir / "right.png"), path(scene_dir / "rig.json")});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  settle(w.get());
+  const std::string title = w->workspace().title;
+
+  QSignalSpy errors(w->sessions(), &SessionManager::error);
+  const QString truncated = QDir(dir->path()).filePath("truncated.fslab.json");
+  std::ofstream(truncated.toStdString()) << R"({"format": "fslab.session.v1", "source": {"kind": "buil)";
+  w->sessions()->openSession(truncated);
+  ASSERT_EQ(errors.count(), 1);
+  EXPECT_TRUE(errors[0][0].toString().contains("truncated.fslab.json"));
+  EXPECT_TRUE(errors[0][0].toString().contains("not valid JSON"));
+
+  const QString png = QDir(dir->path()).filePath("image.fslab.json");
+  fs::copy_file(scene_dir / "left.png", png.toStdString());
+  w->sessions()->openSession(png);
+  ASSERT_EQ(errors.count(), 2);
+  EXPECT_TRUE(errors[1][0].toString().contains("image.fslab.json"));
+
+  const QString rig_as_session = path(scene_dir / "rig.json");
+  w->sessions()->openSession(rig_as_session);
+  ASSERT_EQ(errors.count(), 3);
+  EXPECT_TRUE(errors[2][0].toString().contains("format: expected 'fslab.session.v1'"));
+
+  // A session whose images are gone: the load job fails with the missing file's name.
+  Session s;
+  s.source.kind = SessionSource::Kind::kImages;
+  s.source.left = scene_dir / "gone-left.png";
+  s.source.right = scene_dir / "right.png";
+  s.rig = readRig(scene_dir / "rig.json");
+  resolveMaskPaths(*s.rig, scene_dir);
+  const QString gone = QDir(dir->path()).filePath("gone.fslab.json");
+  writeSession(gone.toStdString(), s);
+  QSignalSpy failed(w->jobs(), &JobController::failed);
+  w->sessions()->openSession(gone);
+  ASSERT_TRUE(failed.wait(kTimeoutMs));
+  EXPECT_TRUE(failed[0][1].toString().contains("gone-left.png"));
+
+  EXPECT_EQ(w->workspace().title, title);
+  EXPECT_FALSE(w->workspace().left.empty());
+  EXPECT_EQ(w->workspace().source.kind, SessionSource::Kind::kImages);
+}
+
+TEST_F(SessionGuiTest, DroppedFilesOpenAPairAndWrongSizesAreRefused) {
+  auto w = newWindow();
+  // Dropped in the "wrong" order: the one named right is the right image.
+  drop(w.get(), {path(scene_dir / "right.png"), path(scene_dir / "rig.json"), path(scene_dir / "left.png")});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  EXPECT_EQ(w->workspace().source.kind, SessionSource::Kind::kImages);
+  EXPECT_EQ(w->workspace().source.left.filename(), "left.png");
+  const cv::Mat left = cv::imread((scene_dir / "left.png").string(), cv::IMREAD_GRAYSCALE);
+  EXPECT_EQ(cv::norm(w->workspace().left, left, cv::NORM_INF), 0.0);
+
+  // Landmarks dropped alone replace the landmarks.
+  drop(w.get(), {path(scene_dir / "landmarks.json")});
+  EXPECT_EQ(w->workspace().landmarks.landmarks.size(), readLandmarks(scene_dir / "landmarks.json").landmarks.size());
+
+  // A half-size image with this rig: the message names the file and both sizes.
+  cv::Mat small;
+  cv::resize(left, small, cv::Size(), 0.5, 0.5);
+  const fs::path small_path = fs::path(dir->path().toStdString()) / "small-left.png";
+  cv::imwrite(small_path.string(), small);
+  QSignalSpy failed(w->jobs(), &JobController::failed);
+  drop(w.get(), {path(small_path), path(scene_dir / "right.png")});
+  ASSERT_TRUE(failed.wait(kTimeoutMs));
+  EXPECT_TRUE(failed[0][1].toString().contains("small-left.png is 768x768 px"));
+  EXPECT_EQ(w->workspace().source.left.filename(), "left.png");
+
+  QSignalSpy errors(w->sessions(), &SessionManager::error);
+  const fs::path text = fs::path(dir->path().toStdString()) / "notes.txt";
+  std::ofstream(text) << "hello";
+  drop(w.get(), {path(text)});
+  ASSERT_EQ(errors.count(), 1);
+  EXPECT_TRUE(errors[0][0].toString().contains("notes.txt"));
+}
+
+// A stereo recording of three frames: the scene's pair, flipped, and the pair again.
+fs::path writeRecording(const fs::path& scene_dir, const fs::path& dir) {
+  fs::create_directories(dir / "left");
+  fs::create_directories(dir / "right");
+  const cv::Mat l = cv::imread((scene_dir / "left.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat r = cv::imread((scene_dir / "right.png").string(), cv::IMREAD_GRAYSCALE);
+  std::ofstream csv(dir / "frames.csv");
+  csv << "index,t_left_ns,t_right_ns,left,right\n";
+  for (int i = 0; i < 3; ++i) {
+    cv::Mat li = l, ri = r;
+    if (i == 1) {
+      cv::flip(l, li, 1);
+      cv::flip(r, ri, 1);
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", i);
+    cv::imwrite((dir / "left" / name).string(), li);
+    cv::imwrite((dir / "right" / name).string(), ri);
+    const long t = 1'700'000'000'000'000'000L + i * 100'000'000L;
+    csv << i << "," << t << "," << t << ",left/" << name << ",right/" << name << "\n";
+  }
+  nlohmann::json session{{"source", "synthetic:floor"}, {"timestamps", "synthetic"},
+                         {"rig", parseJsonFile(scene_dir / "rig.json")}};
+  // The rig's mask paths are relative to the scene folder: copy the masks along.
+  for (const auto& e : fs::directory_iterator(scene_dir)) {
+    if (e.path().filename().string().find("mask") != std::string::npos) fs::copy_file(e.path(), dir / e.path().filename());
+  }
+  std::ofstream(dir / "session.json") << session.dump(2);
+  return dir;
+}
+
+TEST_F(SessionGuiTest, RecordingOpensWithItsRigAndStepsThroughFrames) {
+  const fs::path rec = writeRecording(scene_dir, fs::path(dir->path().toStdString()) / "rec");
+  auto w = newWindow();
+  drop(w.get(), {path(rec)});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  EXPECT_EQ(w->workspace().source.kind, SessionSource::Kind::kRecording);
+  EXPECT_EQ(w->workspace().recording_frames, 3);
+  ASSERT_EQ(w->workspace().rig.cameras.size(), 2u);
+  QSpinBox* frame = nullptr;
+  for (QSpinBox* s : w->findChildren<QSpinBox*>()) {
+    if (s->maximum() == 2 && s->toolTip().contains("frame")) frame = s;
+  }
+  ASSERT_NE(frame, nullptr);
+  const cv::Mat first = w->workspace().left.clone();
+  frame->setValue(1);
+  cv::Mat flipped;
+  cv::flip(first, flipped, 1);
+  EXPECT_EQ(cv::norm(w->workspace().left, flipped, cv::NORM_INF), 0.0);
+  EXPECT_EQ(w->workspace().source.frame, 1);
+
+  // The session remembers the frame.
+  const QString file = QDir(dir->path()).filePath("rec.fslab.json");
+  ASSERT_TRUE(w->sessions()->saveSession(file));
+  EXPECT_EQ(readSession(file.toStdString()).source.frame, 1);
+  EXPECT_EQ(parseJsonFile(file.toStdString())["source"]["path"], "rec");
+}
+
+TEST_F(SessionGuiTest, LiveSourceFeedsTheFloorHeights) {
+  const fs::path rec = writeRecording(scene_dir, fs::path(dir->path().toStdString()) / "live-rec");
+  auto w = newWindow();
+  drop(w.get(), {path(scene_dir / "left.png"), path(scene_dir / "right.png"), path(scene_dir / "rig.json")});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  FloorParams params = w->floorParamsPanel()->params();
+  params.target_area = sceneTargetArea(synth::builtinScene("floor"));
+  w->applyFloorParams(params);
+  settle(w.get());
+  const int runs = w->floor()->completedRuns();
+
+  QSignalSpy frames(w->live(), &LiveSource::frameReady);
+  QSignalSpy ended(w->live(), &LiveSource::ended);
+  w->openLiveSource(QString("recording:%1").arg(path(rec)));
+  ASSERT_TRUE(ended.wait(kTimeoutMs));
+  EXPECT_GE(frames.count(), 1);
+  settle(w.get());
+  EXPECT_GT(w->floor()->completedRuns(), runs);
+  const LiveStats st = w->live()->stats();
+  EXPECT_EQ(st.pairs, 3);
+  EXPECT_EQ(st.shown + st.skipped, st.pairs);
+  EXPECT_EQ(w->workspace().source.kind, SessionSource::Kind::kLive);
+}
+
+}  // namespace
+}  // namespace fslab::ui
