@@ -637,7 +637,10 @@ cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::
     return disparity;
   }
   const int nrows = (v_end - v_first + step - 1) / step;
-  const int nstripes = std::max(1, std::min(cv::getNumThreads(), nrows));
+  // Four row bands per thread, so that a core that another process holds delays the
+  // result less; dense bands at least a patch tall (each starts its column sums afresh).
+  const int max_stripes = step == 1 ? nrows / (2 * half + 1) : nrows;
+  const int nstripes = std::max(1, std::min(4 * cv::getNumThreads(), max_stripes));
   cv::parallel_for_(cv::Range(0, nstripes), [&](const cv::Range& stripes) {
     for (int s = stripes.start; s < stripes.end; ++s) {
       const int i0 = static_cast<int>(static_cast<long long>(nrows) * s / nstripes);
