@@ -4,7 +4,7 @@
 find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets OpenGL)
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel FiltersSources GUISupportQt InteractionStyle
-  RenderingCore RenderingOpenGL2 RenderingFreeType)
+  RenderingAnnotation RenderingCore RenderingOpenGL2 RenderingFreeType)
 
 fslab_add_library(ui
   SOURCES
@@ -19,6 +19,7 @@ fslab_add_library(ui
     floor_params_panel.cpp
     floor_results_view.cpp
     height_map_view.cpp
+    heights_panel.cpp
     image_view.cpp
     job_controller.cpp
     landmark_panel.cpp
@@ -33,7 +34,7 @@ fslab_add_library(ui
     session_manager.cpp
     stereo_view.cpp
     target_area_view.cpp
-  DEPS fslab_session fslab_capture fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
+  DEPS fslab_session fslab_objects fslab_capture fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
   PRIVATE_DEPS Qt5::OpenGL ${VTK_LIBRARIES})
 set_target_properties(fslab_ui PROPERTIES AUTOMOC ON)
 # VTK's object factories (OpenGL2 render window, FreeType text) register through autoinit.

@@ -26,6 +26,8 @@
 #include "ui/floor_export.h"
 #include "ui/floor_params_panel.h"
 #include "ui/floor_results_view.h"
+#include "ui/heights_panel.h"
+#include "ui/calibration_page.h"
 #include "ui/image_view.h"
 #include "ui/job_controller.h"
 #include "ui/landmark_panel.h"
@@ -129,6 +131,21 @@ void MainWindow::createMenus() {
   pose->addSeparator();
   pose->addAction(landmark_panel_->solveAction());
 
+  QMenu* tools = menuBar()->addMenu(tr("&Tools"));
+  QAction* calib = tools->addAction(tr("&Calibration…"), this, [this]() {
+    calibrationPage();
+    calibration_window_->show();
+    calibration_window_->raise();
+    calibration_window_->activateWindow();
+  });
+  calib->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+C")));
+  calib->setStatusTip(tr("Calibrate the cameras from views of a checkerboard or ChArUco board"));
+  use_calibrated_action_ = tools->addAction(tr("&Use the calibrated rig"), this, [this]() {
+    if (calibrated_rig_) applyRig(*calibrated_rig_);
+  });
+  use_calibrated_action_->setEnabled(false);
+  use_calibrated_action_->setStatusTip(tr("Replace the rig by the last calibration (world = left camera: solve the pose next)"));
+
   QMenu* view = menuBar()->addMenu(tr("&View"));
   QAction* fit = view->addAction(tr("&Fit images to window"), stereo_, &StereoView::fitToWindow);
   fit->setShortcut(QKeySequence(Qt::Key_F));
@@ -142,6 +159,10 @@ void MainWindow::createMenus() {
   connect(markers, &QAction::toggled, stereo_, &StereoView::setMarkersVisible);
   view->addSeparator();
   view->addAction(tr("&Reset 3D view"), scene_, &SceneView3D::resetCamera);
+  QAction* exaggerate = view->addAction(tr("E&xaggerate heights ×5 in 3D"));
+  exaggerate->setCheckable(true);
+  exaggerate->setToolTip(tr("Centimetre steps on a metre-wide floor are hard to see at true scale"));
+  connect(exaggerate, &QAction::toggled, this, [this](bool on) { scene_->setHeightExaggeration(on ? 5.0 : 1.0); });
   view->addAction(scene_dock_->toggleViewAction());
   for (QDockWidget* dock : findChildren<QDockWidget*>()) {
     if (dock != scene_dock_) view->addAction(dock->toggleViewAction());
@@ -221,6 +242,14 @@ void MainWindow::setWorkspace(Workspace workspace) {
   top_view_->setRig(workspace_.rig);
   top_view_->setTargetArea(workspace_.target_area);
   results_->clear();
+  heights_->clear();
+  if (const auto scene = workspace_.scene) {
+    heights_->setTruth([scene](double x, double z) { return scene->heightAt(x, z); });
+  } else {
+    heights_->setTruth({});
+  }
+  scene_->clearFloorHeights();
+  scene_->setObjects({});
   floor_label_->clear();
   landmark_panel_->setWorkspace(workspace_);
   try {
@@ -371,6 +400,11 @@ void MainWindow::createLandmarkDock() {
   dock->setObjectName("landmarksDock");
   dock->setWidget(landmark_panel_);
   addDockWidget(Qt::LeftDockWidgetArea, dock);
+  // A tab beside the floor parameters: the table gets the column's whole height.
+  if (QDockWidget* params = findChild<QDockWidget*>("floorParamsDock")) {
+    tabifyDockWidget(params, dock);
+    params->raise();
+  }
   connect(landmark_panel_, &LandmarkPanel::observationsChanged, this, [this]() {
     workspace_.observations.cameras = landmark_panel_->observations();
     showOverlays();
@@ -432,6 +466,7 @@ void MainWindow::createFloorDocks() {
   params_panel_ = new FloorParamsPanel;
   top_view_ = new TargetAreaView;
   results_ = new FloorResultsView;
+  heights_ = new HeightsPanel;
   auto addDock = [this](QWidget* w, const QString& title, const QString& name, Qt::DockWidgetArea area) {
     auto* dock = new QDockWidget(title);
     dock->setObjectName(name);
@@ -444,6 +479,9 @@ void MainWindow::createFloorDocks() {
   QDockWidget* top = addDock(top_view_, tr("Target area (top view)"), "targetAreaDock", Qt::RightDockWidgetArea);
   splitDockWidget(scene_dock_, top, Qt::Vertical);
   QDockWidget* results = addDock(results_, tr("Rectified images and disparity"), "floorResultsDock", Qt::BottomDockWidgetArea);
+  QDockWidget* heights = addDock(heights_, tr("Heights: map and profile"), "heightsDock", Qt::BottomDockWidgetArea);
+  tabifyDockWidget(results, heights);
+  heights->raise();
   resizeDocks({params}, {290}, Qt::Horizontal);
   resizeDocks({scene_dock_, top}, {340, 260}, Qt::Vertical);
   resizeDocks({results}, {280}, Qt::Vertical);
@@ -470,6 +508,8 @@ void MainWindow::showFloorComputation() {
   const auto& c = floor_->latest();
   if (!c) return;
   results_->showComputation(c);
+  heights_->showComputation(c);
+  scene_->setFloorHeights(c->result.grid ? *c->result.grid : HeightGrid{}, c->result.samples);
   statusBar()->clearMessage();  // a temporary message would hide the floor line
   floor_label_->setText(FloorController::statusLine(*c));
   const TargetArea& area = c->params.target_area;
@@ -481,6 +521,25 @@ void MainWindow::showFloorComputation() {
     }
     stereo_->view(name)->setOutlines("target_area", std::move(outlines));
   }
+}
+
+CalibrationPage* MainWindow::calibrationPage() {
+  if (!calibration_page_) {
+    calibration_page_ = new CalibrationPage;
+    auto* window = new QMainWindow(this);
+    window->setWindowTitle(tr("Calibration — fslab"));
+    window->setCentralWidget(calibration_page_);
+    window->resize(1300, 800);
+    calibration_window_ = window;
+    connect(calibration_page_, &CalibrationPage::calibrated, this, [this](const Rig& rig) {
+      calibrated_rig_ = rig;
+      use_calibrated_action_->setEnabled(true);
+      statusBar()->showMessage(tr("Calibration done: Tools → Use the calibrated rig to measure with it"), 10000);
+    });
+    connect(calibration_page_, &CalibrationPage::rigSaved, this,
+            [this](const QString& path) { statusBar()->showMessage(tr("Saved the calibrated rig %1").arg(path), 10000); });
+  }
+  return calibration_page_;
 }
 
 QString MainWindow::floorStatus() const { return floor_label_->text(); }

@@ -27,6 +27,8 @@ class FloorController;
 struct FloorComputation;
 class FloorParamsPanel;
 class FloorResultsView;
+class HeightsPanel;
+class CalibrationPage;
 class JobController;
 class LandmarkPanel;
 class LiveSource;
@@ -49,6 +51,9 @@ class MainWindow : public QMainWindow {
   FloorParamsPanel* floorParamsPanel() const { return params_panel_; }
   TargetAreaView* targetAreaView() const { return top_view_; }
   FloorResultsView* floorResultsView() const { return results_; }
+  HeightsPanel* heightsPanel() const { return heights_; }
+  // The calibration page (created on first use, in its own window).
+  CalibrationPage* calibrationPage();
   LandmarkPanel* landmarkPanel() const { return landmark_panel_; }
   SessionManager* sessions() const { return sessions_; }
   LiveSource* live() const { return live_; }
@@ -129,6 +134,11 @@ class MainWindow : public QMainWindow {
   FloorParamsPanel* params_panel_ = nullptr;
   TargetAreaView* top_view_ = nullptr;
   FloorResultsView* results_ = nullptr;
+  HeightsPanel* heights_ = nullptr;
+  QWidget* calibration_window_ = nullptr;
+  CalibrationPage* calibration_page_ = nullptr;
+  std::optional<Rig> calibrated_rig_;
+  QAction* use_calibrated_action_ = nullptr;
   LandmarkPanel* landmark_panel_ = nullptr;
   QLabel* floor_label_ = nullptr;
   Workspace workspace_;

@@ -12,19 +12,24 @@
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkPointData.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
+#include <vtkLookupTable.h>
 #include <vtkProperty.h>
+#include <vtkScalarBarActor.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 #include <vtkSphereSource.h>
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
+
+#include "ui/colormap.h"
 
 namespace fslab::ui {
 namespace {
@@ -125,8 +130,17 @@ struct SceneView3D::Impl {
   Rig rig;
   Landmarks landmarks;
   std::optional<TargetArea> area;
+  HeightGrid grid;
+  std::vector<FloorSample> samples;
+  std::vector<ObjectModel> objects;
+  int selected_object = 0;
+  double exaggeration = 1.0;
   int cameras_shown = 0;
+  int cells_shown = 0, samples_shown = 0, objects_shown = 0;
+  std::optional<ColorRange> range;
 
+  void addHeights();
+  void addObjects();
   void rebuild();
   void addProp(vtkSmartPointer<vtkProp> p) {
     renderer->AddViewProp(p);
@@ -247,6 +261,9 @@ void SceneView3D::Impl::rebuild() {
     ++cameras_shown;
   }
 
+  addHeights();
+  addObjects();
+
   // Landmarks: a sphere with its id, and a line down to the base plane that shows
   // where it stands.
   LineBuilder drops;
@@ -268,6 +285,173 @@ void SceneView3D::Impl::rebuild() {
     actor->GetProperty()->SetColor(1.0, 0.85, 0.2);
     addProp(actor);
     addProp(label(lm.id, lm.position + Vec3(0, 0.12, 0), 1.0, 0.9, 0.4));
+  }
+}
+
+void SceneView3D::Impl::addHeights() {
+  cells_shown = samples_shown = 0;
+  range.reset();
+  std::vector<double> heights;
+  for (const HeightCell& c : grid.cells) {
+    if (c.count > 0) heights.push_back(c.mean);
+  }
+  for (const FloorSample& smp : samples) {
+    if (smp.valid) heights.push_back(smp.point.y());
+  }
+  if (heights.empty()) return;
+  // The heat map's range rule: whole cm, at least 2 cm, so a flat floor is not stretched.
+  range = rangeOf(heights, 0.01, 0.02);
+  auto rgb = [&](double h, unsigned char out[3]) {
+    const QColor c = range->colorOf(h);
+    out[0] = static_cast<unsigned char>(c.red());
+    out[1] = static_cast<unsigned char>(c.green());
+    out[2] = static_cast<unsigned char>(c.blue());
+  };
+
+  // Surface: one vertex per occupied cell centre at its mean height, quads between four
+  // occupied neighbours, coloured per vertex.
+  if (grid.cols > 1 && grid.rows > 1) {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> quads;
+    vtkNew<vtkUnsignedCharArray> colors;
+    colors->SetNumberOfComponents(3);
+    std::vector<vtkIdType> id(grid.cells.size(), -1);
+    for (size_t k = 0; k < grid.cells.size(); ++k) {
+      const HeightCell& c = grid.cells[k];
+      if (c.count == 0) continue;
+      id[k] = points->InsertNextPoint(c.center_xz.x(), exaggeration * c.mean, c.center_xz.y());
+      unsigned char col[3];
+      rgb(c.mean, col);
+      colors->InsertNextTypedTuple(col);
+    }
+    for (int r = 0; r + 1 < grid.rows; ++r) {
+      for (int c = 0; c + 1 < grid.cols; ++c) {
+        const vtkIdType q[4] = {id[size_t(r * grid.cols + c)], id[size_t(r * grid.cols + c + 1)],
+                                id[size_t((r + 1) * grid.cols + c + 1)], id[size_t((r + 1) * grid.cols + c)]};
+        if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[3] < 0) continue;
+        quads->InsertNextCell(4, q);
+        ++cells_shown;
+      }
+    }
+    vtkNew<vtkPolyData> poly;
+    poly->SetPoints(points);
+    poly->SetPolys(quads);
+    poly->GetPointData()->SetScalars(colors);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputData(poly);
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetAmbient(0.35);
+    actor->GetProperty()->SetDiffuse(0.75);
+    addProp(actor);
+  }
+
+  // Samples: small points a little above their measured heights, so the surface does not
+  // hide them.
+  {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkCellArray> verts;
+    vtkNew<vtkUnsignedCharArray> colors;
+    colors->SetNumberOfComponents(3);
+    for (const FloorSample& smp : samples) {
+      if (!smp.valid) continue;
+      const vtkIdType i = points->InsertNextPoint(smp.point.x(), exaggeration * smp.point.y() + 0.004, smp.point.z());
+      verts->InsertNextCell(1, &i);
+      unsigned char col[3];
+      rgb(smp.point.y(), col);
+      for (unsigned char& v : col) v = static_cast<unsigned char>(std::min(255, v + 60));
+      colors->InsertNextTypedTuple(col);
+      ++samples_shown;
+    }
+    vtkNew<vtkPolyData> poly;
+    poly->SetPoints(points);
+    poly->SetVerts(verts);
+    poly->GetCellData()->SetScalars(colors);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputData(poly);
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetPointSize(4.0f);
+    actor->GetProperty()->LightingOff();
+    addProp(actor);
+  }
+
+  // The colour bar, in mm.
+  vtkNew<vtkLookupTable> lut;
+  lut->SetNumberOfTableValues(256);
+  lut->SetRange(range->lo * 1000.0, range->hi * 1000.0);
+  for (int i = 0; i < 256; ++i) {
+    const QColor c = colorFor(i / 255.0);
+    lut->SetTableValue(i, c.redF(), c.greenF(), c.blueF(), 1.0);
+  }
+  lut->Build();
+  auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
+  bar->SetLookupTable(lut);
+  bar->SetTitle("height (mm)");
+  bar->SetNumberOfLabels(5);
+  bar->SetLabelFormat("%.0f");
+  bar->SetMaximumWidthInPixels(70);
+  bar->SetPosition(0.88, 0.1);
+  bar->SetWidth(0.1);
+  bar->SetHeight(0.8);
+  bar->GetTitleTextProperty()->SetFontSize(12);
+  bar->GetLabelTextProperty()->SetFontSize(11);
+  bar->UnconstrainedFontSizeOn();
+  addProp(bar);
+}
+
+void SceneView3D::Impl::addObjects() {
+  objects_shown = 0;
+  constexpr int kSegments = 40;
+  for (const ObjectModel& o : objects) {
+    if (!(o.major > 0) || !(o.height > 0)) continue;
+    // Footprint ellipse: major axis at angle_deg from +Z toward +X.
+    const double a = o.angle_deg * std::numbers::pi / 180.0;
+    const Vec3 major(std::sin(a), 0, std::cos(a)), minor(std::cos(a), 0, -std::sin(a));
+    vtkNew<vtkPoints> points;
+    for (int i = 0; i < kSegments; ++i) {
+      const double t = 2 * std::numbers::pi * i / kSegments;
+      const Vec3 p = Vec3(o.x, 0, o.z) + 0.5 * o.major * std::cos(t) * major + 0.5 * o.minor * std::sin(t) * minor;
+      points->InsertNextPoint(p.x(), 0.0, p.z());
+      points->InsertNextPoint(p.x(), exaggeration * o.height, p.z());
+    }
+    vtkNew<vtkCellArray> polys;
+    for (int i = 0; i < kSegments; ++i) {
+      const int j = (i + 1) % kSegments;
+      const vtkIdType side[4] = {2 * i, 2 * j, 2 * j + 1, 2 * i + 1};
+      polys->InsertNextCell(4, side);
+    }
+    std::vector<vtkIdType> top(kSegments);
+    for (int i = 0; i < kSegments; ++i) top[size_t(i)] = 2 * i + 1;
+    polys->InsertNextCell(kSegments, top.data());
+    vtkNew<vtkPolyData> poly;
+    poly->SetPoints(points);
+    poly->SetPolys(polys);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputData(poly);
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    const bool selected = o.id == selected_object;
+    actor->GetProperty()->SetColor(selected ? 1.0 : 0.95, selected ? 0.9 : 0.55, selected ? 0.2 : 0.2);
+    actor->GetProperty()->SetOpacity(selected ? 0.75 : 0.45);
+    addProp(actor);
+    // Outline of the footprint and the top, opaque, so the shape reads from any side.
+    LineBuilder rims;
+    const unsigned char rim[3] = {255, 170, 60};
+    for (int i = 0; i < kSegments; ++i) {
+      const int j = (i + 1) % kSegments;
+      double p[3], q[3];
+      for (int level = 0; level < 2; ++level) {
+        points->GetPoint(2 * i + level, p);
+        points->GetPoint(2 * j + level, q);
+        rims.add(Vec3(p[0], p[1], p[2]), Vec3(q[0], q[1], q[2]), rim);
+      }
+    }
+    addProp(rims.actor(selected ? 3.0 : 1.5));
+    char text[64];
+    std::snprintf(text, sizeof text, "#%d %.2f m", o.id, o.height);
+    addProp(label(text, Vec3(o.x, exaggeration * o.height + 0.3, o.z), 1.0, 0.8, 0.4));
+    ++objects_shown;
   }
 }
 
@@ -306,6 +490,39 @@ void SceneView3D::setTargetArea(const std::optional<TargetArea>& area) {
   impl_->area = area;
   impl_->rebuild();
   impl_->render();
+}
+
+void SceneView3D::setFloorHeights(const HeightGrid& grid, const std::vector<FloorSample>& samples) {
+  impl_->grid = grid;
+  impl_->samples = samples;
+  impl_->rebuild();
+  impl_->render();
+}
+
+void SceneView3D::clearFloorHeights() { setFloorHeights({}, {}); }
+
+void SceneView3D::setHeightExaggeration(double exaggeration) {
+  impl_->exaggeration = std::isfinite(exaggeration) && exaggeration > 0 ? exaggeration : 1.0;
+  impl_->rebuild();
+  impl_->render();
+}
+
+double SceneView3D::heightExaggeration() const { return impl_->exaggeration; }
+
+void SceneView3D::setObjects(const std::vector<ObjectModel>& objects, int selected_id) {
+  impl_->objects = objects;
+  impl_->selected_object = selected_id;
+  impl_->rebuild();
+  impl_->render();
+}
+
+int SceneView3D::shownSurfaceCells() const { return impl_->cells_shown; }
+int SceneView3D::shownSamplePoints() const { return impl_->samples_shown; }
+int SceneView3D::shownObjects() const { return impl_->objects_shown; }
+
+std::optional<std::pair<double, double>> SceneView3D::heightRange() const {
+  if (!impl_->range) return std::nullopt;
+  return std::make_pair(impl_->range->lo, impl_->range->hi);
 }
 
 int SceneView3D::shownCameraCount() const { return impl_->cameras_shown; }

@@ -1,6 +1,9 @@
 // The world in 3D: the base plane Y = 0 as a grid, the rig's cameras (a small pyramid
 // along each optical axis with the image's up side marked, and x/y/z axes in red,
-// green, blue), landmarks as spheres with their ids, and the target area rectangle.
+// green, blue), landmarks as spheres with their ids, the target area rectangle, the
+// measured floor heights as a surface coloured by height (ui/colormap.h, the heat map's
+// colours) with a colour bar, the sampled points, and segmented objects as cylindroids
+// (footprint ellipse extruded to the object's height) with labels.
 // World frame as in the spec: right-handed, +Y up, base plane Y = 0.
 //
 // The public API takes the core's plain types; VTK stays in the .cpp (F3D's rule: no
@@ -14,7 +17,9 @@
 #include <QImage>
 #include <QWidget>
 
+#include "core/floor/heights.h"
 #include "core/io/floor_params.h"
+#include "core/objects/object_model.h"
 #include "core/io/landmarks.h"
 #include "core/io/rig.h"
 
@@ -32,6 +37,22 @@ class SceneView3D : public QWidget {
   void setRig(const Rig& rig);
   void setLandmarks(const Landmarks& landmarks);
   void setTargetArea(const std::optional<TargetArea>& area);
+  // The world-grid heights as a surface through the occupied cells' means (vertical
+  // exaggeration `exaggeration`: 1 = true scale), the valid samples as points at their
+  // measured heights, and a colour bar in mm. Empty grid and samples: nothing drawn.
+  void setFloorHeights(const HeightGrid& grid, const std::vector<FloorSample>& samples);
+  void clearFloorHeights();
+  void setHeightExaggeration(double exaggeration);
+  double heightExaggeration() const;
+  // Objects of seed 001 (cylindroids standing on Y = 0), labelled "#id 1.52 m".
+  void setObjects(const std::vector<ObjectModel>& objects, int selected_id = 0);
+
+  // What is drawn (for tests): surface quads, sample points, object cylindroids.
+  int shownSurfaceCells() const;
+  int shownSamplePoints() const;
+  int shownObjects() const;
+  // The colour bar's range in m, or nullopt when no heights are shown.
+  std::optional<std::pair<double, double>> heightRange() const;
 
   int shownCameraCount() const;
   int shownLandmarkCount() const;

@@ -35,6 +35,7 @@ Workspace builtinSceneWorkspace(const std::string& name,
   w.target_area = sceneTargetArea(scene);
   w.source.kind = SessionSource::Kind::kBuiltin;
   w.source.scene = name;
+  w.scene = std::make_shared<const synth::Scene>(scene);
   return w;
 }
 

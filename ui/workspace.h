@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -35,6 +36,7 @@ struct Workspace {
   std::optional<FloorParams> floor_params;  // a session's parameters, applied on show
   std::optional<ObjectsParams> objects_params;
   long recording_frames = 0;               // a recording: its number of frames
+  std::shared_ptr<const synth::Scene> scene;  // a built-in scene: its truth (heightAt)
 };
 
 // Renders the built-in synthetic scene `name` (core/synth) into a workspace. Slow (a
