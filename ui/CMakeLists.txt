@@ -25,6 +25,9 @@ fslab_add_library(ui
     landmark_panel.cpp
     live_source.cpp
     main_window.cpp
+    objects_controller.cpp
+    objects_export.cpp
+    objects_panel.cpp
     overlays.cpp
     pose_controller.cpp
     profile_view.cpp

@@ -120,8 +120,7 @@ int runObjects(const ObjectsArgs& a) {
     const FrameImages f = !a.mixed.empty() ? readMixed(a.mixed, &report, "frame")
                                            : readPair(a.left, a.right, &report, "frame");
     last = std::make_unique<ObjectsResult>(pipeline.process(f));
-    csv = objectsCsvHeader(false);
-    appendObjectsCsvRows(&csv, last->objects);
+    csv = objectsCsv(last->objects);
     frames = 1;
   }
 

@@ -25,6 +25,12 @@ void appendObjectsCsvRows(std::string* out, const std::vector<ObjectModel>& obje
   }
 }
 
+std::string objectsCsv(const std::vector<ObjectModel>& objects) {
+  std::string csv = objectsCsvHeader(false);
+  appendObjectsCsvRows(&csv, objects);
+  return csv;
+}
+
 void writeLabelledCloudPly(const std::filesystem::path& path, const PointCloud& cloud,
                            const std::vector<int>& labels) {
   if (labels.size() != cloud.size()) throw std::invalid_argument("writeLabelledCloudPly: one label per point");

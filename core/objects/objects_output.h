@@ -16,6 +16,9 @@ namespace fslab {
 std::string objectsCsvHeader(bool with_frame);
 void appendObjectsCsvRows(std::string* out, const std::vector<ObjectModel>& objects,
                           std::optional<long> frame = std::nullopt);
+// The whole CSV of one frame (no frame column): what `fslab-cli objects --out` writes for
+// a pair or a mixed frame, and the GUI's export.
+std::string objectsCsv(const std::vector<ObjectModel>& objects);
 
 // Binary little-endian PLY: vertex x y z (float, world m), label (int: object id >= 1,
 // 0 background, -1 above the background but dropped by clustering), u v (float, the

@@ -33,3 +33,8 @@ fslab_add_test(calibration_page_test SOURCES calibration_page_test.cpp qt_gtest_
 # Sessions, dropped files, recordings and live sources in the real window.
 fslab_add_test(session_gui_test SOURCES session_gui_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)
+
+# The objects (seed 001) controller, panel and exports on the road demo, against the CLI.
+fslab_add_test(objects_gui_test SOURCES objects_gui_test.cpp qt_gtest_main.cpp
+  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
+add_dependencies(objects_gui_test fslab-cli)
