@@ -1,5 +1,7 @@
 #include "ui/main_window.h"
 
+#include <cmath>
+
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -76,6 +78,25 @@ MainWindow::MainWindow(QWidget* parent)
   resizeDocks({scene_dock_}, {520}, Qt::Horizontal);
 
   connect(stereo_, &StereoView::pixelHovered, this, &MainWindow::showPixel);
+  // The ruler: the first Ctrl+click sets one end, the second the other and reads it.
+  connect(scene_, &SceneView3D::pointPicked, this, [this](const Eigen::Vector3d& p) {
+    if (!ruler_start_) {
+      ruler_start_ = p;
+      scene_->setRuler(std::make_pair(p, p));
+      statusBar()->showMessage(tr("Ruler from (%1, %2, %3) m: Ctrl+click the other end")
+                                   .arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3), 10000);
+      return;
+    }
+    const Eigen::Vector3d a = *ruler_start_;
+    ruler_start_.reset();
+    scene_->setRuler(std::make_pair(a, p));
+    const Eigen::Vector3d d = p - a;
+    ruler_text_ = tr("%1 m, horizontal %2 m, height difference %3 mm")
+                      .arg(d.norm(), 0, 'f', 3)
+                      .arg(std::hypot(d.x(), d.z()), 0, 'f', 3)
+                      .arg(1000.0 * d.y(), 0, 'f', 1);
+    statusBar()->showMessage(tr("Ruler: %1").arg(ruler_text_), 30000);
+  });
   connect(stereo_, &StereoView::pixelClicked, this, [this](const QString& cam, const QPointF& p) {
     statusBar()->showMessage(
         tr("clicked %1 (u, v) = (%2, %3)").arg(cam).arg(p.x(), 0, 'f', 1).arg(p.y(), 0, 'f', 1),
@@ -144,6 +165,14 @@ void MainWindow::createMenus() {
     if (calibrated_rig_) applyRig(*calibrated_rig_);
   });
   use_calibrated_action_->setEnabled(false);
+  tools->addSeparator();
+  QAction* ruler = tools->addAction(tr("3D &ruler: Ctrl+click two points in the 3D view"));
+  ruler->setEnabled(false);
+  tools->addAction(tr("Clear the ruler"), this, [this]() {
+    ruler_start_.reset();
+    ruler_text_.clear();
+    scene_->setRuler(std::nullopt);
+  })->setShortcut(QKeySequence(Qt::Key_Escape));
   use_calibrated_action_->setStatusTip(tr("Replace the rig by the last calibration (world = left camera: solve the pose next)"));
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
@@ -250,6 +279,9 @@ void MainWindow::setWorkspace(Workspace workspace) {
   }
   scene_->clearFloorHeights();
   scene_->setObjects({});
+  scene_->setRuler(std::nullopt);
+  ruler_start_.reset();
+  ruler_text_.clear();
   floor_label_->clear();
   landmark_panel_->setWorkspace(workspace_);
   try {

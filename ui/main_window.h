@@ -59,6 +59,8 @@ class MainWindow : public QMainWindow {
   LiveSource* live() const { return live_; }
   // The floor status line (psize, rectified size, valid share, stage timings).
   QString floorStatus() const;
+  // The ruler's last reading ("0.512 m, height difference +35 mm"), "" when none.
+  QString rulerText() const { return ruler_text_; }
   // A job or a floor computation is running or pending.
   bool busy() const;
   const Workspace& workspace() const { return workspace_; }
@@ -138,6 +140,7 @@ class MainWindow : public QMainWindow {
   QWidget* calibration_window_ = nullptr;
   CalibrationPage* calibration_page_ = nullptr;
   std::optional<Rig> calibrated_rig_;
+  std::optional<Eigen::Vector3d> ruler_start_;
   QAction* use_calibrated_action_ = nullptr;
   LandmarkPanel* landmark_panel_ = nullptr;
   QLabel* floor_label_ = nullptr;
@@ -146,6 +149,7 @@ class MainWindow : public QMainWindow {
   bool interactive_ = true;
   SessionManager* sessions_ = nullptr;
   LiveSource* live_ = nullptr;
+  QString ruler_text_;
   QToolBar* frame_bar_ = nullptr;
   QSpinBox* frame_spin_ = nullptr;
 

@@ -11,7 +11,9 @@
 #include <vtkBillboardTextActor3D.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
+#include <vtkCallbackCommand.h>
 #include <vtkCellData.h>
+#include <vtkCellPicker.h>
 #include <vtkPointData.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkInteractorStyleTrackballCamera.h>
@@ -134,6 +136,11 @@ struct SceneView3D::Impl {
   std::vector<FloorSample> samples;
   std::vector<ObjectModel> objects;
   int selected_object = 0;
+  std::optional<std::pair<Vec3, Vec3>> ruler;
+  vtkNew<vtkCellPicker> picker;
+  vtkNew<vtkCallbackCommand> click;
+  SceneView3D* owner = nullptr;
+  void addRuler();
   double exaggeration = 1.0;
   int cameras_shown = 0;
   int cells_shown = 0, samples_shown = 0, objects_shown = 0;
@@ -263,6 +270,7 @@ void SceneView3D::Impl::rebuild() {
 
   addHeights();
   addObjects();
+  addRuler();
 
   // Landmarks: a sphere with its id, and a line down to the base plane that shows
   // where it stands.
@@ -400,6 +408,36 @@ void SceneView3D::Impl::addHeights() {
   addProp(bar);
 }
 
+void SceneView3D::Impl::addRuler() {
+  if (!ruler) return;
+  const Vec3 a(ruler->first.x(), exaggeration * ruler->first.y(), ruler->first.z());
+  const Vec3 b(ruler->second.x(), exaggeration * ruler->second.y(), ruler->second.z());
+  LineBuilder line;
+  const unsigned char white[3] = {255, 255, 255};
+  line.add(a, b, white);
+  auto actor = line.actor(3.0);
+  actor->PickableOff();
+  addProp(actor);
+  for (const Vec3& p : {a, b}) {
+    vtkNew<vtkSphereSource> sphere;
+    sphere->SetCenter(p.x(), p.y(), p.z());
+    sphere->SetRadius(0.012);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputConnection(sphere->GetOutputPort());
+    auto dot = vtkSmartPointer<vtkActor>::New();
+    dot->SetMapper(mapper);
+    dot->GetProperty()->SetColor(1, 1, 1);
+    dot->PickableOff();
+    addProp(dot);
+  }
+  const Vec3 d = ruler->second - ruler->first;
+  char text[96];
+  std::snprintf(text, sizeof text, "%.3f m  dh %+.0f mm", d.norm(), 1000.0 * d.y());
+  auto l = label(text, 0.5 * (a + b) + Vec3(0, 0.08, 0), 1, 1, 1);
+  l->PickableOff();
+  addProp(l);
+}
+
 void SceneView3D::Impl::addObjects() {
   objects_shown = 0;
   constexpr int kSegments = 40;
@@ -456,6 +494,7 @@ void SceneView3D::Impl::addObjects() {
 }
 
 SceneView3D::SceneView3D(QWidget* parent) : QWidget(parent), impl_(std::make_unique<Impl>()) {
+  qRegisterMetaType<Eigen::Vector3d>();
   impl_->widget = new QVTKOpenGLNativeWidget(this);
   impl_->widget->setObjectName("vtkWidget");
   impl_->widget->setRenderWindow(impl_->window);
@@ -468,6 +507,21 @@ SceneView3D::SceneView3D(QWidget* parent) : QWidget(parent), impl_(std::make_uni
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(impl_->widget);
+  // Ctrl+click picks a point (the ruler); a plain click still rotates the view.
+  impl_->owner = this;
+  impl_->picker->SetTolerance(0.002);
+  impl_->click->SetClientData(impl_.get());
+  impl_->click->SetCallback([](vtkObject* caller, unsigned long, void* data, void*) {
+    auto* impl = static_cast<Impl*>(data);
+    auto* interactor = static_cast<vtkRenderWindowInteractor*>(caller);
+    if (!interactor->GetControlKey()) return;
+    const int* pos = interactor->GetEventPosition();
+    const int h = impl->window->GetSize()[1];
+    const double ratio = impl->widget->devicePixelRatioF();
+    const QPoint widget_pos(int(pos[0] / ratio), int((h - 1 - pos[1]) / ratio));
+    if (auto p = impl->owner->pickAt(widget_pos)) emit impl->owner->pointPicked(*p);
+  });
+  impl_->window->GetInteractor()->AddObserver(vtkCommand::LeftButtonPressEvent, impl_->click, 1.0);
   impl_->rebuild();
   resetCamera();
 }
@@ -514,6 +568,38 @@ void SceneView3D::setObjects(const std::vector<ObjectModel>& objects, int select
   impl_->selected_object = selected_id;
   impl_->rebuild();
   impl_->render();
+}
+
+void SceneView3D::setRuler(const std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& ends) {
+  impl_->ruler = ends;
+  impl_->rebuild();
+  impl_->render();
+}
+
+std::optional<Eigen::Vector3d> SceneView3D::pickAt(const QPoint& widget_pos) {
+  impl_->window->Render();  // the picker reads the current camera and geometry
+  const double ratio = impl_->widget->devicePixelRatioF();
+  const int h = impl_->window->GetSize()[1];
+  const double x = widget_pos.x() * ratio, y = h - 1 - widget_pos.y() * ratio;
+  if (!impl_->picker->Pick(x, y, 0.0, impl_->renderer) || impl_->picker->GetCellId() < 0) return std::nullopt;
+  double p[3];
+  impl_->picker->GetPickPosition(p);
+  // The base plane is drawn a little below Y = 0: what is picked there is on the floor.
+  const double y_world = p[1] < 0 && p[1] > -0.01 ? 0.0 : p[1] / impl_->exaggeration;
+  return Eigen::Vector3d(p[0], y_world, p[2]);
+}
+
+std::optional<QPointF> SceneView3D::widgetFromWorld(const Eigen::Vector3d& point) {
+  impl_->window->Render();
+  vtkRenderer* r = impl_->renderer;
+  r->SetWorldPoint(point.x(), impl_->exaggeration * point.y(), point.z(), 1.0);
+  r->WorldToDisplay();
+  double d[3];
+  r->GetDisplayPoint(d);
+  if (d[2] < 0 || d[2] > 1) return std::nullopt;
+  const double ratio = impl_->widget->devicePixelRatioF();
+  const int h = impl_->window->GetSize()[1];
+  return QPointF(d[0] / ratio, (h - 1 - d[1]) / ratio);
 }
 
 int SceneView3D::shownSurfaceCells() const { return impl_->cells_shown; }

@@ -13,8 +13,12 @@
 #include <memory>
 #include <optional>
 
+#include <utility>
+
 #include <Eigen/Core>
 #include <QImage>
+#include <QMetaType>
+#include <QPointF>
 #include <QWidget>
 
 #include "core/floor/heights.h"
@@ -47,6 +51,14 @@ class SceneView3D : public QWidget {
   // Objects of seed 001 (cylindroids standing on Y = 0), labelled "#id 1.52 m".
   void setObjects(const std::vector<ObjectModel>& objects, int selected_id = 0);
 
+  // The 3D ruler: a line between two world points with its length and height difference.
+  void setRuler(const std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& ends);
+  // The world point under a widget pixel: the heights surface, an object or the base
+  // plane (heights at true scale, whatever the exaggeration); nullopt over the sky.
+  std::optional<Eigen::Vector3d> pickAt(const QPoint& widget_pos);
+  // Where a world point is drawn, in widget pixels (nullopt behind the camera).
+  std::optional<QPointF> widgetFromWorld(const Eigen::Vector3d& point);
+
   // What is drawn (for tests): surface quads, sample points, object cylindroids.
   int shownSurfaceCells() const;
   int shownSamplePoints() const;
@@ -67,9 +79,15 @@ class SceneView3D : public QWidget {
   // Looks at everything from behind and above the rig.
   void resetCamera();
 
+ signals:
+  // Ctrl+click on the scene: the world point picked (see pickAt).
+  void pointPicked(const Eigen::Vector3d& point);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace fslab::ui
+
+Q_DECLARE_METATYPE(Eigen::Vector3d)

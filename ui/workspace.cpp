@@ -28,8 +28,6 @@ Workspace builtinSceneWorkspace(const std::string& name,
   w.left = rendered.left;
   w.right = rendered.right;
   w.rig = std::move(rendered.rig);
-  // The masks are rendered, not files: a session re-renders them (sessionWorkspace).
-  for (RigCamera& cam : w.rig.cameras) cam.mask_path.clear();
   w.landmarks = std::move(rendered.landmarks);
   w.observations = std::move(rendered.observations);
   w.target_area = sceneTargetArea(scene);
@@ -154,7 +152,14 @@ Workspace sessionWorkspace(const Session& s, const std::function<void(double)>& 
 Session sessionOf(const Workspace& w, const std::optional<FloorParams>& floor) {
   Session s;
   s.source = w.source;
-  if (!w.rig.cameras.empty()) s.rig = w.rig;
+  if (!w.rig.cameras.empty()) {
+    s.rig = w.rig;
+    // A built-in scene's masks are rendered, not files: reopening renders them again
+    // (sessionWorkspace), so the session names none.
+    if (w.source.kind == SessionSource::Kind::kBuiltin) {
+      for (RigCamera& cam : s.rig->cameras) cam.mask_path.clear();
+    }
+  }
   s.landmarks = w.landmarks;
   s.observations = w.observations;
   s.floor = floor;

@@ -38,3 +38,7 @@ fslab_add_test(session_gui_test SOURCES session_gui_test.cpp qt_gtest_main.cpp
 fslab_add_test(objects_gui_test SOURCES objects_gui_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
 add_dependencies(objects_gui_test fslab-cli)
+
+# Heights in the 3D view (surface, samples, colour bar), the ruler, the profile's truth.
+fslab_add_test(heights_3d_test SOURCES heights_3d_test.cpp qt_gtest_main.cpp
+  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)

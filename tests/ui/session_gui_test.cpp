@@ -123,7 +123,14 @@ TEST_F(SessionGuiTest, SavedSessionReopensWithEverythingEqual) {
   const auto after = settle(b.get());
   ASSERT_TRUE(after);
   EXPECT_EQ(floorParamsToJson(after->params), floorParamsToJson(before->params));
-  EXPECT_EQ(rigToJson(b->workspace().rig), rigToJson(a->workspace().rig));
+  // Poses and models equal; the rendered masks come back rendered again.
+  auto withoutMaskPaths = [](Rig rig) {
+    for (RigCamera& cam : rig.cameras) cam.mask_path.clear();
+    return rigToJson(rig);
+  };
+  EXPECT_EQ(withoutMaskPaths(b->workspace().rig), withoutMaskPaths(a->workspace().rig));
+  ASSERT_FALSE(b->workspace().rig.left().mask.empty());
+  EXPECT_EQ(cv::countNonZero(b->workspace().rig.left().mask != a->workspace().rig.left().mask), 0);
   EXPECT_EQ(landmarksToJson(b->workspace().landmarks), landmarksToJson(a->workspace().landmarks));
   EXPECT_EQ(observationsToJson(b->workspace().observations), observationsToJson(a->workspace().observations));
   EXPECT_EQ(b->landmarkPanel()->observations().at("left").at("L3"), Eigen::Vector2d(700.25, 900.5));
