@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "core/synth/scene.h"
+#include "tests/ui/gui_window.h"
 #include "ui/floor_controller.h"
 #include "ui/heights_panel.h"
 #include "ui/job_controller.h"
@@ -20,22 +21,11 @@
 namespace fslab::ui {
 namespace {
 
-constexpr int kTimeoutMs = 300000;
-
 class Heights3dTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    window = new MainWindow;
-    window->setSaveSettingsOnClose(false);
-    window->setInteractive(false);
-    window->resize(1600, 900);
-    window->show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(window));
-    QSignalSpy loaded(window, &MainWindow::workspaceChanged);
-    window->openDemoScene();
-    ASSERT_TRUE(loaded.wait(kTimeoutMs));
-    ASSERT_TRUE(QTest::qWaitFor([]() { return !window->floor()->busy() && !window->floor()->hasPending() &&
-                                              window->floor()->latest(); }, kTimeoutMs));
+    window = testing::demoWindow().release();
+    ASSERT_TRUE(window->floor()->latest());
   }
   static void TearDownTestSuite() {
     delete window;

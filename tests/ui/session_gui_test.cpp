@@ -19,6 +19,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "tests/ui/gui_window.h"
 #include "core/io/floor_params.h"
 #include "core/io/json_reader.h"
 #include "core/session/session.h"
@@ -37,23 +38,9 @@ namespace fslab::ui {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr int kTimeoutMs = 300000;
-
-std::shared_ptr<const FloorComputation> settle(MainWindow* w) {
-  EXPECT_TRUE(QTest::qWaitFor(
-      [w]() { return !w->jobs()->busy() && !w->floor()->busy() && !w->floor()->hasPending(); }, kTimeoutMs));
-  return w->floor()->latest();
-}
-
-std::unique_ptr<MainWindow> newWindow() {
-  auto w = std::make_unique<MainWindow>();
-  w->setSaveSettingsOnClose(false);
-  w->setInteractive(false);
-  w->resize(1400, 850);
-  w->show();
-  EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
-  return w;
-}
+using testing::kTimeoutMs;
+using testing::newWindow;
+using testing::settle;
 
 // Opens `paths` as a drop on the window.
 void drop(MainWindow* w, const QStringList& paths) {
