@@ -68,6 +68,11 @@ class BandMatcher : public cv::ParallelLoopBody {
   }
 
  private:
+  // Compiled twice, for AVX2 and for the baseline, with GCC choosing at load time (no
+  // FMA either way: the costs are bit-identical on both).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  __attribute__((target_clones("avx2", "default")))
+#endif
   void matchBand(int b) const {
     const int r = o_.patch_size / 2, n = o_.patch_size * o_.patch_size;
     const int W = left_.cols, H = left_.rows, D = o_.max_disparity;
@@ -76,7 +81,7 @@ class BandMatcher : public cv::ParallelLoopBody {
     const int rows = y1 - y0;
     std::vector<float> prev(rows * W, kBig), best(rows * W, kInf), before(rows * W, kBig),
         after(rows * W, kBig), best_right(rows * W, kInf), cost(W);
-    std::vector<int> best_d(rows * W, -1), best_right_d(rows * W, -1), col(W), prefix(W + 1);
+    std::vector<int> best_d(rows * W, -1), best_right_d(rows * W, -1), col(W), box(W);
     const bool zncc = o_.cost == MatchCost::kZncc, zssd = o_.cost == MatchCost::kZssd;
     const float fn = static_cast<float>(n), inv_n = 1.0f / n;
     // Columns where any left patch of the band is seen (the corners of a fisheye
@@ -110,17 +115,23 @@ class BandMatcher : public cv::ParallelLoopBody {
         const float* ib = sr_.inv_norm.ptr<float>(y);
         const int x0 = std::max(d + r, seen0), x1 = std::min(W - r, seen1);
         if (x0 >= x1) continue;
-        prefix[x0 - r] = 0;
-        for (int x = x0 - r; x < x1 + r; ++x) prefix[x + 1] = prefix[x] + col[x];
+        // Horizontal sums of the vertical sums, tap by tap (vectorises, unlike a prefix
+        // sum); exact integers.
+        int* bx = box.data();
+        const int* cl = col.data();
+        for (int x = x0; x < x1; ++x) bx[x] = cl[x - r];
+        for (int t = 1 - r; t <= r; ++t) {
+          for (int x = x0; x < x1; ++x) bx[x] += cl[x + t];
+        }
         // Costs of this row at disparity d (vectorisable).
         if (zncc) {
           for (int x = x0; x < x1; ++x) {
-            const float s = static_cast<float>(prefix[x + r + 1] - prefix[x - r]);
+            const float s = static_cast<float>(bx[x]);
             cost[x] = 1.0f - (fn * s - sa[x] * sb[x - d]) * ia[x] * ib[x - d] + pl[x] + pr[x - d];
           }
         } else {
           for (int x = x0; x < x1; ++x) {
-            const float s = static_cast<float>(prefix[x + r + 1] - prefix[x - r]);
+            const float s = static_cast<float>(bx[x]);
             float ssd = qa[x] + qb[x - d] - 2.0f * s;
             if (zssd) ssd -= (sa[x] - sb[x - d]) * (sa[x] - sb[x - d]) * inv_n;
             cost[x] = ssd * inv_n + pl[x] + pr[x - d];
@@ -176,7 +187,7 @@ class BandMatcher : public cv::ParallelLoopBody {
   }
 
   // col[x] += sign * L(yy, x) R(yy, x - d) for x in [d, W).
-  void addRow(int yy, int d, int sign, int* col, int begin, int end) const {
+  __attribute__((always_inline)) void addRow(int yy, int d, int sign, int* col, int begin, int end) const {
     const unsigned char* l = left_.ptr<unsigned char>(yy);
     const unsigned char* rr = right_.ptr<unsigned char>(yy) - d;
     begin = std::max(begin, d);

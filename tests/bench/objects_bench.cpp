@@ -130,10 +130,19 @@ void BM_ObjectsFrame(benchmark::State& state) {
   Fixture& f = fixture();
   const FrameImages frame = FrameImages::pair(f.road.left, f.road.right);
   ObjectsResult r;
+  ObjectsTimings sum;
   for (auto _ : state) {
     r = f.pipeline->process(frame);
     benchmark::DoNotOptimize(r.objects.data());
+    sum.rectify_ms += r.timings.rectify_ms, sum.match_ms += r.timings.match_ms;
+    sum.triangulate_ms += r.timings.triangulate_ms, sum.extract_ms += r.timings.extract_ms;
   }
+  // Mean wall time of each stage (ObjectsTimings) per frame.
+  const double n = std::max<double>(1, state.iterations());
+  state.counters["rectify_ms"] = sum.rectify_ms / n;
+  state.counters["match_ms"] = sum.match_ms / n;
+  state.counters["triangulate_ms"] = sum.triangulate_ms / n;
+  state.counters["extract_ms"] = sum.extract_ms / n;
   state.counters["objects"] = r.objects.size();
   report(state, heightErrors(f.scene, r.measurement.cloud.points));
 }

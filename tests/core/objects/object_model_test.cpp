@@ -1,10 +1,14 @@
 // Object models and clustering: the footprint ellipse of a rectangle has the spec's
 // equal-moment axes (full major = 4 sqrt(L^2 / 12) = 1.155 L), headings follow the spec's
 // convention, the height ignores stray points above the top, and clustering separates
-// objects farther apart than the threshold and drops small lumps.
+// objects farther apart than the threshold and drops small lumps; the grid-based
+// clustering and support filter give exactly the brute-force O(n^2) answers.
 #include "core/objects/object_model.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -89,6 +93,54 @@ TEST(Clustering, SeparatesObjectsAndDropsSmallLumps) {
   const std::vector<bool> keep = supportedPoints(pts, 0.05, 2);
   EXPECT_FALSE(keep.back());
   EXPECT_TRUE(keep[10]);
+}
+
+// Clumps of random density (some points exactly on cell boundaries) against the
+// definition: components of the graph "distance < d", sizes descending, equal sizes by
+// least point index; support = at least k others within r.
+TEST(Clustering, GridEqualsBruteForce) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Eigen::Vector3d> pts;
+  for (int clump = 0; clump < 12; ++clump) {
+    const Eigen::Vector3d c(3 * u(rng), 1 + u(rng), 3 * u(rng));
+    const double spread = 0.05 + 0.2 * (u(rng) + 1);
+    const int count = 20 + static_cast<int>(60 * (u(rng) + 1));
+    for (int i = 0; i < count; ++i) pts.push_back(c + spread * Eigen::Vector3d(u(rng), u(rng), u(rng)));
+  }
+  for (int i = 0; i < 40; ++i) pts.emplace_back(0.1 * i, 0.2, 0.05 * (i % 3));  // on cell edges
+  const int n = static_cast<int>(pts.size());
+  for (const double d : {0.05, 0.1, 0.17}) {
+    std::vector<int> parent(n);
+    for (int i = 0; i < n; ++i) parent[i] = i;
+    std::function<int(int)> find = [&](int i) { return parent[i] == i ? i : parent[i] = find(parent[i]); };
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        if ((pts[i] - pts[j]).squaredNorm() < d * d) parent[std::max(find(i), find(j))] = std::min(find(i), find(j));
+      }
+    }
+    std::map<int, int> size;
+    for (int i = 0; i < n; ++i) ++size[find(i)];
+    std::vector<std::pair<int, int>> kept;
+    for (const auto& [root, s] : size) {
+      if (s >= 5) kept.emplace_back(-s, root);  // root = least index of its component
+    }
+    std::sort(kept.begin(), kept.end());
+    std::map<int, int> label;
+    for (std::size_t k = 0; k < kept.size(); ++k) label[kept[k].second] = static_cast<int>(k);
+    const Clusters c = clusterPoints(pts, d, 5);
+    ASSERT_EQ(c.count, static_cast<int>(kept.size())) << d;
+    for (int i = 0; i < n; ++i) {
+      const auto it = label.find(find(i));
+      ASSERT_EQ(c.labels[i], it == label.end() ? -1 : it->second) << "d " << d << " point " << i;
+    }
+    const std::vector<bool> keep = supportedPoints(pts, d, 4);
+    for (int i = 0; i < n; ++i) {
+      int others = 0;
+      for (int j = 0; j < n; ++j) others += j != i && (pts[i] - pts[j]).squaredNorm() < d * d;
+      ASSERT_EQ(keep[i], others >= 4) << "d " << d << " point " << i;
+    }
+  }
 }
 
 }  // namespace
