@@ -10,6 +10,7 @@
 #include <QDropEvent>
 #include <QInputDialog>
 #include <QMimeData>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QToolBar>
 #include <QFileDialog>
@@ -29,6 +30,9 @@
 #include "ui/floor_params_panel.h"
 #include "ui/floor_results_view.h"
 #include "ui/heights_panel.h"
+#include "ui/objects_controller.h"
+#include "ui/objects_export.h"
+#include "ui/objects_panel.h"
 #include "ui/calibration_page.h"
 #include "ui/image_view.h"
 #include "ui/job_controller.h"
@@ -71,6 +75,7 @@ MainWindow::MainWindow(QWidget* parent)
   addDockWidget(Qt::RightDockWidgetArea, scene_dock_);
   createFloorDocks();
   createLandmarkDock();
+  createObjectsDock();
   createMenus();
   createFrameToolBar();
   createStatusBar();
@@ -118,7 +123,7 @@ void MainWindow::createMenus() {
   file->addSeparator();
   open_demo_action_ = file->addAction(tr("Open &demo scene"), this, &MainWindow::openDemoScene);
   open_demo_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+D")));
-  file->addAction(tr("Open demo &road scene"), this, [this]() { openBuiltinScene("road"); });
+  file->addAction(tr("Open demo &road scene (objects)"), this, [this]() { openRoadDemo(); });
   QAction* images = file->addAction(tr("Open stereo &images…"), sessions_, &SessionManager::openImagesDialog);
   images->setShortcut(QKeySequence(QStringLiteral("Ctrl+I")));
   images->setStatusTip(tr("Open a left and a right image; the rig is asked for when none is open"));
@@ -139,6 +144,12 @@ void MainWindow::createMenus() {
   });
   file->addAction(tr("Export &disparity PNG…"), this, [this]() {
     exportDialog(tr("Export disparity PNG"), "disparity.png", tr("PNG images (*.png)"), &exportDisparityPng);
+  });
+  file->addAction(tr("Export &objects CSV…"), this, [this]() {
+    exportObjectsDialog(tr("Export objects CSV"), "objects.csv", tr("CSV files (*.csv)"), &exportObjectsCsv);
+  });
+  file->addAction(tr("Export labelled &cloud PLY…"), this, [this]() {
+    exportObjectsDialog(tr("Export labelled cloud PLY"), "cloud.ply", tr("PLY files (*.ply)"), &exportLabelledCloudPly);
   });
   file->addSeparator();
   file->addAction(tr("Save &screenshot…"), this, &MainWindow::saveScreenshotDialog);
@@ -249,6 +260,10 @@ void MainWindow::createStatusBar() {
 }
 
 void MainWindow::openBuiltinScene(const QString& name) {
+  if (name == "road") {
+    openRoadDemo();
+    return;
+  }
   const std::string scene = name.toStdString();
   jobs_->start<Workspace>(
       tr("Rendering the built-in scene \"%1\"").arg(name),
@@ -279,6 +294,7 @@ void MainWindow::setWorkspace(Workspace workspace) {
   }
   scene_->clearFloorHeights();
   scene_->setObjects({});
+  if (workspace_.objects_params) objects_panel_->setParams(*workspace_.objects_params);
   scene_->setRuler(std::nullopt);
   ruler_start_.reset();
   ruler_text_.clear();
@@ -576,7 +592,38 @@ CalibrationPage* MainWindow::calibrationPage() {
 
 QString MainWindow::floorStatus() const { return floor_label_->text(); }
 
-bool MainWindow::busy() const { return jobs_->busy() || floor_->busy() || floor_->hasPending(); }
+bool MainWindow::busy() const {
+  return jobs_->busy() || floor_->busy() || floor_->hasPending() || objects_->busy() || objects_->hasPending();
+}
+
+bool MainWindow::raiseDock(const QString& name) {
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+    if (dock->objectName() == name + "Dock") {
+      dock->show();
+      dock->raise();
+      return true;
+    }
+  }
+  return false;
+}
+
+QString MainWindow::askExportPath(const QString& title, const QString& name, const QString& filter) {
+  QSettings settings;
+  const QString dir = settings.value("export/folder").toString();
+  const QString path = QFileDialog::getSaveFileName(this, title, dir.isEmpty() ? name : dir + "/" + name, filter);
+  if (!path.isEmpty()) settings.setValue("export/folder", QFileInfo(path).absolutePath());
+  return path;
+}
+
+void MainWindow::runExport(const QString& title, const QString& path, const std::function<void()>& write) {
+  try {
+    write();
+    statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(title + ": " + QString::fromStdString(e.what()), 15000);
+    if (interactive_) QMessageBox::warning(this, title, QString::fromStdString(e.what()));
+  }
+}
 
 void MainWindow::exportDialog(const QString& title, const QString& name, const QString& filter,
                               void (*write)(const FloorComputation&, const std::filesystem::path&)) {
@@ -585,17 +632,70 @@ void MainWindow::exportDialog(const QString& title, const QString& name, const Q
     QMessageBox::information(this, title, tr("No floor heights yet: open a scene first."));
     return;
   }
-  QSettings settings;
-  const QString dir = settings.value("export/folder").toString();
-  const QString path = QFileDialog::getSaveFileName(this, title, dir.isEmpty() ? name : dir + "/" + name, filter);
-  if (path.isEmpty()) return;
-  settings.setValue("export/folder", QFileInfo(path).absolutePath());
-  try {
-    write(*c, path.toStdString());
-    statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
-  } catch (const std::exception& e) {
-    QMessageBox::warning(this, title, QString::fromStdString(e.what()));
+  const QString path = askExportPath(title, name, filter);
+  if (!path.isEmpty()) runExport(title, path, [&]() { write(*c, path.toStdString()); });
+}
+
+void MainWindow::exportObjectsDialog(const QString& title, const QString& name, const QString& filter,
+                                     void (*write)(const ObjectsComputation&, const std::filesystem::path&)) {
+  const auto c = objects_->latest();
+  if (!c) {
+    QMessageBox::information(this, title, tr("No objects measured yet: open the road demo (File menu) first."));
+    return;
   }
+  const QString path = askExportPath(title, name, filter);
+  if (!path.isEmpty()) runExport(title, path, [&]() { write(*c, path.toStdString()); });
+}
+
+void MainWindow::createObjectsDock() {
+  objects_ = new ObjectsController(this);
+  objects_panel_ = new ObjectsPanel;
+  connectObjects(objects_, objects_panel_);
+  objects_dock_ = new QDockWidget(tr("Objects"));
+  objects_dock_->setObjectName("objectsDock");
+  // The parameter form is taller than a bottom dock: it scrolls rather than growing the window.
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(objects_panel_);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  objects_dock_->setWidget(scroll);
+  addDockWidget(Qt::BottomDockWidgetArea, objects_dock_);
+  if (QDockWidget* heights = findChild<QDockWidget*>("heightsDock")) {
+    tabifyDockWidget(heights, objects_dock_);
+    heights->raise();
+  }
+  connect(objects_panel_, &ObjectsPanel::paramsChanged, this,
+          [this](const ObjectsParams& p) { workspace_.objects_params = p; });
+  connect(objects_, &ObjectsController::resultReady, this, [this](std::shared_ptr<const ObjectsComputation> c) {
+    const bool first = scene_->shownObjects() == 0;
+    scene_->setObjects(c->result.objects);
+    if (first) scene_->resetCamera();  // frame the objects
+    statusBar()->showMessage(tr("Objects: %1 found").arg(c->result.objects.size()), 5000);
+  });
+  connect(objects_panel_, &ObjectsPanel::objectSelected, this, [this](int id) {
+    if (const auto& c = objects_->latest()) scene_->setObjects(c->result.objects, id);
+  });
+}
+
+void MainWindow::openRoadDemo(bool keep_workspace) {
+  if (workspace_.objects_params) objects_panel_->setParams(*workspace_.objects_params);
+  const bool started = loadObjectsDemo(jobs_, objects_, objects_panel_->params(), [this, keep_workspace](const ObjectsDemo& demo) {
+    objects_panel_->setTruths(demo.truths);
+    if (!keep_workspace) {
+      Workspace w;
+      w.title = "demo: road";
+      w.left = demo.input.frame.left;
+      w.right = demo.input.frame.right;
+      w.rig = demo.input.rig;
+      w.source.kind = SessionSource::Kind::kBuiltin;
+      w.source.scene = "road";
+      w.scene = std::make_shared<const synth::Scene>(synth::builtinScene("road"));
+      w.objects_params = objects_panel_->params();
+      setWorkspace(std::move(w));
+    }
+    objects_dock_->raise();
+  });
+  if (!started) statusBar()->showMessage(tr("Busy: wait for \"%1\" or cancel it").arg(jobs_->currentTitle()), 8000);
 }
 
 QImage MainWindow::grabScreenshot() { return grabWithGl(this); }

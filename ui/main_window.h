@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 #include <QMainWindow>
@@ -28,6 +29,9 @@ struct FloorComputation;
 class FloorParamsPanel;
 class FloorResultsView;
 class HeightsPanel;
+class ObjectsController;
+struct ObjectsComputation;
+class ObjectsPanel;
 class CalibrationPage;
 class JobController;
 class LandmarkPanel;
@@ -52,6 +56,12 @@ class MainWindow : public QMainWindow {
   TargetAreaView* targetAreaView() const { return top_view_; }
   FloorResultsView* floorResultsView() const { return results_; }
   HeightsPanel* heightsPanel() const { return heights_; }
+  ObjectsController* objects() const { return objects_; }
+  ObjectsPanel* objectsPanel() const { return objects_panel_; }
+  // The road scene of seed 001 with its empty background: objects measured, cylindroids
+  // in 3D, the objects table with the truth. `keep_workspace`: only (re)load the objects
+  // input for the road workspace already shown (a reopened session).
+  void openRoadDemo(bool keep_workspace = false);
   // The calibration page (created on first use, in its own window).
   CalibrationPage* calibrationPage();
   LandmarkPanel* landmarkPanel() const { return landmark_panel_; }
@@ -61,7 +71,10 @@ class MainWindow : public QMainWindow {
   QString floorStatus() const;
   // The ruler's last reading ("0.512 m, height difference +35 mm"), "" when none.
   QString rulerText() const { return ruler_text_; }
-  // A job or a floor computation is running or pending.
+  // Shows and raises the dock `name` ("floorParams", "landmarks", "heights", "floorResults",
+  // "objects", "scene", "targetArea"); false for an unknown name.
+  bool raiseDock(const QString& name);
+  // A job, a floor or an objects computation is running or pending.
   bool busy() const;
   const Workspace& workspace() const { return workspace_; }
 
@@ -126,6 +139,13 @@ class MainWindow : public QMainWindow {
   // Runs `write(path)` for the latest floor result after a save dialog.
   void exportDialog(const QString& title, const QString& name, const QString& filter,
                     void (*write)(const FloorComputation&, const std::filesystem::path&));
+  // Same for the latest objects result.
+  void exportObjectsDialog(const QString& title, const QString& name, const QString& filter,
+                           void (*write)(const ObjectsComputation&, const std::filesystem::path&));
+  // Asks for a path (the last export folder first); "" when the user cancels.
+  QString askExportPath(const QString& title, const QString& name, const QString& filter);
+  void runExport(const QString& title, const QString& path, const std::function<void()>& write);
+  void createObjectsDock();
   void showPixel(const QString& camera, const QPointF& pixel);
 
   StereoView* stereo_;
@@ -137,6 +157,9 @@ class MainWindow : public QMainWindow {
   TargetAreaView* top_view_ = nullptr;
   FloorResultsView* results_ = nullptr;
   HeightsPanel* heights_ = nullptr;
+  ObjectsController* objects_ = nullptr;
+  ObjectsPanel* objects_panel_ = nullptr;
+  QDockWidget* objects_dock_ = nullptr;
   QWidget* calibration_window_ = nullptr;
   CalibrationPage* calibration_page_ = nullptr;
   std::optional<Rig> calibrated_rig_;

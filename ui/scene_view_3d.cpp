@@ -172,6 +172,11 @@ void SceneView3D::Impl::contentBounds(double* xmin, double* xmax, double* zmin, 
   if (area) {
     for (const Vec3& c : areaCorners(*area, 0)) pts.push_back(c);
   }
+  for (const ObjectModel& o : objects) {
+    const double r = 0.5 * o.major;
+    pts.push_back(Vec3(o.x - r, o.height, o.z - r));
+    pts.push_back(Vec3(o.x + r, 0, o.z + r));
+  }
   if (pts.empty()) pts = {Vec3(-1, 0, -1), Vec3(1, 1, 1)};
   *xmin = *zmin = 1e300;
   *xmax = *zmax = *ymax = -1e300;

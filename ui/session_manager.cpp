@@ -143,11 +143,14 @@ void SessionManager::openSession(const QString& path) {
           w.title = QFileInfo(abs).fileName().toStdString();
         }
         const bool live = w.source.kind == SessionSource::Kind::kLive;
+        const bool road = w.source.kind == SessionSource::Kind::kBuiltin && w.source.scene == "road";
         const std::string spec = w.source.spec;
         window_->setWorkspace(std::move(w));
         current_path_ = abs;
         addRecent(abs);
         if (live) window_->openLiveSource(QString::fromStdString(spec));
+        // The road scene's objects need its empty background too: measured again.
+        if (road) window_->openRoadDemo(true);
       });
 }
 

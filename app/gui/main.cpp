@@ -1,6 +1,6 @@
 // fslab: the Qt application.
 //
-//   fslab [--demo | --session FILE] [--screenshot FILE.png] [--size WxH] [--timeout S]
+//   fslab [--demo | --scene NAME | --session FILE] [--dock NAME] [--screenshot FILE.png] [--size WxH] [--timeout S]
 //         [--export-heights FILE.csv] [--export-grid FILE.csv] [--export-disparity FILE.png]
 //         [FILE...]
 //
@@ -130,21 +130,30 @@ int main(int argc, char** argv) {
   const QCommandLineOption export_disparity("export-disparity", "With --demo: write the disparity PNG and exit.",
                                             "FILE.png");
   const QCommandLineOption session("session", "Open the session FILE (fslab.session.v1).", "FILE");
-  parser.addOptions({demo, session, screenshot, size, timeout, export_heights, export_grid, export_disparity});
+  const QCommandLineOption scene("scene", "Open the built-in scene NAME (floor, road); implies --demo.", "NAME");
+  const QCommandLineOption dock("dock", "Raise the dock NAME first (floorParams, landmarks, heights, floorResults, objects).",
+                                "NAME");
+  parser.addOptions({demo, session, scene, dock, screenshot, size, timeout, export_heights, export_grid, export_disparity});
   parser.addPositionalArgument("files", "Files to open, as if dropped on the window.", "[FILE...]");
   parser.process(app);
-  if (parser.isSet(demo) && session_file) {
-    std::fprintf(stderr, "fslab: --demo and --session exclude each other\n");
+  if ((parser.isSet(demo) || parser.isSet(scene)) && session_file) {
+    std::fprintf(stderr, "fslab: --demo/--scene and --session exclude each other\n");
     return 2;
   }
 
   fslab::ui::MainWindow window;
   const bool shoot = parser.isSet(screenshot);
-  const bool load = parser.isSet(demo) || session_file.has_value();
+  const bool load = parser.isSet(demo) || parser.isSet(scene) || session_file.has_value();
+  if (parser.isSet(dock) && !window.raiseDock(parser.value(dock))) {
+    std::fprintf(stderr, "fslab: --dock: unknown dock \"%s\"\n", qPrintable(parser.value(dock)));
+    return 2;
+  }
   // Opens what the command line names; the window shows it when the job is done.
   auto open = [&]() {
     if (session_file) {
       window.sessions()->openSession(*session_file);
+    } else if (parser.isSet(scene)) {
+      window.openBuiltinScene(parser.value(scene));
     } else if (parser.isSet(demo)) {
       window.openDemoScene();
     } else if (!parser.positionalArguments().isEmpty()) {
