@@ -42,3 +42,9 @@ add_dependencies(objects_gui_test fslab-cli)
 # Heights in the 3D view (surface, samples, colour bar), the ruler, the profile's truth.
 fslab_add_test(heights_3d_test SOURCES heights_3d_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)
+
+# Screenshots of the real app against stored baselines (tests/data/screenshots).
+fslab_add_test(screenshot_test SOURCES screenshot_test.cpp
+  DEPS Qt5::Core ${OpenCV_LIBS} XVFB LABELS gui TIMEOUT 900)
+add_dependencies(screenshot_test fslab)
+target_compile_definitions(screenshot_test PRIVATE FSLAB_GUI="$<TARGET_FILE:fslab>")
