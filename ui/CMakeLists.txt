@@ -29,6 +29,7 @@ fslab_add_library(ui
     objects_export.cpp
     objects_panel.cpp
     overlays.cpp
+    param_fields.cpp
     pose_controller.cpp
     profile_view.cpp
     scene_view_3d.cpp

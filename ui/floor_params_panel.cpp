@@ -5,100 +5,64 @@
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QLabel>
-#include <QSignalBlocker>
 #include <QSpinBox>
 
-#include "core/util/error.h"
+#include "ui/param_fields.h"
 
 namespace fslab::ui {
 
-FloorParamsPanel::FloorParamsPanel(QWidget* parent) : QWidget(parent), form_(new QFormLayout(this)) {
-  form_->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+FloorParamsPanel::FloorParamsPanel(QWidget* parent) : QWidget(parent) {
+  auto* form = new QFormLayout(this);
+  form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  ParamRows rows(form, [this] { edited(); });
   // Ranges are wide on purpose: the panel lets check() judge, so that its message (which
   // names the key) is what the user sees, not a silently clamped value.
-  cx_ = addDouble("center_x", tr("Centre X"), -50, 50, 3, 0.05, " m",
-                  tr("target_area.center X: the target area's centre on the floor, world X (m)"));
-  cz_ = addDouble("center_z", tr("Centre Z"), -50, 50, 3, 0.05, " m",
-                  tr("target_area.center Z: the target area's centre on the floor, world Z (m)"));
-  width_ = addDouble("width", tr("Width"), -10, 50, 3, 0.05, " m",
-                     tr("target_area.width: the area's extent across its length axis (m)"));
-  length_ = addDouble("length", tr("Length"), -10, 50, 3, 0.05, " m",
-                      tr("target_area.length: the area's extent along (sin θf, 0, cos θf) (m)"));
-  direction_ = addDouble("direction_deg", tr("Direction"), -360, 360, 1, 1, " °",
-                         tr("target_area.direction_deg θf: the length axis' heading, from +Z toward +X (degrees)"));
-  resolution_ = addDouble("height_resolution", tr("Height resolution"), -100, 1000, 2, 1, " mm",
-                          tr("height_resolution: the height one pixel of disparity stands for at the "
-                             "area's centre; fixes the rectified pixel size psize (mm)"));
-  max_height_ = addDouble("max_height", tr("Max height"), -10, 10, 3, 0.05, " m",
-                          tr("max_height: heights searched are ±max_height; the disparity search range "
-                             "is ±round(max_height / height_resolution) px (m)"));
-  patch_ = addInt("patch_size", tr("Patch size"), -1, 201, 2,
-                  tr("patch_size: side of the square matching window in rectified pixels (px, odd)"));
-  corr_ = addDouble("corr_thresh", tr("Corr. threshold"), -1, 65025, 3, 5, "",
-                    tr("corr_thresh: ssd/zssd: the largest mean squared grey difference per patch "
-                       "pixel a match may have; zncc: the least correlation (0..1]"));
-  sample_ = addInt("sample", tr("Sample step"), -1, 1000, 1,
-                   tr("sample: the step of the output grid of rectified pixels (px)"));
+  cx_ = rows.addDouble("center_x", tr("Centre X"), -50, 50, 3, 0.05, " m",
+                       tr("target_area.center X: the target area's centre on the floor, world X (m)"));
+  cz_ = rows.addDouble("center_z", tr("Centre Z"), -50, 50, 3, 0.05, " m",
+                       tr("target_area.center Z: the target area's centre on the floor, world Z (m)"));
+  width_ = rows.addDouble("width", tr("Width"), -10, 50, 3, 0.05, " m",
+                          tr("target_area.width: the area's extent across its length axis (m)"));
+  length_ = rows.addDouble("length", tr("Length"), -10, 50, 3, 0.05, " m",
+                           tr("target_area.length: the area's extent along (sin θf, 0, cos θf) (m)"));
+  direction_ = rows.addDouble("direction_deg", tr("Direction"), -360, 360, 1, 1, " °",
+                              tr("target_area.direction_deg θf: the length axis' heading, from +Z toward +X "
+                                 "(degrees)"));
+  resolution_ = rows.addDouble("height_resolution", tr("Height resolution"), -100, 1000, 2, 1, " mm",
+                               tr("height_resolution: the height one pixel of disparity stands for at the "
+                                  "area's centre; fixes the rectified pixel size psize (mm)"));
+  max_height_ = rows.addDouble("max_height", tr("Max height"), -10, 10, 3, 0.05, " m",
+                               tr("max_height: heights searched are ±max_height; the disparity search range "
+                                  "is ±round(max_height / height_resolution) px (m)"));
+  patch_ = rows.addInt("patch_size", tr("Patch size"), -1, 201, 2, " px",
+                       tr("patch_size: side of the square matching window in rectified pixels (px, odd)"));
+  corr_ = rows.addDouble("corr_thresh", tr("Corr. threshold"), -1, 65025, 3, 5, "",
+                         tr("corr_thresh: ssd/zssd: the largest mean squared grey difference per patch "
+                            "pixel a match may have; zncc: the least correlation (0..1]"));
+  sample_ = rows.addInt("sample", tr("Sample step"), -1, 1000, 1, " px",
+                        tr("sample: the step of the output grid of rectified pixels (px)"));
   subpixel_ = new QCheckBox(tr("Sub-pixel disparity"));
   subpixel_->setToolTip(tr("subpixel: refine disparities below a pixel (off: integer disparities, as the paper)"));
-  form_->addRow(QString(), subpixel_);
-  cost_ = new QComboBox;
-  for (MatchCost c : {MatchCost::kSsd, MatchCost::kZssd, MatchCost::kZncc})
-    cost_->addItem(QString::fromUtf8(matchCostName(c).data(), int(matchCostName(c).size())), int(c));
-  cost_->setToolTip(tr("cost: ssd (the paper), zssd (mean removed: robust to a brightness difference "
-                       "between the cameras) or zncc (normalised correlation)"));
-  form_->addRow(tr("Cost"), cost_);
-  grid_cell_ = addDouble("grid_cell", tr("Grid cell"), -100, 10000, 1, 5, " mm",
-                         tr("grid_cell: the cell size of the world-grid height map (mm)"));
-  error_ = new QLabel;
-  error_->setWordWrap(true);
-  error_->setStyleSheet("color: #e04040;");
-  error_->hide();
-  form_->addRow(error_);
+  form->addRow(QString(), subpixel_);
+  cost_ = rows.addCost(tr("Cost"), tr("cost: ssd (the paper), zssd (mean removed: robust to a brightness "
+                                      "difference between the cameras) or zncc (normalised correlation)"));
+  grid_cell_ = rows.addDouble("grid_cell", tr("Grid cell"), -100, 10000, 1, 5, " mm",
+                              tr("grid_cell: the cell size of the world-grid height map (mm)"));
+  error_ = rows.addError();
 
   setParams(FloorParams{});
   connect(subpixel_, &QCheckBox::toggled, this, &FloorParamsPanel::edited);
   connect(cost_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this]() {
     // corr_thresh means a different thing for zncc (a correlation, not a squared
     // difference): switching between the two kinds starts from that kind's default.
-    const bool zncc = MatchCost(cost_->currentData().toInt()) == MatchCost::kZncc;
-    if (!silent_ && zncc != (corr_->value() <= 1.0)) {
+    if (!silent_) {
       silent_ = true;
-      corr_->setValue(zncc ? kZnccDefaultCorrThresh : FloorParams{}.corr_thresh);
+      corr_->setValue(corrThreshForCost(MatchCost(cost_->currentData().toInt()), corr_->value(),
+                                        kZnccDefaultCorrThresh, FloorParams{}.corr_thresh));
       silent_ = false;
     }
     edited();
   });
-}
-
-QDoubleSpinBox* FloorParamsPanel::addDouble(const QString& key, const QString& label, double min,
-                                            double max, int decimals, double step,
-                                            const QString& suffix, const QString& tip) {
-  auto* box = new QDoubleSpinBox;
-  box->setObjectName(key);
-  box->setRange(min, max);
-  box->setDecimals(decimals);
-  box->setSingleStep(step);
-  box->setSuffix(suffix);
-  box->setToolTip(tip);
-  box->setKeyboardTracking(false);  // one recomputation per value, not per keystroke
-  connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &FloorParamsPanel::edited);
-  form_->addRow(label, box);
-  return box;
-}
-
-QSpinBox* FloorParamsPanel::addInt(const QString& key, const QString& label, int min, int max, int step,
-                                   const QString& tip) {
-  auto* box = new QSpinBox;
-  box->setObjectName(key);
-  box->setRange(min, max);
-  box->setSingleStep(step);
-  box->setSuffix(" px");
-  box->setToolTip(tip);
-  box->setKeyboardTracking(false);
-  connect(box, qOverload<int>(&QSpinBox::valueChanged), this, &FloorParamsPanel::edited);
-  form_->addRow(label, box);
-  return box;
 }
 
 QDoubleSpinBox* FloorParamsPanel::doubleField(const QString& key) const {
@@ -161,17 +125,10 @@ QString FloorParamsPanel::errorText() const { return error_->text(); }
 void FloorParamsPanel::edited() {
   if (silent_) return;
   const FloorParams p = params();
-  try {
-    p.check();
-  } catch (const InputError& e) {
-    error_->setText(QString::fromStdString(e.what()));
-    error_->show();
+  if (showCheck(error_, [&p] { p.check(); }))
+    emit paramsChanged(p);
+  else
     emit invalidParams(error_->text());
-    return;
-  }
-  error_->hide();
-  error_->clear();
-  emit paramsChanged(p);
 }
 
 }  // namespace fslab::ui

@@ -16,7 +16,6 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
-class QFormLayout;
 class QLabel;
 class QSpinBox;
 
@@ -52,12 +51,7 @@ class FloorParamsPanel : public QWidget {
 
  private:
   void edited();
-  QDoubleSpinBox* addDouble(const QString& key, const QString& label, double min, double max,
-                            int decimals, double step, const QString& suffix, const QString& tip);
-  QSpinBox* addInt(const QString& key, const QString& label, int min, int max, int step,
-                   const QString& tip);
 
-  QFormLayout* form_;
   QDoubleSpinBox *cx_, *cz_, *width_, *length_, *direction_, *resolution_, *max_height_, *corr_,
       *grid_cell_;
   QSpinBox *patch_, *sample_;

@@ -14,8 +14,8 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
-#include "core/util/error.h"
 #include "ui/objects_controller.h"
+#include "ui/param_fields.h"
 
 namespace fslab::ui {
 namespace {
@@ -57,57 +57,50 @@ QTableWidgetItem* metres(double v) { return cell(QString::number(v, 'f', 3), v);
 
 ObjectsPanel::ObjectsPanel(QWidget* parent) : QWidget(parent) {
   auto* params_box = new QWidget;
-  form_ = new QFormLayout(params_box);
-  form_->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  auto* form = new QFormLayout(params_box);
+  form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  ParamRows rows(form, [this] { edited(); });
   // Ranges are wide on purpose: check() judges, so its message (naming the key) is what
   // the user sees, not a silently clamped value.
-  addDouble("rect_scale", tr("Rectified scale"), -10, 10, 2, 0.05, "",
-            tr("rect_scale: rectified pixels per lens pixel at the left lens's centre (0.5 = a quarter "
-               "of the pixels, faster, less accurate for small far objects)"));
-  addInt("patch_size", tr("Patch size"), -1, 201, 2, " px",
-         tr("patch_size: side of the square matching template in rectified pixels (px, odd)"));
-  addInt("max_disparity", tr("Max disparity"), -1, 2000, 4, " px",
-         tr("max_disparity: disparities 0 … max are searched; 112 ≈ an object 2.2 m tall right below "
-            "a rig 4 m up (px)"));
-  cost_ = new QComboBox;
-  for (MatchCost c : {MatchCost::kSsd, MatchCost::kZssd, MatchCost::kZncc})
-    cost_->addItem(QString::fromUtf8(matchCostName(c).data(), int(matchCostName(c).size())), int(c));
-  cost_->setToolTip(tr("cost: ssd, zssd (mean removed) or zncc (normalised correlation: a shadow's "
-                       "brightness change cancels)"));
-  form_->addRow(tr("Cost"), cost_);
-  addDouble("corr_thresh", tr("Corr. threshold"), -1, 65025, 3, 0.05, "",
-            tr("corr_thresh: zncc: the least correlation a match may have, in (0, 1]; ssd/zssd: the "
-               "largest mean squared grey difference per template pixel"));
+  rows.addDouble("rect_scale", tr("Rectified scale"), -10, 10, 2, 0.05, "",
+                 tr("rect_scale: rectified pixels per lens pixel at the left lens's centre (0.5 = a quarter "
+                    "of the pixels, faster, less accurate for small far objects)"));
+  rows.addInt("patch_size", tr("Patch size"), -1, 201, 2, " px",
+              tr("patch_size: side of the square matching template in rectified pixels (px, odd)"));
+  rows.addInt("max_disparity", tr("Max disparity"), -1, 2000, 4, " px",
+              tr("max_disparity: disparities 0 … max are searched; 112 ≈ an object 2.2 m tall right below "
+                 "a rig 4 m up (px)"));
+  cost_ = rows.addCost(tr("Cost"), tr("cost: ssd, zssd (mean removed) or zncc (normalised correlation: a "
+                                      "shadow's brightness change cancels)"));
+  rows.addDouble("corr_thresh", tr("Corr. threshold"), -1, 65025, 3, 0.05, "",
+                 tr("corr_thresh: zncc: the least correlation a match may have, in (0, 1]; ssd/zssd: the "
+                    "largest mean squared grey difference per template pixel"));
   subpixel_ = new QCheckBox(tr("Sub-pixel disparity"));
   subpixel_->setToolTip(tr("subpixel: parabola refinement of the best disparity"));
-  form_->addRow(QString(), subpixel_);
-  addDouble("lr_tolerance", tr("Left-right tolerance"), -1, 100, 2, 0.25, " px",
-            tr("lr_tolerance: the left-right consistency check's tolerance (px)"));
-  addInt("sample", tr("Sample step"), -1, 100, 1, " px",
-         tr("sample: step of the rectified pixels turned into points; around object points every "
-            "matched pixel is (px)"));
-  addDouble("min_range", tr("Min range"), -10, 100, 2, 0.1, " m",
-            tr("min_range: points nearer an optical centre are dropped (stray matches along the "
-               "baseline) (m)"));
-  addDouble("min_height", tr("Min height"), -10, 10, 3, 0.05, " m",
-            tr("min_height: an object point stands more than this above the background (m)"));
-  addDouble("max_height", tr("Max height"), -10, 100, 2, 0.1, " m",
-            tr("max_height: … and at most this far above it (m)"));
-  addDouble("max_range", tr("Max range"), -10, 1000, 1, 0.5, " m",
-            tr("max_range: horizontal distance from the rig's centre that is measured (m)"));
-  addDouble("cluster_distance", tr("Cluster distance"), -1, 10, 3, 0.01, " m",
-            tr("cluster_distance: points closer than this join one cluster (m)"));
-  addInt("min_points", tr("Min points"), -1, 10000000, 50, "",
-         tr("min_points: clusters with fewer points are dropped as small lumps (points)"));
-  addDouble("height_percentile", tr("Height percentile"), -1, 200, 1, 0.5, " %",
-            tr("height_percentile: the top is this percentile of the object's heights … (%)"));
-  addDouble("top_band", tr("Top band"), -1, 10, 3, 0.01, " m",
-            tr("top_band: … and the height is the median of the points within this below it (m)"));
-  error_ = new QLabel;
-  error_->setWordWrap(true);
-  error_->setStyleSheet("color: #e04040;");
-  error_->hide();
-  form_->addRow(error_);
+  form->addRow(QString(), subpixel_);
+  rows.addDouble("lr_tolerance", tr("Left-right tolerance"), -1, 100, 2, 0.25, " px",
+                 tr("lr_tolerance: the left-right consistency check's tolerance (px)"));
+  rows.addInt("sample", tr("Sample step"), -1, 100, 1, " px",
+              tr("sample: step of the rectified pixels turned into points; around object points every "
+                 "matched pixel is (px)"));
+  rows.addDouble("min_range", tr("Min range"), -10, 100, 2, 0.1, " m",
+                 tr("min_range: points nearer an optical centre are dropped (stray matches along the "
+                    "baseline) (m)"));
+  rows.addDouble("min_height", tr("Min height"), -10, 10, 3, 0.05, " m",
+                 tr("min_height: an object point stands more than this above the background (m)"));
+  rows.addDouble("max_height", tr("Max height"), -10, 100, 2, 0.1, " m",
+                 tr("max_height: … and at most this far above it (m)"));
+  rows.addDouble("max_range", tr("Max range"), -10, 1000, 1, 0.5, " m",
+                 tr("max_range: horizontal distance from the rig's centre that is measured (m)"));
+  rows.addDouble("cluster_distance", tr("Cluster distance"), -1, 10, 3, 0.01, " m",
+                 tr("cluster_distance: points closer than this join one cluster (m)"));
+  rows.addInt("min_points", tr("Min points"), -1, 10000000, 50, "",
+              tr("min_points: clusters with fewer points are dropped as small lumps (points)"));
+  rows.addDouble("height_percentile", tr("Height percentile"), -1, 200, 1, 0.5, " %",
+                 tr("height_percentile: the top is this percentile of the object's heights … (%)"));
+  rows.addDouble("top_band", tr("Top band"), -1, 10, 3, 0.01, " m",
+                 tr("top_band: … and the height is the median of the points within this below it (m)"));
+  error_ = rows.addError();
 
   table_ = new QTableWidget(0, kColumns);
   table_->setHorizontalHeaderLabels({tr("id"), tr("X m"), tr("Z m"), tr("height m"), tr("major m"),
@@ -137,11 +130,11 @@ ObjectsPanel::ObjectsPanel(QWidget* parent) : QWidget(parent) {
   connect(subpixel_, &QCheckBox::toggled, this, &ObjectsPanel::edited);
   connect(cost_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this]() {
     // corr_thresh means another thing for zncc (a correlation) than for ssd/zssd.
-    QDoubleSpinBox* corr = doubleField("corr_thresh");
-    const bool zncc = MatchCost(cost_->currentData().toInt()) == MatchCost::kZncc;
-    if (!silent_ && zncc != (corr->value() <= 1.0)) {
+    if (!silent_) {
+      QDoubleSpinBox* corr = doubleField("corr_thresh");
       silent_ = true;
-      corr->setValue(zncc ? kZnccDefault : kSsdDefault);
+      corr->setValue(corrThreshForCost(MatchCost(cost_->currentData().toInt()), corr->value(), kZnccDefault,
+                                       kSsdDefault));
       silent_ = false;
     }
     edited();
@@ -150,35 +143,6 @@ ObjectsPanel::ObjectsPanel(QWidget* parent) : QWidget(parent) {
     const QList<QTableWidgetItem*> sel = table_->selectedItems();
     emit objectSelected(sel.isEmpty() ? 0 : table_->item(sel.front()->row(), kId)->data(Qt::UserRole).toInt());
   });
-}
-
-QDoubleSpinBox* ObjectsPanel::addDouble(const QString& key, const QString& label, double min, double max,
-                                        int decimals, double step, const QString& suffix, const QString& tip) {
-  auto* box = new QDoubleSpinBox;
-  box->setObjectName(key);
-  box->setRange(min, max);
-  box->setDecimals(decimals);
-  box->setSingleStep(step);
-  box->setSuffix(suffix);
-  box->setToolTip(tip);
-  box->setKeyboardTracking(false);  // one recomputation per value, not per keystroke
-  connect(box, qOverload<double>(&QDoubleSpinBox::valueChanged), this, &ObjectsPanel::edited);
-  form_->addRow(label, box);
-  return box;
-}
-
-QSpinBox* ObjectsPanel::addInt(const QString& key, const QString& label, int min, int max, int step,
-                               const QString& suffix, const QString& tip) {
-  auto* box = new QSpinBox;
-  box->setObjectName(key);
-  box->setRange(min, max);
-  box->setSingleStep(step);
-  box->setSuffix(suffix);
-  box->setToolTip(tip);
-  box->setKeyboardTracking(false);
-  connect(box, qOverload<int>(&QSpinBox::valueChanged), this, &ObjectsPanel::edited);
-  form_->addRow(label, box);
-  return box;
 }
 
 QDoubleSpinBox* ObjectsPanel::doubleField(const QString& key) const { return findChild<QDoubleSpinBox*>(key); }
@@ -217,17 +181,10 @@ QString ObjectsPanel::statusText() const { return status_->text(); }
 void ObjectsPanel::edited() {
   if (silent_) return;
   const ObjectsParams p = params();
-  try {
-    p.check();
-  } catch (const InputError& e) {
-    error_->setText(QString::fromStdString(e.what()));
-    error_->show();
+  if (showCheck(error_, [&p] { p.check(); }))
+    emit paramsChanged(p);
+  else
     emit invalidParams(error_->text());
-    return;
-  }
-  error_->hide();
-  error_->clear();
-  emit paramsChanged(p);
 }
 
 void ObjectsPanel::showResult(std::shared_ptr<const ObjectsComputation> computation) {

@@ -25,7 +25,6 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
-class QFormLayout;
 class QLabel;
 class QSpinBox;
 class QTableWidget;
@@ -79,12 +78,7 @@ class ObjectsPanel : public QWidget {
  private:
   void edited();
   void fillTable();
-  QDoubleSpinBox* addDouble(const QString& key, const QString& label, double min, double max,
-                            int decimals, double step, const QString& suffix, const QString& tip);
-  QSpinBox* addInt(const QString& key, const QString& label, int min, int max, int step,
-                   const QString& suffix, const QString& tip);
 
-  QFormLayout* form_;
   QComboBox* cost_;
   QCheckBox* subpixel_;
   QLabel* error_;
