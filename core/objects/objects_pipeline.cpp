@@ -152,29 +152,38 @@ ObjectsResult ObjectsPipeline::extract(StereoMeasurement measurement) const {
     const double dx = p.x() - center_xz_.x(), dz = p.z() - center_xz_.y();
     return h > params_.min_height && h <= params_.max_height && dx * dx + dz * dz <= range2;
   };
+  // Heights above the background of cloud points [from, size), in parallel.
+  auto heightsFrom = [&](std::size_t from) {
+    r.height.resize(cloud.size());
+    cv::parallel_for_(cv::Range(static_cast<int>(from), static_cast<int>(cloud.size())), [&](const cv::Range& range) {
+      for (int i = range.start; i < range.end; ++i) {
+        const Eigen::Vector3d& p = cloud.points[i];
+        r.height[i] = p.y() - background_.heightAt(p.x(), p.z());
+      }
+    }, 8);
+  };
+  heightsFrom(0);
   if (params_.sample > 1 && maps && !r.measurement.disparity.empty()) {
     cv::Mat mask = cv::Mat::zeros(r.measurement.disparity.size(), CV_8UC1);
     for (std::size_t i = 0; i < cloud.size(); ++i) {
-      const Eigen::Vector3d& p = cloud.points[i];
-      if (isCandidate(p, p.y() - background_.heightAt(p.x(), p.z()))) {
+      if (isCandidate(cloud.points[i], r.height[i])) {
         mask.at<unsigned char>(static_cast<int>(cloud.rect_uv[i].y()), static_cast<int>(cloud.rect_uv[i].x())) = 255;
       }
     }
     const int k = 2 * params_.sample - 1;
     cv::dilate(mask, mask, cv::getStructuringElement(cv::MORPH_RECT, {k, k}));
+    const std::size_t sampled = cloud.size();
     triangulateMasked(rect_, maps->left, r.measurement.disparity, mask, params_.sample, params_.min_range, &cloud);
+    heightsFrom(sampled);
   }
-  r.height.resize(cloud.size());
   r.labels.assign(cloud.size(), 0);
   // Object points: above the background by more than min_height, inside the measured area.
   std::vector<int> index;
   std::vector<Eigen::Vector3d> candidates;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3d& p = cloud.points[i];
-    r.height[i] = p.y() - background_.heightAt(p.x(), p.z());
-    if (isCandidate(p, r.height[i])) {
+    if (isCandidate(cloud.points[i], r.height[i])) {
       index.push_back(static_cast<int>(i));
-      candidates.push_back(p);
+      candidates.push_back(cloud.points[i]);
     }
   }
   // Stray matches (unsupported by neighbours) are dropped, then the rest is clustered.

@@ -1,5 +1,6 @@
 #include "core/objects/point_cloud.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fslab {
@@ -32,34 +33,55 @@ void addPoint(const LonglatRectification& rect, const CorrectionMaps& left_maps,
   cloud->rect_uv.emplace_back(static_cast<float>(u), static_cast<float>(v));
 }
 
+// Rows v = 0, v_step, 2 v_step, ... of the disparity in parallel chunks, each chunk's
+// points appended in row order (the same cloud as one pass down the rows). `take(v, u)`
+// says whether pixel (u, v) is triangulated; u runs over 0, u_step, 2 u_step, ...
+template <class Take>
+void triangulateRows(const LonglatRectification& rect, const CorrectionMaps& left_maps,
+                     const cv::Mat& disparity, int v_step, int u_step, double min_range, Take take,
+                     PointCloud* cloud) {
+  const int rows = (disparity.rows + v_step - 1) / v_step;
+  const int chunks = std::min(rows, 64);
+  std::vector<PointCloud> parts(chunks);
+  cv::parallel_for_(cv::Range(0, chunks), [&](const cv::Range& range) {
+    for (int c = range.start; c < range.end; ++c) {
+      PointCloud& part = parts[c];
+      for (int k = rows * c / chunks; k < rows * (c + 1) / chunks; ++k) {
+        const int v = k * v_step;
+        const float* d = disparity.ptr<float>(v);
+        for (int u = 0; u < disparity.cols; u += u_step) {
+          if (std::isfinite(d[u]) && take(v, u)) addPoint(rect, left_maps, u, v, d[u], min_range, &part);
+        }
+      }
+    }
+  });
+  std::size_t total = cloud->size();
+  for (const PointCloud& part : parts) total += part.size();
+  cloud->points.reserve(total);
+  cloud->image_uv.reserve(total);
+  cloud->rect_uv.reserve(total);
+  for (const PointCloud& part : parts) {
+    cloud->points.insert(cloud->points.end(), part.points.begin(), part.points.end());
+    cloud->image_uv.insert(cloud->image_uv.end(), part.image_uv.begin(), part.image_uv.end());
+    cloud->rect_uv.insert(cloud->rect_uv.end(), part.rect_uv.begin(), part.rect_uv.end());
+  }
+}
+
 }  // namespace
 
 void triangulateMasked(const LonglatRectification& rect, const CorrectionMaps& left_maps,
                        const cv::Mat& disparity, const cv::Mat& mask, int sample, double min_range,
                        PointCloud* cloud) {
-  for (int v = 0; v < disparity.rows; ++v) {
-    const float* d = disparity.ptr<float>(v);
-    const unsigned char* m = mask.ptr<unsigned char>(v);
-    for (int u = 0; u < disparity.cols; ++u) {
-      if (m[u] && std::isfinite(d[u]) && (u % sample != 0 || v % sample != 0)) {
-        addPoint(rect, left_maps, u, v, d[u], min_range, cloud);
-      }
-    }
-  }
+  triangulateRows(rect, left_maps, disparity, 1, 1, min_range, [&](int v, int u) {
+    return mask.ptr<unsigned char>(v)[u] && (u % sample != 0 || v % sample != 0);
+  }, cloud);
 }
 
 PointCloud triangulate(const LonglatRectification& rect, const CorrectionMaps& left_maps,
                        const cv::Mat& disparity, int sample, double min_range) {
   PointCloud cloud;
-  for (int v = 0; v < disparity.rows; v += sample) {
-    const float* d = disparity.ptr<float>(v);
-    for (int u = 0; u < disparity.cols; u += sample) {
-      if (!std::isfinite(d[u])) continue;
-      addPoint(rect, left_maps, u, v, d[u], min_range, &cloud);
-    }
-  }
+  triangulateRows(rect, left_maps, disparity, sample, sample, min_range, [](int, int) { return true; }, &cloud);
   return cloud;
 }
-
 
 }  // namespace fslab

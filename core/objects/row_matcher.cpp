@@ -57,6 +57,64 @@ PatchStats patchStats(const cv::Mat& image, const cv::Mat& valid, int r) {
 // loops stay branch-free and vectorise.
 constexpr float kBig = 1e30f;
 
+// One row's costs at one disparity (BandMatcher): inputs and the column range.
+struct CostRow {
+  const int* col;  // vertical sums of L(., x) R(., x - d) over the patch rows
+  int* box;        // scratch for the generic patch size
+  float* cost;
+  const float *sa, *sb, *qa, *qb, *ia, *ib, *pl, *pr;
+  float fn, inv_n;
+  int d, r, x0, x1;
+};
+
+// kind: 0 zncc, 1 zssd, 2 ssd. R > 0: the patch radius, its taps unrolled; R == 0: c.r.
+template <int R>
+__attribute__((always_inline)) inline void rowCosts(const CostRow& c, int kind) {
+  const int* __restrict cl = c.col;
+  const int d = c.d;
+  auto patchSum = [&](int x) {
+    if constexpr (R > 0) {
+      int s = 0;
+      for (int t = -R; t <= R; ++t) s += cl[x + t];
+      return static_cast<float>(s);
+    } else {
+      return static_cast<float>(c.box[x]);
+    }
+  };
+  if constexpr (R == 0) {
+    for (int x = c.x0; x < c.x1; ++x) c.box[x] = cl[x - c.r];
+    for (int t = 1 - c.r; t <= c.r; ++t) {
+      for (int x = c.x0; x < c.x1; ++x) c.box[x] += cl[x + t];
+    }
+  }
+  // Locals, so that the stores to `cost` are not taken to alias the inputs.
+  float* __restrict cost = c.cost;
+  const float* __restrict sa = c.sa;
+  const float* __restrict sb = c.sb - d;
+  const float* __restrict pl = c.pl;
+  const float* __restrict pr = c.pr - d;
+  const float fn = c.fn, inv_n = c.inv_n;
+  const int x0 = c.x0, x1 = c.x1;
+  if (kind == 0) {
+    const float* __restrict ia = c.ia;
+    const float* __restrict ib = c.ib - d;
+    for (int x = x0; x < x1; ++x) {
+      const float s = patchSum(x);
+      cost[x] = 1.0f - (fn * s - sa[x] * sb[x]) * ia[x] * ib[x] + pl[x] + pr[x];
+    }
+  } else {
+    const float* __restrict qa = c.qa;
+    const float* __restrict qb = c.qb - d;
+    const bool zssd = kind == 1;
+    for (int x = x0; x < x1; ++x) {
+      const float s = patchSum(x);
+      float ssd = qa[x] + qb[x] - 2.0f * s;
+      if (zssd) ssd -= (sa[x] - sb[x]) * (sa[x] - sb[x]) * inv_n;
+      cost[x] = ssd * inv_n + pl[x] + pr[x];
+    }
+  }
+}
+
 class BandMatcher : public cv::ParallelLoopBody {
  public:
   BandMatcher(const cv::Mat& left, const cv::Mat& right, const PatchStats& sl, const PatchStats& sr,
@@ -71,7 +129,7 @@ class BandMatcher : public cv::ParallelLoopBody {
   // Compiled twice, for AVX2 and for the baseline, with GCC choosing at load time (no
   // FMA either way: the costs are bit-identical on both).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  __attribute__((target_clones("avx2", "default")))
+  __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
   void matchBand(int b) const {
     const int r = o_.patch_size / 2, n = o_.patch_size * o_.patch_size;
@@ -115,27 +173,20 @@ class BandMatcher : public cv::ParallelLoopBody {
         const float* ib = sr_.inv_norm.ptr<float>(y);
         const int x0 = std::max(d + r, seen0), x1 = std::min(W - r, seen1);
         if (x0 >= x1) continue;
-        // Horizontal sums of the vertical sums, tap by tap (vectorises, unlike a prefix
-        // sum); exact integers.
-        int* bx = box.data();
-        const int* cl = col.data();
-        for (int x = x0; x < x1; ++x) bx[x] = cl[x - r];
-        for (int t = 1 - r; t <= r; ++t) {
-          for (int x = x0; x < x1; ++x) bx[x] += cl[x + t];
-        }
-        // Costs of this row at disparity d (vectorisable).
-        if (zncc) {
-          for (int x = x0; x < x1; ++x) {
-            const float s = static_cast<float>(bx[x]);
-            cost[x] = 1.0f - (fn * s - sa[x] * sb[x - d]) * ia[x] * ib[x - d] + pl[x] + pr[x - d];
-          }
-        } else {
-          for (int x = x0; x < x1; ++x) {
-            const float s = static_cast<float>(bx[x]);
-            float ssd = qa[x] + qb[x - d] - 2.0f * s;
-            if (zssd) ssd -= (sa[x] - sb[x - d]) * (sa[x] - sb[x - d]) * inv_n;
-            cost[x] = ssd * inv_n + pl[x] + pr[x - d];
-          }
+        // Costs of this row at disparity d; the patch sum of L * R is the horizontal sum
+        // of the vertical sums (exact integers). Common patch sizes have their taps
+        // unrolled into the cost loop (one vectorised pass); others sum tap by tap.
+        const CostRow c{col.data(), box.data(), cost.data(), sa, sb, qa, qb, ia, ib, pl, pr, fn, inv_n, d, r, x0, x1};
+        const int kind = zncc ? 0 : zssd ? 1 : 2;
+        switch (r) {
+          case 1: rowCosts<1>(c, kind); break;
+          case 2: rowCosts<2>(c, kind); break;
+          case 3: rowCosts<3>(c, kind); break;
+          case 4: rowCosts<4>(c, kind); break;
+          case 5: rowCosts<5>(c, kind); break;
+          case 6: rowCosts<6>(c, kind); break;
+          case 7: rowCosts<7>(c, kind); break;
+          default: rowCosts<0>(c, kind); break;
         }
         // Winner-take-all updates, left and right (vectorisable selects).
         float* bst = best.data() + row;

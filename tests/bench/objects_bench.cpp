@@ -146,7 +146,7 @@ void BM_ObjectsFrame(benchmark::State& state) {
   state.counters["objects"] = r.objects.size();
   report(state, heightErrors(f.scene, r.measurement.cloud.points));
 }
-BENCHMARK(BM_ObjectsFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
+BENCHMARK(BM_ObjectsFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->MinTime(3);
 
 void BM_ObjectsMeasure(benchmark::State& state) {
   Fixture& f = fixture();
@@ -158,7 +158,7 @@ void BM_ObjectsMeasure(benchmark::State& state) {
   }
   state.counters["match_ms"] = m.timings.match_ms;
 }
-BENCHMARK(BM_ObjectsMeasure)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
+BENCHMARK(BM_ObjectsMeasure)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->MinTime(3);
 
 void BM_OmnidirStereoReconstruct(benchmark::State& state) {
   Fixture& f = fixture();
@@ -200,7 +200,7 @@ void BM_OmnidirStereoReconstruct(benchmark::State& state) {
   state.counters["mei_fit_rms_px"] = f.mei.rms_px;
   state.counters["mei_fit_max_px"] = f.mei.max_px;
 }
-BENCHMARK(BM_OmnidirStereoReconstruct)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
+BENCHMARK(BM_OmnidirStereoReconstruct)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->MinTime(3);
 
 }  // namespace
 }  // namespace fslab
