@@ -22,4 +22,12 @@ void exportDisparityPng(const FloorComputation& c, const std::filesystem::path& 
   writePngAtomic(path, disparityImage(c.result.disparity, c.params.searchRangePx()));
 }
 
+void exportRectifiedLeftPng(const FloorComputation& c, const std::filesystem::path& path) {
+  writePngAtomic(path, c.result.rect_left);
+}
+
+void exportRectifiedRightPng(const FloorComputation& c, const std::filesystem::path& path) {
+  writePngAtomic(path, c.result.rect_right);
+}
+
 }  // namespace fslab::ui

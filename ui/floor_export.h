@@ -14,5 +14,8 @@ void exportHeightsCsv(const FloorComputation& c, const std::filesystem::path& pa
 // Throws InputError when the computation has no grid.
 void exportGridCsv(const FloorComputation& c, const std::filesystem::path& path);
 void exportDisparityPng(const FloorComputation& c, const std::filesystem::path& path);
+// --rectified-left / --rectified-right.
+void exportRectifiedLeftPng(const FloorComputation& c, const std::filesystem::path& path);
+void exportRectifiedRightPng(const FloorComputation& c, const std::filesystem::path& path);
 
 }  // namespace fslab::ui

@@ -29,7 +29,9 @@
 #include "ui/floor_export.h"
 #include "ui/floor_params_panel.h"
 #include "ui/floor_results_view.h"
+#include "ui/height_map_view.h"
 #include "ui/heights_panel.h"
+#include "ui/profile_view.h"
 #include "ui/objects_controller.h"
 #include "ui/objects_export.h"
 #include "ui/objects_panel.h"
@@ -145,6 +147,12 @@ void MainWindow::createMenus() {
   file->addAction(tr("Export &disparity PNG…"), this, [this]() {
     exportDialog(tr("Export disparity PNG"), "disparity.png", tr("PNG images (*.png)"), &exportDisparityPng);
   });
+  file->addAction(tr("Export rectified &left PNG…"), this, [this]() {
+    exportDialog(tr("Export rectified left PNG"), "rectified-left.png", tr("PNG images (*.png)"), &exportRectifiedLeftPng);
+  });
+  file->addAction(tr("Export rectified &right PNG…"), this, [this]() {
+    exportDialog(tr("Export rectified right PNG"), "rectified-right.png", tr("PNG images (*.png)"), &exportRectifiedRightPng);
+  });
   file->addAction(tr("Export &objects CSV…"), this, [this]() {
     exportObjectsDialog(tr("Export objects CSV"), "objects.csv", tr("CSV files (*.csv)"), &exportObjectsCsv);
   });
@@ -153,6 +161,20 @@ void MainWindow::createMenus() {
   });
   file->addSeparator();
   file->addAction(tr("Save &screenshot…"), this, &MainWindow::saveScreenshotDialog);
+  QMenu* views = file->addMenu(tr("Save screenshot of a &view"));
+  views->addAction(tr("3D scene…"), this, [this]() { saveViewDialog(tr("3D scene"), "scene-3d.png", scene_->grabFramebuffer()); });
+  for (const auto& [title, widget] : {std::pair<QString, QWidget*>{tr("Left image…"), stereo_->left()},
+                                      {tr("Right image…"), stereo_->right()},
+                                      {tr("Heat map…"), heights_->heightMap()},
+                                      {tr("Profile…"), heights_->profile()},
+                                      {tr("Target area top view…"), top_view_},
+                                      {tr("Rectified images and disparity…"), results_}}) {
+    QWidget* w = widget;
+    const QString name = QString(title).remove("…");
+    views->addAction(title, this, [this, w, name]() {
+      saveViewDialog(name, name.toLower().replace(' ', '-') + ".png", w->grab().toImage());
+    });
+  }
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -702,6 +724,11 @@ QImage MainWindow::grabScreenshot() { return grabWithGl(this); }
 
 void MainWindow::saveScreenshot(const QString& path) {
   saveImageAtomic(grabScreenshot(), path.toStdString());
+}
+
+void MainWindow::saveViewDialog(const QString& what, const QString& name, const QImage& image) {
+  const QString path = askExportPath(tr("Save screenshot of %1").arg(what), name, tr("PNG images (*.png)"));
+  if (!path.isEmpty()) runExport(tr("Save screenshot"), path, [&]() { saveImageAtomic(image, path.toStdString()); });
 }
 
 void MainWindow::saveScreenshotDialog() {

@@ -131,6 +131,8 @@ class MainWindow : public QMainWindow {
   void createStatusBar();
   void showOverlays();
   void saveScreenshotDialog();
+  // One view's picture (taken now) to a PNG the user names.
+  void saveViewDialog(const QString& what, const QString& name, const QImage& image);
   void createFloorDocks();
   void showFloorComputation();
   void createLandmarkDock();

@@ -110,15 +110,18 @@ TEST_F(FloorGuiTest, ExportsEqualTheCliOutputByteForByte) {
   exportHeightsCsv(*first, d + "/gui_heights.csv");
   exportGridCsv(*first, d + "/gui_grid.csv");
   exportDisparityPng(*first, d + "/gui_disparity.png");
+  exportRectifiedLeftPng(*first, d + "/gui_rectified-left.png");
+  exportRectifiedRightPng(*first, d + "/gui_rectified-right.png");
 
   QProcess cli;
   cli.start(FSLAB_CLI, {"floor", "--rig", dir.filePath("rig.json"), "--left", dir.filePath("left.png"), "--right",
                         dir.filePath("right.png"), "--params", dir.filePath("floor.json"), "--out",
                         dir.filePath("cli_heights.csv"), "--grid-out", dir.filePath("cli_grid.csv"), "--disparity",
-                        dir.filePath("cli_disparity.png")});
+                        dir.filePath("cli_disparity.png"), "--rectified-left", dir.filePath("cli_rectified-left.png"),
+                        "--rectified-right", dir.filePath("cli_rectified-right.png")});
   ASSERT_TRUE(cli.waitForFinished(kTimeoutMs));
   ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
-  for (const char* name : {"heights.csv", "grid.csv", "disparity.png"}) {
+  for (const char* name : {"heights.csv", "grid.csv", "disparity.png", "rectified-left.png", "rectified-right.png"}) {
     const QByteArray gui = readAll(dir.filePath(QString("gui_") + name));
     ASSERT_FALSE(gui.isEmpty()) << name;
     EXPECT_TRUE(gui == readAll(dir.filePath(QString("cli_") + name))) << name;
