@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
 
 #include <opencv2/core.hpp>
 
@@ -29,49 +28,113 @@ std::int64_t cellKey(std::int64_t i, std::int64_t j, std::int64_t k) {
   return ((i + kOff) << 42) | ((j + kOff) << 21) | (k + kOff);
 }
 
-// Points binned in cubic cells of side `side`, stored cell by cell: the points of cell c
-// are xyz[begin[c] .. begin[c + 1]) (their input indices in `index`).
-struct CellGrid {
-  std::vector<Eigen::Vector3i> cell;       // per cell: its integer coordinates
-  std::vector<int> begin;                  // cells + 1 offsets into xyz / index
-  std::vector<Eigen::Vector3d> xyz;        // points in cell order
-  std::vector<int> index;                  // input index of each xyz
-  std::vector<int> cell_of;                // per input point: its cell
-  std::unordered_map<std::int64_t, int> lookup;
+// Open addressing (linear probing) from a cell key to its cell index, with a bit set
+// of 2^20 bits (in cache) that answers most queries of empty cells without a probe:
+// the neighbour queries spend their time here, and most neighbours are empty.
+class CellTable {
+ public:
+  explicit CellTable(std::size_t expected) : bits_(kBits / 64, 0) {
+    std::size_t cap = 16;
+    while (cap < 2 * expected) cap *= 2;
+    slots_.assign(cap, Slot{kEmpty, 0});
+    mask_ = cap - 1;
+  }
+  // The index of `key`, inserting `next` when it is new (then *added is set).
+  int insert(std::int64_t key, int next, bool* added) {
+    for (std::size_t h = slot(key);; h = (h + 1) & mask_) {
+      if (slots_[h].key == key) return *added = false, slots_[h].value;
+      if (slots_[h].key == kEmpty) {
+        slots_[h] = Slot{key, next};
+        const std::uint64_t b = bit(key);
+        bits_[b >> 6] |= std::uint64_t{1} << (b & 63);
+        return *added = true, next;
+      }
+    }
+  }
+  int find(std::int64_t key) const {
+    const std::uint64_t b = bit(key);
+    if (!(bits_[b >> 6] >> (b & 63) & 1)) return -1;
+    for (std::size_t h = slot(key);; h = (h + 1) & mask_) {
+      if (slots_[h].key == key) return slots_[h].value;
+      if (slots_[h].key == kEmpty) return -1;
+    }
+  }
 
-  CellGrid(const std::vector<Eigen::Vector3d>& points, double side) {
+ private:
+  struct Slot {
+    std::int64_t key;
+    int value;
+  };
+  static constexpr std::int64_t kEmpty = -1;  // cellKey() is never negative
+  static constexpr std::uint64_t kBits = std::uint64_t{1} << 20;
+  static std::uint64_t mix(std::int64_t key) { return static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ull; }
+  std::size_t slot(std::int64_t key) const { return static_cast<std::size_t>(mix(key) >> 20) & mask_; }
+  static std::uint64_t bit(std::int64_t key) { return mix(key) >> 44; }  // 20 bits
+  std::vector<Slot> slots_;
+  std::vector<std::uint64_t> bits_;
+  std::size_t mask_ = 0;
+};
+
+// Points binned in cubic cells of side `side`, stored cell by cell (cells in the order
+// of their first point): the points of cell c are xyz[begin[c] .. begin[c + 1]) (their
+// input indices in `index`).
+struct CellGrid {
+  std::vector<Eigen::Vector3i> cell;  // per cell: its integer coordinates
+  std::vector<int> begin;             // cells + 1 offsets into xyz / index
+  std::vector<Eigen::Vector3d> xyz;   // points in cell order
+  std::vector<int> index;             // input index of each xyz
+  std::vector<int> cell_of;           // per input point: its cell
+  CellTable table;
+
+  CellGrid(const std::vector<Eigen::Vector3d>& points, double side) : table(points.size() / 2 + 1) {
     const int n = static_cast<int>(points.size());
-    std::vector<std::pair<std::int64_t, int>> keyed(n);
+    cell_of.resize(n);
+    std::vector<int> count;
     for (int p = 0; p < n; ++p) {
       const Eigen::Vector3i c = (points[p] / side).array().floor().cast<int>();
-      keyed[p] = {cellKey(c.x(), c.y(), c.z()), p};
+      bool added = false;
+      const int id = table.insert(cellKey(c.x(), c.y(), c.z()), static_cast<int>(cell.size()), &added);
+      if (added) cell.push_back(c), count.push_back(0);
+      cell_of[p] = id;
+      ++count[id];
     }
-    std::sort(keyed.begin(), keyed.end());
+    // Counting sort by cell (points of a cell keep their input order).
+    begin.assign(cell.size() + 1, 0);
+    for (std::size_t c = 0; c < cell.size(); ++c) begin[c + 1] = begin[c] + count[c];
+    std::vector<int> fill(begin.begin(), begin.end() - 1);
     xyz.resize(n);
     index.resize(n);
-    cell_of.resize(n);
-    lookup.reserve(static_cast<std::size_t>(n) / 4 + 16);
-    for (int k = 0; k < n; ++k) {
-      if (k == 0 || keyed[k].first != keyed[k - 1].first) {
-        const int p = keyed[k].second;
-        lookup.emplace(keyed[k].first, static_cast<int>(cell.size()));
-        cell.push_back((points[p] / side).array().floor().cast<int>());
-        begin.push_back(k);
-      }
-      xyz[k] = points[keyed[k].second];
-      index[k] = keyed[k].second;
-      cell_of[keyed[k].second] = static_cast<int>(cell.size()) - 1;
+    for (int p = 0; p < n; ++p) {
+      const int k = fill[cell_of[p]]++;
+      xyz[k] = points[p];
+      index[k] = p;
     }
-    begin.push_back(n);
   }
   int cells() const { return static_cast<int>(cell.size()); }
   // The cell at offset (di, dj, dk) from cell c, or -1.
   int neighbour(int c, int di, int dj, int dk) const {
     const Eigen::Vector3i& a = cell[c];
-    const auto it = lookup.find(cellKey(a.x() + di, a.y() + dj, a.z() + dk));
-    return it == lookup.end() ? -1 : it->second;
+    return table.find(cellKey(a.x() + di, a.y() + dj, a.z() + dk));
   }
 };
+
+// Cell offsets with every coordinate in [-reach, reach], by increasing length (then
+// lexicographically); `half`: only one of each pair +o / -o, and not 0.
+std::vector<Eigen::Vector3i> offsetsByDistance(int reach, bool half) {
+  std::vector<Eigen::Vector3i> out;
+  for (int di = -reach; di <= reach; ++di) {
+    for (int dj = -reach; dj <= reach; ++dj) {
+      for (int dk = -reach; dk <= reach; ++dk) {
+        if (half && (di < 0 || (di == 0 && (dj < 0 || (dj == 0 && dk <= 0))))) continue;
+        out.emplace_back(di, dj, dk);
+      }
+    }
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+    return a.squaredNorm() < b.squaredNorm();
+  });
+  return out;
+}
 
 }  // namespace
 
@@ -82,17 +145,15 @@ std::vector<bool> supportedPoints(const std::vector<Eigen::Vector3d>& points, do
   const double r2 = radius * radius;
   // Cells in parallel; each point counts the others within `radius` in the 27 cells
   // around its own, stopping at min_neighbours.
+  const std::vector<Eigen::Vector3i> offsets = offsetsByDistance(1, false);
   cv::parallel_for_(cv::Range(0, grid.cells()), [&](const cv::Range& range) {
     int near[27];
     for (int c = range.start; c < range.end; ++c) {
+      // The own cell first: most points find their neighbours there and stop early.
       int m = 0;
-      for (int di = -1; di <= 1; ++di) {
-        for (int dj = -1; dj <= 1; ++dj) {
-          for (int dk = -1; dk <= 1; ++dk) {
-            const int b = grid.neighbour(c, di, dj, dk);
-            if (b >= 0) near[m++] = b;
-          }
-        }
+      for (const Eigen::Vector3i& o : offsets) {
+        const int b = grid.neighbour(c, o.x(), o.y(), o.z());
+        if (b >= 0) near[m++] = b;
       }
       for (int k = grid.begin[c]; k < grid.begin[c + 1]; ++k) {
         const Eigen::Vector3d& p = grid.xyz[k];
@@ -121,22 +182,20 @@ Clusters clusterPoints(const std::vector<Eigen::Vector3d>& points, double distan
   const int cells = grid.cells();
   UnionFind uf(cells);
   const double d2 = distance * distance;
+  // Each pair of cells once, nearer offsets first: far pairs are then mostly joined
+  // already through nearer ones and need no point comparisons.
+  const std::vector<Eigen::Vector3i> offsets = offsetsByDistance(2, true);
   for (int a = 0; a < cells; ++a) {
-    for (int di = -2; di <= 2; ++di) {
-      for (int dj = -2; dj <= 2; ++dj) {
-        for (int dk = -2; dk <= 2; ++dk) {
-          if (di < 0 || (di == 0 && (dj < 0 || (dj == 0 && dk <= 0)))) continue;  // each pair once
-          const int b = grid.neighbour(a, di, dj, dk);
-          if (b < 0 || uf.find(a) == uf.find(b)) continue;
-          bool near = false;
-          for (int p = grid.begin[a]; p < grid.begin[a + 1] && !near; ++p) {
-            for (int q = grid.begin[b]; q < grid.begin[b + 1] && !near; ++q) {
-              near = (grid.xyz[p] - grid.xyz[q]).squaredNorm() < d2;
-            }
-          }
-          if (near) uf.join(a, b);
+    for (const Eigen::Vector3i& o : offsets) {
+      const int b = grid.neighbour(a, o.x(), o.y(), o.z());
+      if (b < 0 || uf.find(a) == uf.find(b)) continue;
+      bool near = false;
+      for (int p = grid.begin[a]; p < grid.begin[a + 1] && !near; ++p) {
+        for (int q = grid.begin[b]; q < grid.begin[b + 1] && !near; ++q) {
+          near = (grid.xyz[p] - grid.xyz[q]).squaredNorm() < d2;
         }
       }
+      if (near) uf.join(a, b);
     }
   }
   // Per component: size and least point index (the order of equal sizes, as before).
