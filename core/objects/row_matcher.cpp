@@ -136,10 +136,6 @@ class BandMatcher : public cv::ParallelLoopBody {
     const int W = left_.cols, H = left_.rows, D = o_.max_disparity;
     const int y0 = std::max(r, b * band_), y1 = std::min(H - r, (b + 1) * band_);
     if (y0 >= y1) return;
-    const int rows = y1 - y0;
-    std::vector<float> prev(rows * W, kBig), best(rows * W, kInf), before(rows * W, kBig),
-        after(rows * W, kBig), best_right(rows * W, kInf), cost(W);
-    std::vector<int> best_d(rows * W, -1), best_right_d(rows * W, -1), col(W), box(W);
     const bool zncc = o_.cost == MatchCost::kZncc, zssd = o_.cost == MatchCost::kZssd;
     const float fn = static_cast<float>(n), inv_n = 1.0f / n;
     // Columns where any left patch of the band is seen (the corners of a fisheye
@@ -152,31 +148,45 @@ class BandMatcher : public cv::ParallelLoopBody {
       }
     }
     if (seen0 >= seen1) return;
-
-    for (int d = 0; d <= D && d + 2 * r < W; ++d) {
-      // Vertical sums of L(y, x) R(y, x - d) over the patch rows of y0.
-      std::fill(col.begin(), col.end(), 0);
-      for (int yy = y0 - r; yy <= y0 + r; ++yy) addRow(yy, d, +1, col.data(), seen0 - r, seen1 + r);
-      for (int y = y0; y < y1; ++y) {
+    // Disparities 0 .. nd - 1. Row by row, all disparities per row: each disparity's
+    // vertical sums of L(y, x) R(y, x - d) over the patch rows slide down the band (in
+    // L2), and one row's winner-take-all state stays in L1.
+    const int nd = std::min(D, W - 1 - 2 * r) + 1;
+    if (nd <= 0) return;
+    std::vector<int> cols(static_cast<std::size_t>(nd) * W, 0), box(W);
+    std::vector<float> prev(W), best(W), before(W), after(W), best_right(W), cost(W);
+    std::vector<int> best_d(W), best_right_d(W);
+    for (int d = 0; d < nd; ++d) {
+      for (int yy = y0 - r; yy <= y0 + r; ++yy) addRow(yy, d, +1, cols.data() + d * W, seen0 - r, seen1 + r);
+    }
+    for (int y = y0; y < y1; ++y) {
+      std::fill(prev.begin(), prev.end(), kBig);
+      std::fill(best.begin(), best.end(), kInf);
+      std::fill(before.begin(), before.end(), kBig);
+      std::fill(after.begin(), after.end(), kBig);
+      std::fill(best_right.begin(), best_right.end(), kInf);
+      std::fill(best_d.begin(), best_d.end(), -1);
+      std::fill(best_right_d.begin(), best_right_d.end(), -1);
+      const float* pl = sl_.penalty.ptr<float>(y);
+      const float* pr = sr_.penalty.ptr<float>(y);
+      const float* sa = sl_.sumf.ptr<float>(y);
+      const float* sb = sr_.sumf.ptr<float>(y);
+      const float* qa = sl_.sumsqf.ptr<float>(y);
+      const float* qb = sr_.sumsqf.ptr<float>(y);
+      const float* ia = sl_.inv_norm.ptr<float>(y);
+      const float* ib = sr_.inv_norm.ptr<float>(y);
+      for (int d = 0; d < nd; ++d) {
+        int* col = cols.data() + d * W;
         if (y > y0) {  // slide the vertical sums down one row
-          addRow(y - 1 - r, d, -1, col.data(), seen0 - r, seen1 + r);
-          addRow(y + r, d, +1, col.data(), seen0 - r, seen1 + r);
+          addRow(y - 1 - r, d, -1, col, seen0 - r, seen1 + r);
+          addRow(y + r, d, +1, col, seen0 - r, seen1 + r);
         }
-        const int row = (y - y0) * W;
-        const float* pl = sl_.penalty.ptr<float>(y);
-        const float* pr = sr_.penalty.ptr<float>(y);
-        const float* sa = sl_.sumf.ptr<float>(y);
-        const float* sb = sr_.sumf.ptr<float>(y);
-        const float* qa = sl_.sumsqf.ptr<float>(y);
-        const float* qb = sr_.sumsqf.ptr<float>(y);
-        const float* ia = sl_.inv_norm.ptr<float>(y);
-        const float* ib = sr_.inv_norm.ptr<float>(y);
         const int x0 = std::max(d + r, seen0), x1 = std::min(W - r, seen1);
         if (x0 >= x1) continue;
         // Costs of this row at disparity d; the patch sum of L * R is the horizontal sum
         // of the vertical sums (exact integers). Common patch sizes have their taps
         // unrolled into the cost loop (one vectorised pass); others sum tap by tap.
-        const CostRow c{col.data(), box.data(), cost.data(), sa, sb, qa, qb, ia, ib, pl, pr, fn, inv_n, d, r, x0, x1};
+        const CostRow c{col, box.data(), cost.data(), sa, sb, qa, qb, ia, ib, pl, pr, fn, inv_n, d, r, x0, x1};
         const int kind = zncc ? 0 : zssd ? 1 : 2;
         switch (r) {
           case 1: rowCosts<1>(c, kind); break;
@@ -189,48 +199,45 @@ class BandMatcher : public cv::ParallelLoopBody {
           default: rowCosts<0>(c, kind); break;
         }
         // Winner-take-all updates, left and right (vectorisable selects).
-        float* bst = best.data() + row;
-        float* bef = before.data() + row;
-        float* aft = after.data() + row;
-        float* prv = prev.data() + row;
-        int* bd = best_d.data() + row;
-        float* bstr = best_right.data() + row - d;
-        int* bdr = best_right_d.data() + row - d;
+        float* __restrict bst = best.data();
+        float* __restrict bef = before.data();
+        float* __restrict aft = after.data();
+        float* __restrict prv = prev.data();
+        int* __restrict bd = best_d.data();
+        const float* __restrict cst = cost.data();
         for (int x = x0; x < x1; ++x) {
-          const float c = cost[x];
-          aft[x] = bd[x] == d - 1 ? c : aft[x];
-          const bool better = c < bst[x];
+          const float cx = cst[x];
+          aft[x] = bd[x] == d - 1 ? cx : aft[x];
+          const bool better = cx < bst[x];
           bef[x] = better ? prv[x] : bef[x];
           aft[x] = better ? kBig : aft[x];
           bd[x] = better ? d : bd[x];
-          bst[x] = better ? c : bst[x];
-          prv[x] = c;
+          bst[x] = better ? cx : bst[x];
+          prv[x] = cx;
         }
+        float* __restrict bstr = best_right.data() - d;
+        int* __restrict bdr = best_right_d.data() - d;
         for (int x = x0; x < x1; ++x) {
-          const float c = cost[x];
-          const bool better = c < bstr[x];
+          const float cx = cst[x];
+          const bool better = cx < bstr[x];
           bdr[x] = better ? d : bdr[x];
-          bstr[x] = better ? c : bstr[x];
+          bstr[x] = better ? cx : bstr[x];
         }
       }
-    }
-
-    for (int y = y0; y < y1; ++y) {
       float* out = out_->ptr<float>(y);
-      const int row = (y - y0) * W;
       for (int x = 0; x < W; ++x) {
-        const int i = row + x, d = best_d[i];
+        const int d = best_d[x];
         if (d < 0 || d >= D) continue;
-        const float c = best[i];
+        const float c = best[x];
         if (c >= kBig / 2) continue;
         const bool pass = zncc ? (1.0f - c) >= o_.corr_thresh : c <= o_.corr_thresh;
         if (!pass) continue;
         const int xr = x - d;
-        if (std::abs(best_right_d[row + xr] - d) > o_.lr_tolerance) continue;
+        if (std::abs(best_right_d[xr] - d) > o_.lr_tolerance) continue;
         double disparity = d;
-        if (o_.subpixel && before[i] < kBig / 2 && after[i] < kBig / 2) {
-          const double denom = before[i] - 2.0 * c + after[i];
-          if (denom > 0) disparity += std::clamp((before[i] - after[i]) / (2.0 * denom), -0.5, 0.5);
+        if (o_.subpixel && before[x] < kBig / 2 && after[x] < kBig / 2) {
+          const double denom = before[x] - 2.0 * c + after[x];
+          if (denom > 0) disparity += std::clamp((before[x] - after[x]) / (2.0 * denom), -0.5, 0.5);
         }
         out[x] = static_cast<float>(disparity);
       }

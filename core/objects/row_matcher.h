@@ -12,8 +12,9 @@
 // (left-right check) and, with subpixel, refined by the parabola through the costs at
 // d - 1, d, d + 1. Best disparities at the top of the range are rejected (the true one
 // may lie beyond it). Patches never use pixels a camera does not see.
-// Implementation: per row band and disparity, exact integer running sums of L * R
-// (vertical, then horizontal over the patch's taps, unrolled for patches 3..15); patch
+// Implementation: row by row, all disparities per row, with exact integer running sums
+// of L * R per disparity (vertical, sliding down a row band and kept in cache; then
+// horizontal over the patch's taps, unrolled for patches 3..15); patch
 // sums of L and L^2 by box filters; the cost and winner-take-all loops are branch-free
 // so that they vectorise. The band matcher is compiled for AVX-512, AVX2 and the
 // baseline (GCC target_clones, chosen at load time; no FMA, so all give the same
