@@ -109,7 +109,7 @@ LonglatRectification::LonglatRectification(const RigCamera& left, const RigCamer
 }
 
 Eigen::Vector3d LonglatRectification::rayInRect(double u, double v) const {
-  const double phi = (u - cu_) * step_, beta = (v - cv_) * step_;
+  const double phi = longitude(u), beta = latitude(v);
   return {std::sin(phi), std::cos(phi) * std::sin(beta), std::cos(phi) * std::cos(beta)};
 }
 

@@ -78,6 +78,13 @@ class LonglatRectification {
 
   Eigen::Vector3d rayInRect(double u, double v) const;
   Eigen::Vector3d rayInWorld(double u, double v) const { return world_from_rect_ * rayInRect(u, v); }
+  // Longitude of column u and latitude of row v (rad), and the same world ray from their
+  // sines and cosines (for callers that tabulate them: identical values).
+  double longitude(double u) const { return (u - cu_) * step_; }
+  double latitude(double v) const { return (v - cv_) * step_; }
+  Eigen::Vector3d rayInWorld(double sin_lon, double cos_lon, double sin_lat, double cos_lat) const {
+    return world_from_rect_ * Eigen::Vector3d(sin_lon, cos_lon * sin_lat, cos_lon * cos_lat);
+  }
   // The rectified pixel of a world direction (no range check).
   Eigen::Vector2d pixelOfWorldRay(const Eigen::Vector3d& ray_in_world) const;
   Eigen::Matrix3Xd raysInWorld() const;

@@ -23,10 +23,29 @@ std::optional<Eigen::Vector3d> closestPointMidpoint(const Eigen::Vector3d& origi
 
 namespace {
 
-void addPoint(const LonglatRectification& rect, const CorrectionMaps& left_maps, int u, int v, float d,
-              double min_range, PointCloud* cloud) {
-  const auto p = closestPointMidpoint(rect.leftCenter(), rect.rayInWorld(u, v), rect.rightCenter(),
-                                      rect.rayInWorld(u - d, v));
+// Sines and cosines of the rectification's longitude per column and latitude per row.
+struct AngleTables {
+  std::vector<double> sin_lon, cos_lon, sin_lat, cos_lat;
+  explicit AngleTables(const LonglatRectification& rect, int cols, int rows) {
+    for (int u = 0; u < cols; ++u) {
+      sin_lon.push_back(std::sin(rect.longitude(u)));
+      cos_lon.push_back(std::cos(rect.longitude(u)));
+    }
+    for (int v = 0; v < rows; ++v) {
+      sin_lat.push_back(std::sin(rect.latitude(v)));
+      cos_lat.push_back(std::cos(rect.latitude(v)));
+    }
+  }
+};
+
+// The rays are those of rect.rayInWorld(u, v) and rect.rayInWorld(u - d, v), the left
+// one and the latitude from the tables.
+void addPoint(const LonglatRectification& rect, const AngleTables& t, const CorrectionMaps& left_maps, int u,
+              int v, float d, double min_range, PointCloud* cloud) {
+  const double lon_r = rect.longitude(u - d);
+  const auto p = closestPointMidpoint(
+      rect.leftCenter(), rect.rayInWorld(t.sin_lon[u], t.cos_lon[u], t.sin_lat[v], t.cos_lat[v]),
+      rect.rightCenter(), rect.rayInWorld(std::sin(lon_r), std::cos(lon_r), t.sin_lat[v], t.cos_lat[v]));
   if (!p || (*p - rect.leftCenter()).norm() < min_range || (*p - rect.rightCenter()).norm() < min_range) return;
   cloud->points.push_back(*p);
   cloud->image_uv.emplace_back(left_maps.full_x.at<float>(v, u), left_maps.full_y.at<float>(v, u));
@@ -43,6 +62,7 @@ void triangulateRows(const LonglatRectification& rect, const CorrectionMaps& lef
   const int rows = (disparity.rows + v_step - 1) / v_step;
   const int chunks = std::min(rows, 64);
   std::vector<PointCloud> parts(chunks);
+  const AngleTables tables(rect, disparity.cols, disparity.rows);
   cv::parallel_for_(cv::Range(0, chunks), [&](const cv::Range& range) {
     for (int c = range.start; c < range.end; ++c) {
       PointCloud& part = parts[c];
@@ -50,7 +70,7 @@ void triangulateRows(const LonglatRectification& rect, const CorrectionMaps& lef
         const int v = k * v_step;
         const float* d = disparity.ptr<float>(v);
         for (int u = 0; u < disparity.cols; u += u_step) {
-          if (std::isfinite(d[u]) && take(v, u)) addPoint(rect, left_maps, u, v, d[u], min_range, &part);
+          if (std::isfinite(d[u]) && take(v, u)) addPoint(rect, tables, left_maps, u, v, d[u], min_range, &part);
         }
       }
     }

@@ -94,6 +94,23 @@ TEST(Longlat, KeepsTheWholeFieldOfViewOfA214DegreeLens) {
   EXPECT_TRUE(ml.valid.at<unsigned char>(int(std::lround(px.y())), int(std::lround(px.x()))));
 }
 
+// The triangulation tabulates the sines and cosines of longitude and latitude: the
+// same rays, bit for bit, as rayInWorld(u, v) (so the point cloud is unchanged).
+TEST(Longlat, RaysFromTabulatedAnglesAreIdentical) {
+  const RigCamera left = camera("left", -0.25, kDown, 170), right = camera("right", 0.25, kDown, 170);
+  const LonglatRectification rect(left, right, 1.0, 0.0);
+  for (int v = 0; v < rect.height(); v += 37) {
+    for (int u = 0; u < rect.width(); u += 29) {
+      for (const float d : {0.0f, 3.25f, 17.6f}) {
+        const double lon = rect.longitude(u - d), lat = rect.latitude(v);
+        const Eigen::Vector3d a = rect.rayInWorld(u - d, v);
+        const Eigen::Vector3d b = rect.rayInWorld(std::sin(lon), std::cos(lon), std::sin(lat), std::cos(lat));
+        ASSERT_EQ(a, b) << u << " " << v << " " << d;
+      }
+    }
+  }
+}
+
 TEST(Perspective, SamplesWhereThePinholeRaysLand) {
   const RigCamera left = camera("left", 0, kDown);
   PerspectiveView view;
