@@ -110,9 +110,11 @@ void runWorker(std::shared_ptr<Link> link) {
     if (p.status == StreamPop::Status::Frame) {
       last_activity = now;
       MonoFrame& f = p.frame;
-      if (have_id) link->missed += static_cast<long>(framesMissedBetween(last_id, f.frame_id, s->gigeBlockIds()));
-      have_id = true;
-      last_id = f.frame_id;
+      if (!have_id || !isLateFrame(last_id, f.frame_id, s->gigeBlockIds())) {
+        if (have_id) link->missed += static_cast<long>(framesMissedBetween(last_id, f.frame_id, s->gigeBlockIds()));
+        have_id = true;
+        last_id = f.frame_id;
+      }
       if (!f.complete) {
         ++link->incomplete;
         continue;

@@ -56,7 +56,20 @@ void StereoPairer::flush() {
   }
 }
 
+bool isLateFrame(std::uint64_t previous_id, std::uint64_t id, bool gige_16bit) {
+  std::uint64_t back = 0;
+  if (id <= previous_id) {
+    back = previous_id - id;
+  } else if (gige_16bit && id <= 0xFFFF && previous_id >= 1) {
+    back = (0xFFFF - id) + previous_id;  // id .. 65535, then 1 .. previous_id
+  } else {
+    return false;
+  }
+  return back <= kLateFrameWindow;
+}
+
 std::uint64_t framesMissedBetween(std::uint64_t previous_id, std::uint64_t id, bool gige_16bit) {
+  if (isLateFrame(previous_id, id, gige_16bit)) return 0;
   if (id > previous_id) return id - previous_id - 1;
   if (gige_16bit && previous_id > 0xF000 && id < 0x1000) return (0xFFFF - previous_id) + (id - 1);
   return 0;

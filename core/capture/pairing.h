@@ -63,6 +63,14 @@ class StereoPairer {
 // Frames a camera's counter skipped between two consecutive frames: 0 for consecutive
 // ids. GigE Vision 16-bit block ids wrap from 65535 to 1 (0 is never used); a counter that
 // went backwards otherwise (the camera restarted) counts as no gap.
+// A frame that arrived late (resent or reordered) is no gap: see isLateFrame().
 std::uint64_t framesMissedBetween(std::uint64_t previous_id, std::uint64_t id, bool gige_16bit);
+
+// `id` is at most kLateFrameWindow ids before `previous_id` (across the GigE wrap too): a
+// frame that arrived late, which must not become the last id (the next in-order frame
+// would otherwise look like a jump of a whole counter period). Further back is a camera
+// that restarted its counter.
+inline constexpr std::uint64_t kLateFrameWindow = 64;
+bool isLateFrame(std::uint64_t previous_id, std::uint64_t id, bool gige_16bit);
 
 }  // namespace fslab::capture

@@ -104,5 +104,20 @@ TEST(FramesMissedBetween, CountsGapsAndGigeWrap) {
   EXPECT_EQ(framesMissedBetween(500, 3, false), 0u);
 }
 
+TEST(FramesMissedBetween, ALateFrameIsNoGapAcrossTheWrapEither) {
+  // Just after the wrap a late frame from before it arrives: not 65 000 missed frames.
+  EXPECT_TRUE(isLateFrame(5, 65530, true));
+  EXPECT_EQ(framesMissedBetween(5, 65530, true), 0u);
+  EXPECT_TRUE(isLateFrame(10, 9, false));
+  EXPECT_TRUE(isLateFrame(10, 10, true));  // a repeated id
+  EXPECT_FALSE(isLateFrame(10, 11, true));
+  // Far back is a restarted counter, which becomes the new last id.
+  EXPECT_FALSE(isLateFrame(500, 3, true));
+  EXPECT_FALSE(isLateFrame(5, 30000, true));
+  EXPECT_EQ(framesMissedBetween(5, 30000, true), 29994u);
+  // 64-bit counters (USB3 Vision, V4L2 sequence) do not wrap.
+  EXPECT_FALSE(isLateFrame(5, 65530, false));
+}
+
 }  // namespace
 }  // namespace fslab::capture
