@@ -177,10 +177,7 @@ class BandMatcher : public cv::ParallelLoopBody {
       const float* ib = sr_.inv_norm.ptr<float>(y);
       for (int d = 0; d < nd; ++d) {
         int* col = cols.data() + d * W;
-        if (y > y0) {  // slide the vertical sums down one row
-          addRow(y - 1 - r, d, -1, col, seen0 - r, seen1 + r);
-          addRow(y + r, d, +1, col, seen0 - r, seen1 + r);
-        }
+        if (y > y0) slideRow(y + r, y - 1 - r, d, col, seen0 - r, seen1 + r);  // down one row
         const int x0 = std::max(d + r, seen0), x1 = std::min(W - r, seen1);
         if (x0 >= x1) continue;
         // Costs of this row at disparity d; the patch sum of L * R is the horizontal sum
@@ -242,6 +239,18 @@ class BandMatcher : public cv::ParallelLoopBody {
         out[x] = static_cast<float>(disparity);
       }
     }
+  }
+
+  // col[x] += L(y_add, x) R(y_add, x - d) - L(y_sub, x) R(y_sub, x - d) in one pass.
+  __attribute__((always_inline)) void slideRow(int y_add, int y_sub, int d, int* __restrict col, int begin,
+                                               int end) const {
+    const unsigned char* __restrict la = left_.ptr<unsigned char>(y_add);
+    const unsigned char* __restrict ra = right_.ptr<unsigned char>(y_add) - d;
+    const unsigned char* __restrict ls = left_.ptr<unsigned char>(y_sub);
+    const unsigned char* __restrict rs = right_.ptr<unsigned char>(y_sub) - d;
+    begin = std::max(begin, d);
+    end = std::min(end, left_.cols);
+    for (int x = begin; x < end; ++x) col[x] += int(la[x]) * int(ra[x]) - int(ls[x]) * int(rs[x]);
   }
 
   // col[x] += sign * L(yy, x) R(yy, x - d) for x in [d, W).
