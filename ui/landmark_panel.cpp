@@ -1,9 +1,11 @@
 #include "ui/landmark_panel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include <QAction>
+#include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
@@ -71,11 +73,41 @@ LandmarkPanel::LandmarkPanel(StereoView* views, QWidget* parent)
   redo_action_ = undo_->createRedoAction(this, tr("&Redo pick"));
   redo_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+Z")));
 
+  connect(table_, &QTableWidget::itemChanged, this, [this](QTableWidgetItem* item) {
+    const int r = item->row(), c = item->column();
+    if (c < kX || c > kZ || r < 0 || r >= int(landmarks_.landmarks.size())) return;
+    bool ok = false;
+    const double v = item->text().toDouble(&ok);
+    if (!ok || !std::isfinite(v) || std::abs(v) > 1e4) {
+      status_->setText(tr("%1: \"%2\" is not a coordinate in m").arg(QString::fromStdString(landmarks_.landmarks[r].id),
+                                                                  item->text()));
+      fillTable();
+      return;
+    }
+    landmarks_.landmarks[r].position[c - kX] = v;
+    status_->setText(tr("%1 moved to (%2, %3, %4) m")
+                         .arg(QString::fromStdString(landmarks_.landmarks[r].id))
+                         .arg(landmarks_.landmarks[r].position.x(), 0, 'f', 3)
+                         .arg(landmarks_.landmarks[r].position.y(), 0, 'f', 3)
+                         .arg(landmarks_.landmarks[r].position.z(), 0, 'f', 3));
+    emit landmarksEdited();
+  });
+  auto* add_button = new QPushButton(tr("Add"));
+  add_button->setToolTip(tr("A new landmark picked by hand (no marker); type its world position"));
+  connect(add_button, &QPushButton::clicked, this, &LandmarkPanel::addLandmark);
+  auto* remove_button = new QPushButton(tr("Remove"));
+  remove_button->setToolTip(tr("Remove the selected landmark and its picks"));
+  connect(remove_button, &QPushButton::clicked, this, [this]() { removeLandmark(selectedLandmark()); });
+  auto* edit_row = new QHBoxLayout;
+  edit_row->addWidget(add_button);
+  edit_row->addWidget(remove_button);
+
   auto* solve_button = new QPushButton(tr("Solve pose"));
   connect(solve_button, &QPushButton::clicked, solve_action_, &QAction::trigger);
   status_->setWordWrap(true);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(table_);
+  layout->addLayout(edit_row);
   layout->addWidget(solve_button);
   layout->addWidget(status_);
 
@@ -228,6 +260,33 @@ void LandmarkPanel::setObservation(const QString& camera, const QString& id,
   emit observationsChanged();
 }
 
+QString LandmarkPanel::addLandmark() {
+  int n = int(landmarks_.landmarks.size()) + 1;
+  auto taken = [this](const std::string& id) { return landmarks_.find(id) != nullptr; };
+  while (taken("P" + std::to_string(n))) ++n;
+  Landmark l;
+  l.id = "P" + std::to_string(n);
+  landmarks_.landmarks.push_back(l);
+  fillTable();
+  selectLandmark(QString::fromStdString(l.id));
+  emit landmarksEdited();
+  return QString::fromStdString(l.id);
+}
+
+bool LandmarkPanel::removeLandmark(const QString& id) {
+  auto& list = landmarks_.landmarks;
+  const auto it = std::find_if(list.begin(), list.end(), [&](const Landmark& l) { return l.id == id.toStdString(); });
+  if (it == list.end()) return false;
+  list.erase(it);
+  bool picks = false;
+  for (auto& [camera, obs] : observations_) picks = obs.erase(id.toStdString()) > 0 || picks;
+  undo_->clear();  // picks of a removed landmark cannot be undone into it
+  fillTable();
+  emit landmarksEdited();
+  if (picks) emit observationsChanged();
+  return true;
+}
+
 void LandmarkPanel::solvePose() {
   if (pose_->busy()) return;
   PoseOptions options;
@@ -255,6 +314,7 @@ void LandmarkPanel::onSolved() {
 }
 
 void LandmarkPanel::fillTable() {
+  const QSignalBlocker block(table_);  // filling is not editing
   const QString selected = selectedLandmark();
   table_->setRowCount(static_cast<int>(landmarks_.landmarks.size()));
   auto observed = [this](const char* camera, const std::string& id) {
@@ -265,7 +325,10 @@ void LandmarkPanel::fillTable() {
     const Landmark& l = landmarks_.landmarks[r];
     table_->setItem(r, kId, readOnlyItem(QString::fromStdString(l.id)));
     for (int k = 0; k < 3; ++k) {
-      table_->setItem(r, kX + k, readOnlyItem(QString::number(l.position[k], 'f', 3)));
+      // World positions are typed in (m): a hand-measured landmark, a corrected one.
+      auto* item = new QTableWidgetItem(QString::number(l.position[k], 'f', 3));
+      item->setToolTip(tr("World %1 in m (+Y up, floor Y = 0): double-click to edit").arg(QChar('X' + k)));
+      table_->setItem(r, kX + k, item);
     }
     table_->setItem(r, kLeft, readOnlyItem(observed("left", l.id) ? tr("yes") : QString()));
     table_->setItem(r, kRight, readOnlyItem(observed("right", l.id) ? tr("yes") : QString()));

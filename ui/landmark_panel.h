@@ -1,6 +1,7 @@
 // The "Landmarks" dock: the workspace's landmarks in a table (id, X, Y, Z, observed in
-// left / right, residual, outlier), picking of their pixels in the fisheye images, and
-// the rig pose solve from them (seed 000, section II).
+// left / right, residual, outlier) where positions can be typed and landmarks added or
+// removed, picking of their pixels in the fisheye images, and the rig pose solve from
+// them (seed 000, section II).
 //
 // A click in a camera's image assigns a landmark: the selected row's landmark if its
 // predicted pixel (from the current rig pose) is within snap radius of the click or no
@@ -53,6 +54,12 @@ class LandmarkPanel : public QWidget {
   void setRig(const Rig& rig);
 
   const ObservationSet& observations() const { return observations_; }
+  // The landmarks as edited here (positions typed in the X/Y/Z cells, added, removed).
+  const Landmarks& landmarks() const { return landmarks_; }
+  // A landmark "P<n>" at the origin, selected for typing its position; its id.
+  QString addLandmark();
+  // Removes the landmark and its picks; false for an unknown id.
+  bool removeLandmark(const QString& id);
   const Rig& rig() const { return rig_; }
   QTableWidget* table() const { return table_; }
   QUndoStack* undoStack() const { return undo_; }
@@ -79,6 +86,8 @@ class LandmarkPanel : public QWidget {
 
  signals:
   void observationsChanged();
+  // landmarks() changed (edited, added, removed).
+  void landmarksEdited();
   // A solve succeeded; rig() holds the solved rig.
   void rigSolved();
   void poseFailed(const QString& message);

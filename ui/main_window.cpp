@@ -136,6 +136,10 @@ void MainWindow::createMenus() {
   file->addSeparator();
   file->addAction(tr("Open ri&g…"), sessions_, &SessionManager::openRigDialog);
   file->addAction(tr("Open land&marks…"), sessions_, &SessionManager::openLandmarksDialog);
+  file->addAction(tr("Save landmar&ks…"), this, [this]() {
+    const QString path = askExportPath(tr("Save landmarks"), "landmarks.json", tr("JSON files (*.json)"));
+    if (!path.isEmpty()) runExport(tr("Save landmarks"), path, [&]() { writeLandmarks(path.toStdString(), workspace_.landmarks); });
+  });
   file->addSeparator();
   QAction* export_heights = file->addAction(tr("Export &heights CSV…"), this, [this]() {
     exportDialog(tr("Export heights CSV"), "heights.csv", tr("CSV files (*.csv)"), &exportHeightsCsv);
@@ -477,6 +481,11 @@ void MainWindow::createLandmarkDock() {
   }
   connect(landmark_panel_, &LandmarkPanel::observationsChanged, this, [this]() {
     workspace_.observations.cameras = landmark_panel_->observations();
+    showOverlays();
+  });
+  connect(landmark_panel_, &LandmarkPanel::landmarksEdited, this, [this]() {
+    workspace_.landmarks = landmark_panel_->landmarks();
+    scene_->setLandmarks(workspace_.landmarks);
     showOverlays();
   });
   connect(landmark_panel_, &LandmarkPanel::rigSolved, this,

@@ -132,5 +132,45 @@ TEST(LandmarkPick, TooFewPicksShowTheSolverMessage) {
   EXPECT_EQ(window.workspace().rig.left().pose->position, before.left().pose->position);
 }
 
+// Typing a landmark's position moves its prediction to where the rig sees that point;
+// text that is no number is refused; added and removed landmarks reach the window.
+TEST(LandmarkPick, EditedPositionsMovePredictionsAndRowsComeAndGo) {
+  Workspace start = builtinSceneWorkspace("floor", nullptr);
+  MainWindow window;
+  window.setSaveSettingsOnClose(false);
+  window.setInteractive(false);
+  window.setWorkspace(start);
+  LandmarkPanel* panel = window.landmarkPanel();
+  QTableWidget* table = panel->table();
+  const std::string id = start.landmarks.landmarks.at(2).id;
+  const Eigen::Vector3d moved = start.landmarks.landmarks.at(2).position + Eigen::Vector3d(0.2, -0.1, 0.05);
+  for (int k = 0; k < 3; ++k) table->item(2, 1 + k)->setText(QString::number(moved[k], 'f', 3));
+  EXPECT_TRUE(window.workspace().landmarks.find(id)->position.isApprox(moved, 1e-9));
+  // The prediction drawn in the left image is the new point's projection.
+  const RigCamera& left = window.workspace().rig.left();
+  Eigen::Vector2d pixel;
+  ASSERT_TRUE(left.model.project(left.pose->camFromWorld(moved), &pixel));
+  bool found = false;
+  for (const ImageMarker& m : window.stereoView()->left()->markers("predictions")) {
+    if ((Eigen::Vector2d(m.pixel.x(), m.pixel.y()) - pixel).norm() < 1e-6) found = true;
+  }
+  EXPECT_TRUE(found);
+
+  table->item(2, 1)->setText("twelve");
+  EXPECT_TRUE(window.workspace().landmarks.find(id)->position.isApprox(moved, 1e-9));
+  EXPECT_TRUE(panel->statusText().contains("not a coordinate"));
+  EXPECT_EQ(table->item(2, 1)->text(), QString::number(moved.x(), 'f', 3));
+
+  const size_t n = start.landmarks.landmarks.size();
+  const QString added = panel->addLandmark();
+  EXPECT_EQ(window.workspace().landmarks.landmarks.size(), n + 1);
+  EXPECT_EQ(panel->selectedLandmark(), added);
+  ASSERT_EQ(window.workspace().observations.cameras.at("left").count(id), 1u);
+  EXPECT_TRUE(panel->removeLandmark(QString::fromStdString(id)));
+  EXPECT_EQ(window.workspace().landmarks.find(id), nullptr);
+  EXPECT_EQ(window.workspace().observations.cameras.at("left").count(id), 0u);
+  EXPECT_FALSE(panel->removeLandmark("no-such-landmark"));
+}
+
 }  // namespace
 }  // namespace fslab::ui
