@@ -175,10 +175,17 @@ class BandMatcher : public cv::ParallelLoopBody {
       const float* qb = sr_.sumsqf.ptr<float>(y);
       const float* ia = sl_.inv_norm.ptr<float>(y);
       const float* ib = sr_.inv_norm.ptr<float>(y);
+      // This row's seen left patches: outside them every cost is kBig and no match is
+      // output, and such costs never beat a right pixel's finite ones (same result).
+      const unsigned char* ok = sl_.ok.ptr<unsigned char>(y);
+      int row0 = seen0, row1 = seen1;
+      while (row0 < row1 && !ok[row0]) ++row0;
+      while (row1 > row0 && !ok[row1 - 1]) --row1;
+      if (row0 >= row1) row0 = row1 = seen0;
       for (int d = 0; d < nd; ++d) {
         int* col = cols.data() + d * W;
         if (y > y0) slideRow(y + r, y - 1 - r, d, col, seen0 - r, seen1 + r);  // down one row
-        const int x0 = std::max(d + r, seen0), x1 = std::min(W - r, seen1);
+        const int x0 = std::max(d + r, row0), x1 = std::min(W - r, row1);
         if (x0 >= x1) continue;
         // Costs of this row at disparity d; the patch sum of L * R is the horizontal sum
         // of the vertical sums (exact integers). Common patch sizes have their taps
