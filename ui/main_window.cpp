@@ -5,6 +5,8 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDateTime>
+#include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -24,6 +26,7 @@
 #include <QTimer>
 #include <QToolButton>
 
+#include "core/floor/floor_output.h"
 #include "core/util/error.h"
 #include "ui/floor_controller.h"
 #include "ui/floor_export.h"
@@ -202,6 +205,9 @@ void MainWindow::createMenus() {
     if (calibrated_rig_) applyRig(*calibrated_rig_);
   });
   use_calibrated_action_->setEnabled(false);
+  QAction* capture = tools->addAction(tr("Capture a calibration &view"), this, [this]() { captureCalibrationView(); });
+  capture->setShortcut(QKeySequence(QStringLiteral("Ctrl+Shift+V")));
+  capture->setStatusTip(tr("Save the pair shown (live cameras) as a calibration view and add it to the calibration page"));
   tools->addSeparator();
   QAction* ruler = tools->addAction(tr("3D &ruler: Ctrl+click two points in the 3D view"));
   ruler->setEnabled(false);
@@ -619,6 +625,36 @@ CalibrationPage* MainWindow::calibrationPage() {
             [this](const QString& path) { statusBar()->showMessage(tr("Saved the calibrated rig %1").arg(path), 10000); });
   }
   return calibration_page_;
+}
+
+bool MainWindow::captureCalibrationView() {
+  if (workspace_.left.empty() || workspace_.right.empty()) {
+    statusBar()->showMessage(tr("Capture a calibration view: no stereo pair is shown (open live cameras first)"), 10000);
+    return false;
+  }
+  if (capture_folder_.isEmpty()) {
+    const QString stamp = QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss");
+    capture_folder_ = QDir(QDir::tempPath()).filePath("fslab-calibration-" + stamp);
+  }
+  if (!QDir().mkpath(capture_folder_)) {
+    statusBar()->showMessage(tr("Capture a calibration view: cannot create %1").arg(capture_folder_), 10000);
+    return false;
+  }
+  const QString n = QString("%1").arg(captured_views_, 3, 10, QChar('0'));
+  const QString left = QDir(capture_folder_).filePath("left-" + n + ".png");
+  const QString right = QDir(capture_folder_).filePath("right-" + n + ".png");
+  try {
+    writePngAtomic(left.toStdString(), workspace_.left);
+    writePngAtomic(right.toStdString(), workspace_.right);
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(tr("Capture a calibration view: %1").arg(QString::fromStdString(e.what())), 10000);
+    return false;
+  }
+  ++captured_views_;
+  CalibrationPage* page = calibrationPage();
+  page->setImages(page->leftImages() << left, page->rightImages() << right);
+  statusBar()->showMessage(tr("Calibration view %1 saved in %2").arg(captured_views_).arg(capture_folder_), 6000);
+  return true;
 }
 
 QString MainWindow::floorStatus() const { return floor_label_->text(); }

@@ -64,6 +64,11 @@ class MainWindow : public QMainWindow {
   void openRoadDemo(bool keep_workspace = false);
   // The calibration page (created on first use, in its own window).
   CalibrationPage* calibrationPage();
+  // Saves the pair shown (a live frame, typically) as the next calibration view in the
+  // capture folder (left-NNN.png, right-NNN.png) and adds it to the calibration page's
+  // images. False, with a message, when no pair is shown or it cannot be written.
+  bool captureCalibrationView();
+  QString calibrationCaptureFolder() const { return capture_folder_; }
   LandmarkPanel* landmarkPanel() const { return landmark_panel_; }
   SessionManager* sessions() const { return sessions_; }
   LiveSource* live() const { return live_; }
@@ -165,6 +170,8 @@ class MainWindow : public QMainWindow {
   QWidget* calibration_window_ = nullptr;
   CalibrationPage* calibration_page_ = nullptr;
   std::optional<Rig> calibrated_rig_;
+  QString capture_folder_;
+  int captured_views_ = 0;
   std::optional<Eigen::Vector3d> ruler_start_;
   QAction* use_calibrated_action_ = nullptr;
   LandmarkPanel* landmark_panel_ = nullptr;

@@ -31,6 +31,7 @@
 #include "ui/landmark_panel.h"
 #include "ui/live_source.h"
 #include "ui/main_window.h"
+#include "ui/calibration_page.h"
 #include "ui/session_manager.h"
 #include "ui/workspace.h"
 
@@ -287,6 +288,37 @@ TEST_F(SessionGuiTest, LiveSourceFeedsTheFloorHeights) {
   EXPECT_EQ(st.pairs, 3);
   EXPECT_EQ(st.shown + st.skipped, st.pairs);
   EXPECT_EQ(w->workspace().source.kind, SessionSource::Kind::kLive);
+}
+
+// Calibration views captured from live frames: each pair shown when the user captures it
+// is saved and listed in the calibration page.
+TEST_F(SessionGuiTest, LiveFramesAreCapturedAsCalibrationViews) {
+  auto empty = newWindow();
+  EXPECT_FALSE(empty->captureCalibrationView());
+
+  const fs::path rec = writeRecording(scene_dir, fs::path(dir->path().toStdString()) / "calib-rec");
+  auto w = newWindow();
+  drop(w.get(), {path(scene_dir / "left.png"), path(scene_dir / "right.png"), path(scene_dir / "rig.json")});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  std::vector<cv::Mat> captured;
+  QObject::connect(w->live(), &LiveSource::frameReady, w.get(), [&](const cv::Mat& left, const cv::Mat&, long) {
+    ASSERT_TRUE(w->captureCalibrationView());
+    captured.push_back(left.clone());
+  });
+  QSignalSpy ended(w->live(), &LiveSource::ended);
+  w->openLiveSource(QString("recording:%1").arg(path(rec)));
+  ASSERT_TRUE(ended.wait(kTimeoutMs));
+  ASSERT_FALSE(captured.empty());
+  const QStringList lefts = w->calibrationPage()->leftImages();
+  ASSERT_EQ(lefts.size(), int(captured.size()));
+  EXPECT_EQ(w->calibrationPage()->rightImages().size(), lefts.size());
+  for (int i = 0; i < lefts.size(); ++i) {
+    EXPECT_TRUE(lefts[i].startsWith(w->calibrationCaptureFolder()));
+    const cv::Mat saved = cv::imread(lefts[i].toStdString(), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(saved.empty());
+    EXPECT_EQ(cv::norm(saved, captured[size_t(i)], cv::NORM_INF), 0.0);
+  }
+  QDir(w->calibrationCaptureFolder()).removeRecursively();
 }
 
 }  // namespace
