@@ -7,9 +7,11 @@
 //   BM_OmnidirStereoReconstruct  cv::omnidir::stereoReconstruct, RECTIFY_LONGLATI, SGBM
 //                            (112 disparities, block 9) on a `mei` model fitted to the
 //                            same lens by least squares over theta (fit error reported)
-// Counters: height errors |Y - true height| of each method's points against the scene
-// (median and 90th percentile over points 0.1 m or more from any height edge, within 6 m
-// of the rig), and the share of such points on object tops within 5 cm.
+// Times: wall (real) and the whole process's CPU time (all threads). Counters: the mean
+// wall time of each of our stages (ObjectsTimings), OpenCV's thread count; height
+// errors |Y - true height| of each method's points against the scene (median and 90th
+// percentile over points 0.1 m or more from any height edge, within 6 m of the rig),
+// and the share of such points on object tops within 5 cm.
 // Results: docs/performance.md, "Objects (seed 001)".
 #include <benchmark/benchmark.h>
 
@@ -144,6 +146,7 @@ void BM_ObjectsFrame(benchmark::State& state) {
   state.counters["triangulate_ms"] = sum.triangulate_ms / n;
   state.counters["extract_ms"] = sum.extract_ms / n;
   state.counters["objects"] = r.objects.size();
+  state.counters["cv_threads"] = cv::getNumThreads();  // our parallel stages run on OpenCV's pool
   report(state, heightErrors(f.scene, r.measurement.cloud.points));
 }
 BENCHMARK(BM_ObjectsFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->MinTime(3);
@@ -197,6 +200,7 @@ void BM_OmnidirStereoReconstruct(benchmark::State& state) {
   }
   report(state, heightErrors(f.scene, pts));
   state.counters["mei_xi"] = f.mei.xi;
+  state.counters["cv_threads"] = cv::getNumThreads();  // the pool OpenCV may use inside
   state.counters["mei_fit_rms_px"] = f.mei.rms_px;
   state.counters["mei_fit_max_px"] = f.mei.max_px;
 }
