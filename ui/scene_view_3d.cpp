@@ -78,6 +78,30 @@ class LineBuilder {
   }();
 };
 
+// An actor drawing `poly` (its scalars, if any, give the colours).
+vtkSmartPointer<vtkActor> actorOf(vtkPolyData* poly) {
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(poly);
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  return actor;
+}
+
+// A sphere of `radius` m at `centre`, in one colour.
+vtkSmartPointer<vtkActor> sphereActor(const Vec3& centre, double radius, double r, double g, double b) {
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetCenter(centre.x(), centre.y(), centre.z());
+  sphere->SetRadius(radius);
+  sphere->SetThetaResolution(20);
+  sphere->SetPhiResolution(14);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputConnection(sphere->GetOutputPort());
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(r, g, b);
+  return actor;
+}
+
 vtkSmartPointer<vtkActor> filledQuad(const Vec3 corners[4], double r, double g, double b,
                                      double opacity) {
   vtkNew<vtkPoints> points;
@@ -88,10 +112,7 @@ vtkSmartPointer<vtkActor> filledQuad(const Vec3 corners[4], double r, double g, 
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(points);
   poly->SetPolys(polys);
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(poly);
-  auto actor = vtkSmartPointer<vtkActor>::New();
-  actor->SetMapper(mapper);
+  auto actor = actorOf(poly);
   actor->GetProperty()->SetColor(r, g, b);
   actor->GetProperty()->SetOpacity(opacity);
   actor->GetProperty()->LightingOff();
@@ -286,17 +307,7 @@ void SceneView3D::Impl::rebuild() {
   }
   if (!landmarks.landmarks.empty()) addProp(drops.actor(1.0));
   for (const Landmark& lm : landmarks.landmarks) {
-    vtkNew<vtkSphereSource> sphere;
-    sphere->SetCenter(lm.position.x(), lm.position.y(), lm.position.z());
-    sphere->SetRadius(kLandmarkRadius);
-    sphere->SetThetaResolution(20);
-    sphere->SetPhiResolution(14);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputConnection(sphere->GetOutputPort());
-    auto actor = vtkSmartPointer<vtkActor>::New();
-    actor->SetMapper(mapper);
-    actor->GetProperty()->SetColor(1.0, 0.85, 0.2);
-    addProp(actor);
+    addProp(sphereActor(lm.position, kLandmarkRadius, 1.0, 0.85, 0.2));
     addProp(label(lm.id, lm.position + Vec3(0, 0.12, 0), 1.0, 0.9, 0.4));
   }
 }
@@ -350,10 +361,7 @@ void SceneView3D::Impl::addHeights() {
     poly->SetPoints(points);
     poly->SetPolys(quads);
     poly->GetPointData()->SetScalars(colors);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputData(poly);
-    auto actor = vtkSmartPointer<vtkActor>::New();
-    actor->SetMapper(mapper);
+    auto actor = actorOf(poly);
     actor->GetProperty()->SetAmbient(0.35);
     actor->GetProperty()->SetDiffuse(0.75);
     addProp(actor);
@@ -380,10 +388,7 @@ void SceneView3D::Impl::addHeights() {
     poly->SetPoints(points);
     poly->SetVerts(verts);
     poly->GetCellData()->SetScalars(colors);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputData(poly);
-    auto actor = vtkSmartPointer<vtkActor>::New();
-    actor->SetMapper(mapper);
+    auto actor = actorOf(poly);
     actor->GetProperty()->SetPointSize(4.0f);
     actor->GetProperty()->LightingOff();
     addProp(actor);
@@ -424,14 +429,7 @@ void SceneView3D::Impl::addRuler() {
   actor->PickableOff();
   addProp(actor);
   for (const Vec3& p : {a, b}) {
-    vtkNew<vtkSphereSource> sphere;
-    sphere->SetCenter(p.x(), p.y(), p.z());
-    sphere->SetRadius(0.012);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputConnection(sphere->GetOutputPort());
-    auto dot = vtkSmartPointer<vtkActor>::New();
-    dot->SetMapper(mapper);
-    dot->GetProperty()->SetColor(1, 1, 1);
+    auto dot = sphereActor(p, 0.012, 1, 1, 1);
     dot->PickableOff();
     addProp(dot);
   }
@@ -470,10 +468,7 @@ void SceneView3D::Impl::addObjects() {
     vtkNew<vtkPolyData> poly;
     poly->SetPoints(points);
     poly->SetPolys(polys);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputData(poly);
-    auto actor = vtkSmartPointer<vtkActor>::New();
-    actor->SetMapper(mapper);
+    auto actor = actorOf(poly);
     const bool selected = o.id == selected_object;
     actor->GetProperty()->SetColor(selected ? 1.0 : 0.95, selected ? 0.9 : 0.55, selected ? 0.2 : 0.2);
     actor->GetProperty()->SetOpacity(selected ? 0.75 : 0.45);
