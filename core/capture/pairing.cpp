@@ -70,6 +70,10 @@ bool isLateFrame(std::uint64_t previous_id, std::uint64_t id, bool gige_16bit) {
 
 std::uint64_t framesMissedBetween(std::uint64_t previous_id, std::uint64_t id, bool gige_16bit) {
   if (isLateFrame(previous_id, id, gige_16bit)) return 0;
+  // A 16-bit counter that jumps forward by more than half its range is no run of lost
+  // frames (that would be over half an hour at 30 fps between two frames): the counter
+  // was restarted, or the id is broken. Serial-number arithmetic, as RFC 1982.
+  if (gige_16bit && id > previous_id && id - previous_id > kGigeIdHalfRange) return 0;
   if (id > previous_id) return id - previous_id - 1;
   if (gige_16bit && previous_id > 0xF000 && id < 0x1000) return (0xFFFF - previous_id) + (id - 1);
   return 0;

@@ -62,7 +62,9 @@ class StereoPairer {
 
 // Frames a camera's counter skipped between two consecutive frames: 0 for consecutive
 // ids. GigE Vision 16-bit block ids wrap from 65535 to 1 (0 is never used); a counter that
-// went backwards otherwise (the camera restarted) counts as no gap.
+// went backwards otherwise (the camera restarted) counts as no gap, and so does a 16-bit
+// id more than kGigeIdHalfRange ahead (a restarted counter or a broken id, seen from
+// Aravis's fake camera when it was sent packets while setting up its stream).
 // A frame that arrived late (resent or reordered) is no gap: see isLateFrame().
 std::uint64_t framesMissedBetween(std::uint64_t previous_id, std::uint64_t id, bool gige_16bit);
 
@@ -71,6 +73,7 @@ std::uint64_t framesMissedBetween(std::uint64_t previous_id, std::uint64_t id, b
 // would otherwise look like a jump of a whole counter period). Further back is a camera
 // that restarted its counter.
 inline constexpr std::uint64_t kLateFrameWindow = 64;
+inline constexpr std::uint64_t kGigeIdHalfRange = 0x7FFF;
 bool isLateFrame(std::uint64_t previous_id, std::uint64_t id, bool gige_16bit);
 
 }  // namespace fslab::capture

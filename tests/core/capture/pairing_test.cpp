@@ -104,6 +104,16 @@ TEST(FramesMissedBetween, CountsGapsAndGigeWrap) {
   EXPECT_EQ(framesMissedBetween(500, 3, false), 0u);
 }
 
+TEST(FramesMissedBetween, AGigeIdFarAheadIsADiscontinuityNotLostFrames) {
+  // Seen live: a few broken frames at stream start, then "65 400 missed".
+  EXPECT_EQ(framesMissedBetween(134, 65535, true), 0u);
+  EXPECT_EQ(framesMissedBetween(1, 40000, true), 0u);
+  // Up to half the id range ahead is still a gap (a long outage, counted).
+  EXPECT_EQ(framesMissedBetween(1, 30000, true), 29998u);
+  // Wider counters (V4L2 sequence, GenTL 64-bit ids) have no such range.
+  EXPECT_EQ(framesMissedBetween(1, 40000, false), 39998u);
+}
+
 TEST(FramesMissedBetween, ALateFrameIsNoGapAcrossTheWrapEither) {
   // Just after the wrap a late frame from before it arrives: not 65 000 missed frames.
   EXPECT_TRUE(isLateFrame(5, 65530, true));
