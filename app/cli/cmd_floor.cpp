@@ -1,5 +1,5 @@
 // fslab-cli floor: floor heights around the foothold (seed 000) for one stereo pair or
-// every frame of a recording.
+// every frame of a recording (stereo, or one camera's mixed frames).
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -12,6 +12,7 @@
 #include "core/io/floor_params.h"
 #include "core/io/image_io.h"
 #include "core/io/landmarks.h"
+#include "core/io/mixed_frame.h"
 #include "core/io/recording.h"
 #include "core/pose/detect_and_refine.h"
 #include "core/io/rig.h"
@@ -36,6 +37,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 struct FramePaths {
   std::optional<long> index;  // set for recordings
   std::filesystem::path left, right;
+  std::filesystem::path mixed;  // a mixed recording's frame (then left, right are empty)
 };
 
 int runFloor(const FloorArgs& a) {
@@ -65,15 +67,23 @@ int runFloor(const FloorArgs& a) {
   params.check();
 
   std::vector<FramePaths> frames;
+  bool mixed_swap = false;
   if (from_recording) {
     const Recording rec = readRecording(a.recording);
     report.addInput("recording", std::filesystem::path(a.recording) / "frames.csv");
-    if (rec.mixed)
-      throw InputError(a.recording + ": a mixed-frame recording; floor heights need a stereo recording");
     if (rec.frames.empty()) throw InputError(a.recording + ": the recording has no frames");
-    for (const RecordingFrame& f : rec.frames) frames.push_back({f.index, f.left, f.right});
+    if (rec.mixed) {
+      mixed_swap = recordingSwapFields(rec);
+      if (!a.landmarks.empty() && a.observations.empty())
+        throw InputError(a.recording + ": a mixed-frame recording: landmarks are detected in full images only; "
+                         "give --observations with --landmarks, or no landmarks");
+    }
+    for (const RecordingFrame& f : rec.frames) {
+      if (rec.mixed) frames.push_back({f.index, {}, {}, f.mixed});
+      else frames.push_back({f.index, f.left, f.right, {}});
+    }
   } else {
-    frames.push_back({std::nullopt, a.left, a.right});
+    frames.push_back({std::nullopt, a.left, a.right, {}});
     report.addInput("left", a.left);
     report.addInput("right", a.right);
   }
@@ -105,8 +115,14 @@ int runFloor(const FloorArgs& a) {
   size_t valid = 0, samples = 0;
   for (const FramePaths& f : frames) {
     // Checked against the rig here so that a message names the file.
-    const cv::Mat left_image = toGrey8(readImage(f.left), rig.left(), f.left.string());
-    const cv::Mat right_image = toGrey8(readImage(f.right), rig.right(), f.right.string());
+    cv::Mat left_image, right_image, mixed_image;
+    if (!f.mixed.empty()) {
+      mixed_image = toGrey8(readImage(f.mixed), rig.left(), f.mixed.string());
+      checkMixedFrame(mixed_image, f.mixed.string());
+    } else {
+      left_image = toGrey8(readImage(f.left), rig.left(), f.left.string());
+      right_image = toGrey8(readImage(f.right), rig.right(), f.right.string());
+    }
     nlohmann::json frame_report;
     if (f.index) frame_report["frame"] = *f.index;
     if (tracker) {
@@ -130,7 +146,8 @@ int runFloor(const FloorArgs& a) {
       pose_ms += msSince(t0);
     }
     pipeline.configure(rig.left(), rig.right(), params);
-    result = pipeline.process(left_image, right_image, run);
+    result = mixed_image.empty() ? pipeline.process(left_image, right_image, run)
+                                 : pipeline.processMixed(mixed_image, mixed_swap, run);
     appendFloorCsvRows(&csv, result.samples, f.index);
     size_t frame_valid = 0;
     for (const FloorSample& s : result.samples) frame_valid += s.valid;

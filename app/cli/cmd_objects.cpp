@@ -1,6 +1,7 @@
 // fslab-cli objects: 3D measurement of the objects above the background (seed 001) for
 // one stereo pair, one mixed frame or every frame of a recording.
 #include <iostream>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -79,7 +80,11 @@ int runObjects(const ObjectsArgs& a) {
     report.addInput("params", a.params);
   }
   params.check();
-  ObjectsPipeline pipeline(rig, params, a.swap_fields);
+  // A recording is read first: a mixed one says whether it was recorded with swapped fields.
+  std::optional<Recording> rec;
+  if (!a.recording.empty()) rec = readRecording(a.recording);
+  const bool swap_fields = a.swap_fields || (rec && rec->mixed && recordingSwapFields(*rec));
+  ObjectsPipeline pipeline(rig, params, swap_fields);
 
   std::vector<FrameImages> background;
   for (std::size_t i = 0; i < a.background_left.size(); ++i) {
@@ -98,13 +103,12 @@ int runObjects(const ObjectsArgs& a) {
   nlohmann::json per_frame = nlohmann::json::array();
   std::unique_ptr<ObjectsResult> last;
   std::size_t frames = 0;
-  if (!a.recording.empty()) {
-    const Recording rec = readRecording(a.recording);
-    report.addInput("recording_frames", rec.dir / "frames.csv");
-    if (rec.frames.empty()) throw InputError(a.recording + ": the recording holds no frames");
+  if (rec) {
+    report.addInput("recording_frames", rec->dir / "frames.csv");
+    if (rec->frames.empty()) throw InputError(a.recording + ": the recording holds no frames");
     csv = objectsCsvHeader(true);
-    for (const RecordingFrame& rf : rec.frames) {
-      const FrameImages f = rec.mixed ? FrameImages::mixedFrame(readImage(rf.mixed), rf.mixed.string())
+    for (const RecordingFrame& rf : rec->frames) {
+      const FrameImages f = rec->mixed ? FrameImages::mixedFrame(readImage(rf.mixed), rf.mixed.string())
                                       : FrameImages::pair(readImage(rf.left), readImage(rf.right),
                                                           rf.left.string() + " / " + rf.right.string());
       ObjectsResult r = pipeline.process(f);

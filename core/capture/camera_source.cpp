@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "core/capture/background.h"
-#include "core/capture/mixed.h"
+#include "core/io/mixed_frame.h"
 
 namespace fslab::capture {
 namespace {
@@ -193,7 +193,9 @@ class CameraSource : public FrameSource {
           auto out = weak.lock();
           if (!out) return;
           StereoFrame frame;
-          std::tie(frame.left, frame.right) = splitMixedFrame(f.image, swap);
+          Fields fields = splitMixedFrame(f.image, swap);
+          frame.left = std::move(fields.left);
+          frame.right = std::move(fields.right);
           frame.mixed = f.image;
           frame.t_left_ns = frame.t_right_ns = f.t_ns;
           std::lock_guard lock(out->mutex);

@@ -4,7 +4,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/capture/mixed.h"
+#include "core/io/mixed_frame.h"
 #include "core/io/recording.h"
 #include "core/util/error.h"
 
@@ -58,7 +58,9 @@ class ReplaySource : public FrameSource {
     r.frame.index = f.index;
     if (rec_.mixed) {
       r.frame.mixed = readExact(f.mixed);
-      std::tie(r.frame.left, r.frame.right) = splitMixedFrame(r.frame.mixed, swap_);
+      Fields fields = splitMixedFrame(r.frame.mixed, swap_);
+      r.frame.left = std::move(fields.left);
+      r.frame.right = std::move(fields.right);
       r.frame.t_left_ns = r.frame.t_right_ns = f.t_ns;
     } else {
       r.frame.left = readExact(f.left);

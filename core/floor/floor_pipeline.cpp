@@ -76,6 +76,7 @@ void FloorPipeline::configure(const RigCamera& left, const RigCamera& right, con
       maps_ && maps_.use_count() == 1 ? std::move(maps_) : std::make_shared<RectificationMaps>();
   rect_.reset();
   maps_.reset();
+  field_maps_.reset();
   configured_ = false;
   auto rect = std::make_shared<const FloorRectification>(left.pose->position, right.pose->position, params);
   buildRectificationMaps(*rect, left, right, maps.get());
@@ -88,34 +89,84 @@ void FloorPipeline::configure(const RigCamera& left, const RigCamera& right, con
 FloorResult FloorPipeline::process(const cv::Mat& left_image, const cv::Mat& right_image,
                                    const FloorRunOptions& options) {
   if (!configured_ || !rect_ || !maps_) throw InputError("floor pipeline: not configured");
-  const auto t_start = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
+  const cv::Mat left = toGrey8(left_image, left_, "left image");
+  const cv::Mat right = toGrey8(right_image, right_, "right image");
+  return run(left, right, maps_, options, t0);
+}
+
+FloorResult FloorPipeline::processMixed(const cv::Mat& mixed_frame, bool swap_fields,
+                                        const FloorRunOptions& options) {
+  if (!configured_ || !rect_ || !maps_) throw InputError("floor pipeline: not configured");
+  const auto t0 = std::chrono::steady_clock::now();
+  if (left_.width != right_.width || left_.height != right_.height) {
+    throw InputError("mixed frame: the rig's cameras differ in size (" + std::to_string(left_.width) + "x" +
+                     std::to_string(left_.height) + " and " + std::to_string(right_.width) + "x" +
+                     std::to_string(right_.height) + "); one camera's mixed frame holds two views of one size");
+  }
+  const cv::Mat grey = toGrey8(mixed_frame, left_, "mixed frame");
+  checkMixedFrame(grey);
+  const Fields fields = splitMixedFrame(grey, swap_fields);
+  return run(fields.left, fields.right, fieldMaps(swap_fields), options, t0);
+}
+
+const std::shared_ptr<const RectificationMaps>& FloorPipeline::fieldMaps(bool swap_fields) {
+  if (field_maps_ && field_maps_swap_ == swap_fields) return field_maps_;
+  auto f = std::make_shared<RectificationMaps>();
+  const int field_rows[2] = {(left_.height + 1) / 2, left_.height / 2};
+  auto convert = [&](const cv::Mat& map, const cv::Mat& valid, FieldLayout layout, cv::Mat* out_map,
+                     cv::Mat* out_valid) {
+    map.copyTo(*out_map);
+    valid.copyTo(*out_valid);
+    const double last_row = field_rows[layout.row_offset] - 1;
+    for (int r = 0; r < out_map->rows; ++r) {
+      auto* m = out_map->ptr<cv::Vec2f>(r);
+      auto* v = out_valid->ptr<uchar>(r);
+      for (int c = 0; c < out_map->cols; ++c) {
+        const double row = layout.imageRow(m[c][1]);
+        m[c][1] = static_cast<float>(row);
+        // Half a row beyond the field's first or last row: outside its image.
+        if (row < 0 || row > last_row) v[c] = 0;
+      }
+    }
+  };
+  convert(maps_->left_map, maps_->left_valid, fieldLayout(true, swap_fields), &f->left_map, &f->left_valid);
+  convert(maps_->right_map, maps_->right_valid, fieldLayout(false, swap_fields), &f->right_map, &f->right_valid);
+  f->in_target = maps_->in_target;
+  f->usable = f->left_valid & f->right_valid & f->in_target;
+  field_maps_ = std::move(f);
+  field_maps_swap_ = swap_fields;
+  return field_maps_;
+}
+
+FloorResult FloorPipeline::run(const cv::Mat& left, const cv::Mat& right,
+                               std::shared_ptr<const RectificationMaps> maps, const FloorRunOptions& options,
+                               std::chrono::steady_clock::time_point t_start) {
   FloorResult result;
   result.rect = rect_;
-  result.maps = maps_;
+  result.maps = maps;
   result.timings.maps_ms = last_maps_ms_;
   last_maps_ms_ = 0;
 
-  auto t0 = std::chrono::steady_clock::now();
-  const cv::Mat left = toGrey8(left_image, left_, "left image");
-  const cv::Mat right = toGrey8(right_image, right_, "right image");
-  result.rect_left = rectifyImage(left, maps_->left_map, maps_->left_valid);
-  result.rect_right = rectifyImage(right, maps_->right_map, maps_->right_valid);
-  result.timings.rectify_ms = msSince(t0);
+  // From t_start: the conversion to grey (and the split of a mixed frame) counts as rectifying.
+  result.rect_left = rectifyImage(left, maps->left_map, maps->left_valid);
+  result.rect_right = rectifyImage(right, maps->right_map, maps->right_valid);
+  result.timings.rectify_ms = msSince(t_start);
 
-  t0 = std::chrono::steady_clock::now();
+  auto t0 = std::chrono::steady_clock::now();
   MatchOptions match = MatchOptions::fromFloorParams(params_);
   const bool dense = options.dense || options.grid;
   if (dense) match.sample = 1;
-  result.disparity = matchBidirectional(result.rect_left, result.rect_right, maps_->left_valid,
-                                        maps_->right_valid, maps_->usable, match);
+  result.disparity = matchBidirectional(result.rect_left, result.rect_right, maps->left_valid,
+                                        maps->right_valid, maps->usable, match);
   result.timings.match_ms = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
-  result.samples = collectSamples(*rect_, maps_->usable, result.disparity, params_.sample);
+  result.samples = collectSamples(*rect_, maps->usable, result.disparity, params_.sample);
   size_t valid = 0;
   for (const FloorSample& s : result.samples) valid += s.valid;
   result.valid_fraction = result.samples.empty() ? 0.0 : double(valid) / result.samples.size();
-  if (options.grid) result.grid = buildHeightGrid(*rect_, maps_->usable, result.disparity, params_.grid_cell);
+  if (options.grid) result.grid = buildHeightGrid(*rect_, maps->usable, result.disparity, params_.grid_cell);
   result.timings.heights_ms = msSince(t0);
   result.timings.total_ms = msSince(t_start) + result.timings.maps_ms;
   return result;

@@ -7,6 +7,7 @@
 // frame and reused until one of those changes (section III: "built once per pose").
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "core/floor/matcher.h"
 #include "core/floor/rectification.h"
 #include "core/io/floor_params.h"
+#include "core/io/mixed_frame.h"
 #include "core/io/rig.h"
 
 namespace fslab {
@@ -56,14 +58,29 @@ class FloorPipeline {
   FloorResult process(const cv::Mat& left_image, const cv::Mat& right_image,
                       const FloorRunOptions& options = {});
 
+  // The same for a mixed frame (mixed_frame.h) of the rig's full frame size, from one
+  // camera holding both views: each field is sampled through the floor maps with its
+  // rows converted (v_field = (v_full - offset) / 2), so the heights are those of the
+  // full-size pair at half the vertical resolution. The result's maps are the fields'.
+  // Throws InputError for an odd number of rows or a frame that is not the cameras' size.
+  FloorResult processMixed(const cv::Mat& mixed_frame, bool swap_fields, const FloorRunOptions& options = {});
+
   const FloorRectification* rectification() const { return rect_.get(); }
 
  private:
+  FloorResult run(const cv::Mat& left, const cv::Mat& right, std::shared_ptr<const RectificationMaps> maps,
+                  const FloorRunOptions& options, std::chrono::steady_clock::time_point t_start);
+  const std::shared_ptr<const RectificationMaps>& fieldMaps(bool swap_fields);
+
   RigCamera left_, right_;
   FloorParams params_;
   std::shared_ptr<const FloorRectification> rect_;
   // Not const here: a rebuild reuses the buffers of maps no result holds any more.
   std::shared_ptr<RectificationMaps> maps_;
+  // The maps converted to the fields of a mixed frame, built on the first mixed frame
+  // after each map rebuild (configure drops them with the maps).
+  std::shared_ptr<const RectificationMaps> field_maps_;
+  bool field_maps_swap_ = false;
   double last_maps_ms_ = 0;
   bool configured_ = false;
 };

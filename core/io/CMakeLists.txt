@@ -2,4 +2,5 @@
 # floor parameters, recordings) and image reading with actionable messages.
 fslab_add_library(io
   SOURCES json_reader.cpp rig.cpp landmarks.cpp floor_params.cpp image_io.cpp recording.cpp
+          mixed_frame.cpp
   DEPS fslab_camera fslab_util nlohmann_json::nlohmann_json ${OpenCV_LIBS})

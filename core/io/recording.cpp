@@ -81,4 +81,12 @@ Recording readRecording(const std::filesystem::path& dir) {
   return rec;
 }
 
+bool recordingSwapFields(const Recording& recording) {
+  const nlohmann::json& s = recording.session;
+  if (!s.is_object() || !s.contains("swap_fields")) return false;
+  if (!s["swap_fields"].is_boolean())
+    throw InputError((recording.dir / "session.json").string() + ": \"swap_fields\" must be true or false");
+  return s["swap_fields"].get<bool>();
+}
+
 }  // namespace fslab

@@ -30,4 +30,8 @@ struct Recording {
 // Throws InputError naming the file and line: "rec/frames.csv: line 7: expected 5 fields".
 Recording readRecording(const std::filesystem::path& dir);
 
+// Whether a mixed recording's frames hold the left camera in the odd rows: the source's
+// `--swap-fields` at recording time, kept in session.json ("swap_fields"; false if absent).
+bool recordingSwapFields(const Recording& recording);
+
 }  // namespace fslab

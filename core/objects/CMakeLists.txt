@@ -2,7 +2,7 @@
 # latitude-longitude rectification, mixed-frame fields), row template matching,
 # triangulation, background subtraction, clustering and the ellipse / cylindroid models.
 fslab_add_library(objects
-  SOURCES objects_params.cpp correction.cpp mixed_frame.cpp row_matcher.cpp point_cloud.cpp
+  SOURCES objects_params.cpp correction.cpp row_matcher.cpp point_cloud.cpp
           background.cpp clustering.cpp object_model.cpp objects_pipeline.cpp objects_output.cpp
   DEPS fslab_io ${OpenCV_LIBS})
 # The row matcher is compiled for AVX-512 and AVX2 besides the baseline (target_clones);

@@ -27,15 +27,10 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "core/io/mixed_frame.h"
 #include "core/io/rig.h"
 
 namespace fslab {
-
-// Which full-frame rows an image holds: full row = row_step * image row + row_offset.
-struct FieldLayout {
-  int row_step = 1;    // 1: a whole image; 2: a field of a mixed frame
-  int row_offset = 0;  // 0 or 1 for a field
-};
 
 // Sampling maps from a correction image into one camera's image (or field).
 struct CorrectionMaps {

@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/objects/clustering.h"
-#include "core/objects/mixed_frame.h"
+#include "core/io/mixed_frame.h"
 #include "core/objects/row_matcher.h"
 #include "core/util/error.h"
 
@@ -70,14 +70,14 @@ StereoMeasurement ObjectsPipeline::measure(const FrameImages& frame) {
   cv::Mat left, right;
   if (mixed) {
     const cv::Mat grey = toGrey(frame.mixed, frame.name + " (mixed)");
-    if (grey.rows % 2 != 0) splitMixedFrame(grey, swap_fields_, frame.name);  // throws: odd height
+    checkMixedFrame(grey, frame.name);
     if (grey.cols != left_.width || grey.rows != left_.height || left_.width != right_.width ||
         left_.height != right_.height) {
       throw InputError(frame.name + ": mixed frame is " + sizeText(grey) + ", the rig's cameras are " +
                        std::to_string(left_.width) + "x" + std::to_string(left_.height) + " and " +
                        std::to_string(right_.width) + "x" + std::to_string(right_.height));
     }
-    Fields f = splitMixedFrame(grey, swap_fields_, frame.name + " (mixed)");
+    Fields f = splitMixedFrame(grey, swap_fields_);
     left = f.left;
     right = f.right;
   } else {

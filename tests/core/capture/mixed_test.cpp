@@ -1,8 +1,8 @@
-#include "core/capture/mixed.h"
+#include "core/io/mixed_frame.h"
 
 #include <gtest/gtest.h>
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 // Row r of the mixed frame holds the value r everywhere: the fields are known exactly.
@@ -12,16 +12,16 @@ cv::Mat rowNumbered(int rows, int cols) {
   return m;
 }
 
-TEST(MixedFrame, LeftIsEvenRowsRightIsOddRows) {
+TEST(MixedFrameSplit, LeftIsEvenRowsRightIsOddRows) {
   const cv::Mat mixed = rowNumbered(7, 5);
-  auto [left, right] = splitMixedFrame(mixed, false);
+  auto [left, right] = splitMixedFrame(mixed, false);  // odd height: the even field has a row more
   ASSERT_EQ(left.rows, 4);
   ASSERT_EQ(right.rows, 3);
   for (int r = 0; r < left.rows; ++r) EXPECT_EQ(left.at<uint16_t>(r, 3), 2 * r);
   for (int r = 0; r < right.rows; ++r) EXPECT_EQ(right.at<uint16_t>(r, 0), 2 * r + 1);
 }
 
-TEST(MixedFrame, SwapFieldsExchangesThem) {
+TEST(MixedFrameSplit, SwapFieldsExchangesThem) {
   const cv::Mat mixed = rowNumbered(6, 3);
   auto [left, right] = splitMixedFrame(mixed, true);
   for (int r = 0; r < 3; ++r) {
@@ -30,7 +30,7 @@ TEST(MixedFrame, SwapFieldsExchangesThem) {
   }
 }
 
-TEST(MixedFrame, InterleaveIsTheInverse) {
+TEST(MixedFrameSplit, InterleaveIsTheInverse) {
   cv::Mat mixed(9, 11, CV_8UC1);
   cv::randu(mixed, 0, 256);
   for (bool swap : {false, true}) {
@@ -41,4 +41,4 @@ TEST(MixedFrame, InterleaveIsTheInverse) {
 }
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

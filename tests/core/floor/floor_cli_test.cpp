@@ -1,10 +1,14 @@
 // fslab-cli floor end to end on `fslab-cli synth` output: the files the spec promises,
 // and exit code 2 with nothing written for bad input.
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
+#include <map>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -148,6 +152,86 @@ TEST_F(FloorCli, BadImagesExitTwo) {
     EXPECT_FALSE(fs::exists(out));
     EXPECT_NE(slurp("/tmp/fslab-floor-cli-stderr.txt").find(left), std::string::npos) << left;
   }
+}
+
+// Reads a heights CSV into (u, v) -> Y of its valid rows, for the rows of frame `frame`
+// (-1: a CSV without a frame column).
+std::map<std::pair<int, int>, double> validHeights(const fs::path& csv_path, long frame = -1) {
+  std::map<std::pair<int, int>, double> out;
+  std::istringstream csv(slurp(csv_path));
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    long f = -1;
+    int u, v, ok;
+    double d, x, y;
+    const char* rest = line.c_str();
+    if (frame >= 0) {
+      if (std::sscanf(rest, "%ld,", &f) != 1 || f != frame) continue;
+      rest = std::strchr(rest, ',') + 1;
+    }
+    if (std::sscanf(rest, "%d,%d,%d,%lf,%lf,%lf", &u, &v, &ok, &d, &x, &y) == 6 && ok) out[{u, v}] = y;
+  }
+  return out;
+}
+
+// A recording of one camera's mixed frames (spec: header index,t_ns,mixed), made from the
+// scene's pair as a mixed camera would see it; session.json keeps --swap-fields.
+fs::path writeMixedRecording(const fs::path& dir, const fs::path& scene, bool swap) {
+  const cv::Mat l = cv::imread((scene / "left.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat r = cv::imread((scene / "right.png").string(), cv::IMREAD_GRAYSCALE);
+  cv::Mat mixed(l.size(), l.type());
+  for (int row = 0; row < l.rows; ++row) ((row % 2 == 0) != swap ? l : r).row(row).copyTo(mixed.row(row));
+  fs::create_directories(dir / "mixed");
+  std::ofstream csv(dir / "frames.csv");
+  csv << "index,t_ns,mixed\n";
+  for (int i = 0; i < 2; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "mixed/%06d.png", i);
+    cv::imwrite((dir / name).string(), mixed);
+    csv << i << "," << 1'700'000'000'000'000'000LL + i * 33'333'333LL << "," << name << "\n";
+  }
+  std::ofstream(dir / "session.json") << nlohmann::json{{"mixed", true}, {"swap_fields", swap}}.dump();
+  return dir;
+}
+
+// Seed 001's mixed capture, measured as seed 000's floor: every frame of a mixed
+// recording gives the heights of the pair it was made from, at half the rows.
+TEST_F(FloorCli, MixedRecordingGivesThePairsHeights) {
+  const fs::path params = writeParams("params.json", kParams);
+  const fs::path s = dir_ / "scene", pair_csv = dir_ / "pair.csv";
+  ASSERT_EQ(run("floor " + inputs() + " --params " + params.string() + " --out " + pair_csv.string()), 0);
+  const auto pair = validHeights(pair_csv);
+  for (bool swap : {false, true}) {
+    SCOPED_TRACE(swap ? "recorded with --swap-fields" : "left in the even rows");
+    const fs::path rec = writeMixedRecording(dir_ / (swap ? "mixed-swapped" : "mixed"), s, swap);
+    const fs::path out = dir_ / "mixed.csv";
+    ASSERT_EQ(run("floor --rig " + (s / "rig.json").string() + " --recording " + rec.string() + " --params " +
+                  params.string() + " --out " + out.string()),
+              0)
+        << slurp("/tmp/fslab-floor-cli-stderr.txt");
+    EXPECT_EQ(slurp(out).substr(0, slurp(out).find('\n')), "frame,u,v,valid,disparity,X,Y,Z,height_approx");
+    for (long frame : {0L, 1L}) {
+      const auto mixed = validHeights(out, frame);
+      EXPECT_GT(mixed.size(), pair.size() / 2) << "frame " << frame;
+      std::vector<double> diffs;
+      for (const auto& [uv, y] : mixed) {
+        const auto it = pair.find(uv);
+        if (it != pair.end()) diffs.push_back(std::abs(y - it->second));
+      }
+      ASSERT_GT(diffs.size(), mixed.size() * 9 / 10);
+      std::sort(diffs.begin(), diffs.end());
+      EXPECT_LT(diffs[diffs.size() / 2], 0.002) << "frame " << frame;
+      EXPECT_LT(diffs[diffs.size() * 9 / 10], 0.006) << "frame " << frame;
+    }
+  }
+  // Landmarks need the full images to be found in; the mixed recording says so.
+  const fs::path out = dir_ / "mixed-lm.csv";
+  EXPECT_EQ(run("floor --rig " + (s / "rig.json").string() + " --recording " + (dir_ / "mixed").string() +
+                " --landmarks " + (s / "landmarks.json").string() + " --out " + out.string()),
+            2);
+  EXPECT_NE(slurp("/tmp/fslab-floor-cli-stderr.txt").find("--observations"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace

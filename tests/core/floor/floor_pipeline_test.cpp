@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "core/io/mixed_frame.h"
 #include "core/pose/detect_and_refine.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
@@ -86,14 +87,19 @@ FloorResult runPipeline(const synth::RenderedScene& r, const FloorParams& params
   return pipeline.process(r.left, r.right);
 }
 
-void expectPaperFigures(const Stats& s, const std::string& what) {
+// Issue 3's figures by default (m): object tops median and p90, flat floor p90, matched.
+struct Limits {
+  double top_median = 0.002, top_p90 = 0.005, floor_p90 = 0.002, matched = 0.78;
+};
+
+void expectPaperFigures(const Stats& s, const std::string& what, const Limits& limits = {}) {
   SCOPED_TRACE(what);
   ASSERT_GT(s.top.size(), 30u);
   ASSERT_GT(s.floor.size(), 200u);
-  EXPECT_LE(Stats::quantile(s.top, 0.5), 0.002);
-  EXPECT_LE(Stats::quantile(s.top, 0.9), 0.005);
-  EXPECT_LE(Stats::quantile(s.floor, 0.9), 0.002);
-  EXPECT_GE(s.matchedShare(), 0.78);
+  EXPECT_LE(Stats::quantile(s.top, 0.5), limits.top_median);
+  EXPECT_LE(Stats::quantile(s.top, 0.9), limits.top_p90);
+  EXPECT_LE(Stats::quantile(s.floor, 0.9), limits.floor_p90);
+  EXPECT_GE(s.matchedShare(), limits.matched);
 }
 
 TEST(FloorPipeline, TruePosesSubpixel) {
@@ -286,6 +292,52 @@ TEST(FloorPipeline, RejectsImagesThatDoNotMatchTheRig) {
   cv::resize(r.left, small, cv::Size(640, 640));
   EXPECT_THROW(pipeline.process(small, r.right), InputError);
   EXPECT_THROW(pipeline.process(cv::Mat(), r.right), InputError);
+}
+
+// One camera delivering both views (seed 001, section 2.2): the mixed frame a rig of two
+// cameras on one channel would give, each field every other row of its camera's image.
+// Sampled through the floor maps with the rows converted, the heights are those of the
+// pair at half the vertical resolution: as accurate where matched, fewer matches.
+TEST(FloorPipeline, MixedFrameMeasuresLikeThePair) {
+  const synth::Scene scene = floorScene();
+  const synth::RenderedScene& r = rendered("floor", scene);
+  FloorPipeline pipeline;
+  pipeline.configure(r.rig.left(), r.rig.right(), paperParams());
+  for (bool swap : {false, true}) {
+    const cv::Mat mixed = makeMixedFrame(r.left, r.right, swap);
+    const FloorResult result = pipeline.processMixed(mixed, swap);
+    const Stats s = evaluate(scene, result);
+    std::printf("mixed%s: %zu top, %zu floor; top median %.2f mm p90 %.2f mm; floor p90 %.2f mm; matched %.1f%%\n",
+                swap ? " (swapped fields)" : "", s.top.size(), s.floor.size(), 1000 * Stats::quantile(s.top, 0.5),
+                1000 * Stats::quantile(s.top, 0.9), 1000 * Stats::quantile(s.floor, 0.9), 100 * s.matchedShare());
+    // Fewer matches than the pair's 84 %: the floor nearest the rig is seen near the
+    // lens's rim, where the rows are sparsest, and half of them are gone (59 % here).
+    expectPaperFigures(s, swap ? "swapped fields" : "left in the even rows", Limits{0.003, 0.008, 0.003, 0.55});
+    EXPECT_EQ(result.rect_left.size(), cv::Size(result.rect->width(), result.rect->height()));
+  }
+  // Read with the fields the wrong way round, each camera's maps sample the other's
+  // view: the floor no longer lies at zero disparity.
+  const FloorResult wrong = pipeline.processMixed(makeMixedFrame(r.left, r.right, false), true);
+  const Stats w = evaluate(scene, wrong);
+  EXPECT_TRUE(w.matchedShare() < 0.5 || Stats::quantile(w.floor, 0.5) > 0.02)
+      << "matched " << w.matchedShare() << ", floor median " << Stats::quantile(w.floor, 0.5);
+}
+
+TEST(FloorPipeline, RejectsMixedFramesThatDoNotMatchTheRig) {
+  const synth::RenderedScene& r = rendered("floor", floorScene());
+  FloorPipeline pipeline;
+  pipeline.configure(r.rig.left(), r.rig.right(), paperParams());
+  const cv::Mat mixed = makeMixedFrame(r.left, r.right);
+  try {
+    pipeline.processMixed(mixed.rowRange(0, mixed.rows - 1), false);
+    FAIL() << "an odd number of rows was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mixed frame"), std::string::npos) << e.what();
+  }
+  cv::Mat half;
+  cv::resize(mixed, half, cv::Size(mixed.cols, mixed.rows / 2));  // one field's size
+  EXPECT_THROW(pipeline.processMixed(half, false), InputError);
+  EXPECT_THROW(pipeline.processMixed(cv::Mat(), false), InputError);
 }
 
 }  // namespace

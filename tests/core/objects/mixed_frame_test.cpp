@@ -1,11 +1,12 @@
 // Mixed frames (seed 001, section 2.2): splitting is the inverse of interleaving, the
 // swap flag exchanges the fields, an odd height is an input error, and a field's maps
 // are the full image's with v_field = (v_full - offset) / 2.
-#include "core/objects/mixed_frame.h"
+#include "core/io/mixed_frame.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "core/objects/correction.h"
 #include "core/util/error.h"
 
 namespace fslab {
@@ -44,13 +45,13 @@ TEST(MixedFrame, SplitInvertsInterleavingAndSwapExchangesTheFields) {
 TEST(MixedFrame, OddHeightIsAnInputError) {
   const cv::Mat odd(63, 48, CV_8UC1, cv::Scalar(0));
   try {
-    splitMixedFrame(odd, false, "m.png");
+    checkMixedFrame(odd, "m.png");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("m.png"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("even"), std::string::npos);
   }
-  EXPECT_THROW(splitMixedFrame(cv::Mat(), false), InputError);
+  EXPECT_THROW(checkMixedFrame(cv::Mat()), InputError);
 }
 
 TEST(MixedFrame, FieldMapsConvertFullFrameRowsExactly) {

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/objects/mixed_frame.h"
+#include "core/io/mixed_frame.h"
 #include "core/objects/objects_output.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"

@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "core/objects/mixed_frame.h"
+#include "core/io/mixed_frame.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
 #include "core/synth/truth.h"

@@ -1,0 +1,48 @@
+// The mixed frame of seed 001, section 2.2 (Fig. 3): one camera delivering both views in
+// one image, the left camera's field in rows 0, 2, 4, ... and the right camera's in rows
+// 1, 3, 5, ... (0-based; spec, "Command line"); swap_fields exchanges them. A field keeps
+// every other full-frame row, so field row r is full-frame row 2r + offset: the rig
+// describes the cameras at the full frame's size, and whatever samples a field converts
+// full-frame rows with FieldLayout (the objects' correction maps, the floor maps).
+// One implementation for capture, replay, floor and objects.
+#pragma once
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace fslab {
+
+// Which full-frame rows an image holds: full row = row_step * image row + row_offset.
+struct FieldLayout {
+  int row_step = 1;    // 1: a whole image; 2: a field of a mixed frame
+  int row_offset = 0;  // 0 or 1 for a field
+
+  // The image row of full-frame row v (fractional: the odd field sits half a row lower).
+  double imageRow(double v_full) const { return (v_full - row_offset) / row_step; }
+};
+
+// The layout of the left or the right camera's field.
+FieldLayout fieldLayout(bool left, bool swap_fields);
+
+struct Fields {
+  cv::Mat left, right;  // each a continuous copy of its field's rows
+};
+
+// Splits a mixed frame of any height (with an odd number of rows the field in the even
+// rows has one row more; checkMixedFrame refuses those for measurement).
+Fields splitMixedFrame(const cv::Mat& mixed, bool swap_fields);
+
+// Throws InputError naming `what` for an empty frame or an odd number of rows — the
+// measurements need two fields of one size.
+void checkMixedFrame(const cv::Mat& mixed, const std::string& what = "mixed frame");
+
+// The inverse of splitMixedFrame: interleaves two fields of equal width and type (the
+// even rows' field has as many rows as the other or one more). Throws InputError otherwise.
+cv::Mat interleaveFields(const cv::Mat& left, const cv::Mat& right, bool swap_fields);
+
+// What a mixed camera sees of two full images of one size (even number of rows): the
+// left camera's field rows from `left`, the right camera's from `right`. Throws InputError.
+cv::Mat makeMixedFrame(const cv::Mat& left, const cv::Mat& right, bool swap_fields = false);
+
+}  // namespace fslab
