@@ -6,6 +6,7 @@ namespace fslab::ui {
 
 struct FloorController::Input {
   cv::Mat left, right;
+  bool fields = false, swap_fields = false;
   RigCamera left_cam, right_cam;
   int generation = 0;  // setInput() count: results of an older rig are dropped
 };
@@ -25,10 +26,13 @@ FloorController::~FloorController() = default;
 
 bool FloorController::busy() const { return jobs_->busy(); }
 
-void FloorController::setInput(const cv::Mat& left, const cv::Mat& right, const Rig& rig) {
+void FloorController::setInput(const cv::Mat& left, const cv::Mat& right, const Rig& rig, bool fields,
+                               bool swap_fields) {
   auto input = std::make_shared<Input>();
   input->left = left;
   input->right = right;
+  input->fields = fields;
+  input->swap_fields = swap_fields;
   // Throws InputError for a rig that is not a stereo rig.
   input->left_cam = rig.left();
   input->right_cam = rig.right();
@@ -74,7 +78,9 @@ void FloorController::startNext() {
         FloorRunOptions run;
         run.dense = true;
         run.grid = true;
-        return FloorComputation{params, pipeline->process(input->left, input->right, run)};
+        return FloorComputation{params, input->fields ? pipeline->processFields(input->left, input->right,
+                                                                                 input->swap_fields, run)
+                                                      : pipeline->process(input->left, input->right, run)};
       },
       [this, input](FloorComputation& c) {
         ++completed_;

@@ -37,11 +37,14 @@ class FloorController : public QObject {
   ~FloorController() override;
 
   // The stereo pair and rig to measure; drops any pending request and the cached maps.
-  // Nothing is computed until request().
-  void setInput(const cv::Mat& left, const cv::Mat& right, const Rig& rig);
+  // Nothing is computed until request(). With `fields`, left and right are the two fields
+  // of one camera's mixed frame (FloorPipeline::processFields).
+  void setInput(const cv::Mat& left, const cv::Mat& right, const Rig& rig, bool fields = false,
+                bool swap_fields = false);
   bool hasInput() const { return input_ != nullptr; }
-  // A new pair for the same rig (a live or recorded frame): the maps and the latest
-  // result stay, so the next request only rectifies and matches. Needs an input.
+  // A new pair for the same rig (a live or recorded frame; fields if the input's were):
+  // the maps and the latest result stay, so the next request only rectifies and matches.
+  // Needs an input.
   void setImages(const cv::Mat& left, const cv::Mat& right);
 
   bool busy() const;

@@ -127,8 +127,8 @@ void LandmarkPanel::setWorkspace(const Workspace& workspace) {
   landmarks_ = workspace.landmarks;
   rig_ = workspace.rig;
   observations_ = workspace.observations.cameras;
-  left_ = workspace.left;
-  right_ = workspace.right;
+  left_ = fullFrameView(workspace, true);
+  right_ = fullFrameView(workspace, false);
   result_.reset();
   undo_->clear();
   status_->clear();

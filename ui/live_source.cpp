@@ -74,6 +74,8 @@ void LiveSource::run(std::string spec) {
       shared->left = r.frame.left;
       shared->right = r.frame.right;
       shared->index = r.frame.index;
+      shared->fields = !r.frame.mixed.empty();
+      shared->swap_fields = r.frame.swap_fields;
       ++shared->pairs;
     }
   } catch (const std::exception& e) {
@@ -87,6 +89,7 @@ void LiveSource::poll() {
   if (!shared_) return;
   std::optional<cv::Mat> left, right;
   long index = 0;
+  bool fields = false, swap_fields = false;
   QStringList messages;
   QString error;
   bool finished = false;
@@ -97,6 +100,8 @@ void LiveSource::poll() {
     shared_->left.reset();
     shared_->right.reset();
     index = shared_->index;
+    fields = shared_->fields;
+    swap_fields = shared_->swap_fields;
     messages.swap(shared_->messages);
     error = shared_->error;
     finished = shared_->ended;
@@ -105,7 +110,7 @@ void LiveSource::poll() {
   for (const QString& m : messages) emit message(m);
   if (left && right) {
     ++shown_;
-    emit frameReady(*left, *right, index);
+    emit frameReady(*left, *right, index, fields, swap_fields);
   }
   if (finished) {
     timer_->stop();

@@ -47,7 +47,9 @@ class LiveSource : public QObject {
   LiveStats stats() const;
 
  signals:
-  void frameReady(const cv::Mat& left, const cv::Mat& right, long index);
+  // fields: left and right are the two fields of a mixed frame (swap_fields: left in the
+  // odd rows).
+  void frameReady(const cv::Mat& left, const cv::Mat& right, long index, bool fields, bool swap_fields);
   void message(const QString& text);
   void failed(const QString& message);
   void ended();
@@ -60,6 +62,7 @@ class LiveSource : public QObject {
     std::mutex mutex;
     std::optional<cv::Mat> left, right;
     long index = 0;
+    bool fields = false, swap_fields = false;
     long pairs = 0, skipped = 0, dropped = 0;
     QStringList messages;
     QString error;

@@ -308,8 +308,8 @@ void MainWindow::setWorkspace(Workspace workspace) {
   workspace_ = std::move(workspace);
   setWindowTitle(workspace_.title.empty() ? QString("fslab")
                                           : QString::fromStdString(workspace_.title) + " — fslab");
-  stereo_->left()->setImage(workspace_.left);
-  stereo_->right()->setImage(workspace_.right);
+  stereo_->left()->setImage(fullFrameView(workspace_, true));
+  stereo_->right()->setImage(fullFrameView(workspace_, false));
   showOverlays();
   scene_->setRig(workspace_.rig);
   scene_->setLandmarks(workspace_.landmarks);
@@ -333,7 +333,7 @@ void MainWindow::setWorkspace(Workspace workspace) {
   floor_label_->clear();
   landmark_panel_->setWorkspace(workspace_);
   try {
-    floor_->setInput(workspace_.left, workspace_.right, workspace_.rig);
+    floor_->setInput(workspace_.left, workspace_.right, workspace_.rig, workspace_.fields, workspace_.swap_fields);
     if (workspace_.floor_params) {
       params_panel_->setParams(*workspace_.floor_params);
       top_view_->setTargetArea(workspace_.floor_params->target_area);
@@ -382,28 +382,32 @@ std::optional<FloorParams> MainWindow::currentFloorParams() const {
   return params_panel_->params();
 }
 
-void MainWindow::showFrame(const cv::Mat& left, const cv::Mat& right, long index) {
+void MainWindow::showFrame(const cv::Mat& left, const cv::Mat& right, long index, bool fields,
+                           bool swap_fields) {
   try {
-    if (const RigCamera* cam = workspace_.rig.find("left")) checkImageMatchesRig(left, *cam, "the left image");
-    if (const RigCamera* cam = workspace_.rig.find("right")) checkImageMatchesRig(right, *cam, "the right image");
+    if (workspace_.rig.find("left") && workspace_.rig.find("right"))
+      checkFrameMatchesRig(left, right, fields, swap_fields, workspace_.rig);
   } catch (const std::exception& e) {
     stopLiveSource();
     statusBar()->showMessage(tr("Frame %1: %2").arg(index).arg(QString::fromStdString(e.what())), 15000);
     return;
   }
   const bool first = workspace_.left.empty();
+  const bool layout_changed = fields != workspace_.fields || swap_fields != workspace_.swap_fields;
   workspace_.left = left;
   workspace_.right = right;
+  workspace_.fields = fields;
+  workspace_.swap_fields = swap_fields;
   if (workspace_.source.kind == SessionSource::Kind::kRecording) workspace_.source.frame = index;
-  stereo_->left()->setImage(left);
-  stereo_->right()->setImage(right);
+  stereo_->left()->setImage(fullFrameView(workspace_, true));
+  stereo_->right()->setImage(fullFrameView(workspace_, false));
   if (first) stereo_->fitToWindow();
   if (workspace_.rig.cameras.empty()) return;
   try {
-    if (floor_->hasInput()) {
+    if (floor_->hasInput() && !layout_changed) {
       floor_->setImages(left, right);
     } else {
-      floor_->setInput(left, right, workspace_.rig);
+      floor_->setInput(left, right, workspace_.rig, fields, swap_fields);
     }
     if (currentFloorParams()) floor_->request(params_panel_->params());
   } catch (const std::exception& e) {
@@ -507,7 +511,7 @@ void MainWindow::applyRig(const Rig& rig) {
   scene_->setRig(workspace_.rig);
   top_view_->setRig(workspace_.rig);
   try {
-    floor_->setInput(workspace_.left, workspace_.right, workspace_.rig);
+    floor_->setInput(workspace_.left, workspace_.right, workspace_.rig, workspace_.fields, workspace_.swap_fields);
     if (workspace_.target_area) floor_->request(params_panel_->params());
   } catch (const std::exception& e) {
     floor_label_->setText(tr("Floor heights: %1").arg(QString::fromStdString(e.what())));
@@ -630,6 +634,11 @@ CalibrationPage* MainWindow::calibrationPage() {
 bool MainWindow::captureCalibrationView() {
   if (workspace_.left.empty() || workspace_.right.empty()) {
     statusBar()->showMessage(tr("Capture a calibration view: no stereo pair is shown (open live cameras first)"), 10000);
+    return false;
+  }
+  if (workspace_.fields) {
+    statusBar()->showMessage(tr("Capture a calibration view: a mixed source gives half-height fields; calibrate "
+                                "from full images of each camera"), 10000);
     return false;
   }
   if (capture_folder_.isEmpty()) {

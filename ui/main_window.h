@@ -98,7 +98,9 @@ class MainWindow : public QMainWindow {
   // Another pair for the same rig (a recording's frame, a live frame): the images and
   // the heights follow, the rig, landmarks, picks and parameters stay. A pair of another
   // size than the rig's is refused with a message.
-  void showFrame(const cv::Mat& left, const cv::Mat& right, long index);
+  // A live or recorded frame; fields: the two fields of a mixed frame (Workspace::fields).
+  void showFrame(const cv::Mat& left, const cv::Mat& right, long index, bool fields = false,
+                 bool swap_fields = false);
   // Opens live cameras (or any SOURCE of the spec) with the window's rig; for
   // "synthetic:floor|road" without a rig, the scene's rig and landmarks.
   void openLiveSource(const QString& spec);

@@ -269,7 +269,7 @@ void SessionManager::showRecordingFrame(long frame) {
   if (now.source.kind != SessionSource::Kind::kRecording) return;
   try {
     Workspace w = recordingWorkspace(now.source.recording, frame, now.rig, now.landmarks);
-    window_->showFrame(w.left, w.right, frame);
+    window_->showFrame(w.left, w.right, frame, w.fields, w.swap_fields);
   } catch (const std::exception& e) {
     showError(tr("Recording"), QString::fromStdString(e.what()));
   }
@@ -295,10 +295,7 @@ void SessionManager::applyRig(const QString& path) {
     // Masks are kept by absolute path: a session saved elsewhere still finds them.
     resolveMaskPaths(rig, toPath(path).parent_path());
     const Workspace& w = window_->workspace();
-    if (!w.left.empty()) {
-      checkImageMatchesRig(w.left, rig.left(), "the left image");
-      checkImageMatchesRig(w.right, rig.right(), "the right image");
-    }
+    if (!w.left.empty()) checkFrameMatchesRig(w.left, w.right, w.fields, w.swap_fields, rig);
     window_->applyRig(rig);
   } catch (const std::exception& e) {
     showError(tr("Open rig"), QString::fromStdString(e.what()));

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/io/image_io.h"
+#include "core/io/mixed_frame.h"
 #include "core/io/recording.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
@@ -47,6 +48,35 @@ void checkImageMatchesRig(const cv::Mat& image, const RigCamera& cam, const std:
 
 namespace {
 
+// The rig's camera as its field: the rows the field holds.
+RigCamera fieldCamera(const RigCamera& cam, bool left, bool swap_fields) {
+  RigCamera f = cam;
+  f.height = fieldLayout(left, swap_fields).row_offset == 0 ? (cam.height + 1) / 2 : cam.height / 2;
+  return f;
+}
+
+}  // namespace
+
+void checkFrameMatchesRig(const cv::Mat& left, const cv::Mat& right, bool fields, bool swap_fields,
+                          const Rig& rig) {
+  if (!fields) {
+    checkImageMatchesRig(left, rig.left(), "the left image");
+    checkImageMatchesRig(right, rig.right(), "the right image");
+    return;
+  }
+  checkImageMatchesRig(left, fieldCamera(rig.left(), true, swap_fields), "the left field of the mixed frame");
+  checkImageMatchesRig(right, fieldCamera(rig.right(), false, swap_fields), "the right field of the mixed frame");
+}
+
+cv::Mat fullFrameView(const cv::Mat& image, bool fields, bool left, bool swap_fields, const Rig& rig) {
+  if (!fields || image.empty()) return image;
+  const RigCamera* cam = rig.find(left ? "left" : "right");
+  const int rows = cam ? cam->height : 2 * image.rows;
+  return fieldToFullFrame(image, fieldLayout(left, swap_fields), rows);
+}
+
+namespace {
+
 void setPair(Workspace& w, const fs::path& left, const fs::path& right, const Rig& rig) {
   w.left = readGreyImage(left);
   w.right = readGreyImage(right);
@@ -72,9 +102,6 @@ Workspace imagesWorkspace(const fs::path& left, const fs::path& right, const Rig
 Workspace recordingWorkspace(const fs::path& dir, long frame, const std::optional<Rig>& rig,
                              const Landmarks& landmarks) {
   const Recording rec = readRecording(dir);
-  if (rec.mixed) {
-    throw InputError(dir.string() + ": a mixed-frame recording; floor heights need a stereo recording");
-  }
   if (rec.frames.empty()) throw InputError(dir.string() + ": the recording holds no frames");
   const auto it = std::find_if(rec.frames.begin(), rec.frames.end(),
                                [&](const RecordingFrame& f) { return f.index == frame; });
@@ -97,9 +124,22 @@ Workspace recordingWorkspace(const fs::path& dir, long frame, const std::optiona
     throw InputError(dir.string() + ": the recording's session.json holds no rig; open a rig file first");
   }
   Workspace w;
-  setPair(w, it->left, it->right, use);
+  if (rec.mixed) {
+    const cv::Mat mixed = readGreyImage(it->mixed);
+    checkImageMatchesRig(mixed, use.left(), it->mixed.string());
+    checkMixedFrame(mixed, it->mixed.string());
+    w.swap_fields = recordingSwapFields(rec);
+    Fields f = splitMixedFrame(mixed, w.swap_fields);
+    w.left = std::move(f.left);
+    w.right = std::move(f.right);
+    w.fields = true;
+    w.rig = use;
+    checkFrameMatchesRig(w.left, w.right, true, w.swap_fields, use);  // the right camera's size too
+  } else {
+    setPair(w, it->left, it->right, use);
+  }
   w.landmarks = landmarks;
-  w.title = dir.filename().string() + " frame " + std::to_string(frame);
+  w.title = dir.filename().string() + " frame " + std::to_string(frame) + (rec.mixed ? " (mixed)" : "");
   w.source.kind = SessionSource::Kind::kRecording;
   w.source.recording = fs::absolute(dir);
   w.source.frame = frame;

@@ -28,6 +28,11 @@ namespace fslab::ui {
 struct Workspace {
   std::string title;          // shown in the window title, e.g. "demo: floor"
   cv::Mat left, right;        // CV_8UC1 (or BGR) images of the cameras "left" and "right"
+  // left and right are the two fields of one camera's mixed frame (core/io/mixed_frame.h:
+  // half the rig's rows each); the views show them at full size (fullFrameView) and the
+  // floor job measures them as fields. swap_fields: the left camera is in the odd rows.
+  bool fields = false;
+  bool swap_fields = false;
   Rig rig;
   Landmarks landmarks;
   Observations observations;  // picked or detected pixels; `cameras` only for now
@@ -54,9 +59,10 @@ TargetArea sceneTargetArea(const synth::Scene& scene);
 Workspace imagesWorkspace(const std::filesystem::path& left, const std::filesystem::path& right,
                           const Rig& rig, const Landmarks& landmarks = {});
 
-// Frame `frame` (a frames.csv index) of a stereo recording; the rig is `rig` if given,
-// else the one the recording's session.json holds. InputError for a mixed recording, an
-// index the recording does not have, or no rig anywhere.
+// Frame `frame` (a frames.csv index) of a recording; the rig is `rig` if given, else the
+// one the recording's session.json holds. A mixed recording's frame gives the two fields
+// (Workspace::fields). InputError for an index the recording does not have, images that
+// are not the rig's size, or no rig anywhere.
 Workspace recordingWorkspace(const std::filesystem::path& dir, long frame,
                              const std::optional<Rig>& rig, const Landmarks& landmarks = {});
 
@@ -71,5 +77,15 @@ Session sessionOf(const Workspace& w, const std::optional<FloorParams>& floor);
 // Image and rig sizes agree: InputError "left.png is 640x480 px, the rig's camera 'left'
 // is 1536x1536 px".
 void checkImageMatchesRig(const cv::Mat& image, const RigCamera& cam, const std::string& name);
+// A frame's two images against the rig; fields must have their field's rows.
+void checkFrameMatchesRig(const cv::Mat& left, const cv::Mat& right, bool fields, bool swap_fields,
+                          const Rig& rig);
+
+// What the views show and picking uses for the left (or right) camera: its image, or its
+// field at the full frame's size (fieldToFullFrame), so that pixels are full-frame pixels.
+cv::Mat fullFrameView(const cv::Mat& image, bool fields, bool left, bool swap_fields, const Rig& rig);
+inline cv::Mat fullFrameView(const Workspace& w, bool left) {
+  return fullFrameView(left ? w.left : w.right, w.fields, left, w.swap_fields, w.rig);
+}
 
 }  // namespace fslab::ui

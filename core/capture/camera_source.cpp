@@ -194,6 +194,7 @@ class CameraSource : public FrameSource {
           if (!out) return;
           StereoFrame frame;
           Fields fields = splitMixedFrame(f.image, swap);
+          frame.swap_fields = swap;
           frame.left = std::move(fields.left);
           frame.right = std::move(fields.right);
           frame.mixed = f.image;

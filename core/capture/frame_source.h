@@ -29,6 +29,7 @@ struct StereoFrame {
   cv::Mat left, right;                  // complete images
   std::int64_t t_left_ns = 0, t_right_ns = 0;
   cv::Mat mixed;                        // mixed sources: the raw frame (left/right are its fields)
+  bool swap_fields = false;             // mixed: the left camera's field is the odd rows
 };
 
 // What a source counts. Per camera: frames received complete, incomplete (dropped),

@@ -59,6 +59,7 @@ class ReplaySource : public FrameSource {
     if (rec_.mixed) {
       r.frame.mixed = readExact(f.mixed);
       Fields fields = splitMixedFrame(r.frame.mixed, swap_);
+      r.frame.swap_fields = swap_;
       r.frame.left = std::move(fields.left);
       r.frame.right = std::move(fields.right);
       r.frame.t_left_ns = r.frame.t_right_ns = f.t_ns;

@@ -99,15 +99,35 @@ FloorResult FloorPipeline::processMixed(const cv::Mat& mixed_frame, bool swap_fi
                                         const FloorRunOptions& options) {
   if (!configured_ || !rect_ || !maps_) throw InputError("floor pipeline: not configured");
   const auto t0 = std::chrono::steady_clock::now();
+  checkMixedRig();
+  const cv::Mat grey = toGrey8(mixed_frame, left_, "mixed frame");
+  checkMixedFrame(grey);
+  const Fields fields = splitMixedFrame(grey, swap_fields);
+  return run(fields.left, fields.right, fieldMaps(swap_fields), options, t0);
+}
+
+FloorResult FloorPipeline::processFields(const cv::Mat& left_field, const cv::Mat& right_field, bool swap_fields,
+                                         const FloorRunOptions& options) {
+  if (!configured_ || !rect_ || !maps_) throw InputError("floor pipeline: not configured");
+  const auto t0 = std::chrono::steady_clock::now();
+  checkMixedRig();
+  // A camera of the field's size stands for the check (and names the rig's camera).
+  auto fieldOf = [&](const RigCamera& cam, bool left) {
+    RigCamera f = cam;
+    f.height = fieldLayout(left, swap_fields).row_offset == 0 ? (cam.height + 1) / 2 : cam.height / 2;
+    return f;
+  };
+  const cv::Mat left = toGrey8(left_field, fieldOf(left_, true), "left field");
+  const cv::Mat right = toGrey8(right_field, fieldOf(right_, false), "right field");
+  return run(left, right, fieldMaps(swap_fields), options, t0);
+}
+
+void FloorPipeline::checkMixedRig() const {
   if (left_.width != right_.width || left_.height != right_.height) {
     throw InputError("mixed frame: the rig's cameras differ in size (" + std::to_string(left_.width) + "x" +
                      std::to_string(left_.height) + " and " + std::to_string(right_.width) + "x" +
                      std::to_string(right_.height) + "); one camera's mixed frame holds two views of one size");
   }
-  const cv::Mat grey = toGrey8(mixed_frame, left_, "mixed frame");
-  checkMixedFrame(grey);
-  const Fields fields = splitMixedFrame(grey, swap_fields);
-  return run(fields.left, fields.right, fieldMaps(swap_fields), options, t0);
 }
 
 const std::shared_ptr<const RectificationMaps>& FloorPipeline::fieldMaps(bool swap_fields) {

@@ -64,6 +64,10 @@ class FloorPipeline {
   // full-size pair at half the vertical resolution. The result's maps are the fields'.
   // Throws InputError for an odd number of rows or a frame that is not the cameras' size.
   FloorResult processMixed(const cv::Mat& mixed_frame, bool swap_fields, const FloorRunOptions& options = {});
+  // The same for the two fields of a mixed frame, already split (splitMixedFrame): the
+  // left camera's and the right camera's, each as many rows as its field has.
+  FloorResult processFields(const cv::Mat& left_field, const cv::Mat& right_field, bool swap_fields,
+                            const FloorRunOptions& options = {});
 
   const FloorRectification* rectification() const { return rect_.get(); }
 
@@ -71,6 +75,7 @@ class FloorPipeline {
   FloorResult run(const cv::Mat& left, const cv::Mat& right, std::shared_ptr<const RectificationMaps> maps,
                   const FloorRunOptions& options, std::chrono::steady_clock::time_point t_start);
   const std::shared_ptr<const RectificationMaps>& fieldMaps(bool swap_fields);
+  void checkMixedRig() const;
 
   RigCamera left_, right_;
   FloorParams params_;

@@ -1,5 +1,7 @@
 #include "core/io/mixed_frame.h"
 
+#include <algorithm>
+
 #include "core/util/error.h"
 
 namespace fslab {
@@ -43,6 +45,25 @@ cv::Mat makeMixedFrame(const cv::Mat& left, const cv::Mat& right, bool swap_fiel
   const int left_offset = fieldLayout(true, swap_fields).row_offset;
   for (int r = 0; r < left.rows; ++r) ((r % 2 == left_offset) ? left : right).row(r).copyTo(mixed.row(r));
   return mixed;
+}
+
+cv::Mat fieldToFullFrame(const cv::Mat& field, FieldLayout layout, int full_rows) {
+  if (field.empty()) throw InputError("fieldToFullFrame: empty field");
+  cv::Mat full(full_rows, field.cols, field.type());
+  cv::Mat row_f;
+  for (int v = 0; v < full_rows; ++v) {
+    const double r = std::clamp(layout.imageRow(v), 0.0, double(field.rows - 1));
+    const int r0 = static_cast<int>(r);
+    const int r1 = std::min(r0 + 1, field.rows - 1);
+    const double t = r - r0;
+    if (t == 0.0) {
+      field.row(r0).copyTo(full.row(v));
+    } else {
+      cv::addWeighted(field.row(r0), 1.0 - t, field.row(r1), t, 0.0, row_f, field.depth());
+      row_f.copyTo(full.row(v));
+    }
+  }
+  return full;
 }
 
 }  // namespace fslab

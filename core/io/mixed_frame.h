@@ -41,6 +41,11 @@ void checkMixedFrame(const cv::Mat& mixed, const std::string& what = "mixed fram
 // even rows' field has as many rows as the other or one more). Throws InputError otherwise.
 cv::Mat interleaveFields(const cv::Mat& left, const cv::Mat& right, bool swap_fields);
 
+// A field shown at the full frame's size, for display and picking: full-frame row v is
+// field row layout.imageRow(v), interpolated linearly (clamped at the first and last
+// row), so a pixel picked on it is a full-frame pixel. Throws InputError for an empty field.
+cv::Mat fieldToFullFrame(const cv::Mat& field, FieldLayout layout, int full_rows);
+
 // What a mixed camera sees of two full images of one size (even number of rows): the
 // left camera's field rows from `left`, the right camera's from `right`. Throws InputError.
 cv::Mat makeMixedFrame(const cv::Mat& left, const cv::Mat& right, bool swap_fields = false);

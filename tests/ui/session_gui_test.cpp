@@ -4,6 +4,7 @@
 // leaves the window as it was; dropped files (two images and a rig) open as a pair,
 // an image of the wrong size is refused; a recording opens with its own rig and steps
 // through frames; a recording replayed as a live source feeds the floor heights.
+#include <algorithm>
 #include <fstream>
 
 #include <QApplication>
@@ -19,9 +20,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "tests/support/mixed_recording.h"
 #include "tests/ui/gui_window.h"
 #include "core/io/floor_params.h"
 #include "core/io/json_reader.h"
+#include "core/io/mixed_frame.h"
 #include "core/session/session.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
@@ -290,6 +293,70 @@ TEST_F(SessionGuiTest, LiveSourceFeedsTheFloorHeights) {
   EXPECT_EQ(w->workspace().source.kind, SessionSource::Kind::kLive);
 }
 
+// A recording of one camera's mixed frames (left camera in the odd rows: recorded with
+// --swap-fields), two frames of the scene's pair, with the rig in session.json.
+fs::path writeMixedRecording(const fs::path& scene_dir, const fs::path& dir) {
+  const fs::path stereo = writeRecording(scene_dir, dir.string() + "-stereo");
+  for (const auto& e : fs::directory_iterator(stereo)) {
+    if (e.is_regular_file() && e.path().filename().string().find("mask") != std::string::npos) {
+      fs::create_directories(dir);
+      fs::copy_file(e.path(), dir / e.path().filename());
+    }
+  }
+  return fslab::testing::writeMixedRecording(dir, cv::imread((scene_dir / "left.png").string(), cv::IMREAD_GRAYSCALE),
+                                             cv::imread((scene_dir / "right.png").string(), cv::IMREAD_GRAYSCALE),
+                                             /*swap_fields=*/true, 2, parseJsonFile(stereo / "session.json"));
+}
+
+// Seed 001's one-channel capture in the app: a mixed recording opens as two fields shown
+// at full size, and the floor heights come from the fields (true heights of the scene).
+TEST_F(SessionGuiTest, MixedRecordingShowsBothViewsAndMeasuresTheFloor) {
+  const fs::path rec = writeMixedRecording(scene_dir, fs::path(dir->path().toStdString()) / "mixed-rec");
+  auto w = newWindow();
+  drop(w.get(), {path(rec)});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  const Workspace& ws = w->workspace();
+  ASSERT_TRUE(ws.fields);
+  EXPECT_TRUE(ws.swap_fields);
+  ASSERT_EQ(ws.rig.cameras.size(), 2u);
+  EXPECT_EQ(ws.left.rows, ws.rig.left().height / 2);
+  // The view is the full frame: the left camera's own rows come back where they were.
+  const cv::Mat l = cv::imread((scene_dir / "left.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat view = fullFrameView(ws, true);
+  ASSERT_EQ(view.size(), l.size());
+  for (int v = 1; v < l.rows; v += 2) ASSERT_EQ(cv::norm(view.row(v), l.row(v), cv::NORM_INF), 0.0) << v;
+
+  const synth::Scene scene = synth::builtinScene("floor");
+  FloorParams params = w->floorParamsPanel()->params();
+  params.target_area = sceneTargetArea(scene);
+  w->applyFloorParams(params);
+  const auto c = settle(w.get());
+  ASSERT_TRUE(c);
+  EXPECT_GT(c->result.valid_fraction, 0.5);
+  std::vector<double> errors;
+  for (const FloorSample& s : c->result.samples) {
+    if (s.valid) errors.push_back(std::abs(s.point.y() - scene.heightAt(s.point.x(), s.point.z())));
+  }
+  ASSERT_GT(errors.size(), 100u);
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() / 2], 0.003);
+
+  // Replayed as a live source: the frames arrive as fields and are measured.
+  const int runs = w->floor()->completedRuns();
+  QSignalSpy frames(w->live(), &LiveSource::frameReady);
+  QSignalSpy ended(w->live(), &LiveSource::ended);
+  QSignalSpy failed(w->live(), &LiveSource::failed);
+  w->openLiveSource(QString("recording:%1").arg(path(rec)));
+  ASSERT_TRUE(ended.wait(kTimeoutMs));
+  ASSERT_GE(frames.count(), 1);
+  EXPECT_TRUE(frames[0][3].toBool());  // fields
+  EXPECT_TRUE(frames[0][4].toBool());  // swapped, as recorded
+  EXPECT_EQ(failed.count(), 0);
+  settle(w.get());
+  EXPECT_GT(w->floor()->completedRuns(), runs);
+  EXPECT_TRUE(w->workspace().fields);
+}
+
 // Calibration views captured from live frames: each pair shown when the user captures it
 // is saved and listed in the calibration page.
 TEST_F(SessionGuiTest, LiveFramesAreCapturedAsCalibrationViews) {
@@ -301,7 +368,7 @@ TEST_F(SessionGuiTest, LiveFramesAreCapturedAsCalibrationViews) {
   drop(w.get(), {path(scene_dir / "left.png"), path(scene_dir / "right.png"), path(scene_dir / "rig.json")});
   ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
   std::vector<cv::Mat> captured;
-  QObject::connect(w->live(), &LiveSource::frameReady, w.get(), [&](const cv::Mat& left, const cv::Mat&, long) {
+  QObject::connect(w->live(), &LiveSource::frameReady, w.get(), [&](const cv::Mat& left, const cv::Mat&, long, bool, bool) {
     ASSERT_TRUE(w->captureCalibrationView());
     captured.push_back(left.clone());
   });

@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "tests/support/mixed_recording.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -175,24 +177,10 @@ std::map<std::pair<int, int>, double> validHeights(const fs::path& csv_path, lon
   return out;
 }
 
-// A recording of one camera's mixed frames (spec: header index,t_ns,mixed), made from the
-// scene's pair as a mixed camera would see it; session.json keeps --swap-fields.
 fs::path writeMixedRecording(const fs::path& dir, const fs::path& scene, bool swap) {
-  const cv::Mat l = cv::imread((scene / "left.png").string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat r = cv::imread((scene / "right.png").string(), cv::IMREAD_GRAYSCALE);
-  cv::Mat mixed(l.size(), l.type());
-  for (int row = 0; row < l.rows; ++row) ((row % 2 == 0) != swap ? l : r).row(row).copyTo(mixed.row(row));
-  fs::create_directories(dir / "mixed");
-  std::ofstream csv(dir / "frames.csv");
-  csv << "index,t_ns,mixed\n";
-  for (int i = 0; i < 2; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "mixed/%06d.png", i);
-    cv::imwrite((dir / name).string(), mixed);
-    csv << i << "," << 1'700'000'000'000'000'000LL + i * 33'333'333LL << "," << name << "\n";
-  }
-  std::ofstream(dir / "session.json") << nlohmann::json{{"mixed", true}, {"swap_fields", swap}}.dump();
-  return dir;
+  return fslab::testing::writeMixedRecording(dir, cv::imread((scene / "left.png").string(), cv::IMREAD_GRAYSCALE),
+                                             cv::imread((scene / "right.png").string(), cv::IMREAD_GRAYSCALE),
+                                             swap, 2);
 }
 
 // Seed 001's mixed capture, measured as seed 000's floor: every frame of a mixed

@@ -3,6 +3,8 @@
 // are the full image's with v_field = (v_full - offset) / 2.
 #include "core/io/mixed_frame.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -89,6 +91,24 @@ TEST(MixedFrame, FieldMapsConvertFullFrameRowsExactly) {
       EXPECT_NEAR(out.at<unsigned short>(v, 50), 4 * full.full_y.at<float>(v, 50), 0.6) << v;
     }
   }
+}
+
+TEST(MixedFrame, FieldShownAtFullSizeKeepsFullFrameRows) {
+  // A full image whose row v holds 10 v: each field stretched back holds 10 v again,
+  // inside the rows the field covers (clamped beyond).
+  cv::Mat full(12, 5, CV_32FC1);
+  for (int v = 0; v < full.rows; ++v) full.row(v).setTo(10.0 * v);
+  const Fields f = splitMixedFrame(full, false);
+  for (bool left : {true, false}) {
+    const FieldLayout layout = fieldLayout(left, false);
+    const cv::Mat back = fieldToFullFrame(left ? f.left : f.right, layout, full.rows);
+    ASSERT_EQ(back.size(), full.size());
+    for (int v = 0; v < full.rows; ++v) {
+      const double expected = 10.0 * std::clamp(v, layout.row_offset, full.rows - 2 + layout.row_offset);
+      EXPECT_NEAR(back.at<float>(v, 2), expected, 1e-4) << (left ? "left" : "right") << " row " << v;
+    }
+  }
+  EXPECT_THROW(fieldToFullFrame(cv::Mat(), FieldLayout{2, 0}, 4), InputError);
 }
 
 }  // namespace
