@@ -114,10 +114,11 @@ TEST(CalibrationPage, RealStereoPairsCalibrateLikeTheCoreAndCancelLeavesNoResult
   EXPECT_FALSE(page.detection()->report.circles[0].has_value());
   EXPECT_TRUE(page.imageView(0)->imageCircle().isEmpty());
 
-  // Cancel as soon as the solver reports: no result, no signal, and the page works on.
+  // Cancel while the solve runs: no result, no signal, and the page works on. (Cancelled
+  // right away: on an idle machine the whole solve can end between its first progress
+  // report and a click that waits for it.)
   QTest::mouseClick(button(page, "calibrate"), Qt::LeftButton);
   ASSERT_TRUE(page.busy());
-  QTRY_VERIFY_WITH_TIMEOUT(page.statusText().contains("iteration"), kTimeoutMs);
   ASSERT_TRUE(button(page, "cancel")->isEnabled());
   QTest::mouseClick(button(page, "cancel"), Qt::LeftButton);
   waitIdle(page);
