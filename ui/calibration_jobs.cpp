@@ -2,14 +2,10 @@
 
 #include <atomic>
 #include <chrono>
-#include <ctime>
-
-#include <QCoreApplication>
 
 #include "core/calib/report.h"
-#include "core/util/atomic_file.h"
+#include "core/io/report.h"
 #include "core/util/error.h"
-#include "core/util/sha256.h"
 
 namespace fslab::ui {
 namespace fs = std::filesystem;
@@ -93,34 +89,16 @@ void saveCalibration(const CalibrationDetection& detection, const CalibrationSol
                      const fs::path& rig_path, const fs::path& report_path) {
   writeRig(rig_path, solve.rig);
   if (report_path.empty()) return;
-  // The envelope of app/cli/report.h's Report, with the app's version.
-  nlohmann::json doc;
-  doc["format"] = "fslab.report.v1";
-  doc["subcommand"] = "calibrate";
-  doc["software"] = {{"name", "fslab"}, {"version", QCoreApplication::applicationVersion().toStdString()}};
-  const std::time_t now = std::time(nullptr);
-  char created[32];
-  std::strftime(created, sizeof created, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  doc["created"] = created;
-  nlohmann::json inputs = nlohmann::json::array();
-  for (int c = 0; c < 2; ++c) {
-    for (const fs::path& p : c ? detection.right : detection.left) {
-      inputs.push_back({{"role", c ? "right" : "left"}, {"path", p.string()}, {"sha256", sha256File(p)}});
-    }
-  }
-  doc["inputs"] = inputs;
-  doc["parameters"] = calib::calibParametersJson(solve.options, &detection.board);
-  nlohmann::json poses = nlohmann::json::object();
-  for (const RigCamera& cam : solve.rig.cameras) {
-    if (!cam.pose) continue;
-    const auto& q = cam.pose->orientation;
-    poses[cam.name] = {{"position", {cam.pose->position.x(), cam.pose->position.y(), cam.pose->position.z()}},
-                       {"orientation", {q.w(), q.x(), q.y(), q.z()}}};
-  }
-  doc["poses"] = poses;
-  doc["timings_ms"] = {{"detect", detection.elapsed_ms}, {"calibrate", solve.elapsed_ms}};
-  doc["results"] = calib::calibResultsJson(detection.data, solve.result, solve.rig, &detection.report);
-  writeFileAtomic(report_path, doc.dump(2) + "\n");
+  // The report `fslab-cli calibrate` writes for the same images.
+  Report report("calibrate");
+  for (const fs::path& p : detection.left) report.addInput("left", p);
+  for (const fs::path& p : detection.right) report.addInput("right", p);
+  report.setParameters(calib::calibParametersJson(solve.options, &detection.board));
+  report.setPoses(solve.rig);
+  report.addTiming("detect", detection.elapsed_ms);
+  report.addTiming("calibrate", solve.elapsed_ms);
+  report.results() = calib::calibResultsJson(detection.data, solve.result, solve.rig, &detection.report);
+  report.write(report_path);
 }
 
 }  // namespace fslab::ui

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "app/cli/command.h"
-#include "app/cli/report.h"
+#include "core/io/report.h"
 #include "core/calib/calibrate.h"
 #include "core/calib/report.h"
 #include "core/calib/views.h"

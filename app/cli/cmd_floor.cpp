@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "app/cli/command.h"
-#include "app/cli/report.h"
+#include "core/io/report.h"
 #include "core/floor/floor_output.h"
 #include "core/floor/floor_pipeline.h"
 #include "core/io/floor_params.h"

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "app/cli/command.h"
-#include "app/cli/report.h"
+#include "core/io/report.h"
 #include "core/io/image_io.h"
 #include "core/io/recording.h"
 #include "core/io/rig.h"

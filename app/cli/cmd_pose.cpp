@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "app/cli/command.h"
-#include "app/cli/report.h"
+#include "core/io/report.h"
 #include "core/io/image_io.h"
 #include "core/io/landmarks.h"
 #include "core/io/rig.h"

@@ -13,6 +13,7 @@
 #include "core/capture/source_spec.h"
 #include "core/io/rig.h"
 #include "core/util/error.h"
+#include "core/io/report.h"
 
 namespace fslab::cli {
 namespace {
@@ -38,7 +39,7 @@ int runRecord(const RecordArgs& a) {
   if (a.trigger != "free" && a.trigger != "software")
     throw InputError("--trigger '" + a.trigger + "': expected free or software");
   const capture::SourceSpec spec = capture::parseSourceSpec(a.source);
-  nlohmann::json session = {{"software_version", FSLAB_VERSION}};
+  nlohmann::json session = {{"software_version", softwareVersion()}};
   if (!a.rig.empty()) {
     const Rig rig = readRig(a.rig);
     session["rig"] = rigToJson(rig);

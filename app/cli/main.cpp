@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/cli/command.h"
+#include "core/io/report.h"
 #include "core/util/error.h"
 
 namespace fslab::cli {
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   using namespace fslab::cli;
   CLI::App app{"fslab-cli — fisheye stereo floor heights and 3D measurement"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(FSLAB_VERSION));
+  app.set_version_flag("--version", std::string(fslab::softwareVersion()));
   std::map<CLI::App*, RunFn> runs;
   for (auto& [name, entry] : registry()) {
     CLI::App* sub = app.add_subcommand(name, entry.help);

@@ -25,6 +25,7 @@
 #include <QTimer>
 #include <QWindow>
 
+#include "core/io/report.h"
 #include "ui/app_setup.h"
 #include "ui/floor_controller.h"
 #include "ui/floor_export.h"
@@ -109,7 +110,7 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName("fslab");
   QApplication::setApplicationName("fslab");
-  QApplication::setApplicationVersion(FSLAB_VERSION);
+  QApplication::setApplicationVersion(fslab::softwareVersion());
   QApplication::setDesktopFileName("io.github.fslab.Fslab");  // resources/*.desktop
   QApplication::setWindowIcon(QIcon(":/icons/fslab-256.png"));  // resources/fslab.qrc
 

@@ -1,6 +1,7 @@
 // The --report JSON every subcommand writes (spec, "Command line"): the software
 // version, the inputs (paths and SHA-256), the parameters used after defaults, the
-// poses used, per-stage timings_ms, and what the subcommand measured.
+// poses used, per-stage timings_ms, and what the subcommand measured. fslab-cli and the
+// app (its calibration page) write it through this one class.
 #pragma once
 
 #include <filesystem>
@@ -10,7 +11,10 @@
 
 #include "core/io/rig.h"
 
-namespace fslab::cli {
+namespace fslab {
+
+// fslab's version (the project's), as reports and `--version` give it.
+const char* softwareVersion();
 
 class Report {
  public:
@@ -30,4 +34,4 @@ class Report {
   nlohmann::json doc_;
 };
 
-}  // namespace fslab::cli
+}  // namespace fslab

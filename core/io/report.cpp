@@ -1,4 +1,4 @@
-#include "app/cli/report.h"
+#include "core/io/report.h"
 
 #include <chrono>
 #include <ctime>
@@ -6,12 +6,14 @@
 #include "core/util/atomic_file.h"
 #include "core/util/sha256.h"
 
-namespace fslab::cli {
+namespace fslab {
+
+const char* softwareVersion() { return FSLAB_VERSION; }
 
 Report::Report(const std::string& subcommand) {
   doc_["format"] = "fslab.report.v1";
   doc_["subcommand"] = subcommand;
-  doc_["software"] = {{"name", "fslab"}, {"version", FSLAB_VERSION}};
+  doc_["software"] = {{"name", "fslab"}, {"version", softwareVersion()}};
   const std::time_t now = std::time(nullptr);
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
@@ -42,4 +44,4 @@ void Report::write(const std::filesystem::path& path) const {
   writeFileAtomic(path, doc_.dump(2) + "\n");
 }
 
-}  // namespace fslab::cli
+}  // namespace fslab
