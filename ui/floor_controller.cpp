@@ -1,12 +1,14 @@
 #include "ui/floor_controller.h"
 
 #include "ui/job_controller.h"
+#include "ui/workspace.h"
 
 namespace fslab::ui {
 
 struct FloorController::Input {
   cv::Mat left, right;
   bool fields = false, swap_fields = false;
+  Rig rig;  // as given: what tracking starts from
   RigCamera left_cam, right_cam;
   int generation = 0;  // setInput() count: results of an older rig are dropped
 };
@@ -36,13 +38,22 @@ void FloorController::setInput(const cv::Mat& left, const cv::Mat& right, const 
   // Throws InputError for a rig that is not a stereo rig.
   input->left_cam = rig.left();
   input->right_cam = rig.right();
+  input->rig = rig;
   input->generation = input_ ? input_->generation + 1 : 0;
   input_ = std::move(input);
+  setTracking(tracking_landmarks_);
   if (pending_) ++dropped_;
   pending_.reset();
   latest_.reset();
   // A running job keeps the old pipeline; the new input gets fresh maps.
   pipeline_ = std::make_shared<FloorPipeline>();
+}
+
+void FloorController::setTracking(const Landmarks& landmarks) {
+  tracking_landmarks_ = landmarks;
+  tracker_.reset();
+  if (landmarks.landmarks.empty() || !input_) return;
+  tracker_ = std::make_shared<PoseTracker>(input_->rig, landmarks);
 }
 
 void FloorController::setImages(const cv::Mat& left, const cv::Mat& right) {
@@ -69,18 +80,36 @@ void FloorController::startNext() {
   pending_.reset();
   auto input = input_;
   auto pipeline = pipeline_;
+  auto tracker = tracker_;
   emit computing(params);
   jobs_->start<FloorComputation>(
       tr("Floor heights"),
-      [input, pipeline, params](const JobContext&) {
+      [input, pipeline, tracker, params](const JobContext&) {
+        FloorComputation c;
+        c.params = params;
+        RigCamera left_cam = input->left_cam, right_cam = input->right_cam;
+        if (tracker) {
+          try {
+            const bool f = input->fields;
+            const DetectResult det = tracker->update(CameraImages{
+                {"left", fullFrameView(input->left, f, true, input->swap_fields, input->rig)},
+                {"right", fullFrameView(input->right, f, false, input->swap_fields, input->rig)}});
+            c.pose_rms_px = det.pose.rms_px;
+          } catch (const std::exception& e) {
+            c.pose_error = e.what();  // this frame is measured with the last poses
+          }
+          c.tracked_rig = tracker->rig();
+          left_cam = c.tracked_rig->left();
+          right_cam = c.tracked_rig->right();
+        }
         // configure() reuses the maps unless the geometry changed (floor_pipeline.h).
-        pipeline->configure(input->left_cam, input->right_cam, params);
+        pipeline->configure(left_cam, right_cam, params);
         FloorRunOptions run;
         run.dense = true;
         run.grid = true;
-        return FloorComputation{params, input->fields ? pipeline->processFields(input->left, input->right,
-                                                                                 input->swap_fields, run)
-                                                      : pipeline->process(input->left, input->right, run)};
+        c.result = input->fields ? pipeline->processFields(input->left, input->right, input->swap_fields, run)
+                                 : pipeline->process(input->left, input->right, run);
+        return c;
       },
       [this, input](FloorComputation& c) {
         ++completed_;

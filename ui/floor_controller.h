@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 
 #include <QMetaType>
 #include <QObject>
@@ -17,7 +18,9 @@
 
 #include "core/floor/floor_pipeline.h"
 #include "core/io/floor_params.h"
+#include "core/io/landmarks.h"
 #include "core/io/rig.h"
+#include "core/pose/detect_and_refine.h"
 
 namespace fslab::ui {
 
@@ -27,6 +30,12 @@ class JobController;
 struct FloorComputation {
   FloorParams params;
   FloorResult result;
+  // With pose tracking: the rig with the poses this frame was measured with (refined from
+  // its landmarks, starting from the previous frame's), or why the refinement failed (the
+  // previous poses were used).
+  std::optional<Rig> tracked_rig;
+  double pose_rms_px = 0;
+  std::string pose_error;
 };
 
 class FloorController : public QObject {
@@ -46,6 +55,13 @@ class FloorController : public QObject {
   // the maps and the latest result stay, so the next request only rectifies and matches.
   // Needs an input.
   void setImages(const cv::Mat& left, const cv::Mat& right);
+
+  // Pose tracking (seed 000, section II, as `fslab-cli floor --recording` with landmarks):
+  // before each computation the rig's poses are refined from the landmarks' markers found
+  // in the frame, starting from the last frame's poses. Off with empty landmarks. Setting
+  // it restarts from the input's rig.
+  void setTracking(const Landmarks& landmarks);
+  bool tracking() const { return tracker_ != nullptr; }
 
   bool busy() const;
   bool hasPending() const { return pending_.has_value(); }
@@ -75,6 +91,10 @@ class FloorController : public QObject {
 
   JobController* jobs_;
   std::shared_ptr<const Input> input_;
+  Landmarks tracking_landmarks_;
+  // Used by one job at a time (jobs run one after another); replaced, never shared, when
+  // the input or the landmarks change.
+  std::shared_ptr<PoseTracker> tracker_;
   std::shared_ptr<FloorPipeline> pipeline_;
   std::optional<FloorParams> pending_;
   std::shared_ptr<const FloorComputation> latest_;

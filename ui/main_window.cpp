@@ -191,6 +191,16 @@ void MainWindow::createMenus() {
   pose->addAction(landmark_panel_->redoAction());
   pose->addSeparator();
   pose->addAction(landmark_panel_->solveAction());
+  track_pose_action_ = pose->addAction(tr("&Track the pose on every frame"));
+  track_pose_action_->setCheckable(true);
+  track_pose_action_->setToolTip(tr("Refine the poses from the landmarks found in each live or recorded frame, "
+                                    "starting from the last frame's (needs landmarks with markers)"));
+  connect(track_pose_action_, &QAction::toggled, this, [this](bool on) {
+    floor_->setTracking(on ? workspace_.landmarks : Landmarks{});
+    if (on && workspace_.landmarks.landmarks.empty())
+      statusBar()->showMessage(tr("Pose tracking: open landmarks first"), 8000);
+    if (currentFloorParams()) floor_->request(params_panel_->params());
+  });
 
   QMenu* tools = menuBar()->addMenu(tr("&Tools"));
   QAction* calib = tools->addAction(tr("&Calibration…"), this, [this]() {
@@ -333,6 +343,7 @@ void MainWindow::setWorkspace(Workspace workspace) {
   floor_label_->clear();
   landmark_panel_->setWorkspace(workspace_);
   try {
+    floor_->setTracking(poseTracking() ? workspace_.landmarks : Landmarks{});
     floor_->setInput(workspace_.left, workspace_.right, workspace_.rig, workspace_.fields, workspace_.swap_fields);
     if (workspace_.floor_params) {
       params_panel_->setParams(*workspace_.floor_params);
@@ -357,8 +368,12 @@ void MainWindow::setWorkspace(Workspace workspace) {
   emit workspaceChanged();
 }
 
+void MainWindow::setPoseTracking(bool on) { track_pose_action_->setChecked(on); }
+bool MainWindow::poseTracking() const { return track_pose_action_ && track_pose_action_->isChecked(); }
+
 void MainWindow::setLandmarks(const Landmarks& landmarks) {
   workspace_.landmarks = landmarks;
+  if (poseTracking()) floor_->setTracking(workspace_.landmarks);
   landmark_panel_->setWorkspace(workspace_);
   scene_->setLandmarks(workspace_.landmarks);
   showOverlays();
@@ -495,6 +510,7 @@ void MainWindow::createLandmarkDock() {
   });
   connect(landmark_panel_, &LandmarkPanel::landmarksEdited, this, [this]() {
     workspace_.landmarks = landmark_panel_->landmarks();
+    if (poseTracking()) floor_->setTracking(workspace_.landmarks);
     scene_->setLandmarks(workspace_.landmarks);
     showOverlays();
   });
@@ -600,7 +616,18 @@ void MainWindow::showFloorComputation() {
   heights_->showComputation(c);
   scene_->setFloorHeights(c->result.grid ? *c->result.grid : HeightGrid{}, c->result.samples);
   statusBar()->clearMessage();  // a temporary message would hide the floor line
-  floor_label_->setText(FloorController::statusLine(*c));
+  QString line = FloorController::statusLine(*c);
+  if (c->tracked_rig) {
+    // The poses this frame was measured with: shown everywhere, and saved with a session.
+    workspace_.rig = *c->tracked_rig;
+    scene_->setRig(workspace_.rig);
+    top_view_->setRig(workspace_.rig);
+    landmark_panel_->setRig(workspace_.rig);
+    showOverlays();
+    line += c->pose_error.empty() ? tr(" · pose tracked, rms %1 px").arg(c->pose_rms_px, 0, 'f', 2)
+                                  : tr(" · pose kept: %1").arg(QString::fromStdString(c->pose_error));
+  }
+  floor_label_->setText(line);
   const TargetArea& area = c->params.target_area;
   scene_->setTargetArea(area);
   for (const char* name : {"left", "right"}) {

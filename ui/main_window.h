@@ -89,6 +89,10 @@ class MainWindow : public QMainWindow {
 
   // A new rig (a pose solve, a rig file): overlays, 3D view, top view and heights follow.
   void applyRig(const Rig& rig);
+  // Pose → Track the pose on every frame: each frame's poses are refined from the
+  // landmarks found in it, starting from the last frame's (FloorController::setTracking).
+  void setPoseTracking(bool on);
+  bool poseTracking() const;
   void setLandmarks(const Landmarks& landmarks);
   void setObservations(const Observations& observations);
   // Shows `params` in the panel and recomputes (the target area in the top view too).
@@ -176,6 +180,7 @@ class MainWindow : public QMainWindow {
   int captured_views_ = 0;
   std::optional<Eigen::Vector3d> ruler_start_;
   QAction* use_calibrated_action_ = nullptr;
+  QAction* track_pose_action_ = nullptr;
   LandmarkPanel* landmark_panel_ = nullptr;
   QLabel* floor_label_ = nullptr;
   Workspace workspace_;

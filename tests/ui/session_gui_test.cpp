@@ -25,6 +25,7 @@
 #include "core/io/floor_params.h"
 #include "core/io/json_reader.h"
 #include "core/io/mixed_frame.h"
+#include "core/io/rig.h"
 #include "core/session/session.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
@@ -355,6 +356,53 @@ TEST_F(SessionGuiTest, MixedRecordingShowsBothViewsAndMeasuresTheFloor) {
   settle(w.get());
   EXPECT_GT(w->floor()->completedRuns(), runs);
   EXPECT_TRUE(w->workspace().fields);
+}
+
+// Pose → Track the pose on every frame: the live frames' landmarks pull a rig whose
+// poses are 3 cm off back to the scene's true poses (as `fslab-cli floor --recording`
+// with landmarks does), and the heights are measured with them.
+TEST_F(SessionGuiTest, LiveFramesTrackThePoseFromLandmarks) {
+  const fs::path rec = writeRecording(scene_dir, fs::path(dir->path().toStdString()) / "track-rec");
+  for (const char* side : {"left", "right"})  // three copies of the scene's pair
+    fs::copy_file(rec / side / "000000.png", rec / side / "000001.png", fs::copy_options::overwrite_existing);
+  const Rig truth = readRig(scene_dir / "rig.json");
+  Rig off = truth;
+  for (RigCamera& cam : off.cameras) cam.pose->position += Eigen::Vector3d(0.02, -0.015, 0.02);
+  const fs::path off_rig = fs::path(dir->path().toStdString()) / "rig-off.json";
+  writeRig(off_rig, off);
+  for (const auto& e : fs::directory_iterator(scene_dir)) {  // the masks the rig names
+    if (e.path().filename().string().find("mask") != std::string::npos)
+      fs::copy_file(e.path(), off_rig.parent_path() / e.path().filename(), fs::copy_options::overwrite_existing);
+  }
+
+  auto w = newWindow();
+  drop(w.get(), {path(scene_dir / "left.png"), path(scene_dir / "right.png"), path(off_rig)});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  drop(w.get(), {path(scene_dir / "landmarks.json")});
+  ASSERT_FALSE(w->workspace().landmarks.landmarks.empty());
+  FloorParams params = w->floorParamsPanel()->params();
+  params.target_area = sceneTargetArea(synth::builtinScene("floor"));
+  w->applyFloorParams(params);
+  settle(w.get());
+  w->setPoseTracking(true);
+  ASSERT_TRUE(w->floor()->tracking());
+
+  QSignalSpy ended(w->live(), &LiveSource::ended);
+  w->openLiveSource(QString("recording:%1").arg(path(rec)));
+  ASSERT_TRUE(ended.wait(kTimeoutMs));
+  const auto c = settle(w.get());
+  ASSERT_TRUE(c && c->tracked_rig);
+  EXPECT_TRUE(c->pose_error.empty()) << c->pose_error;
+  EXPECT_LT(c->pose_rms_px, 1.0);
+  for (const char* name : {"left", "right"}) {
+    const double err = (w->workspace().rig.find(name)->pose->position - truth.find(name)->pose->position).norm();
+    EXPECT_LT(err, 0.003) << name << " camera is " << err * 1000 << " mm from its true position";
+  }
+  EXPECT_TRUE(w->floorStatus().contains("pose tracked")) << w->floorStatus().toStdString();
+
+  // Off again: the poses stay where tracking left them, and nothing more is refined.
+  w->setPoseTracking(false);
+  EXPECT_FALSE(w->floor()->tracking());
 }
 
 // Calibration views captured from live frames: each pair shown when the user captures it
