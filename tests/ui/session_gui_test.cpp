@@ -222,7 +222,9 @@ fs::path writeRecording(const fs::path& scene_dir, const fs::path& dir) {
   csv << "index,t_left_ns,t_right_ns,left,right\n";
   for (int i = 0; i < 3; ++i) {
     cv::Mat li = l, ri = r;
-    if (i == 1) {
+    if (i == 1) {  // into new images: l and r stay the pair for frame 2
+      li = cv::Mat();
+      ri = cv::Mat();
       cv::flip(l, li, 1);
       cv::flip(r, ri, 1);
     }
@@ -359,12 +361,11 @@ TEST_F(SessionGuiTest, MixedRecordingShowsBothViewsAndMeasuresTheFloor) {
 }
 
 // Pose → Track the pose on every frame: the live frames' landmarks pull a rig whose
-// poses are 3 cm off back to the scene's true poses (as `fslab-cli floor --recording`
+// poses are 3 cm off back to the scene's true poses, across a frame without landmarks (as `fslab-cli floor --recording`
 // with landmarks does), and the heights are measured with them.
 TEST_F(SessionGuiTest, LiveFramesTrackThePoseFromLandmarks) {
+  // The pair, the pair flipped (no landmark is found: the last poses are kept), the pair.
   const fs::path rec = writeRecording(scene_dir, fs::path(dir->path().toStdString()) / "track-rec");
-  for (const char* side : {"left", "right"})  // three copies of the scene's pair
-    fs::copy_file(rec / side / "000000.png", rec / side / "000001.png", fs::copy_options::overwrite_existing);
   const Rig truth = readRig(scene_dir / "rig.json");
   Rig off = truth;
   for (RigCamera& cam : off.cameras) cam.pose->position += Eigen::Vector3d(0.02, -0.015, 0.02);
