@@ -68,20 +68,15 @@ QRectF HeightMapView::plotRect() const {
 
 void HeightMapView::updateMapping() {
   if (!hasGrid()) return;
-  const QRectF r = plotRect();
-  const Eigen::Vector2d extent = (hi_ - lo_).cwiseMax(1e-6);
-  scale_ = std::min(r.width() / extent.x(), r.height() / extent.y());
-  view_center_ = 0.5 * (lo_ + hi_);
+  mapping_.fit(lo_, hi_, plotRect().size());
 }
 
 QPointF HeightMapView::widgetFromWorld(const Eigen::Vector2d& xz) const {
-  const QPointF c = plotRect().center();
-  return {c.x() + scale_ * (xz.x() - view_center_.x()), c.y() + scale_ * (xz.y() - view_center_.y())};
+  return mapping_.widgetFromWorld(xz, plotRect().center());
 }
 
 Eigen::Vector2d HeightMapView::worldFromWidget(const QPointF& p) const {
-  const QPointF c = plotRect().center();
-  return {view_center_.x() + (p.x() - c.x()) / scale_, view_center_.y() + (p.y() - c.y()) / scale_};
+  return mapping_.worldFromWidget(p, plotRect().center());
 }
 
 QString HeightMapView::describe(const QPointF& p) const {

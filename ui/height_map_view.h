@@ -4,7 +4,8 @@
 // area, a colour bar in mm at the right, X and Z ticks in metres.
 //
 // Orientation as TargetAreaView: seen from above, world +X to the right, world +Z down
-// the widget (so -Z is up and the picture is not mirrored). Mapping, fixed by the grid
+// the widget (so -Z is up and the picture is not mirrored). Mapping (TopViewMapping,
+// ui/top_view_mapping.h, shared with the target-area view), fixed by the grid
 // and the widget size (recomputed on resize and setGrid):
 //   widget = plotRect().center() + scale() * ((X, Z) - viewCenter())
 //   scale() = min(plotRect().width / extent X, plotRect().height / extent Z) px per m,
@@ -27,6 +28,7 @@
 #include "core/floor/heights.h"
 #include "core/floor/profile.h"
 #include "ui/colormap.h"
+#include "ui/top_view_mapping.h"
 
 namespace fslab::ui {
 
@@ -53,8 +55,8 @@ class HeightMapView : public QWidget {
 
   // The mapping of the top of this file.
   QRectF plotRect() const;
-  double scale() const { return scale_; }
-  const Eigen::Vector2d& viewCenter() const { return view_center_; }
+  double scale() const { return mapping_.scale; }
+  const Eigen::Vector2d& viewCenter() const { return mapping_.center; }
   QPointF widgetFromWorld(const Eigen::Vector2d& xz) const;
   Eigen::Vector2d worldFromWidget(const QPointF& p) const;
   // The text the tooltip shows for a widget point ("X -0.900 m  Z -1.400 m  149.8 mm").
@@ -86,8 +88,7 @@ class HeightMapView : public QWidget {
   std::optional<ColorRange> fixed_range_;
   ColorRange range_;
   std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> section_;
-  double scale_ = 1;
-  Eigen::Vector2d view_center_ = Eigen::Vector2d::Zero();
+  TopViewMapping mapping_{1.0, Eigen::Vector2d::Zero()};
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();  // grid bounding box
   bool dragging_ = false;
 };

@@ -59,21 +59,20 @@ void TargetAreaView::fitView() {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  // Twice the content's extent: room to drag the area around.
-  const Eigen::Vector2d extent = ((hi - lo) * 2.0).cwiseMax(Eigen::Vector2d(1.0, 1.0));
-  view_center_ = (lo + hi) / 2;
-  scale_ = std::min(width() / extent.x(), height() / extent.y());
+  // Twice the content's extent (at least 1 m): room to drag the area around.
+  const Eigen::Vector2d mid = (lo + hi) / 2;
+  const Eigen::Vector2d half = (hi - lo).cwiseMax(Eigen::Vector2d(0.5, 0.5));
+  mapping_.fit(mid - half, mid + half, QSizeF(width(), height()));
   fitted_ = area_.has_value();
   update();
 }
 
 QPointF TargetAreaView::widgetFromFloor(double x, double z) const {
-  return {width() / 2.0 + scale_ * (x - view_center_.x()), height() / 2.0 + scale_ * (z - view_center_.y())};
+  return mapping_.widgetFromWorld(Eigen::Vector2d(x, z), QPointF(width() / 2.0, height() / 2.0));
 }
 
 Eigen::Vector2d TargetAreaView::floorFromWidget(const QPointF& p) const {
-  return {view_center_.x() + (p.x() - width() / 2.0) / scale_,
-          view_center_.y() + (p.y() - height() / 2.0) / scale_};
+  return mapping_.worldFromWidget(p, QPointF(width() / 2.0, height() / 2.0));
 }
 
 std::vector<QPointF> TargetAreaView::cornerHandles() const {
@@ -87,7 +86,7 @@ QPointF TargetAreaView::rotationHandle() const {
   if (!area_) return {};
   Eigen::Vector2d across, along;
   axes(*area_, &across, &along);
-  const Eigen::Vector2d h = xz(area_->center) + along * (area_->length / 2 + kRotateOffsetPx / scale_);
+  const Eigen::Vector2d h = xz(area_->center) + along * (area_->length / 2 + kRotateOffsetPx / mapping_.scale);
   return widgetFromFloor(h.x(), h.y());
 }
 

@@ -17,6 +17,7 @@
 
 #include "core/io/floor_params.h"
 #include "core/io/rig.h"
+#include "ui/top_view_mapping.h"
 
 namespace fslab::ui {
 
@@ -61,8 +62,7 @@ class TargetAreaView : public QWidget {
 
   std::optional<TargetArea> area_;
   std::vector<Eigen::Vector2d> cameras_;  // (X, Z)
-  double scale_ = 100;                    // px per metre
-  Eigen::Vector2d view_center_ = Eigen::Vector2d::Zero();
+  TopViewMapping mapping_;
   bool fitted_ = false;
 
   Drag drag_ = Drag::kNone;
