@@ -27,6 +27,7 @@
 #include <QToolButton>
 
 #include "core/floor/floor_output.h"
+#include "core/io/mixed_frame.h"
 #include "core/util/error.h"
 #include "ui/floor_controller.h"
 #include "ui/floor_export.h"
@@ -53,6 +54,14 @@
 
 namespace fslab::ui {
 namespace {
+
+// The shown frame as the objects pipeline takes it: a pair, or a mixed source's fields
+// interleaved back into their mixed frame.
+FrameImages shownFrame(const Workspace& w) {
+  if (w.fields) return FrameImages::mixedFrame(interleaveFields(w.left, w.right, w.swap_fields), w.title);
+  return FrameImages::pair(w.left, w.right, w.title);
+}
+
 
 // F3D's habit: a progress bar only for work that takes longer than a moment.
 constexpr int kProgressDelayMs = 300;
@@ -202,6 +211,11 @@ void MainWindow::createMenus() {
     if (currentFloorParams()) floor_->request(params_panel_->params());
   });
 
+  QMenu* objects = menuBar()->addMenu(tr("&Objects"));
+  objects->addAction(tr("Add the shown frame to the &background"), this, [this]() { addObjectsBackground(); });
+  objects->addAction(tr("&Measure objects on the shown frame"), this, [this]() { measureObjects(); });
+  objects->addAction(tr("&Clear the background"), this, &MainWindow::clearObjectsBackground);
+
   QMenu* tools = menuBar()->addMenu(tr("&Tools"));
   QAction* calib = tools->addAction(tr("&Calibration…"), this, [this]() {
     calibrationPage();
@@ -315,6 +329,7 @@ void MainWindow::openBuiltinScene(const QString& name) {
 
 void MainWindow::setWorkspace(Workspace workspace) {
   live_->stop();
+  objects_follow_frames_ = false;  // the background is kept: the scene may come next
   workspace_ = std::move(workspace);
   setWindowTitle(workspace_.title.empty() ? QString("fslab")
                                           : QString::fromStdString(workspace_.title) + " — fslab");
@@ -427,6 +442,10 @@ void MainWindow::showFrame(const cv::Mat& left, const cv::Mat& right, long index
     if (currentFloorParams()) floor_->request(params_panel_->params());
   } catch (const std::exception& e) {
     floor_label_->setText(tr("Floor heights: %1").arg(QString::fromStdString(e.what())));
+  }
+  if (objects_follow_frames_ && objects_->hasInput()) {
+    objects_->setFrame(shownFrame(workspace_));
+    objects_->request(objects_panel_->params());
   }
 }
 
@@ -743,7 +762,8 @@ void MainWindow::exportObjectsDialog(const QString& title, const QString& name, 
                                      void (*write)(const ObjectsComputation&, const std::filesystem::path&)) {
   const auto c = objects_->latest();
   if (!c) {
-    QMessageBox::information(this, title, tr("No objects measured yet: open the road demo (File menu) first."));
+    QMessageBox::information(this, title, tr("No objects measured yet: open the road demo (File menu), or measure the "
+                                               "shown frame (Objects menu)."));
     return;
   }
   const QString path = askExportPath(title, name, filter);
@@ -778,6 +798,46 @@ void MainWindow::createObjectsDock() {
   connect(objects_panel_, &ObjectsPanel::objectSelected, this, [this](int id) {
     if (const auto& c = objects_->latest()) scene_->setObjects(c->result.objects, id);
   });
+}
+
+int MainWindow::addObjectsBackground() {
+  if (workspace_.left.empty() || workspace_.right.empty()) {
+    statusBar()->showMessage(tr("Objects background: no frame is shown"), 8000);
+    return 0;
+  }
+  objects_background_.push_back(shownFrame(workspace_));
+  statusBar()->showMessage(tr("Objects background: %1 frame(s) of the empty scene; now show the scene and "
+                              "Objects → Measure").arg(objects_background_.size()), 8000);
+  return objectsBackgroundFrames();
+}
+
+bool MainWindow::measureObjects() {
+  if (workspace_.left.empty() || workspace_.right.empty() || workspace_.rig.cameras.empty()) {
+    statusBar()->showMessage(tr("Measure objects: open a frame and its rig first"), 8000);
+    return false;
+  }
+  if (objects_background_.empty()) {
+    statusBar()->showMessage(tr("Measure objects: add one or more frames of the empty scene to the background first "
+                                "(Objects → Add the shown frame to the background)"), 10000);
+    return false;
+  }
+  ObjectsInput input;
+  input.rig = workspace_.rig;
+  input.background = objects_background_;
+  input.frame = shownFrame(workspace_);
+  input.swap_fields = workspace_.swap_fields;
+  objects_panel_->setTruths({});
+  objects_->setInput(std::move(input));
+  objects_->request(objects_panel_->params());
+  objects_follow_frames_ = true;
+  objects_dock_->raise();
+  return true;
+}
+
+void MainWindow::clearObjectsBackground() {
+  objects_background_.clear();
+  objects_follow_frames_ = false;
+  statusBar()->showMessage(tr("Objects background cleared"), 5000);
 }
 
 void MainWindow::openRoadDemo(bool keep_workspace) {

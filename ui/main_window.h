@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include <QMainWindow>
 #include <QString>
 
+#include "core/objects/objects_pipeline.h"
 #include "ui/workspace.h"
 
 class QAction;
@@ -68,6 +70,15 @@ class MainWindow : public QMainWindow {
   // capture folder (left-NNN.png, right-NNN.png) and adds it to the calibration page's
   // images. False, with a message, when no pair is shown or it cannot be written.
   bool captureCalibrationView();
+
+  // Objects on the user's own frames (the Objects menu), as `fslab-cli objects`: frames of
+  // the empty scene are added to the background, then the shown frame is measured, and
+  // with a live source or a recording every new frame after it (the background stays).
+  // A mixed source's fields are measured as the mixed frame they came from.
+  int addObjectsBackground();  // the number of background frames now; 0 if none is shown
+  bool measureObjects();       // false (with a message) without a frame or a background
+  void clearObjectsBackground();
+  int objectsBackgroundFrames() const { return static_cast<int>(objects_background_.size()); }
   QString calibrationCaptureFolder() const { return capture_folder_; }
   LandmarkPanel* landmarkPanel() const { return landmark_panel_; }
   SessionManager* sessions() const { return sessions_; }
@@ -173,6 +184,8 @@ class MainWindow : public QMainWindow {
   ObjectsController* objects_ = nullptr;
   ObjectsPanel* objects_panel_ = nullptr;
   QDockWidget* objects_dock_ = nullptr;
+  std::vector<FrameImages> objects_background_;
+  bool objects_follow_frames_ = false;  // measureObjects() on a live source or recording
   QWidget* calibration_window_ = nullptr;
   CalibrationPage* calibration_page_ = nullptr;
   std::optional<Rig> calibrated_rig_;

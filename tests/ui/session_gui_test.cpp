@@ -5,6 +5,7 @@
 // an image of the wrong size is refused; a recording opens with its own rig and steps
 // through frames; a recording replayed as a live source feeds the floor heights.
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include <QApplication>
@@ -34,6 +35,7 @@
 #include "ui/job_controller.h"
 #include "ui/landmark_panel.h"
 #include "ui/live_source.h"
+#include "ui/objects_controller.h"
 #include "ui/main_window.h"
 #include "ui/calibration_page.h"
 #include "ui/session_manager.h"
@@ -404,6 +406,47 @@ TEST_F(SessionGuiTest, LiveFramesTrackThePoseFromLandmarks) {
   // Off again: the poses stay where tracking left them, and nothing more is refined.
   w->setPoseTracking(false);
   EXPECT_FALSE(w->floor()->tracking());
+}
+
+// Objects on the user's own images (Objects menu), as `fslab-cli objects` does: the road
+// scene's empty frame opened and added to the background, then the scene with its
+// objects opened and measured: every true object found at its true height (+-5 cm, the
+// core test's bound), nothing else.
+TEST_F(SessionGuiTest, ObjectsAreMeasuredOnOpenedImagesAgainstTheirBackground) {
+  const ObjectsDemo demo = renderObjectsDemo();
+  const fs::path d = fs::path(dir->path().toStdString()) / "road";
+  fs::create_directories(d);
+  writeRig(d / "rig.json", demo.input.rig);
+  ASSERT_TRUE(cv::imwrite((d / "bg-left.png").string(), demo.input.background.at(0).left));
+  ASSERT_TRUE(cv::imwrite((d / "bg-right.png").string(), demo.input.background.at(0).right));
+  ASSERT_TRUE(cv::imwrite((d / "left.png").string(), demo.input.frame.left));
+  ASSERT_TRUE(cv::imwrite((d / "right.png").string(), demo.input.frame.right));
+
+  auto w = newWindow();
+  EXPECT_FALSE(w->measureObjects());  // nothing shown yet
+  drop(w.get(), {path(d / "bg-left.png"), path(d / "bg-right.png"), path(d / "rig.json")});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  EXPECT_FALSE(w->measureObjects());  // no background yet: a message, no computation
+  EXPECT_FALSE(w->objects()->hasInput());
+  EXPECT_EQ(w->addObjectsBackground(), 1);
+  drop(w.get(), {path(d / "left.png"), path(d / "right.png")});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return w->workspace().title.rfind("left.png", 0) == 0; },
+                              kTimeoutMs));
+  EXPECT_EQ(w->objectsBackgroundFrames(), 1);  // kept across the opened images
+  ASSERT_TRUE(w->measureObjects());
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->objects()->busy() && !w->objects()->hasPending(); }, kTimeoutMs));
+  const auto c = w->objects()->latest();
+  ASSERT_TRUE(c) << "no objects result";
+  ASSERT_EQ(c->result.objects.size(), demo.truths.size()) << "every object found and nothing else";
+  for (const ObjectModel& o : c->result.objects) {
+    const synth::ObjectTruth* best = nullptr;
+    for (const synth::ObjectTruth& t : demo.truths)
+      if (!best || std::hypot(o.x - t.x, o.z - t.z) < std::hypot(o.x - best->x, o.z - best->z)) best = &t;
+    ASSERT_LT(std::hypot(o.x - best->x, o.z - best->z), 0.5) << "object " << o.id << " is no true object";
+    EXPECT_NEAR(o.height, best->height, 0.05) << best->label;
+  }
+  w->clearObjectsBackground();
+  EXPECT_EQ(w->objectsBackgroundFrames(), 0);
 }
 
 // Calibration views captured from live frames: each pair shown when the user captures it
