@@ -72,12 +72,7 @@ int runFloor(const FloorArgs& a) {
     const Recording rec = readRecording(a.recording);
     report.addInput("recording", std::filesystem::path(a.recording) / "frames.csv");
     if (rec.frames.empty()) throw InputError(a.recording + ": the recording has no frames");
-    if (rec.mixed) {
-      mixed_swap = recordingSwapFields(rec);
-      if (!a.landmarks.empty() && a.observations.empty())
-        throw InputError(a.recording + ": a mixed-frame recording: landmarks are detected in full images only; "
-                         "give --observations with --landmarks, or no landmarks");
-    }
+    if (rec.mixed) mixed_swap = recordingSwapFields(rec);
     for (const RecordingFrame& f : rec.frames) {
       if (rec.mixed) frames.push_back({f.index, {}, {}, f.mixed});
       else frames.push_back({f.index, f.left, f.right, {}});
@@ -138,7 +133,15 @@ int runFloor(const FloorArgs& a) {
         const PoseResult pose = tracker->update(*obs);
         frame_report["pose_rms_px"] = pose.rms_px;
       } else {
-        const DetectResult det = tracker->update(CameraImages{{"left", left_image}, {"right", right_image}});
+        CameraImages images{{"left", left_image}, {"right", right_image}};
+        if (!mixed_image.empty()) {
+          // Markers are looked for in each field shown at the full frame's size (as the
+          // app's views show it), whose pixels are the rig's.
+          const Fields fields = splitMixedFrame(mixed_image, mixed_swap);
+          images = {{"left", fieldToFullFrame(fields.left, fieldLayout(true, mixed_swap), mixed_image.rows)},
+                    {"right", fieldToFullFrame(fields.right, fieldLayout(false, mixed_swap), mixed_image.rows)}};
+        }
+        const DetectResult det = tracker->update(images);
         frame_report["pose_rms_px"] = det.pose.rms_px;
         frame_report["landmarks_detected"] = det.observations.count("left") ? det.observations.at("left").size() : 0;
       }

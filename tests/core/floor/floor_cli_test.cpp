@@ -1,6 +1,7 @@
 // fslab-cli floor end to end on `fslab-cli synth` output: the files the spec promises,
 // and exit code 2 with nothing written for bad input.
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -213,13 +214,40 @@ TEST_F(FloorCli, MixedRecordingGivesThePairsHeights) {
       EXPECT_LT(diffs[diffs.size() * 9 / 10], 0.006) << "frame " << frame;
     }
   }
-  // Landmarks need the full images to be found in; the mixed recording says so.
-  const fs::path out = dir_ / "mixed-lm.csv";
-  EXPECT_EQ(run("floor --rig " + (s / "rig.json").string() + " --recording " + (dir_ / "mixed").string() +
-                " --landmarks " + (s / "landmarks.json").string() + " --out " + out.string()),
-            2);
-  EXPECT_NE(slurp("/tmp/fslab-floor-cli-stderr.txt").find("--observations"), std::string::npos);
-  EXPECT_FALSE(fs::exists(out));
+}
+
+// Landmarks on a mixed recording: the markers are found in the fields shown at full size
+// and the poses refined from them, frame by frame, as from a pair. The rig starts 2 cm
+// off; the refined poses are back within 3 mm of the true ones.
+TEST_F(FloorCli, MixedRecordingRefinesThePoseFromLandmarks) {
+  const fs::path params = writeParams("params.json", kParams);
+  const fs::path s = dir_ / "scene";
+  const fs::path rec = writeMixedRecording(dir_ / "mixed-lm", s, true);
+  auto rig = nlohmann::json::parse(slurp(s / "rig.json"));
+  for (auto& cam : rig["cameras"]) {
+    for (int k = 0; k < 3; ++k) cam["pose"]["position"][k] = cam["pose"]["position"][k].get<double>() + 0.02;
+    for (const char* key : {"mask"})
+      if (cam.contains(key)) cam[key] = (s / cam[key].get<std::string>()).string();
+  }
+  const fs::path off = dir_ / "rig-off.json", refined = dir_ / "rig-refined.json", out = dir_ / "mixed-lm.csv";
+  std::ofstream(off) << rig.dump(2);
+  ASSERT_EQ(run("floor --rig " + off.string() + " --recording " + rec.string() + " --landmarks " +
+                (s / "landmarks.json").string() + " --params " + params.string() + " --rig-out " +
+                refined.string() + " --out " + out.string()),
+            0)
+      << slurp("/tmp/fslab-floor-cli-stderr.txt");
+  const auto truth = nlohmann::json::parse(slurp(s / "rig.json"));
+  const auto got = nlohmann::json::parse(slurp(refined));
+  for (size_t c = 0; c < 2; ++c) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double d = got["cameras"][c]["pose"]["position"][k].get<double>() -
+                       truth["cameras"][c]["pose"]["position"][k].get<double>();
+      d2 += d * d;
+    }
+    EXPECT_LT(std::sqrt(d2), 0.003) << "camera " << c;
+  }
+  EXPECT_GT(validHeights(out, 1).size(), validHeights(out, 0).size() / 2);
 }
 
 }  // namespace
