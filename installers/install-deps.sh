@@ -13,7 +13,7 @@ packages=(
   libaravis-dev aravis-tools-cli libusb-1.0-0-dev libv4l-dev v4l-utils libjpeg-dev
   # capture tests: fake GigE Vision camera processes in a network namespace, and the
   # V4L2 vivid driver in a qemu VM (tests/vm/; the kernel package is fetched by the harness)
-  aravis-tools iproute2 qemu-system-x86 busybox-static
+  aravis-tools iproute2 qemu-system-x86 busybox-static time
   # GUI
   qtbase5-dev libqt5opengl5-dev libqt5svg5-dev libvtk9-dev libvtk9-qt-dev
   # tests and benchmarks

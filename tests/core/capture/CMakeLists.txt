@@ -20,3 +20,10 @@ if(TARGET fslab_capture)
   pkg_check_modules(ARAVIS_T REQUIRED IMPORTED_TARGET aravis-0.8)
   target_link_libraries(capture_aravis_peer_test PRIVATE PkgConfig::ARAVIS_T)
 endif()
+
+# The recording-rate measurement script on a short run (docs/performance.md, "Capture").
+if(TARGET fslab-cli)
+  add_test(NAME capture_recording_rate
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording_rate_test.sh $<TARGET_FILE:fslab-cli> 5)
+  set_tests_properties(capture_recording_rate PROPERTIES LABELS peer TIMEOUT 120)
+endif()
