@@ -214,6 +214,18 @@ TEST_F(SessionGuiTest, DroppedFilesOpenAPairAndWrongSizesAreRefused) {
   EXPECT_TRUE(errors[0][0].toString().contains("notes.txt"));
 }
 
+// The median |measured - true| height of a result's matched samples (m); infinite with
+// fewer than 100 of them.
+double medianHeightError(const FloorResult& r, const synth::Scene& scene) {
+  std::vector<double> errors;
+  for (const FloorSample& s : r.samples) {
+    if (s.valid) errors.push_back(std::abs(s.point.y() - scene.heightAt(s.point.x(), s.point.z())));
+  }
+  if (errors.size() < 100) return INFINITY;
+  std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+  return errors[errors.size() / 2];
+}
+
 // A stereo recording of three frames: the scene's pair, flipped, and the pair again.
 fs::path writeRecording(const fs::path& scene_dir, const fs::path& dir) {
   fs::create_directories(dir / "left");
@@ -290,8 +302,12 @@ TEST_F(SessionGuiTest, LiveSourceFeedsTheFloorHeights) {
   w->openLiveSource(QString("recording:%1").arg(path(rec)));
   ASSERT_TRUE(ended.wait(kTimeoutMs));
   EXPECT_GE(frames.count(), 1);
-  settle(w.get());
+  const auto c = settle(w.get());
   EXPECT_GT(w->floor()->completedRuns(), runs);
+  // The last frame is the scene's pair again: its heights are the scene's.
+  ASSERT_TRUE(c);
+  EXPECT_GT(c->result.valid_fraction, 0.7);
+  EXPECT_LT(medianHeightError(c->result, synth::builtinScene("floor")), 0.002);
   const LiveStats st = w->live()->stats();
   EXPECT_EQ(st.pairs, 3);
   EXPECT_EQ(st.shown + st.skipped, st.pairs);
@@ -338,13 +354,7 @@ TEST_F(SessionGuiTest, MixedRecordingShowsBothViewsAndMeasuresTheFloor) {
   const auto c = settle(w.get());
   ASSERT_TRUE(c);
   EXPECT_GT(c->result.valid_fraction, 0.5);
-  std::vector<double> errors;
-  for (const FloorSample& s : c->result.samples) {
-    if (s.valid) errors.push_back(std::abs(s.point.y() - scene.heightAt(s.point.x(), s.point.z())));
-  }
-  ASSERT_GT(errors.size(), 100u);
-  std::sort(errors.begin(), errors.end());
-  EXPECT_LT(errors[errors.size() / 2], 0.003);
+  EXPECT_LT(medianHeightError(c->result, scene), 0.003);
 
   // Replayed as a live source: the frames arrive as fields and are measured.
   const int runs = w->floor()->completedRuns();
