@@ -8,8 +8,7 @@ namespace fslab::ui {
 struct FloorController::Input {
   cv::Mat left, right;
   bool fields = false, swap_fields = false;
-  Rig rig;  // as given: what tracking starts from
-  RigCamera left_cam, right_cam;
+  Rig rig;  // a stereo rig (checked by setInput); tracking starts from it
   int generation = 0;  // setInput() count: results of an older rig are dropped
 };
 
@@ -36,8 +35,8 @@ void FloorController::setInput(const cv::Mat& left, const cv::Mat& right, const 
   input->fields = fields;
   input->swap_fields = swap_fields;
   // Throws InputError for a rig that is not a stereo rig.
-  input->left_cam = rig.left();
-  input->right_cam = rig.right();
+  rig.left();
+  rig.right();
   input->rig = rig;
   input->generation = input_ ? input_->generation + 1 : 0;
   input_ = std::move(input);
@@ -87,7 +86,7 @@ void FloorController::startNext() {
       [input, pipeline, tracker, params](const JobContext&) {
         FloorComputation c;
         c.params = params;
-        RigCamera left_cam = input->left_cam, right_cam = input->right_cam;
+        const Rig* rig = &input->rig;
         if (tracker) {
           try {
             const bool f = input->fields;
@@ -99,11 +98,10 @@ void FloorController::startNext() {
             c.pose_error = e.what();  // this frame is measured with the last poses
           }
           c.tracked_rig = tracker->rig();
-          left_cam = c.tracked_rig->left();
-          right_cam = c.tracked_rig->right();
+          rig = &*c.tracked_rig;
         }
         // configure() reuses the maps unless the geometry changed (floor_pipeline.h).
-        pipeline->configure(left_cam, right_cam, params);
+        pipeline->configure(rig->left(), rig->right(), params);
         FloorRunOptions run;
         run.dense = true;
         run.grid = true;

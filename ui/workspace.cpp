@@ -46,17 +46,6 @@ void checkImageMatchesRig(const cv::Mat& image, const RigCamera& cam, const std:
   }
 }
 
-namespace {
-
-// The rig's camera as its field: the rows the field holds.
-RigCamera fieldCamera(const RigCamera& cam, bool left, bool swap_fields) {
-  RigCamera f = cam;
-  f.height = fieldLayout(left, swap_fields).row_offset == 0 ? (cam.height + 1) / 2 : cam.height / 2;
-  return f;
-}
-
-}  // namespace
-
 void checkFrameMatchesRig(const cv::Mat& left, const cv::Mat& right, bool fields, bool swap_fields,
                           const Rig& rig) {
   if (!fields) {
@@ -64,8 +53,9 @@ void checkFrameMatchesRig(const cv::Mat& left, const cv::Mat& right, bool fields
     checkImageMatchesRig(right, rig.right(), "the right image");
     return;
   }
-  checkImageMatchesRig(left, fieldCamera(rig.left(), true, swap_fields), "the left field of the mixed frame");
-  checkImageMatchesRig(right, fieldCamera(rig.right(), false, swap_fields), "the right field of the mixed frame");
+  checkImageMatchesRig(left, fieldCamera(rig.left(), fieldLayout(true, swap_fields)), "the left field of the mixed frame");
+  checkImageMatchesRig(right, fieldCamera(rig.right(), fieldLayout(false, swap_fields)),
+                       "the right field of the mixed frame");
 }
 
 cv::Mat fullFrameView(const cv::Mat& image, bool fields, bool left, bool swap_fields, const Rig& rig) {

@@ -110,10 +110,15 @@ int runFloor(const FloorArgs& a) {
   size_t valid = 0, samples = 0;
   for (const FramePaths& f : frames) {
     // Checked against the rig here so that a message names the file.
-    cv::Mat left_image, right_image, mixed_image;
-    if (!f.mixed.empty()) {
-      mixed_image = toGrey8(readImage(f.mixed), rig.left(), f.mixed.string());
-      checkMixedFrame(mixed_image, f.mixed.string());
+    // A mixed frame is split into its fields once: left_image and right_image are them.
+    cv::Mat left_image, right_image;
+    const bool fields = !f.mixed.empty();
+    if (fields) {
+      const cv::Mat mixed = toGrey8(readImage(f.mixed), rig.left(), f.mixed.string());
+      checkMixedFrame(mixed, f.mixed.string());
+      Fields split = splitMixedFrame(mixed, mixed_swap);
+      left_image = std::move(split.left);
+      right_image = std::move(split.right);
     } else {
       left_image = toGrey8(readImage(f.left), rig.left(), f.left.string());
       right_image = toGrey8(readImage(f.right), rig.right(), f.right.string());
@@ -134,12 +139,11 @@ int runFloor(const FloorArgs& a) {
         frame_report["pose_rms_px"] = pose.rms_px;
       } else {
         CameraImages images{{"left", left_image}, {"right", right_image}};
-        if (!mixed_image.empty()) {
+        if (fields) {
           // Markers are looked for in each field shown at the full frame's size (as the
           // app's views show it), whose pixels are the rig's.
-          const Fields fields = splitMixedFrame(mixed_image, mixed_swap);
-          images = {{"left", fieldToFullFrame(fields.left, fieldLayout(true, mixed_swap), mixed_image.rows)},
-                    {"right", fieldToFullFrame(fields.right, fieldLayout(false, mixed_swap), mixed_image.rows)}};
+          images = {{"left", fieldToFullFrame(left_image, fieldLayout(true, mixed_swap), rig.left().height)},
+                    {"right", fieldToFullFrame(right_image, fieldLayout(false, mixed_swap), rig.right().height)}};
         }
         const DetectResult det = tracker->update(images);
         frame_report["pose_rms_px"] = det.pose.rms_px;
@@ -149,8 +153,8 @@ int runFloor(const FloorArgs& a) {
       pose_ms += msSince(t0);
     }
     pipeline.configure(rig.left(), rig.right(), params);
-    result = mixed_image.empty() ? pipeline.process(left_image, right_image, run)
-                                 : pipeline.processMixed(mixed_image, mixed_swap, run);
+    result = fields ? pipeline.processFields(left_image, right_image, mixed_swap, run)
+                    : pipeline.process(left_image, right_image, run);
     appendFloorCsvRows(&csv, result.samples, f.index);
     size_t frame_valid = 0;
     for (const FloorSample& s : result.samples) frame_valid += s.valid;

@@ -88,7 +88,7 @@ void FloorPipeline::configure(const RigCamera& left, const RigCamera& right, con
 
 FloorResult FloorPipeline::process(const cv::Mat& left_image, const cv::Mat& right_image,
                                    const FloorRunOptions& options) {
-  if (!configured_ || !rect_ || !maps_) throw InputError("floor pipeline: not configured");
+  requireConfigured();
   const auto t0 = std::chrono::steady_clock::now();
   const cv::Mat left = toGrey8(left_image, left_, "left image");
   const cv::Mat right = toGrey8(right_image, right_, "right image");
@@ -97,29 +97,26 @@ FloorResult FloorPipeline::process(const cv::Mat& left_image, const cv::Mat& rig
 
 FloorResult FloorPipeline::processMixed(const cv::Mat& mixed_frame, bool swap_fields,
                                         const FloorRunOptions& options) {
-  if (!configured_ || !rect_ || !maps_) throw InputError("floor pipeline: not configured");
-  const auto t0 = std::chrono::steady_clock::now();
+  requireConfigured();
   checkMixedRig();
   const cv::Mat grey = toGrey8(mixed_frame, left_, "mixed frame");
   checkMixedFrame(grey);
   const Fields fields = splitMixedFrame(grey, swap_fields);
-  return run(fields.left, fields.right, fieldMaps(swap_fields), options, t0);
+  return processFields(fields.left, fields.right, swap_fields, options);
 }
 
 FloorResult FloorPipeline::processFields(const cv::Mat& left_field, const cv::Mat& right_field, bool swap_fields,
                                          const FloorRunOptions& options) {
-  if (!configured_ || !rect_ || !maps_) throw InputError("floor pipeline: not configured");
+  requireConfigured();
   const auto t0 = std::chrono::steady_clock::now();
   checkMixedRig();
-  // A camera of the field's size stands for the check (and names the rig's camera).
-  auto fieldOf = [&](const RigCamera& cam, bool left) {
-    RigCamera f = cam;
-    f.height = fieldLayout(left, swap_fields).row_offset == 0 ? (cam.height + 1) / 2 : cam.height / 2;
-    return f;
-  };
-  const cv::Mat left = toGrey8(left_field, fieldOf(left_, true), "left field");
-  const cv::Mat right = toGrey8(right_field, fieldOf(right_, false), "right field");
+  const cv::Mat left = toGrey8(left_field, fieldCamera(left_, fieldLayout(true, swap_fields)), "left field");
+  const cv::Mat right = toGrey8(right_field, fieldCamera(right_, fieldLayout(false, swap_fields)), "right field");
   return run(left, right, fieldMaps(swap_fields), options, t0);
+}
+
+void FloorPipeline::requireConfigured() const {
+  if (!configured_ || !rect_ || !maps_) throw InputError("floor pipeline: not configured");
 }
 
 void FloorPipeline::checkMixedRig() const {
@@ -133,12 +130,11 @@ void FloorPipeline::checkMixedRig() const {
 const std::shared_ptr<const RectificationMaps>& FloorPipeline::fieldMaps(bool swap_fields) {
   if (field_maps_ && field_maps_swap_ == swap_fields) return field_maps_;
   auto f = std::make_shared<RectificationMaps>();
-  const int field_rows[2] = {(left_.height + 1) / 2, left_.height / 2};
   auto convert = [&](const cv::Mat& map, const cv::Mat& valid, FieldLayout layout, cv::Mat* out_map,
                      cv::Mat* out_valid) {
     map.copyTo(*out_map);
     valid.copyTo(*out_valid);
-    const double last_row = field_rows[layout.row_offset] - 1;
+    const double last_row = layout.rows(left_.height) - 1;
     for (int r = 0; r < out_map->rows; ++r) {
       auto* m = out_map->ptr<cv::Vec2f>(r);
       auto* v = out_valid->ptr<uchar>(r);
@@ -168,7 +164,7 @@ FloorResult FloorPipeline::run(const cv::Mat& left, const cv::Mat& right,
   result.timings.maps_ms = last_maps_ms_;
   last_maps_ms_ = 0;
 
-  // From t_start: the conversion to grey (and the split of a mixed frame) counts as rectifying.
+  // From t_start: the conversion to grey counts as rectifying.
   result.rect_left = rectifyImage(left, maps->left_map, maps->left_valid);
   result.rect_right = rectifyImage(right, maps->right_map, maps->right_valid);
   result.timings.rectify_ms = msSince(t_start);

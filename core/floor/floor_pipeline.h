@@ -76,6 +76,7 @@ class FloorPipeline {
                   const FloorRunOptions& options, std::chrono::steady_clock::time_point t_start);
   const std::shared_ptr<const RectificationMaps>& fieldMaps(bool swap_fields);
   void checkMixedRig() const;
+  void requireConfigured() const;
 
   RigCamera left_, right_;
   FloorParams params_;

@@ -10,9 +10,15 @@ FieldLayout fieldLayout(bool left, bool swap_fields) {
   return FieldLayout{2, (left != swap_fields) ? 0 : 1};
 }
 
+RigCamera fieldCamera(const RigCamera& camera, FieldLayout layout) {
+  RigCamera f = camera;
+  f.height = layout.rows(camera.height);
+  return f;
+}
+
 Fields splitMixedFrame(const cv::Mat& mixed, bool swap_fields) {
-  cv::Mat even((mixed.rows + 1) / 2, mixed.cols, mixed.type());
-  cv::Mat odd(mixed.rows / 2, mixed.cols, mixed.type());
+  cv::Mat even(FieldLayout{2, 0}.rows(mixed.rows), mixed.cols, mixed.type());
+  cv::Mat odd(FieldLayout{2, 1}.rows(mixed.rows), mixed.cols, mixed.type());
   for (int r = 0; r < mixed.rows; ++r) mixed.row(r).copyTo((r % 2 ? odd : even).row(r / 2));
   if (swap_fields) return {odd, even};
   return {even, odd};

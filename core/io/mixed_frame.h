@@ -11,6 +11,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/io/rig.h"
+
 namespace fslab {
 
 // Which full-frame rows an image holds: full row = row_step * image row + row_offset.
@@ -20,10 +22,16 @@ struct FieldLayout {
 
   // The image row of full-frame row v (fractional: the odd field sits half a row lower).
   double imageRow(double v_full) const { return (v_full - row_offset) / row_step; }
+  // The rows an image of this layout holds of a full frame of `full_rows` rows.
+  int rows(int full_rows) const { return (full_rows - row_offset + row_step - 1) / row_step; }
 };
 
 // The layout of the left or the right camera's field.
 FieldLayout fieldLayout(bool left, bool swap_fields);
+
+// The rig's camera at the size of its field, for checking a field's size against the rig
+// (messages name the camera); its model stays the full frame's.
+RigCamera fieldCamera(const RigCamera& camera, FieldLayout layout);
 
 struct Fields {
   cv::Mat left, right;  // each a continuous copy of its field's rows

@@ -315,16 +315,9 @@ TEST(FloorPipeline, MixedFrameMeasuresLikeThePair) {
     expectPaperFigures(s, swap ? "swapped fields" : "left in the even rows", Limits{0.003, 0.008, 0.003, 0.55});
     EXPECT_EQ(result.rect_left.size(), cv::Size(result.rect->width(), result.rect->height()));
   }
-  // Fields split beforehand (a live mixed camera delivers them so) give the same result.
-  const Fields f = splitMixedFrame(makeMixedFrame(r.left, r.right, false), false);
-  const FloorResult split = pipeline.processFields(f.left, f.right, false);
-  const FloorResult whole = pipeline.processMixed(makeMixedFrame(r.left, r.right, false), false);
-  ASSERT_EQ(split.samples.size(), whole.samples.size());
-  for (size_t i = 0; i < split.samples.size(); ++i) {
-    EXPECT_EQ(split.samples[i].valid, whole.samples[i].valid);
-    if (split.samples[i].valid) EXPECT_EQ(split.samples[i].point, whole.samples[i].point);
-  }
-  EXPECT_THROW(pipeline.processFields(r.left, r.right, false), InputError);  // full images are no fields
+  // processMixed splits and calls processFields (a live mixed camera delivers the fields
+  // split): full images are no fields.
+  EXPECT_THROW(pipeline.processFields(r.left, r.right, false), InputError);
   // Read with the fields the wrong way round, each camera's maps sample the other's
   // view: the floor no longer lies at zero disparity.
   const FloorResult wrong = pipeline.processMixed(makeMixedFrame(r.left, r.right, false), true);
