@@ -56,17 +56,16 @@ cv::Mat makeMixedFrame(const cv::Mat& left, const cv::Mat& right, bool swap_fiel
 cv::Mat fieldToFullFrame(const cv::Mat& field, FieldLayout layout, int full_rows) {
   if (field.empty()) throw InputError("fieldToFullFrame: empty field");
   cv::Mat full(full_rows, field.cols, field.type());
-  cv::Mat row_f;
   for (int v = 0; v < full_rows; ++v) {
     const double r = std::clamp(layout.imageRow(v), 0.0, double(field.rows - 1));
     const int r0 = static_cast<int>(r);
     const int r1 = std::min(r0 + 1, field.rows - 1);
     const double t = r - r0;
+    cv::Mat out = full.row(v);  // written in place: same size and type
     if (t == 0.0) {
-      field.row(r0).copyTo(full.row(v));
+      field.row(r0).copyTo(out);
     } else {
-      cv::addWeighted(field.row(r0), 1.0 - t, field.row(r1), t, 0.0, row_f, field.depth());
-      row_f.copyTo(full.row(v));
+      cv::addWeighted(field.row(r0), 1.0 - t, field.row(r1), t, 0.0, out, field.depth());
     }
   }
   return full;
