@@ -25,5 +25,6 @@ endif()
 if(TARGET fslab-cli)
   add_test(NAME capture_recording_rate
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording_rate_test.sh $<TARGET_FILE:fslab-cli> 5)
-  set_tests_properties(capture_recording_rate PROPERTIES LABELS peer TIMEOUT 120)
+  # Alone: it measures a rate, and two fake cameras beside other peer tests lost packets on CI.
+  set_tests_properties(capture_recording_rate PROPERTIES LABELS peer TIMEOUT 120 RUN_SERIAL TRUE)
 endif()
