@@ -62,7 +62,7 @@ fi
 # 3. Modules in load order (each after its dependencies), decompressed. The package has
 # no modules.dep (depmod writes it at install time) and this machine has no depmod: the
 # dependencies come from each module's own "depends=" field.
-want="virtio_pci 9pnet_virtio 9p vivid"
+want="virtio_pci 9pnet_virtio 9p vivid overlay"
 rm -rf mods && mkdir -p mods
 find "$moddir/kernel" -name '*.ko*' > mods/index
 path_of() {  # module name -> file ('-' and '_' are the same in module names)
@@ -102,7 +102,7 @@ done
 grep -q '^vivid.ko$' mods/list || skip "vivid.ko not in $deb"
 
 # 4. The initramfs.
-entries=(dir:bin dir:dev dir:proc dir:sys dir:host dir:out dir:mods
+entries=(dir:bin dir:dev dir:proc dir:sys dir:host dir:out dir:mods dir:scratch
          file:bin/busybox=/bin/busybox:755 link:bin/sh=busybox
          file:init="$here/init":755 file:mods/list=mods/list)
 for b in $(cat mods/list); do entries+=("file:mods/$b=mods/$b"); done
