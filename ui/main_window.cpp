@@ -682,11 +682,6 @@ bool MainWindow::captureCalibrationView() {
     statusBar()->showMessage(tr("Capture a calibration view: no stereo pair is shown (open live cameras first)"), 10000);
     return false;
   }
-  if (workspace_.fields) {
-    statusBar()->showMessage(tr("Capture a calibration view: a mixed source gives half-height fields; calibrate "
-                                "from full images of each camera"), 10000);
-    return false;
-  }
   if (capture_folder_.isEmpty()) {
     const QString stamp = QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss");
     capture_folder_ = QDir(QDir::tempPath()).filePath("fslab-calibration-" + stamp);
@@ -699,8 +694,11 @@ bool MainWindow::captureCalibrationView() {
   const QString left = QDir(capture_folder_).filePath("left-" + n + ".png");
   const QString right = QDir(capture_folder_).filePath("right-" + n + ".png");
   try {
-    writePngAtomic(left.toStdString(), workspace_.left);
-    writePngAtomic(right.toStdString(), workspace_.right);
+    // A mixed source's fields are saved at the full frame's size, as they are shown: the
+    // rig describes its cameras at that size (calibrate_ros_test: fields calibrate as
+    // full images do).
+    writePngAtomic(left.toStdString(), fullFrameView(workspace_, true));
+    writePngAtomic(right.toStdString(), fullFrameView(workspace_, false));
   } catch (const std::exception& e) {
     statusBar()->showMessage(tr("Capture a calibration view: %1").arg(QString::fromStdString(e.what())), 10000);
     return false;

@@ -490,5 +490,31 @@ TEST_F(SessionGuiTest, LiveFramesAreCapturedAsCalibrationViews) {
   QDir(w->calibrationCaptureFolder()).removeRecursively();
 }
 
+// A mixed source's calibration views: each camera's field saved at the full frame's size
+// (the size its rig describes), its own rows exactly where the camera took them.
+TEST_F(SessionGuiTest, MixedFramesAreCapturedAsFullSizeCalibrationViews) {
+  const fs::path rec = writeMixedRecording(scene_dir, fs::path(dir->path().toStdString()) / "calib-mixed");
+  auto w = newWindow();
+  drop(w.get(), {path(rec)});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  ASSERT_TRUE(w->workspace().fields);
+  ASSERT_TRUE(w->captureCalibrationView());
+  const QStringList lefts = w->calibrationPage()->leftImages(), rights = w->calibrationPage()->rightImages();
+  ASSERT_EQ(lefts.size(), 1);
+  ASSERT_EQ(rights.size(), 1);
+  const cv::Mat l = cv::imread((scene_dir / "left.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat r = cv::imread((scene_dir / "right.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat saved_l = cv::imread(lefts[0].toStdString(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat saved_r = cv::imread(rights[0].toStdString(), cv::IMREAD_GRAYSCALE);
+  ASSERT_EQ(saved_l.size(), l.size());
+  ASSERT_EQ(saved_r.size(), r.size());
+  // Recorded with swapped fields: the left camera's rows are the odd ones.
+  for (int v = 1; v < l.rows; v += 2) ASSERT_EQ(cv::norm(saved_l.row(v), l.row(v), cv::NORM_INF), 0.0) << v;
+  for (int v = 0; v < r.rows; v += 2) ASSERT_EQ(cv::norm(saved_r.row(v), r.row(v), cv::NORM_INF), 0.0) << v;
+  // The rows between are interpolated: close to the camera's own, not a copy of the other's.
+  EXPECT_LT(cv::norm(saved_l, l, cv::NORM_L1) / l.total(), 8.0);
+  QDir(w->calibrationCaptureFolder()).removeRecursively();
+}
+
 }  // namespace
 }  // namespace fslab::ui

@@ -6,12 +6,17 @@
 // folder holds a subset of the 46 pairs (every third one from 0002) to keep the test short.
 // Compared like with like: the ROS calibrator used every view (no outlier rejection) and
 // kept each camera's own intrinsics in its stereo step (CALIB_FIX_INTRINSIC).
+// The same pairs as one camera's mixed frames (seed 001, section 2.2): each camera's field
+// shown at the full frame's size calibrates as the full images do.
 #include <filesystem>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "core/calib/calibrate.h"
 #include "core/calib/views.h"
+#include "core/io/image_io.h"
+#include "core/io/mixed_frame.h"
 
 namespace fslab::calib {
 namespace {
@@ -104,6 +109,61 @@ TEST(CalibrateRos, OtherModelsFitAndPolynomialAtLeastAsWell) {
       EXPECT_LE(rms, rms_kb + 1e-9);
     }
   }
+}
+
+// What the app saves as calibration views from a mixed source (MainWindow::
+// captureCalibrationView): each camera's field of the mixed frame, shown at the full size
+// (fieldToFullFrame). Half the rows are interpolated, so corners are less sharp vertically;
+// the intrinsics must still agree with the full images' and the ROS calibrator's.
+TEST(CalibrateRos, FieldsOfMixedFramesCalibrateLikeFullImages) {
+  const auto left = expandImageArgs({(kDir / "left-*.png").string()});
+  const auto right = expandImageArgs({(kDir / "right-*.png").string()});
+  ASSERT_EQ(left.size(), right.size());
+  const fs::path out = fs::path(testing::TempDir()) / "fslab_calib_fields";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  std::vector<fs::path> field_left, field_right;
+  for (std::size_t i = 0; i < left.size(); ++i) {
+    const cv::Mat mixed = makeMixedFrame(readGreyImage(left[i]), readGreyImage(right[i]));
+    const Fields f = splitMixedFrame(mixed, false);
+    field_left.push_back(out / left[i].filename());
+    field_right.push_back(out / right[i].filename());
+    ASSERT_TRUE(cv::imwrite(field_left.back().string(), fieldToFullFrame(f.left, fieldLayout(true, false), mixed.rows)));
+    ASSERT_TRUE(cv::imwrite(field_right.back().string(), fieldToFullFrame(f.right, fieldLayout(false, false), mixed.rows)));
+  }
+  DetectionReport report;
+  const CalibData fields = detectCalibData(field_left, field_right, BoardSpec::parse("checkerboard:8x6:0.039"), {},
+                                           &report);
+  for (int c = 0; c < 2; ++c) {
+    int found = 0, found_full = 0;
+    for (const auto& im : report.cameras[c]) found += im.found;
+    for (const auto& im : fixture().report.cameras[c]) found_full += im.found;
+    EXPECT_GE(found, found_full - 2) << (c ? "right" : "left") << ": boards found in the fields' views";
+  }
+  CalibOptions opt;
+  opt.model = ModelType::kKannalaBrandt;
+  opt.drop_outliers = false;
+  opt.stereo_fix_intrinsics = true;
+  const CalibResult r = calibrate(fields, opt);
+  const CalibResult full = calibrate(fixture().data, opt);
+  ASSERT_EQ(r.cameras.size(), 2u);
+  for (int c = 0; c < 2; ++c) {
+    SCOPED_TRACE(c ? "right" : "left");
+    const CameraModel& m = r.cameras[c].model;
+    const CameraModel& f = full.cameras[c].model;
+    EXPECT_NEAR(m.fx, f.fx, 1.5);
+    EXPECT_NEAR(m.fy, f.fy, 1.5);
+    EXPECT_NEAR(m.cx, f.cx, 1.0);
+    EXPECT_NEAR(m.cy, f.cy, 1.0);  // the field's rows are placed where they were taken
+    EXPECT_NEAR(m.fx, kRos[c].fx, 3.0);
+    EXPECT_NEAR(m.cy, kRos[c].cy, 3.0);
+    EXPECT_LT(r.cameras[c].rms_px, 1.5);
+    std::printf("%s from fields: fx %.3f fy %.3f cx %.3f cy %.3f rms %.4f px; full images: fx %.3f fy %.3f cx %.3f "
+                "cy %.3f rms %.4f px\n",
+                c ? "right" : "left", m.fx, m.fy, m.cx, m.cy, r.cameras[c].rms_px, f.fx, f.fy, f.cx, f.cy,
+                full.cameras[c].rms_px);
+  }
+  fs::remove_all(out);
 }
 
 }  // namespace
