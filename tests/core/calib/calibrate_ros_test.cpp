@@ -124,7 +124,9 @@ TEST(CalibrateRos, FieldsOfMixedFramesCalibrateLikeFullImages) {
   fs::create_directories(out);
   std::vector<fs::path> field_left, field_right;
   for (std::size_t i = 0; i < left.size(); ++i) {
-    const cv::Mat mixed = makeMixedFrame(readGreyImage(left[i]), readGreyImage(right[i]));
+    // The images have 503 rows; a mixed frame has an even number: the last row is left out.
+    const cv::Mat l = readGreyImage(left[i]), r = readGreyImage(right[i]);
+    const cv::Mat mixed = makeMixedFrame(l.rowRange(0, l.rows & ~1), r.rowRange(0, r.rows & ~1));
     const Fields f = splitMixedFrame(mixed, false);
     field_left.push_back(out / left[i].filename());
     field_right.push_back(out / right[i].filename());
@@ -151,10 +153,11 @@ TEST(CalibrateRos, FieldsOfMixedFramesCalibrateLikeFullImages) {
     SCOPED_TRACE(c ? "right" : "left");
     const CameraModel& m = r.cameras[c].model;
     const CameraModel& f = full.cameras[c].model;
-    EXPECT_NEAR(m.fx, f.fx, 1.5);
-    EXPECT_NEAR(m.fy, f.fy, 1.5);
-    EXPECT_NEAR(m.cx, f.cx, 1.0);
-    EXPECT_NEAR(m.cy, f.cy, 1.0);  // the field's rows are placed where they were taken
+    // Measured: within 0.3 px of the full images' (a field placed one row off moves cy by 1).
+    EXPECT_NEAR(m.fx, f.fx, 1.0);
+    EXPECT_NEAR(m.fy, f.fy, 1.0);
+    EXPECT_NEAR(m.cx, f.cx, 0.6);
+    EXPECT_NEAR(m.cy, f.cy, 0.6);
     EXPECT_NEAR(m.fx, kRos[c].fx, 3.0);
     EXPECT_NEAR(m.cy, kRos[c].cy, 3.0);
     EXPECT_LT(r.cameras[c].rms_px, 1.5);
