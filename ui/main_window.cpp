@@ -27,7 +27,6 @@
 #include <QToolButton>
 
 #include "core/floor/floor_output.h"
-#include "core/io/mixed_frame.h"
 #include "core/util/error.h"
 #include "ui/floor_controller.h"
 #include "ui/floor_export.h"
@@ -55,10 +54,9 @@
 namespace fslab::ui {
 namespace {
 
-// The shown frame as the objects pipeline takes it: a pair, or a mixed source's fields
-// interleaved back into their mixed frame.
+// The shown frame as the objects pipeline takes it: a pair, or a mixed source's fields.
 FrameImages shownFrame(const Workspace& w) {
-  if (w.fields) return FrameImages::mixedFrame(interleaveFields(w.left, w.right, w.swap_fields), w.title);
+  if (w.fields) return FrameImages::mixedFields(w.left, w.right, w.title);
   return FrameImages::pair(w.left, w.right, w.title);
 }
 

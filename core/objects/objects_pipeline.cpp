@@ -66,9 +66,9 @@ cv::Mat ObjectsPipeline::toGrey(const cv::Mat& image, const std::string& what) c
 
 StereoMeasurement ObjectsPipeline::measure(const FrameImages& frame) {
   const auto t0 = Clock::now();
-  const bool mixed = !frame.mixed.empty();
+  const bool mixed = !frame.mixed.empty() || frame.fields;
   cv::Mat left, right;
-  if (mixed) {
+  if (!frame.mixed.empty()) {
     const cv::Mat grey = toGrey(frame.mixed, frame.name + " (mixed)");
     checkMixedFrame(grey, frame.name);
     if (grey.cols != left_.width || grey.rows != left_.height || left_.width != right_.width ||
@@ -81,15 +81,19 @@ StereoMeasurement ObjectsPipeline::measure(const FrameImages& frame) {
     left = f.left;
     right = f.right;
   } else {
-    left = toGrey(frame.left, frame.name + " left image");
-    right = toGrey(frame.right, frame.name + " right image");
+    const std::string kind = frame.fields ? "field" : "image";
+    left = toGrey(frame.left, frame.name + " left " + kind);
+    right = toGrey(frame.right, frame.name + " right " + kind);
     if (left.size() != right.size()) {
-      throw InputError(frame.name + ": left image is " + sizeText(left) + " but right image is " + sizeText(right));
+      throw InputError(frame.name + ": left " + kind + " is " + sizeText(left) + " but right " + kind + " is " +
+                       sizeText(right));
     }
-    if (left.cols != left_.width || left.rows != left_.height || right.cols != right_.width ||
-        right.rows != right_.height) {
-      throw InputError(frame.name + ": images are " + sizeText(left) + ", the rig's cameras are " +
-                       std::to_string(left_.width) + "x" + std::to_string(left_.height));
+    const RigCamera l = frame.fields ? fieldCamera(left_, fieldLayout(true, swap_fields_)) : left_;
+    const RigCamera r = frame.fields ? fieldCamera(right_, fieldLayout(false, swap_fields_)) : right_;
+    if (left.cols != l.width || left.rows != l.height || right.cols != r.width || right.rows != r.height) {
+      throw InputError(frame.name + ": " + kind + "s are " + sizeText(left) + ", the rig's cameras' " + kind +
+                       "s are " + std::to_string(l.width) + "x" + std::to_string(l.height) + " and " +
+                       std::to_string(r.width) + "x" + std::to_string(r.height));
     }
   }
   const Maps& m = maps(mixed);

@@ -23,12 +23,16 @@
 
 namespace fslab {
 
-// One frame: `mixed` set, or `left` and `right`. `name` prefixes error messages.
+// One frame: `mixed` set, or `left` and `right` — the two images of a pair or, with
+// `fields`, the two fields of a mixed frame already split (splitMixedFrame: as a mixed
+// live source delivers them). `name` prefixes error messages.
 struct FrameImages {
   cv::Mat left, right, mixed;
   std::string name = "frame";
-  static FrameImages pair(cv::Mat l, cv::Mat r, std::string name = "frame") { return {l, r, {}, name}; }
-  static FrameImages mixedFrame(cv::Mat m, std::string name = "frame") { return {{}, {}, m, name}; }
+  bool fields = false;
+  static FrameImages pair(cv::Mat l, cv::Mat r, std::string name = "frame") { return {l, r, {}, name, false}; }
+  static FrameImages mixedFrame(cv::Mat m, std::string name = "frame") { return {{}, {}, m, name, false}; }
+  static FrameImages mixedFields(cv::Mat l, cv::Mat r, std::string name = "frame") { return {l, r, {}, name, true}; }
 };
 
 struct ObjectsTimings {
@@ -57,7 +61,8 @@ class ObjectsPipeline {
   ObjectsPipeline(const Rig& rig, const ObjectsParams& params, bool swap_fields = false);
 
   // Correction images, matching and the point cloud. Throws InputError for images that
-  // do not fit the rig (size, a mixed frame of odd height, left and right sizes differ).
+  // do not fit the rig (size, a mixed frame of odd height, fields that are not the rig's
+  // cameras' fields, left and right sizes differ).
   StereoMeasurement measure(const FrameImages& frame);
 
   // The background structure from one or more frames of the empty scene.

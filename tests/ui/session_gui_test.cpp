@@ -418,6 +418,21 @@ TEST_F(SessionGuiTest, LiveFramesTrackThePoseFromLandmarks) {
   EXPECT_FALSE(w->floor()->tracking());
 }
 
+// The window's latest objects: each true object found (within 0.5 m) at its true height
+// within height_tol, and nothing else.
+void expectTrueObjects(MainWindow* w, const std::vector<synth::ObjectTruth>& truths, double height_tol) {
+  const auto c = w->objects()->latest();
+  ASSERT_TRUE(c) << "no objects result";
+  ASSERT_EQ(c->result.objects.size(), truths.size()) << "every object found and nothing else";
+  for (const ObjectModel& o : c->result.objects) {
+    const synth::ObjectTruth* best = nullptr;
+    for (const synth::ObjectTruth& t : truths)
+      if (!best || std::hypot(o.x - t.x, o.z - t.z) < std::hypot(o.x - best->x, o.z - best->z)) best = &t;
+    ASSERT_LT(std::hypot(o.x - best->x, o.z - best->z), 0.5) << "object " << o.id << " is no true object";
+    EXPECT_NEAR(o.height, best->height, height_tol) << best->label;
+  }
+}
+
 // Objects on the user's own images (Objects menu), as `fslab-cli objects` does: the road
 // scene's empty frame opened and added to the background, then the scene with its
 // objects opened and measured: every true object found at its true height (+-5 cm, the
@@ -445,18 +460,39 @@ TEST_F(SessionGuiTest, ObjectsAreMeasuredOnOpenedImagesAgainstTheirBackground) {
   EXPECT_EQ(w->objectsBackgroundFrames(), 1);  // kept across the opened images
   ASSERT_TRUE(w->measureObjects());
   ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->objects()->busy() && !w->objects()->hasPending(); }, kTimeoutMs));
-  const auto c = w->objects()->latest();
-  ASSERT_TRUE(c) << "no objects result";
-  ASSERT_EQ(c->result.objects.size(), demo.truths.size()) << "every object found and nothing else";
-  for (const ObjectModel& o : c->result.objects) {
-    const synth::ObjectTruth* best = nullptr;
-    for (const synth::ObjectTruth& t : demo.truths)
-      if (!best || std::hypot(o.x - t.x, o.z - t.z) < std::hypot(o.x - best->x, o.z - best->z)) best = &t;
-    ASSERT_LT(std::hypot(o.x - best->x, o.z - best->z), 0.5) << "object " << o.id << " is no true object";
-    EXPECT_NEAR(o.height, best->height, 0.05) << best->label;
-  }
+  expectTrueObjects(w.get(), demo.truths, 0.05);
   w->clearObjectsBackground();
   EXPECT_EQ(w->objectsBackgroundFrames(), 0);
+}
+
+// Objects from one camera's mixed frames (seed 001's one-channel capture): a mixed
+// recording of the empty road becomes the background, a mixed recording of the road with
+// its objects is measured from its fields — every true object found, at its true height
+// within the core test's bound for mixed frames (8 cm).
+TEST_F(SessionGuiTest, ObjectsAreMeasuredFromMixedRecordings) {
+  const ObjectsDemo demo = renderObjectsDemo();
+  const fs::path d = fs::path(dir->path().toStdString()) / "road-mixed";
+  fs::create_directories(d);
+  writeRig(d / "rig.json", demo.input.rig);
+  const nlohmann::json session{{"source", "synthetic:road"}, {"timestamps", "synthetic"},
+                               {"rig", parseJsonFile(d / "rig.json")}};
+  const fs::path bg = fslab::testing::writeMixedRecording(d / "bg", demo.input.background.at(0).left,
+                                                          demo.input.background.at(0).right, true, 1, session);
+  const fs::path scene = fslab::testing::writeMixedRecording(d / "scene", demo.input.frame.left,
+                                                             demo.input.frame.right, true, 1, session);
+  auto w = newWindow();
+  drop(w.get(), {path(bg)});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  ASSERT_TRUE(w->workspace().fields);
+  EXPECT_EQ(w->addObjectsBackground(), 1);
+  drop(w.get(), {path(scene)});
+  ASSERT_TRUE(QTest::qWaitFor(
+      [&]() { return w->workspace().source.recording.string().find("road-mixed/scene") != std::string::npos; },
+      kTimeoutMs));
+  ASSERT_TRUE(w->workspace().fields);
+  ASSERT_TRUE(w->measureObjects());
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->objects()->busy() && !w->objects()->hasPending(); }, kTimeoutMs));
+  expectTrueObjects(w.get(), demo.truths, 0.08);
 }
 
 // Calibration views captured from live frames: each pair shown when the user captures it

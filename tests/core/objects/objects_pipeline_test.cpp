@@ -51,7 +51,7 @@ ObjectsResult run(const std::string& scene, bool mixed) {
   return pipeline.process(frameOf(rendered(scene), mixed));
 }
 
-void expectEveryObjectFound(const ObjectsResult& r, double height_tol) {
+void expectEveryObjectFound(const ObjectsResult& r, double height_tol, double axis_tol = 0.15) {
   const std::vector<synth::ObjectTruth> truths = synth::objectTruths(synth::builtinScene("road"));
   ASSERT_EQ(truths.size(), 6u);
   EXPECT_EQ(r.objects.size(), truths.size()) << "every object found and nothing else";
@@ -68,8 +68,8 @@ void expectEveryObjectFound(const ObjectsResult& r, double height_tol) {
     const ObjectModel& o = r.objects[best];
     EXPECT_LT(best_d, 0.10) << t.label << " centroid (" << o.x << ", " << o.z << ") vs (" << t.x << ", " << t.z << ")";
     EXPECT_NEAR(o.height, t.height, height_tol) << t.label;
-    EXPECT_NEAR(o.major, t.major, 0.15 * t.major) << t.label;
-    EXPECT_NEAR(o.minor, t.minor, 0.15 * t.minor) << t.label;
+    EXPECT_NEAR(o.major, t.major, axis_tol * t.major) << t.label;
+    EXPECT_NEAR(o.minor, t.minor, axis_tol * t.minor) << t.label;
     if (t.major > 1.3 * t.minor) {  // a heading is defined: within 5 degrees
       double da = std::fmod(std::abs(o.angle_deg - t.angle_deg), 180.0);
       EXPECT_LT(std::min(da, 180 - da), 5.0) << t.label;
@@ -89,6 +89,30 @@ TEST(ObjectsPipeline, RoadSceneStereoPair) {
 }
 
 TEST(ObjectsPipeline, RoadSceneMixedFrames) { expectEveryObjectFound(run("road", true), 0.08); }
+
+// A mixed live source hands over its fields already split: the background from a mixed
+// frame, the frame as its two fields (swapped, as recorded with --swap-fields). With the
+// left camera in the odd rows the smallest footprints, the pedestrians' (0.5 m across),
+// measure 0.58 m long, against 0.55 m from the pair and from unswapped mixed frames (the
+// same field sampling, the other rows): the axes are held to 17 % here, all else as above.
+TEST(ObjectsPipeline, RoadSceneMixedFieldsAsTheSourceSplitsThem) {
+  const synth::RenderedScene& bg = rendered("road-background");
+  const synth::RenderedScene& road = rendered("road");
+  ObjectsPipeline pipeline(bg.rig, ObjectsParams{}, /*swap_fields=*/true);
+  pipeline.setBackground(std::vector<FrameImages>{FrameImages::mixedFrame(makeMixedFrame(bg.right, bg.left))});
+  const Fields f = splitMixedFrame(makeMixedFrame(road.right, road.left), true);
+  ASSERT_EQ(f.left.rows, road.left.rows / 2);
+  expectEveryObjectFound(pipeline.process(FrameImages::mixedFields(f.left, f.right)), 0.08, 0.17);
+  // Full-size images are not fields; the message names them as fields.
+  try {
+    pipeline.measure(FrameImages::mixedFields(road.left, road.right, "live"));
+    ADD_FAILURE() << "full images taken as fields";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("live: fields are 960x960, the rig's cameras' fields are 960x480"),
+              std::string::npos)
+        << e.what();
+  }
+}
 
 TEST(ObjectsPipeline, ShadowsAreNotObjects) {
   // The road scene's shadow patches lie next to the car and a pedestrian: no object may
