@@ -14,7 +14,9 @@
 // The --export-* options (with --demo or --session) compute the floor heights once with the default
 // parameters over the scene's target area, write the files exactly as `fslab-cli floor`
 // does (--out, --grid-out, --disparity) and exit: 0 when written, 1 on failure.
+// --help and --version need no display; without one anything else exits 1 with a message.
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <string>
 
@@ -102,66 +104,109 @@ std::optional<QString> takeSessionArgument(int& argc, char** argv) {
   return value;
 }
 
+// The command line, for the application and for --help / --version without a display.
+struct Options {
+  QCommandLineOption demo{"demo", "Open the built-in synthetic scene \"floor\"."};
+  QCommandLineOption screenshot{"screenshot", "Save the window as FILE.png and exit.", "FILE.png"};
+  QCommandLineOption size{"size", "Window size for --screenshot (default 1600x900).", "WxH", "1600x900"};
+  QCommandLineOption timeout{"timeout", "Give up --screenshot after S seconds (default 60).", "S", "60"};
+  QCommandLineOption export_heights{"export-heights", "With --demo: write the heights CSV and exit.", "FILE.csv"};
+  QCommandLineOption export_grid{"export-grid", "With --demo: write the grid CSV and exit.", "FILE.csv"};
+  QCommandLineOption export_disparity{"export-disparity", "With --demo: write the disparity PNG and exit.",
+                                      "FILE.png"};
+  QCommandLineOption session{"session", "Open the session FILE (fslab.session.v1).", "FILE"};
+  QCommandLineOption scene{"scene", "Open the built-in scene NAME (floor, road); implies --demo.", "NAME"};
+  QCommandLineOption dock{"dock", "Raise the dock NAME first (floorParams, landmarks, heights, floorResults, objects).",
+                          "NAME"};
+
+  void addTo(QCommandLineParser& parser) const {
+    parser.setApplicationDescription("fslab — fisheye stereo floor heights and 3D measurement");
+    parser.addHelpOption();
+    parser.addVersionOption();
+    parser.addOptions({demo, session, scene, dock, screenshot, size, timeout, export_heights, export_grid,
+                       export_disparity});
+    parser.addPositionalArgument("files", "Files to open, as if dropped on the window.", "[FILE...]");
+  }
+};
+
+void setApplicationInfo() {
+  QCoreApplication::setOrganizationName("fslab");
+  QCoreApplication::setApplicationName("fslab");
+  QCoreApplication::setApplicationVersion(fslab::softwareVersion());
+}
+
+bool asksForHelpOrVersion(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-h" || a == "--help" || a == "--help-all" || a == "-?" || a == "-v" || a == "--version") return true;
+  }
+  return false;
+}
+
+// Qt aborts (SIGABRT) when it finds no display; a user over ssh gets a message instead.
+// QT_QPA_PLATFORM set: the user chose a platform (offscreen, vnc, ...), Qt reports on it.
+std::optional<std::string> missingDisplay() {
+  auto set = [](const char* name) {
+    const char* v = std::getenv(name);
+    return v && *v;
+  };
+  if (set("QT_QPA_PLATFORM") || set("DISPLAY") || set("WAYLAND_DISPLAY")) return std::nullopt;
+  return "no display: neither DISPLAY nor WAYLAND_DISPLAY is set. Run fslab on a desktop, under xvfb-run for "
+         "--screenshot or --export-*, or use fslab-cli for batch work";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   fslab::ui::prepareApplication();
   const std::optional<QString> session_file = takeSessionArgument(argc, argv);
+  if (asksForHelpOrVersion(argc, argv)) {  // no display needed
+    QCoreApplication app(argc, argv);
+    setApplicationInfo();
+    const Options o;
+    QCommandLineParser parser;
+    o.addTo(parser);
+    parser.process(app);  // prints and exits
+    return 0;
+  }
+  if (const auto why = missingDisplay()) {
+    std::fprintf(stderr, "fslab: %s\n", why->c_str());
+    return 1;
+  }
   QApplication app(argc, argv);
-  QApplication::setOrganizationName("fslab");
-  QApplication::setApplicationName("fslab");
-  QApplication::setApplicationVersion(fslab::softwareVersion());
+  setApplicationInfo();
   QApplication::setDesktopFileName("io.github.fslab.Fslab");  // resources/*.desktop
   QApplication::setWindowIcon(QIcon(":/icons/fslab-256.png"));  // resources/fslab.qrc
 
+  const Options o;
   QCommandLineParser parser;
-  parser.setApplicationDescription("fslab — fisheye stereo floor heights and 3D measurement");
-  parser.addHelpOption();
-  parser.addVersionOption();
-  const QCommandLineOption demo("demo", "Open the built-in synthetic scene \"floor\".");
-  const QCommandLineOption screenshot("screenshot", "Save the window as FILE.png and exit.",
-                                      "FILE.png");
-  const QCommandLineOption size("size", "Window size for --screenshot (default 1600x900).", "WxH",
-                                "1600x900");
-  const QCommandLineOption timeout("timeout", "Give up --screenshot after S seconds (default 60).",
-                                   "S", "60");
-  const QCommandLineOption export_heights("export-heights", "With --demo: write the heights CSV and exit.",
-                                          "FILE.csv");
-  const QCommandLineOption export_grid("export-grid", "With --demo: write the grid CSV and exit.", "FILE.csv");
-  const QCommandLineOption export_disparity("export-disparity", "With --demo: write the disparity PNG and exit.",
-                                            "FILE.png");
-  const QCommandLineOption session("session", "Open the session FILE (fslab.session.v1).", "FILE");
-  const QCommandLineOption scene("scene", "Open the built-in scene NAME (floor, road); implies --demo.", "NAME");
-  const QCommandLineOption dock("dock", "Raise the dock NAME first (floorParams, landmarks, heights, floorResults, objects).",
-                                "NAME");
-  parser.addOptions({demo, session, scene, dock, screenshot, size, timeout, export_heights, export_grid, export_disparity});
-  parser.addPositionalArgument("files", "Files to open, as if dropped on the window.", "[FILE...]");
+  o.addTo(parser);
   parser.process(app);
-  if ((parser.isSet(demo) || parser.isSet(scene)) && session_file) {
+  if ((parser.isSet(o.demo) || parser.isSet(o.scene)) && session_file) {
     std::fprintf(stderr, "fslab: --demo/--scene and --session exclude each other\n");
     return 2;
   }
 
   fslab::ui::MainWindow window;
-  const bool shoot = parser.isSet(screenshot);
-  const bool load = parser.isSet(demo) || parser.isSet(scene) || session_file.has_value();
-  if (parser.isSet(dock) && !window.raiseDock(parser.value(dock))) {
-    std::fprintf(stderr, "fslab: --dock: unknown dock \"%s\"\n", qPrintable(parser.value(dock)));
+  const bool shoot = parser.isSet(o.screenshot);
+  const bool load = parser.isSet(o.demo) || parser.isSet(o.scene) || session_file.has_value();
+  if (parser.isSet(o.dock) && !window.raiseDock(parser.value(o.dock))) {
+    std::fprintf(stderr, "fslab: --dock: unknown dock \"%s\"\n", qPrintable(parser.value(o.dock)));
     return 2;
   }
   // Opens what the command line names; the window shows it when the job is done.
   auto open = [&]() {
     if (session_file) {
       window.sessions()->openSession(*session_file);
-    } else if (parser.isSet(scene)) {
-      window.openBuiltinScene(parser.value(scene));
-    } else if (parser.isSet(demo)) {
+    } else if (parser.isSet(o.scene)) {
+      window.openBuiltinScene(parser.value(o.scene));
+    } else if (parser.isSet(o.demo)) {
       window.openDemoScene();
     } else if (!parser.positionalArguments().isEmpty()) {
       window.sessions()->openFiles(parser.positionalArguments());
     }
   };
-  const Exports exports{parser.value(export_heights), parser.value(export_grid), parser.value(export_disparity)};
+  const Exports exports{parser.value(o.export_heights), parser.value(o.export_grid), parser.value(o.export_disparity)};
   if (exports.any()) {
     if (!load || shoot) {
       std::fprintf(stderr, "fslab: --export-* need --demo or --session and exclude --screenshot\n");
@@ -178,17 +223,17 @@ int main(int argc, char** argv) {
     return app.exec();
   }
   if (shoot) {
-    const auto m = QRegularExpression("^(\\d+)x(\\d+)$").match(parser.value(size));
+    const auto m = QRegularExpression("^(\\d+)x(\\d+)$").match(parser.value(o.size));
     bool ok = false;
-    const double seconds = parser.value(timeout).toDouble(&ok);
+    const double seconds = parser.value(o.timeout).toDouble(&ok);
     if (!m.hasMatch() || m.captured(1).toInt() < 200 || m.captured(2).toInt() < 200) {
       std::fprintf(stderr, "fslab: --size: expected WxH with both >= 200, got \"%s\"\n",
-                   qPrintable(parser.value(size)));
+                   qPrintable(parser.value(o.size)));
       return 2;
     }
     if (!ok || !(seconds > 0)) {
       std::fprintf(stderr, "fslab: --timeout: expected seconds > 0, got \"%s\"\n",
-                   qPrintable(parser.value(timeout)));
+                   qPrintable(parser.value(o.timeout)));
       return 2;
     }
     window.setSaveSettingsOnClose(false);
@@ -202,7 +247,7 @@ int main(int argc, char** argv) {
   }
   window.show();
 
-  const QString shot_path = parser.value(screenshot);
+  const QString shot_path = parser.value(o.screenshot);
   if (load) {
     if (shoot) {
       QObject::connect(&window, &fslab::ui::MainWindow::workspaceChanged, &window,

@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include <QProcess>
+#include <QProcessEnvironment>
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
@@ -87,6 +88,32 @@ TEST(Screenshot, FloorDemoRectifiedAndDisparity) {
 
 TEST(Screenshot, RoadDemoObjects) {
   expectMatchesBaseline("road-objects", {"--scene", "road", "--dock", "objects"});
+}
+
+// Without a display (ssh, a batch job) --help and --version still answer, and anything
+// else is a message and exit 1 — not Qt's abort when it finds no platform.
+TEST(AppCommandLine, WithoutADisplayHelpWorksAndTheRestIsAMessage) {
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  for (const char* k : {"DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM"}) env.remove(k);
+  auto run = [&](const QStringList& args, QString* out, QString* err) {
+    QProcess app;
+    app.setProcessEnvironment(env);
+    app.start(FSLAB_GUI, args);
+    EXPECT_TRUE(app.waitForFinished(60000));
+    *out = app.readAllStandardOutput();
+    *err = app.readAllStandardError();
+    EXPECT_EQ(app.exitStatus(), QProcess::NormalExit) << err->toStdString();
+    return app.exitCode();
+  };
+  QString out, err;
+  EXPECT_EQ(run({"--help"}, &out, &err), 0) << err.toStdString();
+  EXPECT_TRUE(out.contains("--screenshot")) << out.toStdString();
+  EXPECT_TRUE(out.contains("--session")) << out.toStdString();
+  EXPECT_EQ(run({"--version"}, &out, &err), 0) << err.toStdString();
+  EXPECT_TRUE(out.startsWith("fslab ")) << out.toStdString();
+  EXPECT_EQ(run({"--demo"}, &out, &err), 1);
+  EXPECT_TRUE(err.contains("no display")) << err.toStdString();
+  EXPECT_TRUE(err.contains("fslab-cli")) << err.toStdString();
 }
 
 // A mismatch is detected: the floor picture is not the road picture.
