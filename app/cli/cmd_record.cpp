@@ -25,48 +25,23 @@ volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void onInterrupt(int) { g_interrupted = 1; }
 
 struct RecordArgs {
-  std::string source, rig, out, image_format = "png", trigger = "free";
-  bool swap_fields = false, realtime = false;
+  capture::CaptureRequest capture;
+  std::string rig, out, image_format = "png";
   long frames = 0;
   double seconds = 0;
-  int width = 0, height = 0, x = 0, y = 0, packet_size = 0, queue = 32;
-  double fps = 0, exposure_us = 0, gain = -1, tolerance_ms = 0;
-  std::string pixel_format;
+  int queue = 32;
 };
 
 int runRecord(const RecordArgs& a) {
   if ((a.frames > 0) == (a.seconds > 0)) throw InputError("give one of --frames N or --seconds S (> 0)");
-  if (a.trigger != "free" && a.trigger != "software")
-    throw InputError("--trigger '" + a.trigger + "': expected free or software");
-  const capture::SourceSpec spec = capture::parseSourceSpec(a.source);
+  const capture::SourceSpec spec = a.capture.check();
   nlohmann::json session = {{"software_version", softwareVersion()}};
   if (!a.rig.empty()) {
     const Rig rig = readRig(a.rig);
     session["rig"] = rigToJson(rig);
     session["rig_path"] = a.rig;
   }
-
-  capture::SourceOptions opt;
-  opt.swap_fields = a.swap_fields;
-  opt.aravis.pixel_format = a.pixel_format;
-  opt.aravis.width = a.width;
-  opt.aravis.height = a.height;
-  opt.aravis.x = a.x;
-  opt.aravis.y = a.y;
-  opt.aravis.fps = a.fps;
-  opt.aravis.exposure_us = a.exposure_us;
-  opt.aravis.gain = a.gain;
-  opt.aravis.packet_size = a.packet_size;
-  opt.aravis.software_trigger = a.trigger == "software";
-  opt.v4l2.fourcc = a.pixel_format;
-  opt.v4l2.width = a.width;
-  opt.v4l2.height = a.height;
-  opt.v4l2.fps = a.fps;
-  opt.camera.pairing_tolerance_ns = static_cast<std::int64_t>(a.tolerance_ms * 1e6);
-  opt.replay.realtime = a.realtime;
-  if (a.fps > 0) opt.synthetic.fps = a.fps;
-  opt.synthetic.realtime = true;
-
+  const capture::SourceOptions opt = a.capture.options();
   auto src = capture::openSource(spec, opt);
   src->start();
   capture::RecordingOptions ropt;
@@ -131,30 +106,30 @@ int runRecord(const RecordArgs& a) {
 
 const bool registered = registerCommand("record", "Record a stereo source into a recording folder", [](CLI::App& sub) {
   auto a = std::make_shared<RecordArgs>();
-  sub.add_option("--source", a->source,
+  sub.add_option("--source", a->capture.source,
                  "aravis:LEFT_ID,RIGHT_ID | aravis-mixed:ID | v4l2:/dev/videoA,/dev/videoB | "
                  "v4l2-mixed:/dev/videoN | recording:DIR | synthetic:floor|road|SCENE.json")
       ->required();
-  sub.add_flag("--swap-fields", a->swap_fields, "Mixed sources: the left image is in the odd rows");
+  sub.add_flag("--swap-fields", a->capture.swap_fields, "Mixed sources: the left image is in the odd rows");
   sub.add_option("--rig", a->rig, "Rig file stored in session.json");
   auto* frames = sub.add_option("--frames", a->frames, "Number of pairs to record");
   auto* seconds = sub.add_option("--seconds", a->seconds, "Seconds to record");
   frames->excludes(seconds);
   sub.add_option("--out", a->out, "Recording folder (new or empty)")->required();
   sub.add_option("--image-format", a->image_format, "png (default) or pgm (where PNG cannot keep up)");
-  sub.add_option("--width", a->width, "Image or region width (cameras)");
-  sub.add_option("--height", a->height, "Image or region height (cameras)");
-  sub.add_option("--offset-x", a->x, "Region offset (Aravis)");
-  sub.add_option("--offset-y", a->y, "Region offset (Aravis)");
-  sub.add_option("--fps", a->fps, "Frame rate (cameras, synthetic)");
-  sub.add_option("--pixel-format", a->pixel_format, "Aravis: Mono8, Mono16, BayerRG8, ...; V4L2: GREY, YUYV, MJPG");
-  sub.add_option("--exposure-us", a->exposure_us, "Exposure time (Aravis)");
-  sub.add_option("--gain", a->gain, "Gain (Aravis)");
-  sub.add_option("--packet-size", a->packet_size, "GigE Vision packet size in bytes (default: negotiate)");
-  sub.add_option("--trigger", a->trigger, "free (default) or software: one trigger to both cameras per frame");
-  sub.add_option("--tolerance-ms", a->tolerance_ms, "Pairing tolerance (default: half a frame period)");
+  sub.add_option("--width", a->capture.width, "Image or region width (cameras)");
+  sub.add_option("--height", a->capture.height, "Image or region height (cameras)");
+  sub.add_option("--offset-x", a->capture.x, "Region offset (Aravis)");
+  sub.add_option("--offset-y", a->capture.y, "Region offset (Aravis)");
+  sub.add_option("--fps", a->capture.fps, "Frame rate (cameras, synthetic)");
+  sub.add_option("--pixel-format", a->capture.pixel_format, "Aravis: Mono8, Mono16, BayerRG8, ...; V4L2: GREY, YUYV, MJPG");
+  sub.add_option("--exposure-us", a->capture.exposure_us, "Exposure time (Aravis)");
+  sub.add_option("--gain", a->capture.gain, "Gain (Aravis)");
+  sub.add_option("--packet-size", a->capture.packet_size, "GigE Vision packet size in bytes (default: negotiate)");
+  sub.add_option("--trigger", a->capture.trigger, "free (default) or software: one trigger to both cameras per frame");
+  sub.add_option("--tolerance-ms", a->capture.tolerance_ms, "Pairing tolerance (default: half a frame period)");
   sub.add_option("--queue", a->queue, "Frames the writer may hold before it drops (default 32)");
-  sub.add_flag("--realtime", a->realtime, "recording: replay at the recording's own timing");
+  sub.add_flag("--realtime", a->capture.realtime, "recording: replay at the recording's own timing");
   return [a] { return runRecord(*a); };
 });
 

@@ -1,5 +1,7 @@
 #include "core/capture/source_spec.h"
 
+#include <cmath>
+
 #include "core/util/error.h"
 
 namespace fslab::capture {
@@ -95,6 +97,85 @@ std::unique_ptr<FrameSource> openSource(const SourceSpec& spec, const SourceOpti
       return makeSyntheticSource(spec.target, options.synthetic);
   }
   throw InputError("--source '" + spec.text + "': not handled");
+}
+
+SourceSpec CaptureRequest::check() const {
+  const SourceSpec spec = parseSourceSpec(source);
+  auto nonNegative = [](const char* what, double v) {
+    if (!std::isfinite(v) || v < 0) throw InputError(std::string(what) + ": " + std::to_string(v) + " (must be >= 0)");
+  };
+  nonNegative("width", width);
+  nonNegative("height", height);
+  nonNegative("offset x", x);
+  nonNegative("offset y", y);
+  nonNegative("fps", fps);
+  nonNegative("exposure (us)", exposure_us);
+  nonNegative("packet size", packet_size);
+  nonNegative("pairing tolerance (ms)", tolerance_ms);
+  if (!std::isfinite(gain)) throw InputError("gain: not a finite number");
+  if (trigger != "free" && trigger != "software")
+    throw InputError("trigger '" + trigger + "': expected free or software");
+  return spec;
+}
+
+SourceOptions CaptureRequest::options() const {
+  SourceOptions opt;
+  opt.swap_fields = swap_fields;
+  opt.aravis.pixel_format = pixel_format;
+  opt.aravis.width = width;
+  opt.aravis.height = height;
+  opt.aravis.x = x;
+  opt.aravis.y = y;
+  opt.aravis.fps = fps;
+  opt.aravis.exposure_us = exposure_us;
+  opt.aravis.gain = gain;
+  opt.aravis.packet_size = packet_size;
+  opt.aravis.software_trigger = trigger == "software";
+  opt.v4l2.fourcc = pixel_format;
+  opt.v4l2.width = width;
+  opt.v4l2.height = height;
+  opt.v4l2.fps = fps;
+  opt.camera.pairing_tolerance_ns = static_cast<std::int64_t>(tolerance_ms * 1e6);
+  opt.replay.realtime = realtime;
+  if (fps > 0) opt.synthetic.fps = fps;
+  opt.synthetic.realtime = true;
+  return opt;
+}
+
+nlohmann::json CaptureRequest::toJson() const {
+  return {{"source", source},   {"swap_fields", swap_fields}, {"width", width},
+          {"height", height},   {"x", x},                     {"y", y},
+          {"fps", fps},         {"pixel_format", pixel_format}, {"exposure_us", exposure_us},
+          {"gain", gain},       {"packet_size", packet_size}, {"trigger", trigger},
+          {"tolerance_ms", tolerance_ms}, {"realtime", realtime}};
+}
+
+CaptureRequest CaptureRequest::fromJson(const nlohmann::json& j) {
+  if (!j.is_object()) throw InputError("capture settings: expected an object");
+  CaptureRequest r;
+  auto get = [&](const char* key, auto& value) {
+    if (!j.contains(key)) return;
+    try {
+      j.at(key).get_to(value);
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(std::string("capture settings: ") + key + ": wrong type");
+    }
+  };
+  get("source", r.source);
+  get("swap_fields", r.swap_fields);
+  get("width", r.width);
+  get("height", r.height);
+  get("x", r.x);
+  get("y", r.y);
+  get("fps", r.fps);
+  get("pixel_format", r.pixel_format);
+  get("exposure_us", r.exposure_us);
+  get("gain", r.gain);
+  get("packet_size", r.packet_size);
+  get("trigger", r.trigger);
+  get("tolerance_ms", r.tolerance_ms);
+  get("realtime", r.realtime);
+  return r;
 }
 
 }  // namespace fslab::capture

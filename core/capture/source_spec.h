@@ -41,4 +41,30 @@ struct SourceOptions {
 // A source, not yet started.
 std::unique_ptr<FrameSource> openSource(const SourceSpec& spec, const SourceOptions& options = {});
 
+// What a user asks of a live source: `fslab-cli record`'s options and the app's live-camera
+// dialog are this one struct, turned into SourceOptions in one place. 0 (gain: < 0) and ""
+// leave the camera's own setting.
+struct CaptureRequest {
+  std::string source;            // SOURCE (parseSourceSpec)
+  bool swap_fields = false;      // mixed sources: the left camera in the odd rows
+  int width = 0, height = 0;     // image or region size (cameras)
+  int x = 0, y = 0;              // region offset (Aravis)
+  double fps = 0;                // cameras, and the synthetic scene's rate
+  std::string pixel_format;      // Aravis: Mono8, Mono16, BayerRG8, ...; V4L2: GREY, YUYV, MJPG
+  double exposure_us = 0;        // Aravis
+  double gain = -1;              // Aravis
+  int packet_size = 0;           // GigE Vision, bytes
+  std::string trigger = "free";  // free, or software: one trigger to both cameras per frame
+  double tolerance_ms = 0;       // pairing tolerance; 0 = half a frame period
+  bool realtime = false;         // recordings: replayed at their own timing
+
+  // Throws InputError naming the setting: a bad SOURCE, a negative size, offset or packet
+  // size, a non-finite or negative rate, exposure or tolerance, an unknown trigger.
+  SourceSpec check() const;
+  SourceOptions options() const;
+  nlohmann::json toJson() const;
+  // Keys as toJson writes them, all optional; InputError names a key of the wrong type.
+  static CaptureRequest fromJson(const nlohmann::json& j);
+};
+
 }  // namespace fslab::capture
