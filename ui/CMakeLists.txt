@@ -24,6 +24,7 @@ fslab_add_library(ui
     job_controller.cpp
     landmark_panel.cpp
     live_source.cpp
+    live_source_dialog.cpp
     main_window.cpp
     objects_controller.cpp
     objects_export.cpp

@@ -2,6 +2,7 @@
 
 #include <QTimer>
 
+#include "core/capture/background.h"
 #include "core/capture/source_spec.h"
 
 namespace fslab::ui {
@@ -14,13 +15,34 @@ LiveSource::LiveSource(QObject* parent) : QObject(parent), timer_(new QTimer(thi
 LiveSource::~LiveSource() { stop(); }
 
 void LiveSource::open(const QString& spec, int interval_ms) {
+  capture::CaptureRequest request;
+  request.source = spec.toStdString();
+  open(request, interval_ms);
+}
+
+void LiveSource::open(const capture::CaptureRequest& request, int interval_ms) {
   stop();
-  spec_ = spec;
+  spec_ = QString::fromStdString(request.source);
   shown_ = 0;
   shared_ = std::make_shared<Shared>();
   stop_ = false;
-  thread_ = std::thread(&LiveSource::run, this, spec.toStdString());
+  thread_ = std::thread(&LiveSource::run, this, request);
   timer_->start(interval_ms);
+}
+
+bool LiveSource::startRecording(const std::filesystem::path& dir, nlohmann::json session,
+                                capture::RecordingOptions options) {
+  if (!running() || !shared_) return false;
+  std::lock_guard lock(shared_->mutex);
+  shared_->record_start = Shared::RecordStart{dir, std::move(session), options};
+  return true;
+}
+
+void LiveSource::stopRecording() {
+  if (!shared_) return;
+  std::lock_guard lock(shared_->mutex);
+  shared_->record_start.reset();
+  shared_->record_stop = true;
 }
 
 void LiveSource::stop() {
@@ -37,11 +59,14 @@ LiveStats LiveSource::stats() const {
   s.pairs = shared_->pairs;
   s.skipped = shared_->skipped;
   s.dropped = shared_->dropped;
+  s.recording = shared_->recording;
+  s.recorded = shared_->recorded;
+  s.record_dropped = shared_->record_dropped;
   s.shown = shown_;
   return s;
 }
 
-void LiveSource::run(std::string spec) {
+void LiveSource::run(capture::CaptureRequest request) {
   const std::shared_ptr<Shared> shared = shared_;
   auto finish = [&](const QString& error) {
     std::lock_guard lock(shared->mutex);
@@ -50,37 +75,104 @@ void LiveSource::run(std::string spec) {
   };
   std::unique_ptr<capture::FrameSource> source;
   try {
-    source = capture::openSource(capture::parseSourceSpec(spec));
+    source = capture::openSource(request.check(), request.options());
     source->start();
   } catch (const std::exception& e) {
     finish(QString::fromStdString(e.what()));
     return;
   }
+  // The recording, on this thread: the writer takes every popped pair.
+  std::shared_ptr<capture::RecordingWriter> writer;
+  QString writer_dir;
+  nlohmann::json events = nlohmann::json::array();
+  auto recordingStats = [&](const std::string& ended_because) {
+    nlohmann::json stats = source->stats().toJson();
+    stats["events"] = events;
+    stats["ended_because"] = ended_because;
+    return stats;
+  };
+  // Finishes the recording here (its queue written, session.json completed) and reports it.
+  auto endRecording = [&](const QString& error, const std::string& because) {
+    if (!writer) return;
+    writer->finish(recordingStats(because));
+    const QString e = !writer->error().empty() ? QString::fromStdString(writer->error()) : error;
+    std::lock_guard lock(shared->mutex);
+    shared->recording = false;
+    shared->recorded = writer->written();
+    shared->record_dropped = writer->dropped();
+    shared->record_finished = Shared::RecordEnd{writer_dir, e, writer->written(), writer->dropped()};
+    writer.reset();
+  };
   QString error;
   try {
     while (!stop_) {
-      capture::PopResult r = source->pop(std::chrono::milliseconds(100));
-      std::vector<capture::SourceEvent> events = source->takeEvents();
-      const capture::CaptureStats st = source->stats();
-      std::lock_guard lock(shared->mutex);
-      for (const capture::SourceEvent& e : events) {
-        shared->messages << QString::fromStdString(e.camera + ": " + e.message);
+      std::optional<Shared::RecordStart> start;
+      bool stop_recording = false;
+      {
+        std::lock_guard lock(shared->mutex);
+        start.swap(shared->record_start);
+        stop_recording = shared->record_stop;
+        shared->record_stop = false;
       }
-      shared->dropped = st.incomplete_left + st.incomplete_right + st.missed_left + st.missed_right +
-                        st.unpaired_left + st.unpaired_right + st.unread_dropped;
-      if (r.status == capture::PopStatus::End) break;
-      if (r.status != capture::PopStatus::Frame) continue;
-      if (shared->left) ++shared->skipped;
-      shared->left = r.frame.left;
-      shared->right = r.frame.right;
-      shared->index = r.frame.index;
-      shared->fields = !r.frame.mixed.empty();
-      shared->swap_fields = r.frame.swap_fields;
-      ++shared->pairs;
+      if (stop_recording || start) endRecording({}, "stopped by the user");
+      if (start) {
+        try {
+          writer = std::make_shared<capture::RecordingWriter>(start->dir, source->settings(), start->session,
+                                                              start->options);
+          writer_dir = QString::fromStdString(start->dir.string());
+          events = nlohmann::json::array();
+          std::lock_guard lock(shared->mutex);
+          shared->recording = true;
+          shared->recorded = shared->record_dropped = 0;
+          shared->record_started = writer_dir;
+        } catch (const std::exception& e) {
+          std::lock_guard lock(shared->mutex);
+          shared->record_failed = QString::fromStdString(e.what());
+        }
+      }
+      capture::PopResult r = source->pop(std::chrono::milliseconds(100));
+      std::vector<capture::SourceEvent> events_now = source->takeEvents();
+      if (writer) {
+        for (const capture::SourceEvent& e : events_now) events.push_back(capture::toJson(e));
+        if (r.status == capture::PopStatus::Frame) writer->push(r.frame);
+      }
+      const capture::CaptureStats st = source->stats();
+      {
+        std::lock_guard lock(shared->mutex);
+        for (const capture::SourceEvent& e : events_now) {
+          shared->messages << QString::fromStdString(e.camera + ": " + e.message);
+        }
+        shared->dropped = st.incomplete_left + st.incomplete_right + st.missed_left + st.missed_right +
+                          st.unpaired_left + st.unpaired_right + st.unread_dropped;
+        if (writer) {
+          shared->recorded = writer->written();
+          shared->record_dropped = writer->dropped();
+        }
+        if (r.status == capture::PopStatus::End) break;
+        if (r.status == capture::PopStatus::Frame) {
+          if (shared->left) ++shared->skipped;
+          shared->left = r.frame.left;
+          shared->right = r.frame.right;
+          shared->index = r.frame.index;
+          shared->fields = !r.frame.mixed.empty();
+          shared->swap_fields = r.frame.swap_fields;
+          ++shared->pairs;
+        }
+      }
+      if (writer && !writer->error().empty()) endRecording({}, "write error");
     }
   } catch (const std::exception& e) {
     error = QString::fromStdString(e.what());
   }
+  if (writer && stop_) {
+    // The window is closing the source and waits for this thread: the rest of the queue
+    // is written in the background (the frames written so far are complete already).
+    std::lock_guard lock(shared->mutex);
+    shared->recording = false;
+    capture::runInBackground([writer, stats = recordingStats("source closed")]() { writer->finish(stats); });
+    writer.reset();
+  }
+  endRecording(error, error.isEmpty() ? "the source ended" : "the source failed: " + error.toStdString());
   source->stop();
   finish(error);
 }
@@ -93,6 +185,8 @@ void LiveSource::poll() {
   QStringList messages;
   QString error;
   bool finished = false;
+  std::optional<QString> record_started, record_failed;
+  std::optional<Shared::RecordEnd> record_finished;
   {
     std::lock_guard lock(shared_->mutex);
     left.swap(shared_->left);
@@ -105,12 +199,21 @@ void LiveSource::poll() {
     messages.swap(shared_->messages);
     error = shared_->error;
     finished = shared_->ended;
+    record_started.swap(shared_->record_started);
+    record_failed.swap(shared_->record_failed);
+    record_finished.swap(shared_->record_finished);
   }
   // Signals go out after the lock is released: the window may take its time.
   for (const QString& m : messages) emit message(m);
+  if (record_failed) emit recordingFailed(*record_failed);
+  if (record_started) emit recordingStarted(*record_started);
   if (left && right) {
     ++shown_;
     emit frameReady(*left, *right, index, fields, swap_fields);
+  }
+  if (record_finished) {
+    emit recordingFinished(record_finished->dir, record_finished->pairs, record_finished->dropped,
+                           record_finished->error);
   }
   if (finished) {
     timer_->stop();

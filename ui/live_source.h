@@ -5,9 +5,16 @@
 // waits for a camera, and a slow consumer skips frames instead of queueing them (the
 // skipped count is shown). Camera events (lost, back) arrive as messages; a source that
 // ends or cannot be opened emits ended() or failed().
+//
+// Recording (as `fslab-cli record`, core/capture/recording_writer.h): the capture thread
+// hands every pair it pops — not only the ones the window shows — to a RecordingWriter,
+// from startRecording() until stopRecording(), the source's end or its failure; the
+// writer is finished on the capture thread, never the GUI's, and every frame taken
+// before a fault stays readable.
 #pragma once
 
 #include <atomic>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -18,7 +25,11 @@
 #include <QString>
 #include <QStringList>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+
+#include "core/capture/recording_writer.h"
+#include "core/capture/source_spec.h"
 
 class QTimer;
 
@@ -29,6 +40,9 @@ struct LiveStats {
   long shown = 0;          // pairs handed to the window
   long skipped = 0;        // pairs replaced by a newer one before the window took them
   long dropped = 0;        // the source's own drops: incomplete, missed, unpaired frames
+  bool recording = false;  // a recording is being written
+  long recorded = 0;       // pairs written to it
+  long record_dropped = 0; // pairs its writer dropped (disk behind)
 };
 
 class LiveSource : public QObject {
@@ -38,10 +52,19 @@ class LiveSource : public QObject {
   explicit LiveSource(QObject* parent = nullptr);
   ~LiveSource() override;  // stops the source (the devices are released in the background)
 
-  // Parses and opens `spec` (spec, "Command line": SOURCE) on the capture thread; a bad
-  // spec or a camera that cannot be opened gives failed(message).
-  void open(const QString& spec, int interval_ms = 33);
-  void stop();
+  // Checks and opens `request` (its source: spec, "Command line": SOURCE; its settings as
+  // `fslab-cli record` takes them) on the capture thread; a bad request or a camera that
+  // cannot be opened gives failed(message).
+  void open(const capture::CaptureRequest& request, int interval_ms = 33);
+  void open(const QString& spec, int interval_ms = 33);  // the source's own settings
+  void stop();  // finishes a recording first
+
+  // Records every pair from the next one on into `dir` (new or empty) with `session`
+  // (rig, software version) in its session.json. recordingStarted() or recordingFailed()
+  // follow; recordingFinished() when it ends. False if no source is running.
+  bool startRecording(const std::filesystem::path& dir, nlohmann::json session,
+                      capture::RecordingOptions options = {});
+  void stopRecording();
   bool running() const { return thread_.joinable(); }
   QString spec() const { return spec_; }
   LiveStats stats() const;
@@ -53,10 +76,14 @@ class LiveSource : public QObject {
   void message(const QString& text);
   void failed(const QString& message);
   void ended();
+  void recordingStarted(const QString& dir);
+  // error: "" or why the recording stopped early (a write error, the source failing).
+  void recordingFinished(const QString& dir, long pairs, long dropped, const QString& error);
+  void recordingFailed(const QString& message);  // could not start
 
  private:
   void poll();
-  void run(std::string spec);
+  void run(capture::CaptureRequest request);
 
   struct Shared {
     std::mutex mutex;
@@ -67,6 +94,22 @@ class LiveSource : public QObject {
     QStringList messages;
     QString error;
     bool ended = false;
+    // Recording: requests from the GUI thread, state and reports from the capture thread.
+    struct RecordStart {
+      std::filesystem::path dir;
+      nlohmann::json session;
+      capture::RecordingOptions options;
+    };
+    std::optional<RecordStart> record_start;
+    bool record_stop = false;
+    bool recording = false;
+    long recorded = 0, record_dropped = 0;
+    std::optional<QString> record_started, record_failed;
+    struct RecordEnd {
+      QString dir, error;
+      long pairs = 0, dropped = 0;
+    };
+    std::optional<RecordEnd> record_finished;
   };
   std::shared_ptr<Shared> shared_;
   std::atomic<bool> stop_{false};

@@ -27,6 +27,8 @@
 #include <QToolButton>
 
 #include "core/floor/floor_output.h"
+#include "core/io/report.h"
+#include "core/io/rig.h"
 #include "core/util/error.h"
 #include "ui/floor_controller.h"
 #include "ui/floor_export.h"
@@ -43,6 +45,7 @@
 #include "ui/job_controller.h"
 #include "ui/landmark_panel.h"
 #include "ui/live_source.h"
+#include "ui/live_source_dialog.h"
 #include "core/synth/scene.h"
 #include "ui/overlays.h"
 #include "ui/scene_view_3d.h"
@@ -143,6 +146,19 @@ void MainWindow::createMenus() {
   QAction* live = file->addAction(tr("Open &live cameras…"), this, &MainWindow::openLiveSourceDialog);
   live->setShortcut(QKeySequence(QStringLiteral("Ctrl+L")));
   file->addAction(tr("S&top live cameras"), this, &MainWindow::stopLiveSource);
+  record_action_ = file->addAction(tr("&Record live frames…"));
+  record_action_->setCheckable(true);
+  record_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+R")));
+  record_action_->setStatusTip(tr("Write every live pair into a recording folder, as fslab-cli record does; "
+                                  "again to stop"));
+  connect(record_action_, &QAction::triggered, this, [this](bool on) {
+    if (on) {
+      recordDialog();
+    } else {
+      stopRecording();
+    }
+    showRecordingState();
+  });
   file->addSeparator();
   file->addAction(tr("Open ri&g…"), sessions_, &SessionManager::openRigDialog);
   file->addAction(tr("Open land&marks…"), sessions_, &SessionManager::openLandmarksDialog);
@@ -274,6 +290,13 @@ void MainWindow::createStatusBar() {
   progress_bar_->setTextVisible(false);
   cancel_button_ = new QToolButton;
   cancel_button_->setText(tr("Cancel"));
+  record_label_ = new QLabel;
+  record_label_->setStyleSheet("color: #c62828; font-weight: bold");
+  record_label_->hide();
+  statusBar()->addPermanentWidget(record_label_);
+  record_timer_ = new QTimer(this);
+  record_timer_->setInterval(500);
+  connect(record_timer_, &QTimer::timeout, this, &MainWindow::showRecordingState);
   statusBar()->addPermanentWidget(pixel_label_);
   statusBar()->addPermanentWidget(progress_bar_);
   statusBar()->addPermanentWidget(cancel_button_);
@@ -449,19 +472,31 @@ void MainWindow::showFrame(const cv::Mat& left, const cv::Mat& right, long index
 
 void MainWindow::openLiveSourceDialog() {
   QSettings settings;
-  bool ok = false;
-  const QString spec = QInputDialog::getText(
-      this, tr("Open live cameras"),
-      tr("Source (aravis:LEFT_ID,RIGHT_ID · v4l2:/dev/videoA,/dev/videoB · recording:DIR · "
-         "synthetic:floor):"),
-      QLineEdit::Normal, settings.value("live/spec", "synthetic:floor").toString(), &ok);
-  if (!ok || spec.trimmed().isEmpty()) return;
-  settings.setValue("live/spec", spec.trimmed());
-  openLiveSource(spec.trimmed());
+  capture::CaptureRequest initial;
+  initial.source = "synthetic:floor";
+  try {
+    const QString saved = settings.value("live/request").toString();
+    if (!saved.isEmpty()) initial = capture::CaptureRequest::fromJson(nlohmann::json::parse(saved.toStdString()));
+  } catch (const std::exception&) {
+    // A damaged setting: start from the defaults.
+  }
+  LiveSourceDialog dialog(initial, this);
+  dialog.refresh();
+  if (dialog.exec() != QDialog::Accepted) return;
+  const capture::CaptureRequest request = dialog.request();
+  settings.setValue("live/request", QString::fromStdString(request.toJson().dump()));
+  openLiveSource(request);
 }
 
 void MainWindow::openLiveSource(const QString& spec) {
-  const std::string text = spec.toStdString();
+  capture::CaptureRequest request;
+  request.source = spec.toStdString();
+  openLiveSource(request);
+}
+
+void MainWindow::openLiveSource(const capture::CaptureRequest& request) {
+  const std::string text = request.source;
+  const QString spec = QString::fromStdString(text);
   if (workspace_.rig.cameras.empty() && spec.startsWith("synthetic:")) {
     // A built-in scene's own rig and landmarks: the demo needs nothing else.
     try {
@@ -479,16 +514,63 @@ void MainWindow::openLiveSource(const QString& spec) {
   workspace_.source.kind = SessionSource::Kind::kLive;
   workspace_.source.spec = text;
   setWindowTitle(tr("live: %1 — fslab").arg(spec));
-  live_->open(spec);
+  live_->open(request);
   statusBar()->showMessage(tr("Opening %1…").arg(spec), 4000);
 }
 
 void MainWindow::stopLiveSource() {
   if (!live_->running()) return;
+  const bool was_recording = live_->stats().recording;
   live_->stop();
   const LiveStats st = live_->stats();
-  statusBar()->showMessage(tr("Live source stopped: %1 pairs, %2 shown, %3 skipped for display, %4 dropped by the source")
-                               .arg(st.pairs).arg(st.shown).arg(st.skipped).arg(st.dropped), 10000);
+  QString text = tr("Live source stopped: %1 pairs, %2 shown, %3 skipped for display, %4 dropped by the source")
+                     .arg(st.pairs).arg(st.shown).arg(st.skipped).arg(st.dropped);
+  if (was_recording) text += tr("; the recording ends with the frames it has queued (%1 written so far)").arg(st.recorded);
+  statusBar()->showMessage(text, 10000);
+  showRecordingState();
+}
+
+void MainWindow::recordDialog() {
+  if (!live_->running()) {
+    statusBar()->showMessage(tr("Record live frames: open live cameras first (File → Open live cameras)"), 10000);
+    return;
+  }
+  QSettings settings;
+  const QString parent = QFileDialog::getExistingDirectory(
+      this, tr("Record into a new folder inside"), settings.value("record/parent", QDir::homePath()).toString());
+  if (parent.isEmpty()) return;
+  settings.setValue("record/parent", parent);
+  const QString stamp = QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss");
+  startRecording(QDir(parent).filePath("fslab-recording-" + stamp));
+}
+
+bool MainWindow::startRecording(const QString& dir) {
+  if (!live_->running()) {
+    statusBar()->showMessage(tr("Record live frames: no live source is open"), 10000);
+    showRecordingState();
+    return false;
+  }
+  // As `fslab-cli record --rig`: the rig the frames are measured with goes along.
+  nlohmann::json session = {{"software_version", softwareVersion()}};
+  if (!workspace_.rig.cameras.empty()) session["rig"] = rigToJson(workspace_.rig);
+  const bool ok = live_->startRecording(dir.toStdString(), session);
+  record_timer_->start();
+  return ok;
+}
+
+void MainWindow::stopRecording() { live_->stopRecording(); }
+
+bool MainWindow::isRecording() const { return live_->stats().recording; }
+
+void MainWindow::showRecordingState() {
+  const LiveStats st = live_->stats();
+  if (record_action_) record_action_->setChecked(st.recording || (record_timer_->isActive() && live_->running()));
+  record_label_->setVisible(st.recording);
+  if (st.recording) {
+    record_label_->setText(tr("● REC %1 pairs").arg(st.recorded) +
+                           (st.record_dropped ? tr(" (%1 dropped: disk behind)").arg(st.record_dropped) : QString()));
+  }
+  if (!st.recording && !live_->running()) record_timer_->stop();
 }
 
 void MainWindow::createFrameToolBar() {
@@ -508,6 +590,26 @@ void MainWindow::createFrameToolBar() {
     if (interactive_) QMessageBox::warning(this, tr("Live source"), m);
   });
   connect(live_, &LiveSource::ended, this, [this]() { statusBar()->showMessage(tr("Live source ended"), 10000); });
+  connect(live_, &LiveSource::recordingStarted, this, [this](const QString& dir) {
+    statusBar()->showMessage(tr("Recording into %1").arg(dir), 6000);
+    showRecordingState();
+  });
+  connect(live_, &LiveSource::recordingFailed, this, [this](const QString& m) {
+    record_timer_->stop();
+    showRecordingState();
+    statusBar()->showMessage(tr("Record live frames: %1").arg(m), 15000);
+    if (interactive_) QMessageBox::warning(this, tr("Record live frames"), m);
+  });
+  connect(live_, &LiveSource::recordingFinished, this,
+          [this](const QString& dir, long pairs, long dropped, const QString& error) {
+            record_timer_->stop();
+            showRecordingState();
+            QString text = tr("Recorded %1 pairs into %2").arg(pairs).arg(dir);
+            if (dropped) text += tr(" (%1 dropped: the disk fell behind)").arg(dropped);
+            if (!error.isEmpty()) text += tr("; stopped early: %1").arg(error);
+            statusBar()->showMessage(text, 15000);
+            if (!error.isEmpty() && interactive_) QMessageBox::warning(this, tr("Recording"), text);
+          });
 }
 
 void MainWindow::createLandmarkDock() {

@@ -12,6 +12,7 @@
 #include <QMainWindow>
 #include <QString>
 
+#include "core/capture/source_spec.h"
 #include "core/objects/objects_pipeline.h"
 #include "ui/workspace.h"
 
@@ -117,9 +118,18 @@ class MainWindow : public QMainWindow {
   void showFrame(const cv::Mat& left, const cv::Mat& right, long index, bool fields = false,
                  bool swap_fields = false);
   // Opens live cameras (or any SOURCE of the spec) with the window's rig; for
-  // "synthetic:floor|road" without a rig, the scene's rig and landmarks.
+  // "synthetic:floor|road" without a rig, the scene's rig and landmarks. The request's
+  // settings are the camera settings `fslab-cli record` takes.
+  void openLiveSource(const capture::CaptureRequest& request);
   void openLiveSource(const QString& spec);
   void stopLiveSource();
+  // File → Record live frames: every pair of the live source from now on into `dir` (a
+  // new or empty folder), as `fslab-cli record` writes it, with the window's rig in its
+  // session.json; false (and a message) without a live source. Ends with stopRecording(),
+  // the source's end or a fault; recordingFinished() then.
+  bool startRecording(const QString& dir);
+  void stopRecording();
+  bool isRecording() const;
 
   // Errors also open a message box (false for --screenshot and tests: status bar only).
   bool interactive() const { return interactive_; }
@@ -160,6 +170,8 @@ class MainWindow : public QMainWindow {
   void createLandmarkDock();
   void createFrameToolBar();
   void openLiveSourceDialog();
+  void recordDialog();
+  void showRecordingState();
   // Runs `write(path)` for the latest floor result after a save dialog.
   void exportDialog(const QString& title, const QString& name, const QString& filter,
                     void (*write)(const FloorComputation&, const std::filesystem::path&));
@@ -201,6 +213,9 @@ class MainWindow : public QMainWindow {
   bool interactive_ = true;
   SessionManager* sessions_ = nullptr;
   LiveSource* live_ = nullptr;
+  QAction* record_action_ = nullptr;
+  QLabel* record_label_ = nullptr;
+  QTimer* record_timer_ = nullptr;
   QString ruler_text_;
   QToolBar* frame_bar_ = nullptr;
   QSpinBox* frame_spin_ = nullptr;

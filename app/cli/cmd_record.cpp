@@ -62,8 +62,7 @@ int runRecord(const RecordArgs& a) {
     capture::PopResult p = src->pop(100ms);
     for (const auto& e : src->takeEvents()) {
       std::cerr << "record: " << e.message << "\n";
-      events.push_back({{"kind", capture::toString(e.kind)}, {"camera", e.camera}, {"message", e.message},
-                        {"time", capture::isoTimeUtc(e.t_ns)}});
+      events.push_back(capture::toJson(e));
     }
     if (p.status == capture::PopStatus::End) {
       ended = true;

@@ -27,6 +27,7 @@
 #include <QTimer>
 #include <QWindow>
 
+#include "core/capture/background.h"
 #include "core/io/report.h"
 #include "ui/app_setup.h"
 #include "ui/floor_controller.h"
@@ -266,5 +267,10 @@ int main(int argc, char** argv) {
     if (shoot) QTimer::singleShot(0, &window, [&window, shot_path]() { saveWhenExposed(&window, shot_path); });
     QTimer::singleShot(0, &window, open);  // in the event loop: a failure can exit
   }
-  return app.exec();
+  const int rc = app.exec();
+  // A recording still writing its queue, cameras still being released: finished before
+  // the process exits, so that no frame taken is lost and no library call outlives main.
+  window.stopLiveSource();
+  fslab::capture::waitForBackgroundJobs(std::chrono::seconds(20));
+  return rc;
 }

@@ -50,6 +50,10 @@ void writeWhole(const fs::path& path, const std::vector<unsigned char>& data, bo
 
 }  // namespace
 
+nlohmann::json toJson(const SourceEvent& e) {
+  return {{"kind", toString(e.kind)}, {"camera", e.camera}, {"message", e.message}, {"time", isoTimeUtc(e.t_ns)}};
+}
+
 std::string isoTimeUtc(std::int64_t epoch_ns) {
   const std::time_t secs = static_cast<std::time_t>(epoch_ns / 1'000'000'000);
   std::tm tm{};

@@ -75,4 +75,7 @@ class RecordingWriter {
 // The current time as ISO 8601 UTC with milliseconds: "2026-12-13T20:58:06.123Z".
 std::string isoTimeUtc(std::int64_t epoch_ns);
 
+// A source event as session.json's stats keep it: {"kind", "camera", "message", "time"}.
+nlohmann::json toJson(const SourceEvent& event);
+
 }  // namespace fslab::capture

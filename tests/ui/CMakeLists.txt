@@ -34,6 +34,10 @@ fslab_add_test(calibration_page_test SOURCES calibration_page_test.cpp qt_gtest_
 fslab_add_test(session_gui_test SOURCES session_gui_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)
 
+# Live capture in the window: the live-camera dialog and recording live frames.
+fslab_add_test(live_capture_gui_test SOURCES live_capture_gui_test.cpp qt_gtest_main.cpp
+  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
+
 # The objects (seed 001) controller, panel and exports on the road demo, against the CLI.
 fslab_add_test(objects_gui_test SOURCES objects_gui_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)

@@ -1,0 +1,236 @@
+// Live capture in the app: the Open live cameras dialog (cameras found, the SOURCE they
+// make, the settings `fslab-cli record` takes, bad settings refused by name) and File →
+// Record live frames, which writes every pair of the live source — checked frame by frame
+// against the source's own images and timestamps — and keeps what it wrote when the source
+// ends, when the user stops it, and when it cannot start.
+#include <fstream>
+#include <random>
+
+#include <QComboBox>
+#include <QPushButton>
+#include <QDialogButtonBox>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/capture/background.h"
+#include "core/io/image_io.h"
+#include "core/io/recording.h"
+#include "core/io/rig.h"
+#include "tests/ui/gui_window.h"
+#include "ui/live_source.h"
+#include "ui/live_source_dialog.h"
+#include "ui/main_window.h"
+
+namespace fslab::ui {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::kTimeoutMs;
+using testing::newWindow;
+
+const std::vector<FoundCamera> kCameras = {
+    {FoundCamera::Backend::Aravis, "Aravis-Fake-GV01", "Aravis-Fake-GV01 (Aravis Fake, GigEVision 127.0.0.1)"},
+    {FoundCamera::Backend::Aravis, "Aravis-Fake-GV02", "Aravis-Fake-GV02 (Aravis Fake, GigEVision 127.0.0.2)"},
+    {FoundCamera::Backend::V4l2, "/dev/video0", "/dev/video0 (vivid, vivid)"}};
+
+TEST(LiveSourceDialog, CamerasMakeTheSourceAndSettingsReachTheRequest) {
+  capture::CaptureRequest initial;
+  initial.source = "synthetic:floor";
+  LiveSourceDialog d(initial);
+  d.setCameras(kCameras);
+  auto* mode = d.findChild<QComboBox*>("mode");  // stereo / mixed / other
+  ASSERT_TRUE(mode);
+  EXPECT_EQ(mode->currentIndex(), 2);  // a synthetic scene is an "other" source
+  EXPECT_EQ(d.request().source, "synthetic:floor");
+  EXPECT_TRUE(d.problem().isEmpty()) << d.problem().toStdString();
+
+  EXPECT_EQ(sourceForCameras(kCameras[0], &kCameras[1]), "aravis:Aravis-Fake-GV01,Aravis-Fake-GV02");
+  EXPECT_EQ(sourceForCameras(kCameras[2], nullptr), "v4l2-mixed:/dev/video0");
+  EXPECT_EQ(sourceForCameras(kCameras[0], &kCameras[2]), "");  // two backends do not pair
+
+  // Every setting in, the same request out (as the app remembers it between runs).
+  capture::CaptureRequest r;
+  r.source = "aravis:Aravis-Fake-GV02,Aravis-Fake-GV01";  // the lists follow the text
+  r.width = 1280, r.height = 1024, r.x = 16, r.y = 8, r.fps = 30, r.pixel_format = "Mono8";
+  r.exposure_us = 8000, r.gain = 2.5, r.packet_size = 8192, r.trigger = "software", r.tolerance_ms = 4;
+  d.setRequest(r);
+  EXPECT_EQ(mode->currentIndex(), 0);
+  EXPECT_EQ(d.request().toJson(), r.toJson());
+  auto* left_list = d.findChild<QComboBox*>("leftCamera");
+  ASSERT_TRUE(left_list);
+  EXPECT_EQ(left_list->currentData().toString(), "Aravis-Fake-GV02");
+  EXPECT_TRUE(d.problem().isEmpty()) << d.problem().toStdString();
+
+  // A SOURCE that names the same camera twice is refused by name; Open is disabled.
+  d.setRequest([&] {
+    capture::CaptureRequest bad = r;
+    bad.source = "aravis:Aravis-Fake-GV01,Aravis-Fake-GV01";
+    return bad;
+  }());
+  EXPECT_TRUE(d.problem().contains("the same")) << d.problem().toStdString();
+  auto* buttons = d.findChild<QDialogButtonBox*>();
+  ASSERT_TRUE(buttons);
+  EXPECT_FALSE(buttons->button(QDialogButtonBox::Open)->isEnabled());
+  d.setRequest(r);
+  EXPECT_TRUE(buttons->button(QDialogButtonBox::Open)->isEnabled());
+  // For a person to look at (the working folder: the build's test folder under ctest).
+  d.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&d));
+  EXPECT_TRUE(d.grab().save("live_source_dialog.png"));
+}
+
+TEST(LiveSourceDialog, FindingCamerasRunsOffTheGuiThread) {
+  LiveSourceDialog d(capture::CaptureRequest{});
+  QSignalSpy listed(&d, &LiveSourceDialog::camerasListed);
+  d.refresh();
+  // The dialog keeps answering while the worker lists (GigE discovery takes a while).
+  EXPECT_TRUE(listed.wait(60000));
+  EXPECT_EQ(listed.at(0).at(0).toInt(), int(d.cameras().size()));
+}
+
+// A recording folder of `n` distinct small pairs 50 ms apart.
+fs::path writeSourceRecording(const fs::path& dir, int n) {
+  fs::create_directories(dir / "left");
+  fs::create_directories(dir / "right");
+  std::ofstream csv(dir / "frames.csv");
+  csv << "index,t_left_ns,t_right_ns,left,right\n";
+  std::mt19937 rng(7);
+  for (int i = 0; i < n; ++i) {
+    cv::Mat l(96, 128, CV_8UC1), r(96, 128, CV_8UC1);
+    cv::randu(l, 0, 256);
+    cv::randu(r, 0, 256);
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", i);
+    cv::imwrite((dir / "left" / name).string(), l);
+    cv::imwrite((dir / "right" / name).string(), r);
+    const long long t = 1'700'000'000'000'000'000LL + i * 50'000'000LL;
+    csv << i << "," << t << "," << t + 1000 << ",left/" << name << ",right/" << name << "\n";
+  }
+  std::ofstream(dir / "session.json") << R"({"source": "synthetic:floor", "timestamps": "synthetic"})";
+  return dir;
+}
+
+// Recording from a source that ends by itself: every frame written is the source's own
+// frame (same index, timestamps and pixels), the indices are contiguous up to the last
+// frame, and the recording is finished (session.json complete) when the source ends.
+TEST(RecordLiveFrames, EveryPairOfTheSourceIsWrittenAsItCame) {
+  QTemporaryDir tmp;
+  const fs::path src = writeSourceRecording(fs::path(tmp.path().toStdString()) / "src", 30);
+  const fs::path out = fs::path(tmp.path().toStdString()) / "rec";
+  auto w = newWindow();
+  EXPECT_FALSE(w->startRecording(QString::fromStdString(out.string())));  // no live source yet
+
+  capture::CaptureRequest req;
+  req.source = "recording:" + src.string();
+  req.realtime = true;  // at its own timing: 1.5 s
+  QSignalSpy finished(w->live(), &LiveSource::recordingFinished);
+  QSignalSpy ended(w->live(), &LiveSource::ended);
+  w->openLiveSource(req);
+  ASSERT_TRUE(w->startRecording(QString::fromStdString(out.string())));
+  ASSERT_TRUE(ended.wait(kTimeoutMs));
+  ASSERT_EQ(finished.count(), 1);
+  const long pairs = finished.at(0).at(1).toLongLong();
+  EXPECT_EQ(finished.at(0).at(2).toLongLong(), 0) << "dropped by the writer";
+  EXPECT_EQ(finished.at(0).at(3).toString(), "");
+  EXPECT_FALSE(w->isRecording());
+
+  const Recording source = readRecording(src), rec = readRecording(out);
+  ASSERT_EQ(long(rec.frames.size()), pairs);
+  ASSERT_GE(pairs, 20) << "the recording started late";
+  EXPECT_EQ(rec.frames.back().index, 29);
+  for (std::size_t k = 0; k < rec.frames.size(); ++k) {
+    const RecordingFrame& f = rec.frames[k];
+    if (k > 0) EXPECT_EQ(f.index, rec.frames[k - 1].index + 1) << "a frame is missing";
+    const RecordingFrame& s = source.frames.at(std::size_t(f.index));
+    EXPECT_EQ(f.t_left_ns, s.t_left_ns);
+    EXPECT_EQ(f.t_right_ns, s.t_right_ns);
+    EXPECT_EQ(cv::norm(readImage(f.left), readImage(s.left), cv::NORM_INF), 0.0) << f.left;
+    EXPECT_EQ(cv::norm(readImage(f.right), readImage(s.right), cv::NORM_INF), 0.0) << f.right;
+  }
+  EXPECT_TRUE(rec.session.contains("software_version"));
+  EXPECT_TRUE(rec.session.contains("end_time")) << "the recording was not finished";
+  EXPECT_EQ(rec.session["capture_stats"]["ended_because"], "the source ended");
+}
+
+// Stopped by the user while an endless source runs: the rig in use goes along, the
+// recording is finished and readable, the record action and label go off.
+TEST(RecordLiveFrames, StoppedByTheUserKeepsEveryFrameAndTheRig) {
+  QTemporaryDir tmp;
+  const fs::path out = fs::path(tmp.path().toStdString()) / "rec";
+  auto w = newWindow();
+  capture::CaptureRequest req;
+  req.source = "synthetic:floor";
+  req.fps = 20;
+  w->openLiveSource(req);
+  ASSERT_TRUE(w->startRecording(QString::fromStdString(out.string())));
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return w->live()->stats().recorded >= 5; }, kTimeoutMs));
+  EXPECT_TRUE(w->isRecording());
+  QSignalSpy finished(w->live(), &LiveSource::recordingFinished);
+  w->stopRecording();
+  ASSERT_TRUE(finished.wait(kTimeoutMs));
+  EXPECT_FALSE(w->isRecording());
+  EXPECT_TRUE(w->live()->running()) << "stopping the recording leaves the source running";
+  const long pairs = finished.at(0).at(1).toLongLong();
+  const Recording rec = readRecording(out);
+  EXPECT_EQ(long(rec.frames.size()), pairs);
+  EXPECT_GE(pairs, 5);
+  for (const RecordingFrame& f : rec.frames) {
+    const cv::Mat l = readImage(f.left);
+    EXPECT_EQ(l.cols, w->workspace().rig.left().width);
+    EXPECT_EQ(l.rows, w->workspace().rig.left().height);
+  }
+  ASSERT_TRUE(rec.session.contains("rig"));
+  EXPECT_EQ(rigFromJson(rec.session["rig"]).left().model.fx, w->workspace().rig.left().model.fx);
+  EXPECT_EQ(rec.session["capture_stats"]["ended_because"], "stopped by the user");
+  w->stopLiveSource();
+}
+
+// The live source closed while recording (File → Stop live cameras, or the window
+// closing): the GUI does not wait for the disk, and the recording still ends complete.
+TEST(RecordLiveFrames, ClosingTheSourceFinishesTheRecording) {
+  QTemporaryDir tmp;
+  const fs::path out = fs::path(tmp.path().toStdString()) / "rec";
+  auto w = newWindow();
+  w->openLiveSource(QString("synthetic:floor"));
+  ASSERT_TRUE(w->startRecording(QString::fromStdString(out.string())));
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return w->live()->stats().recorded >= 3; }, kTimeoutMs));
+  w->stopLiveSource();
+  EXPECT_FALSE(w->isRecording());
+  ASSERT_TRUE(capture::waitForBackgroundJobs(std::chrono::seconds(60)));
+  const Recording rec = readRecording(out);
+  EXPECT_GE(rec.frames.size(), 3u);
+  EXPECT_TRUE(rec.session.contains("end_time"));
+  EXPECT_EQ(rec.session["frames_written"].get<long>(), long(rec.frames.size()));
+  EXPECT_EQ(rec.session["capture_stats"]["ended_because"], "source closed");
+  for (const RecordingFrame& f : rec.frames) EXPECT_FALSE(readImage(f.left).empty());
+}
+
+// A folder that is not empty is refused with its name; nothing in it is touched.
+TEST(RecordLiveFrames, ANonEmptyFolderIsRefusedByName) {
+  QTemporaryDir tmp;
+  const fs::path out = fs::path(tmp.path().toStdString()) / "full";
+  fs::create_directories(out);
+  std::ofstream(out / "keep.txt") << "precious";
+  auto w = newWindow();
+  w->openLiveSource(QString("synthetic:floor"));
+  QSignalSpy failed(w->live(), &LiveSource::recordingFailed);
+  ASSERT_TRUE(w->startRecording(QString::fromStdString(out.string())));
+  ASSERT_TRUE(failed.wait(kTimeoutMs));
+  EXPECT_TRUE(failed.at(0).at(0).toString().contains(QString::fromStdString(out.string())))
+      << failed.at(0).at(0).toString().toStdString();
+  EXPECT_FALSE(w->isRecording());
+  std::ifstream in(out / "keep.txt");
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "precious");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
+  w->stopLiveSource();
+}
+
+}  // namespace
+}  // namespace fslab::ui
