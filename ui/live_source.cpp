@@ -23,6 +23,7 @@ void LiveSource::open(const QString& spec, int interval_ms) {
 void LiveSource::open(const capture::CaptureRequest& request, int interval_ms) {
   stop();
   spec_ = QString::fromStdString(request.source);
+  request_ = request;
   shown_ = 0;
   shared_ = std::make_shared<Shared>();
   stop_ = false;
@@ -202,6 +203,10 @@ void LiveSource::poll() {
     record_started.swap(shared_->record_started);
     record_failed.swap(shared_->record_failed);
     record_finished.swap(shared_->record_finished);
+    if (finished && shared_->record_start) {  // asked for as the source was ending
+      record_failed = tr("the live source ended before the recording could start");
+      shared_->record_start.reset();
+    }
   }
   // Signals go out after the lock is released: the window may take its time.
   for (const QString& m : messages) emit message(m);

@@ -67,6 +67,7 @@ class LiveSource : public QObject {
   void stopRecording();
   bool running() const { return thread_.joinable(); }
   QString spec() const { return spec_; }
+  const capture::CaptureRequest& request() const { return request_; }  // the last opened
   LiveStats stats() const;
 
  signals:
@@ -116,6 +117,7 @@ class LiveSource : public QObject {
   std::thread thread_;
   QTimer* timer_;
   QString spec_;
+  capture::CaptureRequest request_;
   long shown_ = 0;
 };
 

@@ -513,6 +513,9 @@ void MainWindow::openLiveSource(const capture::CaptureRequest& request) {
   }
   workspace_.source.kind = SessionSource::Kind::kLive;
   workspace_.source.spec = text;
+  // The settings go into saved sessions (the source is in `spec`).
+  workspace_.source.capture = request.toJson();
+  workspace_.source.capture.erase("source");
   setWindowTitle(tr("live: %1 — fslab").arg(spec));
   live_->open(request);
   statusBar()->showMessage(tr("Opening %1…").arg(spec), 4000);

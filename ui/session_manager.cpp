@@ -10,6 +10,7 @@
 #include <QSettings>
 #include <QStatusBar>
 
+#include "core/capture/source_spec.h"
 #include "core/io/image_io.h"
 #include "core/io/json_reader.h"
 #include "core/io/landmarks.h"
@@ -145,10 +146,20 @@ void SessionManager::openSession(const QString& path) {
         const bool live = w.source.kind == SessionSource::Kind::kLive;
         const bool road = w.source.kind == SessionSource::Kind::kBuiltin && w.source.scene == "road";
         const std::string spec = w.source.spec;
+        const nlohmann::json capture = w.source.capture;
         window_->setWorkspace(std::move(w));
         current_path_ = abs;
         addRecent(abs);
-        if (live) window_->openLiveSource(QString::fromStdString(spec));
+        if (live) {
+          try {
+            capture::CaptureRequest request =
+                capture.is_object() ? capture::CaptureRequest::fromJson(capture) : capture::CaptureRequest{};
+            request.source = spec;
+            window_->openLiveSource(request);  // a setting it cannot use: failed(), named
+          } catch (const std::exception& e) {
+            emit error(tr("%1: source.capture: %2").arg(abs, QString::fromStdString(e.what())));
+          }
+        }
         // The road scene's objects need its empty background too: measured again.
         if (road) window_->openRoadDemo(true);
       });

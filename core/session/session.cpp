@@ -65,9 +65,10 @@ SessionSource readSource(const JsonReader& r, const fs::path& base_dir) {
       }
       break;
     case SessionSource::Kind::kLive:
-      r.allowKeys({"kind", "spec"});
+      r.allowKeys({"kind", "spec", "capture"});
       s.spec = r.string("spec");
       if (s.spec.empty()) r.member("spec").fail("must not be empty");
+      if (r.has("capture")) s.capture = r.member("capture").expectObject().value();
       break;
   }
   return s;
@@ -89,6 +90,7 @@ json sourceToJson(const SessionSource& s, const fs::path& base_dir) {
       break;
     case SessionSource::Kind::kLive:
       j["spec"] = s.spec;
+      if (s.capture.is_object()) j["capture"] = s.capture;
       break;
   }
   return j;

@@ -25,6 +25,7 @@
 #include "ui/live_source.h"
 #include "ui/live_source_dialog.h"
 #include "ui/main_window.h"
+#include "ui/session_manager.h"
 
 namespace fslab::ui {
 namespace {
@@ -208,6 +209,27 @@ TEST(RecordLiveFrames, ClosingTheSourceFinishesTheRecording) {
   EXPECT_EQ(rec.session["frames_written"].get<long>(), long(rec.frames.size()));
   EXPECT_EQ(rec.session["capture_stats"]["ended_because"], "source closed");
   for (const RecordingFrame& f : rec.frames) EXPECT_FALSE(readImage(f.left).empty());
+}
+
+// A saved session keeps the live source's settings; opening it opens the source with them.
+TEST(RecordLiveFrames, SessionsKeepTheCameraSettings) {
+  QTemporaryDir tmp;
+  const QString path = tmp.filePath("live.fslab.json");
+  capture::CaptureRequest req;
+  req.source = "synthetic:floor";
+  req.fps = 12.5;
+  req.tolerance_ms = 3;
+  {
+    auto w = newWindow();
+    w->openLiveSource(req);
+    ASSERT_TRUE(w->sessions()->saveSession(path));
+    w->stopLiveSource();
+  }
+  auto w = newWindow();
+  w->sessions()->openSession(path);
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return w->live()->running(); }, kTimeoutMs));
+  EXPECT_EQ(w->live()->request().toJson(), req.toJson());
+  w->stopLiveSource();
 }
 
 // A folder that is not empty is refused with its name; nothing in it is touched.

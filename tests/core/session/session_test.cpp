@@ -130,6 +130,11 @@ TEST_F(SessionTest, BuiltinAndRecordingSources) {
   r = readSession(path);
   EXPECT_EQ(r.source.kind, SessionSource::Kind::kLive);
   EXPECT_EQ(r.source.spec, s.source.spec);
+  EXPECT_TRUE(r.source.capture.is_null());  // the cameras' own settings
+  s.source.capture = {{"width", 1280}, {"height", 1024}, {"fps", 30.0}, {"exposure_us", 8000.0}};
+  writeSession(path, s);
+  r = readSession(path);
+  EXPECT_EQ(r.source.capture, s.source.capture);
 }
 
 TEST_F(SessionTest, BadFilesNameTheProblem) {
@@ -156,6 +161,9 @@ TEST_F(SessionTest, BadFilesNameTheProblem) {
               HasSubstr("source.right: missing"));
   EXPECT_THAT(error(R"({"format": "fslab.session.v1", "source": {"kind": "recording", "path": "r", "frame": -2}})"),
               HasSubstr("source.frame: must be >= 0"));
+  EXPECT_THAT(error(R"({"format": "fslab.session.v1", "source": {"kind": "live", "spec": "synthetic:floor", )"
+                    R"("capture": 30}})"),
+              HasSubstr("source.capture"));
   EXPECT_THAT(error(R"({"format": "fslab.session.v1", )" + builtin + R"(, "flor": {}})"),
               HasSubstr("unknown key 'flor'"));
   // Nested documents: the key path goes through the session's key.
