@@ -15,6 +15,7 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QStringList>
 #include <QTimer>
 #include <QVBoxLayout>
 
@@ -33,8 +34,16 @@ std::vector<FoundCamera> listCameras() {
   }
   for (const auto& d : capture::listV4l2Devices()) {
     if (!d.capture) continue;
+    QStringList formats;
+    for (const auto& f : d.formats) {
+      QStringList sizes;
+      for (std::size_t i = 0; i < f.sizes.size() && i < 6; ++i)
+        sizes << QString("%1x%2").arg(f.sizes[i].first).arg(f.sizes[i].second);
+      if (f.sizes.size() > 6) sizes << "…";
+      formats << QString::fromStdString(f.fourcc) + (f.supported ? "" : " (not supported)") + ": " + sizes.join(", ");
+    }
     out.push_back({FoundCamera::Backend::V4l2, QString::fromStdString(d.path),
-                   QString::fromStdString(d.path + " (" + d.card + ", " + d.driver + ")")});
+                   QString::fromStdString(d.path + " (" + d.card + ", " + d.driver + ")"), formats.join("\n")});
   }
   return out;
 }
@@ -204,7 +213,10 @@ void LiveSourceDialog::setCameras(const std::vector<FoundCamera>& cameras) {
   cameras_ = cameras;
   for (QComboBox* box : {left_camera_, right_camera_}) {
     box->clear();
-    for (const FoundCamera& c : cameras_) box->addItem(c.label, c.id);
+    for (const FoundCamera& c : cameras_) {
+      box->addItem(c.label, c.id);
+      if (!c.details.isEmpty()) box->setItemData(box->count() - 1, c.details, Qt::ToolTipRole);
+    }
     if (cameras_.empty()) box->addItem(tr("no camera found"));
   }
   if (cameras_.size() > 1) right_camera_->setCurrentIndex(1);

@@ -29,6 +29,7 @@ struct FoundCamera {
   enum class Backend { Aravis, V4l2 } backend = Backend::Aravis;
   QString id;     // Aravis id or /dev/videoN
   QString label;  // "Aravis-Fake-GV01 (Aravis Fake, GigEVision 127.0.0.1)"
+  QString details;  // the list's tooltip: a V4L2 device's formats and sizes
 };
 
 // The SOURCE text for `left` and `right` (stereo) or `left` alone (mixed). Cameras of two

@@ -37,7 +37,7 @@ using testing::newWindow;
 const std::vector<FoundCamera> kCameras = {
     {FoundCamera::Backend::Aravis, "Aravis-Fake-GV01", "Aravis-Fake-GV01 (Aravis Fake, GigEVision 127.0.0.1)"},
     {FoundCamera::Backend::Aravis, "Aravis-Fake-GV02", "Aravis-Fake-GV02 (Aravis Fake, GigEVision 127.0.0.2)"},
-    {FoundCamera::Backend::V4l2, "/dev/video0", "/dev/video0 (vivid, vivid)"}};
+    {FoundCamera::Backend::V4l2, "/dev/video0", "/dev/video0 (vivid, vivid)", "GREY: 640x480, 1280x720"}};
 
 TEST(LiveSourceDialog, CamerasMakeTheSourceAndSettingsReachTheRequest) {
   capture::CaptureRequest initial;
@@ -65,6 +65,7 @@ TEST(LiveSourceDialog, CamerasMakeTheSourceAndSettingsReachTheRequest) {
   auto* left_list = d.findChild<QComboBox*>("leftCamera");
   ASSERT_TRUE(left_list);
   EXPECT_EQ(left_list->currentData().toString(), "Aravis-Fake-GV02");
+  EXPECT_EQ(left_list->itemData(2, Qt::ToolTipRole).toString(), "GREY: 640x480, 1280x720");  // V4L2 sizes
   EXPECT_TRUE(d.problem().isEmpty()) << d.problem().toStdString();
 
   // A SOURCE that names the same camera twice is refused by name; Open is disabled.
