@@ -143,6 +143,8 @@ LiveSourceDialog::LiveSourceDialog(const capture::CaptureRequest& initial, QWidg
   settings->addRow(tr("Trigger"), trigger_);
   tolerance_ = realBox(0, 1000, 2, tr("half a frame period"), " ms");
   settings->addRow(tr("Pairing tolerance"), tolerance_);
+  realtime_ = new QCheckBox(tr("Replay recordings at their own timing (else as fast as they are read)"));
+  settings->addRow(QString(), realtime_);
   layout->addLayout(settings);
 
   problem_ = new QLabel;
@@ -187,6 +189,7 @@ void LiveSourceDialog::setRequest(const capture::CaptureRequest& r) {
   packet_size_->setValue(r.packet_size);
   trigger_->setCurrentIndex(r.trigger == "software" ? 1 : 0);
   tolerance_->setValue(r.tolerance_ms);
+  realtime_->setChecked(r.realtime);
   camerasFromSource();
   updateState();
 }
@@ -206,6 +209,7 @@ capture::CaptureRequest LiveSourceDialog::request() const {
   r.packet_size = packet_size_->value();
   r.trigger = trigger_->currentData().toString().toStdString();
   r.tolerance_ms = tolerance_->value();
+  r.realtime = realtime_->isChecked();
   return r;
 }
 

@@ -79,6 +79,7 @@ class LiveSourceDialog : public QDialog {
   QSpinBox* packet_size_;
   QComboBox* trigger_;
   QDoubleSpinBox* tolerance_;
+  QCheckBox* realtime_;
   QLabel* problem_;
   QDialogButtonBox* buttons_;
   bool listing_ = false;

@@ -474,6 +474,7 @@ void MainWindow::openLiveSourceDialog() {
   QSettings settings;
   capture::CaptureRequest initial;
   initial.source = "synthetic:floor";
+  initial.realtime = true;  // a recording opened as a live source plays as it was taken
   try {
     const QString saved = settings.value("live/request").toString();
     if (!saved.isEmpty()) initial = capture::CaptureRequest::fromJson(nlohmann::json::parse(saved.toStdString()));

@@ -59,6 +59,7 @@ TEST(LiveSourceDialog, CamerasMakeTheSourceAndSettingsReachTheRequest) {
   r.source = "aravis:Aravis-Fake-GV02,Aravis-Fake-GV01";  // the lists follow the text
   r.width = 1280, r.height = 1024, r.x = 16, r.y = 8, r.fps = 30, r.pixel_format = "Mono8";
   r.exposure_us = 8000, r.gain = 2.5, r.packet_size = 8192, r.trigger = "software", r.tolerance_ms = 4;
+  r.realtime = true;
   d.setRequest(r);
   EXPECT_EQ(mode->currentIndex(), 0);
   EXPECT_EQ(d.request().toJson(), r.toJson());
