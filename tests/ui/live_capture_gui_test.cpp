@@ -82,6 +82,9 @@ TEST(LiveSourceDialog, CamerasMakeTheSourceAndSettingsReachTheRequest) {
   d.setRequest(r);
   EXPECT_TRUE(buttons->button(QDialogButtonBox::Open)->isEnabled());
   // For a person to look at (the working folder: the build's test folder under ctest).
+  r.source = "aravis:Aravis-Fake-GV01,Aravis-Fake-GV02";
+  r.trigger = "free";
+  d.setRequest(r);
   d.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&d));
   EXPECT_TRUE(d.grab().save("live_source_dialog.png"));
