@@ -96,6 +96,7 @@ LiveSourceDialog::LiveSourceDialog(const capture::CaptureRequest& initial, QWidg
   left_row->addWidget(refresh_);
   cams->addRow(tr("Left camera"), left_row);
   right_camera_ = new QComboBox;
+  right_camera_->setObjectName("rightCamera");
   right_label_ = new QLabel(tr("Right camera"));
   cams->addRow(right_label_, right_camera_);
   source_ = new QLineEdit;

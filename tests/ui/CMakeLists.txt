@@ -38,6 +38,17 @@ fslab_add_test(session_gui_test SOURCES session_gui_test.cpp qt_gtest_main.cpp
 fslab_add_test(live_capture_gui_test SOURCES live_capture_gui_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
 
+# The same against real GigE Vision peers (two fake Aravis cameras in a private network
+# namespace): found by the dialog, shown and recorded by the window. Its own main().
+if(TARGET fslab_capture)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(ARAVIS_UI_T REQUIRED IMPORTED_TARGET aravis-0.8)
+  fslab_add_test(live_capture_peer_test
+    SOURCES live_capture_peer_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/capture/peer_support.cpp
+    DEPS fslab_ui Qt5::Widgets Qt5::Test PkgConfig::ARAVIS_UI_T XVFB LABELS gui peer TIMEOUT 300)
+  target_compile_definitions(live_capture_peer_test PRIVATE ARV_FAKE_GV_CAMERA="arv-fake-gv-camera-0.8")
+endif()
+
 # The objects (seed 001) controller, panel and exports on the road demo, against the CLI.
 fslab_add_test(objects_gui_test SOURCES objects_gui_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)

@@ -40,22 +40,6 @@ const auto* const g_env = ::testing::AddGlobalTestEnvironment(new PrivateNetwork
 
 const std::string kLeftId = "Aravis-Fake-GV01", kRightId = "Aravis-Fake-GV02";
 
-// Waits until the camera answers register reads (opening it reads its GenICam file).
-bool answers(const std::string& id, std::chrono::seconds limit) {
-  const auto until = SteadyClock::now() + limit;
-  while (SteadyClock::now() < until) {
-    GError* err = nullptr;
-    ArvCamera* cam = arv_camera_new(id.c_str(), &err);
-    g_clear_error(&err);
-    if (cam) {
-      g_object_unref(cam);
-      return true;
-    }
-    std::this_thread::sleep_for(200ms);
-  }
-  return false;
-}
-
 testing::PeerProcess startCamera(const std::string& address, const std::string& serial, int lost_per_thousand = 0) {
   std::vector<std::string> argv = {ARV_FAKE_GV_CAMERA, "-i", address, "-s", serial};
   if (lost_per_thousand > 0) {
@@ -64,7 +48,7 @@ testing::PeerProcess startCamera(const std::string& address, const std::string& 
   }
   testing::PeerProcess p(argv, (fs::temp_directory_path() / ("fslab_fake_" + serial + ".log")).string());
   EXPECT_TRUE(p.running());
-  EXPECT_TRUE(answers("Aravis-Fake-" + serial, 10s)) << serial << " does not answer";
+  EXPECT_TRUE(testing::cameraAnswers("Aravis-Fake-" + serial, 10s)) << serial << " does not answer";
   return p;
 }
 
@@ -74,18 +58,7 @@ fs::path freshDir(const std::string& name) {
   return d;
 }
 
-// The fake camera's picture: every pixel (x + y + frame_id) % 255. Returns the phase
-// (frame_id % 255) or -1 if any pixel differs.
-int fakePatternPhase(const cv::Mat& img) {
-  if (img.empty() || img.type() != CV_8UC1) return -1;
-  const int v0 = img.at<uchar>(0, 0);
-  for (int y = 0; y < img.rows; ++y) {
-    const uchar* row = img.ptr<uchar>(y);
-    for (int x = 0; x < img.cols; ++x)
-      if (row[x] != (v0 + x + y) % 255) return -1;
-  }
-  return v0;
-}
+using testing::fakePatternPhase;
 
 SourceOptions fakeOptions(int width, int height, double fps) {
   SourceOptions o;

@@ -1,5 +1,7 @@
 #include "peer_support.h"
 
+#include <arv.h>
+
 #include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
@@ -10,6 +12,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <thread>
 
 extern char** environ;
 
@@ -96,6 +99,32 @@ void PeerProcess::stop(int sig) {
   while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
   }
   pid_ = -1;
+}
+
+bool cameraAnswers(const std::string& id, std::chrono::seconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < until) {
+    GError* err = nullptr;
+    ArvCamera* cam = arv_camera_new(id.c_str(), &err);
+    g_clear_error(&err);
+    if (cam) {
+      g_object_unref(cam);
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return false;
+}
+
+int fakePatternPhase(const cv::Mat& img) {
+  if (img.empty() || img.type() != CV_8UC1) return -1;
+  const int v0 = img.at<uchar>(0, 0);
+  for (int y = 0; y < img.rows; ++y) {
+    const uchar* row = img.ptr<uchar>(y);
+    for (int x = 0; x < img.cols; ++x)
+      if (row[x] != (v0 + x + y) % 255) return -1;
+  }
+  return v0;
 }
 
 }  // namespace fslab::capture::testing

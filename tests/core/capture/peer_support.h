@@ -5,8 +5,11 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <string>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 namespace fslab::capture::testing {
 
@@ -34,5 +37,13 @@ class PeerProcess {
 
 // Runs a command (argv[0] on PATH) and returns its exit status (-1 if it did not run).
 int runCommand(const std::vector<std::string>& argv);
+
+// Waits until the Aravis camera `id` answers register reads (opening it reads its GenICam
+// file); false after `limit`.
+bool cameraAnswers(const std::string& id, std::chrono::seconds limit);
+
+// The fake camera's picture: every pixel (x + y + frame_id) % 255 (notes.md). Returns the
+// phase (frame_id % 255), or -1 if the image is not 8-bit grey or any pixel differs.
+int fakePatternPhase(const cv::Mat& img);
 
 }  // namespace fslab::capture::testing
