@@ -3,7 +3,6 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <thread>
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -20,6 +19,7 @@
 #include <QVBoxLayout>
 
 #include "core/capture/aravis_camera.h"
+#include "core/capture/background.h"
 #include "core/capture/v4l2_camera.h"
 
 namespace fslab::ui {
@@ -235,13 +235,14 @@ void LiveSourceDialog::refresh() {
   refresh_->setEnabled(false);
   refresh_->setText(tr("Finding…"));
   // Discovery on a worker that owns nothing of the dialog: the result is picked up by a
-  // timer, and a closed dialog simply never picks it up.
+  // timer, and a closed dialog simply never picks it up. A background job, so that the
+  // app waits for it before it exits (no Aravis call outlives main).
   struct Result {
     std::mutex mutex;
     std::optional<std::vector<FoundCamera>> cameras;
   };
   auto result = std::make_shared<Result>();
-  std::thread([result]() {
+  capture::runInBackground([result]() {
     std::vector<FoundCamera> found;
     try {
       found = listCameras();
@@ -250,7 +251,7 @@ void LiveSourceDialog::refresh() {
     }
     std::lock_guard lock(result->mutex);
     result->cameras = std::move(found);
-  }).detach();
+  });
   auto* timer = new QTimer(this);
   connect(timer, &QTimer::timeout, this, [this, timer, result]() {
     std::optional<std::vector<FoundCamera>> cameras;
