@@ -92,6 +92,8 @@ TEST(LiveCapturePeer, TheDialogFindsTheCamerasAndTheWindowShowsAndRecordsThem) {
   const fs::path out = fs::path(tmp.path().toStdString()) / "rec";
   ASSERT_TRUE(w->startRecording(QString::fromStdString(out.string())));
   ASSERT_TRUE(QTest::qWaitFor([&]() { return w->live()->stats().recorded >= 30; }, 60000));
+  QTest::qWait(600);  // the REC counter refreshes every 500 ms
+  EXPECT_TRUE(w->grab().save("live_capture_peer.png"));  // for a person to look at
   QSignalSpy finished(w->live(), &LiveSource::recordingFinished);
   w->stopRecording();
   ASSERT_TRUE(finished.wait(30000));
