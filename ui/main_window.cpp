@@ -159,6 +159,9 @@ void MainWindow::createMenus() {
     }
     showRecordingState();
   });
+  open_last_recording_action_ = file->addAction(tr("Open the last recordin&g"), this, &MainWindow::openLastRecording);
+  open_last_recording_action_->setEnabled(false);
+  open_last_recording_action_->setStatusTip(tr("Stop the live source and open the recording just made"));
   file->addSeparator();
   file->addAction(tr("Open ri&g…"), sessions_, &SessionManager::openRigDialog);
   file->addAction(tr("Open land&marks…"), sessions_, &SessionManager::openLandmarksDialog);
@@ -566,6 +569,12 @@ void MainWindow::stopRecording() { live_->stopRecording(); }
 
 bool MainWindow::isRecording() const { return live_->stats().recording; }
 
+void MainWindow::openLastRecording() {
+  if (last_recording_.isEmpty()) return;
+  stopLiveSource();
+  sessions_->openRecording(last_recording_);
+}
+
 void MainWindow::showRecordingState() {
   const LiveStats st = live_->stats();
   if (record_action_) record_action_->setChecked(st.recording || (record_timer_->isActive() && live_->running()));
@@ -608,6 +617,10 @@ void MainWindow::createFrameToolBar() {
           [this](const QString& dir, long pairs, long dropped, const QString& error) {
             record_timer_->stop();
             showRecordingState();
+            if (pairs > 0) {
+              last_recording_ = dir;
+              open_last_recording_action_->setEnabled(true);
+            }
             QString text = tr("Recorded %1 pairs into %2").arg(pairs).arg(dir);
             if (dropped) text += tr(" (%1 dropped: the disk fell behind)").arg(dropped);
             if (!error.isEmpty()) text += tr("; stopped early: %1").arg(error);

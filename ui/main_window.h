@@ -130,6 +130,10 @@ class MainWindow : public QMainWindow {
   bool startRecording(const QString& dir);
   void stopRecording();
   bool isRecording() const;
+  // The folder of the last recording that ended here ("" before): File → Open the last
+  // recording opens it (the live source is stopped first).
+  QString lastRecording() const { return last_recording_; }
+  void openLastRecording();
 
   // Errors also open a message box (false for --screenshot and tests: status bar only).
   bool interactive() const { return interactive_; }
@@ -214,6 +218,8 @@ class MainWindow : public QMainWindow {
   SessionManager* sessions_ = nullptr;
   LiveSource* live_ = nullptr;
   QAction* record_action_ = nullptr;
+  QAction* open_last_recording_action_ = nullptr;
+  QString last_recording_;  // the folder the last recording of this window went to
   QLabel* record_label_ = nullptr;
   QTimer* record_timer_ = nullptr;
   QString ruler_text_;

@@ -193,7 +193,15 @@ TEST(RecordLiveFrames, StoppedByTheUserKeepsEveryFrameAndTheRig) {
   ASSERT_TRUE(rec.session.contains("rig"));
   EXPECT_EQ(rigFromJson(rec.session["rig"]).left().model.fx, w->workspace().rig.left().model.fx);
   EXPECT_EQ(rec.session["capture_stats"]["ended_because"], "stopped by the user");
-  w->stopLiveSource();
+
+  // File → Open the last recording: the source stops, the recording opens with its rig.
+  EXPECT_EQ(w->lastRecording().toStdString(), out.string());
+  w->openLastRecording();
+  EXPECT_FALSE(w->live()->running());
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return w->workspace().source.kind == SessionSource::Kind::kRecording; },
+                              kTimeoutMs));
+  EXPECT_EQ(w->workspace().recording_frames, pairs);
+  EXPECT_EQ(w->workspace().rig.left().model.fx, rigFromJson(rec.session["rig"]).left().model.fx);
 }
 
 // The live source closed while recording (File → Stop live cameras, or the window
