@@ -14,15 +14,8 @@ LiveSource::LiveSource(QObject* parent) : QObject(parent), timer_(new QTimer(thi
 
 LiveSource::~LiveSource() { stop(); }
 
-void LiveSource::open(const QString& spec, int interval_ms) {
-  capture::CaptureRequest request;
-  request.source = spec.toStdString();
-  open(request, interval_ms);
-}
-
 void LiveSource::open(const capture::CaptureRequest& request, int interval_ms) {
   stop();
-  spec_ = QString::fromStdString(request.source);
   request_ = request;
   shown_ = 0;
   shared_ = std::make_shared<Shared>();

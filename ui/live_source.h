@@ -56,7 +56,6 @@ class LiveSource : public QObject {
   // `fslab-cli record` takes them) on the capture thread; a bad request or a camera that
   // cannot be opened gives failed(message).
   void open(const capture::CaptureRequest& request, int interval_ms = 33);
-  void open(const QString& spec, int interval_ms = 33);  // the source's own settings
   void stop();  // finishes a recording first
 
   // Records every pair from the next one on into `dir` (new or empty) with `session`
@@ -66,7 +65,6 @@ class LiveSource : public QObject {
                       capture::RecordingOptions options = {});
   void stopRecording();
   bool running() const { return thread_.joinable(); }
-  QString spec() const { return spec_; }
   const capture::CaptureRequest& request() const { return request_; }  // the last opened
   LiveStats stats() const;
 
@@ -116,7 +114,6 @@ class LiveSource : public QObject {
   std::atomic<bool> stop_{false};
   std::thread thread_;
   QTimer* timer_;
-  QString spec_;
   capture::CaptureRequest request_;
   long shown_ = 0;
 };

@@ -91,6 +91,7 @@ LiveSourceDialog::LiveSourceDialog(const capture::CaptureRequest& initial, QWidg
   left_camera_->setObjectName("leftCamera");
   left_camera_->setMinimumContentsLength(40);
   refresh_ = new QPushButton(tr("Find cameras"));
+  refresh_->setObjectName("findCameras");
   refresh_->setToolTip(tr("List the Aravis (GigE / USB3 Vision) and V4L2 cameras again"));
   left_row->addWidget(left_camera_, 1);
   left_row->addWidget(refresh_);

@@ -90,13 +90,24 @@ TEST(LiveSourceDialog, CamerasMakeTheSourceAndSettingsReachTheRequest) {
   EXPECT_TRUE(d.grab().save("live_source_dialog.png"));
 }
 
-TEST(LiveSourceDialog, FindingCamerasRunsOffTheGuiThread) {
+// Real discovery on this machine (whatever it finds, often nothing): the button waits while
+// the worker lists, and the lists then hold exactly what was found. The peer test checks
+// discovery against real GigE cameras.
+TEST(LiveSourceDialog, FindingCamerasFillsTheLists) {
   LiveSourceDialog d(capture::CaptureRequest{});
+  auto* find = d.findChild<QPushButton*>("findCameras");
+  auto* left_list = d.findChild<QComboBox*>("leftCamera");
+  ASSERT_TRUE(find && left_list);
   QSignalSpy listed(&d, &LiveSourceDialog::camerasListed);
   d.refresh();
-  // The dialog keeps answering while the worker lists (GigE discovery takes a while).
-  EXPECT_TRUE(listed.wait(60000));
-  EXPECT_EQ(listed.at(0).at(0).toInt(), int(d.cameras().size()));
+  EXPECT_FALSE(find->isEnabled()) << "a second search while one runs";
+  ASSERT_TRUE(listed.wait(60000));
+  EXPECT_TRUE(find->isEnabled());
+  const auto& found = d.cameras();
+  ASSERT_EQ(left_list->count(), std::max<int>(1, int(found.size())));
+  for (std::size_t i = 0; i < found.size(); ++i)
+    EXPECT_EQ(left_list->itemData(int(i)).toString(), found[i].id);
+  if (found.empty()) EXPECT_EQ(left_list->itemText(0), "no camera found");
 }
 
 // A recording folder of `n` distinct small pairs 50 ms apart.

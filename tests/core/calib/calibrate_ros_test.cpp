@@ -48,6 +48,22 @@ struct RosK {
 const RosK kRos[2] = {{290.738946, 290.825658, 399.936425, 273.618354},
                       {290.519306, 290.371639, 397.967038, 270.054928}};
 
+// kannala_brandt compared like with like with the ROS calibrator (every view used, each
+// camera's own intrinsics kept in the stereo step).
+CalibOptions likeRos() {
+  CalibOptions opt;
+  opt.model = ModelType::kKannalaBrandt;
+  opt.drop_outliers = false;
+  opt.stereo_fix_intrinsics = true;
+  return opt;
+}
+
+// The full images' calibration with likeRos(), solved once for the tests that use it.
+const CalibResult& fullKannalaBrandt() {
+  static const CalibResult r = calibrate(fixture().data, likeRos());
+  return r;
+}
+
 TEST(CalibrateRos, CornersFoundInMostViews) {
   const Fixture& f = fixture();
   for (int c = 0; c < 2; ++c) {
@@ -61,11 +77,7 @@ TEST(CalibrateRos, CornersFoundInMostViews) {
 }
 
 TEST(CalibrateRos, KannalaBrandtAgreesWithRosCalibrator) {
-  CalibOptions opt;
-  opt.model = ModelType::kKannalaBrandt;
-  opt.drop_outliers = false;
-  opt.stereo_fix_intrinsics = true;
-  const CalibResult r = calibrate(fixture().data, opt);
+  const CalibResult& r = fullKannalaBrandt();
   ASSERT_EQ(r.cameras.size(), 2u);
   for (int c = 0; c < 2; ++c) {
     SCOPED_TRACE(c ? "right" : "left");
@@ -142,12 +154,8 @@ TEST(CalibrateRos, FieldsOfMixedFramesCalibrateLikeFullImages) {
     for (const auto& im : fixture().report.cameras[c]) found_full += im.found;
     EXPECT_GE(found, found_full - 2) << (c ? "right" : "left") << ": boards found in the fields' views";
   }
-  CalibOptions opt;
-  opt.model = ModelType::kKannalaBrandt;
-  opt.drop_outliers = false;
-  opt.stereo_fix_intrinsics = true;
-  const CalibResult r = calibrate(fields, opt);
-  const CalibResult full = calibrate(fixture().data, opt);
+  const CalibResult r = calibrate(fields, likeRos());
+  const CalibResult& full = fullKannalaBrandt();
   ASSERT_EQ(r.cameras.size(), 2u);
   for (int c = 0; c < 2; ++c) {
     SCOPED_TRACE(c ? "right" : "left");
