@@ -27,14 +27,17 @@ configure_file(${_res}/${FSLAB_APP_ID}.metainfo.xml.in
 install(FILES ${PROJECT_BINARY_DIR}/${FSLAB_APP_ID}.metainfo.xml
         DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
 
-# Documentation: the README and docs/ (with the images the pages show).
-install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/fslab)
+# Documentation: the README and docs/ (with the images the pages show), the licence
+# (LICENSE, Apache-2.0) and Debian's machine-readable copyright file.
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE ${_res}/copyright
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/fslab)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/fslab/docs
         FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME fslab)
 set(CPACK_PACKAGE_VENDOR fslab)
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_CONTACT ${FSLAB_PACKAGE_MAINTAINER})
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Fisheye stereo lab: floor heights and 3D measurement")

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   using namespace fslab::cli;
   CLI::App app{"fslab-cli — fisheye stereo floor heights and 3D measurement"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(fslab::softwareVersion()));
+  app.set_version_flag("--version", fslab::versionText("fslab-cli"));
   std::map<CLI::App*, RunFn> runs;
   for (auto& [name, entry] : registry()) {
     CLI::App* sub = app.add_subcommand(name, entry.help);

@@ -17,6 +17,7 @@
 // --help and --version need no display; without one anything else exits 1 with a message.
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <optional>
 #include <string>
 
@@ -162,6 +163,12 @@ int main(int argc, char** argv) {
   fslab::ui::prepareApplication();
   const std::optional<QString> session_file = takeSessionArgument(argc, argv);
   if (asksForHelpOrVersion(argc, argv)) {  // no display needed
+    for (int i = 1; i < argc; ++i) {
+      if (std::strcmp(argv[i], "-v") == 0 || std::strcmp(argv[i], "--version") == 0) {
+        std::printf("%s\n", fslab::versionText("fslab").c_str());
+        return 0;
+      }
+    }
     QCoreApplication app(argc, argv);
     setApplicationInfo();
     const Options o;

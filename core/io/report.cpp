@@ -10,6 +10,13 @@ namespace fslab {
 
 const char* softwareVersion() { return FSLAB_VERSION; }
 
+const char* softwareLicense() { return "Apache-2.0"; }
+
+std::string versionText(const std::string& program) {
+  return program + " " + softwareVersion() + "\nLicence: " + softwareLicense() +
+         " (the file LICENSE; installed as /usr/share/doc/fslab/LICENSE)";
+}
+
 Report::Report(const std::string& subcommand) {
   doc_["format"] = "fslab.report.v1";
   doc_["subcommand"] = subcommand;

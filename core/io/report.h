@@ -15,6 +15,11 @@ namespace fslab {
 
 // fslab's version (the project's), as reports and `--version` give it.
 const char* softwareVersion();
+// fslab's licence as an SPDX identifier (LICENSE; the .deb's copyright file).
+const char* softwareLicense();
+// What `--version` prints for `program` (fslab or fslab-cli): its name and version, then
+// the licence and where its text is.
+std::string versionText(const std::string& program);
 
 class Report {
  public:

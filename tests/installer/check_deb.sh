@@ -46,6 +46,8 @@ for s in 48 128 256; do
 done
 check "AppStream metainfo" has_line /usr/share/metainfo/$id.metainfo.xml "$tmp/files"
 check "README" has_line /usr/share/doc/fslab/README.md "$tmp/files"
+check "LICENSE" has_line /usr/share/doc/fslab/LICENSE "$tmp/files"
+check "Debian copyright file" has_line /usr/share/doc/fslab/copyright "$tmp/files"
 for md in "$src"/docs/*.md; do
   check "docs/$(basename "$md")" has_line "/usr/share/doc/fslab/docs/$(basename "$md")" "$tmp/files"
 done
@@ -86,6 +88,12 @@ check "appstreamcli validate --no-net" appstreamcli validate --no-net "$x/usr/sh
 check "metainfo: release $version, launchable $id.desktop" bash -c "
   grep -qF '<release version=\"$version\"' '$x/usr/share/metainfo/$id.metainfo.xml' &&
   grep -qF '>$id.desktop</launchable>' '$x/usr/share/metainfo/$id.metainfo.xml'"
+check "metainfo: project_license Apache-2.0" \
+  grep -qF '<project_license>Apache-2.0</project_license>' "$x/usr/share/metainfo/$id.metainfo.xml"
+check "copyright file: DEP-5, Apache-2.0" bash -c "
+  head -1 '$x/usr/share/doc/fslab/copyright' | grep -qF 'copyright-format/1.0' &&
+  grep -qx 'License: Apache-2.0' '$x/usr/share/doc/fslab/copyright'"
+check "LICENSE is the Apache License 2.0" grep -qF 'Version 2.0, January 2004' "$x/usr/share/doc/fslab/LICENSE"
 check "scalable icon is SVG" bash -c "file -b '$x/usr/share/icons/hicolor/scalable/apps/$id.svg' | grep -q SVG"
 for s in 48 128 256; do
   check "${s}x$s icon is a $s x $s PNG" bash -c \
@@ -97,6 +105,9 @@ for b in fslab fslab-cli; do
   check "$b is stripped" bash -c "file -b '$x/usr/bin/$b' | grep -q ', stripped'"
 done
 check "fslab-cli --version prints $version" bash -c "'$x/usr/bin/fslab-cli' --version | grep -qF '$version'"
+check "fslab-cli --version names the licence" bash -c "'$x/usr/bin/fslab-cli' --version | grep -qF 'Apache-2.0'"
+check "fslab --version names the licence (offscreen)" bash -c \
+  "QT_QPA_PLATFORM=offscreen '$x/usr/bin/fslab' --version | grep -qF 'Apache-2.0'"
 check "fslab-cli --help exits 0" "$x/usr/bin/fslab-cli" --help
 check "fslab --version prints $version (offscreen)" bash -c \
   "QT_QPA_PLATFORM=offscreen '$x/usr/bin/fslab' --version | grep -qF '$version'"

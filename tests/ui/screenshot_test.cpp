@@ -111,6 +111,7 @@ TEST(AppCommandLine, WithoutADisplayHelpWorksAndTheRestIsAMessage) {
   EXPECT_TRUE(out.contains("--session")) << out.toStdString();
   EXPECT_EQ(run({"--version"}, &out, &err), 0) << err.toStdString();
   EXPECT_TRUE(out.startsWith("fslab ")) << out.toStdString();
+  EXPECT_TRUE(out.contains("Licence: Apache-2.0")) << out.toStdString();
   EXPECT_EQ(run({"--demo"}, &out, &err), 1);
   EXPECT_TRUE(err.contains("no display")) << err.toStdString();
   EXPECT_TRUE(err.contains("fslab-cli")) << err.toStdString();
