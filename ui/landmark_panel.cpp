@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <QAction>
+#include <QCheckBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -16,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/pose/marker_detector.h"
+#include "core/pose/pose_checks.h"
 #include "ui/image_view.h"
 #include "ui/pose_controller.h"
 #include "ui/stereo_view.h"
@@ -24,6 +26,10 @@ namespace fslab::ui {
 namespace {
 
 enum Column { kId, kX, kY, kZ, kLeft, kRight, kResidual, kOutlier, kColumns };
+enum FitColumn { kFitCamera, kFitInliers, kFitRmsInliers, kFitRmsAll, kFitRelation, kFitColumns };
+
+const QColor kRejectedColor(255, 150, 150);
+const QColor kWarningColor(255, 205, 120);
 
 // One pick: the observation before and after; undo restores the one before.
 class PickCommand : public QUndoCommand {
@@ -55,7 +61,10 @@ LandmarkPanel::LandmarkPanel(StereoView* views, QWidget* parent)
     : QWidget(parent),
       views_(views),
       table_(new QTableWidget(0, kColumns)),
+      fits_(new QTableWidget(0, kFitColumns)),
+      joint_(new QCheckBox(tr("Keep the rig's left-right relation (joint)"))),
       status_(new QLabel),
+      warnings_(new QLabel),
       undo_(new QUndoStack(this)),
       pose_(new PoseController(this)) {
   table_->setHorizontalHeaderLabels(
@@ -64,6 +73,21 @@ LandmarkPanel::LandmarkPanel(StereoView* views, QWidget* parent)
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->verticalHeader()->setVisible(false);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  fits_->setHorizontalHeaderLabels(
+      {tr("camera"), tr("inliers"), tr("rms inliers px"), tr("rms all px"), tr("relation change")});
+  fits_->horizontalHeaderItem(kFitRmsAll)->setToolTip(tr("Over all the camera's observations, the outliers too: "
+                                                         "above %1 px the solve is rejected")
+                                                          .arg(PoseOptions().max_rms_px));
+  fits_->horizontalHeaderItem(kFitRelation)->setToolTip(
+      tr("How far the landmarks move this camera relative to the reference camera, against the rig's "
+         "relation (joint: what solving it on its own would do)"));
+  fits_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  fits_->verticalHeader()->setVisible(false);
+  fits_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  fits_->setMaximumHeight(fits_->horizontalHeader()->sizeHint().height() + 3 * fits_->verticalHeader()->defaultSectionSize());
+  joint_->setChecked(PoseOptions().joint);
+  joint_->setToolTip(tr("Refine one pose for the rig and keep the left-right relation of its calibration "
+                        "(heights hang on it). Untick to solve each camera on its own (independent mode)."));
 
   solve_action_ = new QAction(tr("&Solve pose"), this);
   solve_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+P")));
@@ -105,13 +129,20 @@ LandmarkPanel::LandmarkPanel(StereoView* views, QWidget* parent)
   auto* solve_button = new QPushButton(tr("Solve pose"));
   connect(solve_button, &QPushButton::clicked, solve_action_, &QAction::trigger);
   status_->setWordWrap(true);
+  warnings_->setWordWrap(true);
+  warnings_->setStyleSheet(QStringLiteral("QLabel { background: %1; padding: 3px; }").arg(kWarningColor.name()));
+  warnings_->hide();
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(table_);
   layout->addLayout(edit_row);
+  layout->addWidget(joint_);
   layout->addWidget(solve_button);
+  layout->addWidget(fits_);
   layout->addWidget(status_);
+  layout->addWidget(warnings_);
 
   connect(pose_, &PoseController::solved, this, &LandmarkPanel::onSolved);
+  connect(pose_, &PoseController::rejected, this, &LandmarkPanel::onRejected);
   connect(pose_, &PoseController::failed, this, [this](const QString& message) {
     status_->setText(tr("Pose: %1").arg(message));
     emit poseFailed(message);
@@ -123,6 +154,8 @@ LandmarkPanel::~LandmarkPanel() = default;
 
 QString LandmarkPanel::statusText() const { return status_->text(); }
 
+QString LandmarkPanel::warningText() const { return warnings_->isHidden() ? QString() : warnings_->text(); }
+
 void LandmarkPanel::setWorkspace(const Workspace& workspace) {
   landmarks_ = workspace.landmarks;
   rig_ = workspace.rig;
@@ -132,7 +165,10 @@ void LandmarkPanel::setWorkspace(const Workspace& workspace) {
   result_.reset();
   undo_->clear();
   status_->clear();
+  status_->setStyleSheet(QString());
+  warnings_->hide();
   fillTable();
+  fillFits(false);
   showResiduals();
 }
 
@@ -290,12 +326,15 @@ bool LandmarkPanel::removeLandmark(const QString& id) {
 void LandmarkPanel::solvePose() {
   if (pose_->busy()) return;
   PoseOptions options;
-  options.joint = true;
+  options.joint = joint_->isChecked();
   ObservationSet picked;
   for (const auto& [camera, obs] : observations_) {
     if (!obs.empty()) picked[camera] = obs;
   }
   status_->setText(tr("Solving pose…"));
+  status_->setStyleSheet(QString());
+  warnings_->hide();
+  solved_options_ = options;
   pose_->solve(rig_, landmarks_, picked, options);
 }
 
@@ -304,13 +343,59 @@ void LandmarkPanel::onSolved() {
   rig_ = result_->rig;
   int outliers = 0;
   for (const LandmarkResidual& r : result_->residuals) outliers += r.outlier ? 1 : 0;
-  status_->setText(tr("Pose solved: rms %1 px, %2 outliers%3")
+  status_->setText(tr("Pose solved (%1): rms %2 px over inliers, %3 px over all, %4 outliers%5")
+                       .arg(result_->joint ? tr("joint") : tr("independent"))
                        .arg(result_->rms_px, 0, 'f', 3)
+                       .arg(result_->rms_all_px, 0, 'f', 3)
                        .arg(outliers)
                        .arg(result_->converged ? QString() : tr(", not converged")));
+  status_->setStyleSheet(QString());
+  QStringList warnings;
+  for (const PoseWarning& w : result_->warnings) warnings << QString::fromStdString(w.message);
+  warnings_->setText(warnings.join('\n'));
+  warnings_->setVisible(!warnings.isEmpty());
   fillTable();
+  fillFits(false);
   showResiduals();
   emit rigSolved();
+}
+
+void LandmarkPanel::onRejected(const QString& message) {
+  // Shown, never used: the rig keeps its poses.
+  result_ = pose_->rejectedResult();
+  status_->setText(tr("Pose rejected: %1").arg(message));
+  status_->setStyleSheet(QStringLiteral("QLabel { background: %1; padding: 3px; }").arg(kRejectedColor.name()));
+  warnings_->hide();
+  fillTable();
+  fillFits(true);
+  showResiduals();
+  emit poseFailed(message);
+}
+
+void LandmarkPanel::fillFits(bool rejected) {
+  fits_->setRowCount(result_ ? static_cast<int>(result_->cameras.size()) : 0);
+  for (int r = 0; r < fits_->rowCount(); ++r) {
+    const CameraFit& f = result_->cameras[r];
+    fits_->setItem(r, kFitCamera, readOnlyItem(QString::fromStdString(f.camera)));
+    fits_->setItem(r, kFitInliers, readOnlyItem(tr("%1 / %2").arg(f.inliers).arg(f.observations)));
+    fits_->setItem(r, kFitRmsInliers, readOnlyItem(QString::number(f.rms_px, 'f', 2)));
+    fits_->setItem(r, kFitRmsAll, readOnlyItem(QString::number(f.rms_all_px, 'f', 2)));
+    QString relation;
+    bool warns = false;
+    for (const RelationChange& c : result_->relation_changes) {
+      if (c.camera != f.camera) continue;
+      relation = tr("%1 mm, %2°%3")
+                     .arg(c.translation_m * 1000.0, 0, 'f', 1)
+                     .arg(c.rotation_deg, 0, 'f', 3)
+                     .arg(c.applied ? QString() : tr(" if alone"));
+      warns = relationWarns(c, solved_options_);
+    }
+    fits_->setItem(r, kFitRelation, readOnlyItem(relation));
+    const bool bad = rejected && fitRejected(f, solved_options_);
+    for (int c = 0; c < kFitColumns; ++c) {
+      fits_->item(r, c)->setBackground(bad ? kRejectedColor : (c == kFitRelation && warns ? kWarningColor : QBrush()));
+    }
+  }
 }
 
 void LandmarkPanel::fillTable() {
@@ -345,7 +430,7 @@ void LandmarkPanel::fillTable() {
     table_->setItem(r, kResidual, readOnlyItem(worst >= 0 ? QString::number(worst, 'f', 2) : QString()));
     table_->setItem(r, kOutlier, readOnlyItem(outlier ? tr("outlier") : QString()));
     for (int c = 0; c < kColumns; ++c) {
-      table_->item(r, c)->setBackground(outlier ? QColor(255, 150, 150) : QBrush());
+      table_->item(r, c)->setBackground(outlier ? kRejectedColor : QBrush());
     }
   }
   if (!selected.isEmpty()) selectLandmark(selected);

@@ -1,7 +1,14 @@
 // The "Landmarks" dock: the workspace's landmarks in a table (id, X, Y, Z, observed in
 // left / right, residual, outlier) where positions can be typed and landmarks added or
 // removed, picking of their pixels in the fisheye images, and the rig pose solve from
-// them (seed 000, section II).
+// them (the floor-plane rectification paper, section II), jointly (the rig's left-right
+// relation kept, the default) or each camera on its own.
+//
+// After a solve, a second table gives each camera's fit (docs/quality.md, "Pose"):
+// inliers of its observations, rms over the inliers and over all, and how far the
+// landmarks would move (independent: moved) the camera relative to the reference. A
+// rejected solve (a camera with too few inliers or too high an rms) is shown in red, its
+// numbers kept in the tables, and the rig is not changed; warnings are shown in amber.
 //
 // A click in a camera's image assigns a landmark: the selected row's landmark if its
 // predicted pixel (from the current rig pose) is within snap radius of the click or no
@@ -27,6 +34,7 @@
 #include "ui/workspace.h"
 
 class QAction;
+class QCheckBox;
 class QLabel;
 class QTableWidget;
 class QUndoStack;
@@ -62,12 +70,19 @@ class LandmarkPanel : public QWidget {
   bool removeLandmark(const QString& id);
   const Rig& rig() const { return rig_; }
   QTableWidget* table() const { return table_; }
+  // One row per camera of the last solve: camera, inliers, rms over inliers, rms over
+  // all, relation change.
+  QTableWidget* fitsTable() const { return fits_; }
+  // Checked: solve jointly (PoseOptions::joint).
+  QCheckBox* jointCheckBox() const { return joint_; }
   QUndoStack* undoStack() const { return undo_; }
   PoseController* poseController() const { return pose_; }
   QAction* solveAction() const { return solve_action_; }
   QAction* undoAction() const { return undo_action_; }
   QAction* redoAction() const { return redo_action_; }
   QString statusText() const;
+  // The last solve's warnings, one a line; empty when none.
+  QString warningText() const;
 
   // The id a click assigns (the selected row); empty when none.
   QString selectedLandmark() const;
@@ -81,7 +96,7 @@ class LandmarkPanel : public QWidget {
  public slots:
   // A click at `pixel` (image coordinates) in `camera`'s image; see the file comment.
   void pick(const QString& camera, const QPointF& pixel);
-  // Starts refineRigPose (joint: the rig's left-right relation stays fixed) on a worker.
+  // Starts refineRigPose (joint unless the box is unticked) on a worker.
   void solvePose();
 
  signals:
@@ -90,17 +105,23 @@ class LandmarkPanel : public QWidget {
   void landmarksEdited();
   // A solve succeeded; rig() holds the solved rig.
   void rigSolved();
+  // A solve failed or was rejected; rig() is unchanged.
   void poseFailed(const QString& message);
 
  private:
   void fillTable();
+  void fillFits(bool rejected);
   void showResiduals();
   void onSolved();
+  void onRejected(const QString& message);
   cv::Mat grayImage(const QString& camera) const;
 
   StereoView* views_;
   QTableWidget* table_;
+  QTableWidget* fits_;
+  QCheckBox* joint_;
   QLabel* status_;
+  QLabel* warnings_;
   QUndoStack* undo_;
   PoseController* pose_;
   QAction* solve_action_;
@@ -111,7 +132,9 @@ class LandmarkPanel : public QWidget {
   Rig rig_;
   ObservationSet observations_;
   cv::Mat left_, right_;
-  std::shared_ptr<const PoseResult> result_;  // residuals of the last solve shown
+  PoseOptions solved_options_;                // of the last solve started
+  std::shared_ptr<const PoseResult> result_;  // residuals of the last solve shown (also a
+                                              // rejected one)
 };
 
 }  // namespace fslab::ui

@@ -17,6 +17,7 @@
 #include "core/pose/detect_and_refine.h"
 #include "core/io/rig.h"
 #include "core/pose/pose_estimator.h"
+#include "core/pose/pose_json.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
@@ -26,7 +27,8 @@ namespace {
 struct FloorArgs {
   std::string rig, left, right, recording, params, landmarks, observations;
   std::string rig_out, out, grid_out, report;
-  bool joint = false;
+  bool joint = false, independent = false;
+  double max_rms_px = PoseOptions().max_rms_px;
   std::string rectified_left, rectified_right, disparity;
 };
 
@@ -39,6 +41,33 @@ struct FramePaths {
   std::filesystem::path left, right;
   std::filesystem::path mixed;  // a mixed recording's frame (then left, right are empty)
 };
+
+// A refined pose's fits into the frame's report and stderr, its warnings into the
+// report's `warnings` ({"code", "message", "frame"}) and stderr.
+void reportPose(const PoseResult& pose, const std::optional<long>& frame, nlohmann::json* frame_report,
+                Report* report) {
+  const std::string prefix = frame ? "frame " + std::to_string(*frame) + ": pose: " : "pose: ";
+  std::cerr << poseFitsText(pose, prefix);
+  (*frame_report)["pose"] = poseFitsToJson(pose);
+  nlohmann::json& list = report->doc()["warnings"];
+  if (!list.is_array()) list = nlohmann::json::array();
+  for (nlohmann::json w : poseWarningsToJson(pose.warnings)) {
+    if (frame) w["frame"] = *frame;
+    list.push_back(w);
+  }
+}
+
+// Runs one frame's pose update; a rejected pose names the frame and shows its fits.
+template <typename Update>
+auto trackPose(const std::optional<long>& frame, Update update) {
+  try {
+    return update();
+  } catch (const PoseRejected& e) {
+    std::cerr << poseFitsText(e.result(), frame ? "frame " + std::to_string(*frame) + ": pose: " : "pose: ");
+    if (!frame) throw;
+    throw InputError("frame " + std::to_string(*frame) + ": " + e.what());
+  }
+}
 
 int runFloor(const FloorArgs& a) {
   const bool from_recording = !a.recording.empty();
@@ -95,7 +124,8 @@ int runFloor(const FloorArgs& a) {
       report.addInput("observations", a.observations);
     }
     DetectOptions detect;
-    detect.pose.joint = a.joint;
+    detect.pose.joint = !a.independent;
+    detect.pose.max_rms_px = a.max_rms_px;
     tracker.emplace(rig, std::move(landmarks), detect);
   }
 
@@ -135,7 +165,8 @@ int runFloor(const FloorArgs& a) {
           else if (!observations->frames.empty())
             throw InputError(a.observations + ": no observations for frame " + std::to_string(*f.index));
         }
-        const PoseResult pose = tracker->update(*obs);
+        const PoseResult pose = trackPose(f.index, [&] { return tracker->update(*obs); });
+        reportPose(pose, f.index, &frame_report, &report);
         frame_report["pose_rms_px"] = pose.rms_px;
       } else {
         CameraImages images{{"left", left_image}, {"right", right_image}};
@@ -145,7 +176,8 @@ int runFloor(const FloorArgs& a) {
           images = {{"left", fieldToFullFrame(left_image, fieldLayout(true, mixed_swap), rig.left().height)},
                     {"right", fieldToFullFrame(right_image, fieldLayout(false, mixed_swap), rig.right().height)}};
         }
-        const DetectResult det = tracker->update(images);
+        const DetectResult det = trackPose(f.index, [&] { return tracker->update(images); });
+        reportPose(det.pose, f.index, &frame_report, &report);
         frame_report["pose_rms_px"] = det.pose.rms_px;
         frame_report["landmarks_detected"] = det.observations.count("left") ? det.observations.at("left").size() : 0;
       }
@@ -216,7 +248,10 @@ const bool registered = registerCommand(
       sub.add_option("--params", a->params, "floor parameters (fslab.floor.v1)");
       sub.add_option("--landmarks", a->landmarks, "landmarks: refine the rig's poses first");
       sub.add_option("--observations", a->observations, "landmark observations (else detected)");
-      sub.add_flag("--joint", a->joint, "keep the rig's left-right relation fixed while refining");
+      auto* joint = sub.add_flag("--joint", a->joint, "keep the rig's left-right relation fixed while refining (the default)");
+      sub.add_flag("--independent", a->independent, "refine each camera's pose on its own")->excludes(joint);
+      sub.add_option("--max-rms-px", a->max_rms_px, "reject a pose whose rms over a camera's observations exceeds this (px)")
+          ->capture_default_str();
       sub.add_option("--rig-out", a->rig_out, "write the rig with the poses used");
       sub.add_option("--out", a->out, "heights CSV")->required();
       sub.add_option("--grid-out", a->grid_out, "world-grid height map CSV");

@@ -1,6 +1,7 @@
-// fslab-cli pose: refine the rig's poses from known landmarks (seed 000, section II),
-// from given observations or by detecting the landmarks' markers in a stereo pair near
-// their predicted pixels.
+// fslab-cli pose: refine the rig's poses from known landmarks (the floor-plane
+// rectification paper, section II), from given observations or by detecting the
+// landmarks' markers in a stereo pair near their predicted pixels. A fit the
+// observations do not bear out exits 2 (PoseRejected), after its per-camera numbers.
 #include <chrono>
 #include <iomanip>
 #include <iostream>
@@ -20,7 +21,8 @@ namespace {
 
 struct PoseArgs {
   std::string rig, landmarks, observations, left, right, out, report;
-  bool joint = false;
+  bool joint = false, independent = false;
+  double max_rms_px = PoseOptions().max_rms_px;
 };
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -34,14 +36,11 @@ nlohmann::json posesOf(const Rig& rig) {
   return poses;
 }
 
-void printSummary(const Rig& rig, const PoseResult& r) {
+void printSummary(const PoseResult& r) {
   std::cerr << std::fixed;
-  for (size_t c = 0; c < rig.cameras.size(); ++c) {
-    const RigCamera& cam = rig.cameras[c];
-    const CameraFit& fit = r.cameras[c];
-    std::cerr << "pose: " << cam.name << " position " << std::setprecision(4)
-              << cam.pose->position.transpose() << " m, " << fit.inliers << "/" << fit.observations
-              << " landmarks, rms " << std::setprecision(3) << fit.rms_px << " px\n";
+  for (const RigCamera& cam : r.rig.cameras) {
+    std::cerr << "pose: " << cam.name << " position " << std::setprecision(4) << cam.pose->position.transpose()
+              << " m\n";
   }
   for (const LandmarkResidual& res : r.residuals) {
     if (!res.outlier) continue;
@@ -52,6 +51,7 @@ void printSummary(const Rig& rig, const PoseResult& r) {
       std::cerr << " (outside the view)\n";
     }
   }
+  std::cerr << poseFitsText(r, "pose: ");
 }
 
 int runPose(const PoseArgs& a) {
@@ -71,7 +71,8 @@ int runPose(const PoseArgs& a) {
   const Landmarks landmarks = readLandmarks(a.landmarks);
   report.addInput("landmarks", a.landmarks);
   DetectOptions options;
-  options.pose.joint = a.joint;
+  options.pose.joint = !a.independent;
+  options.pose.max_rms_px = a.max_rms_px;
   options.check();
 
   PoseResult result;
@@ -85,7 +86,12 @@ int runPose(const PoseArgs& a) {
     }
     report.addTiming("read", msSince(t0));
     t0 = std::chrono::steady_clock::now();
-    result = refineRigPose(rig, landmarks, obs.cameras, options.pose);
+    try {
+      result = refineRigPose(rig, landmarks, obs.cameras, options.pose);
+    } catch (const PoseRejected& e) {
+      printSummary(e.result());
+      throw;
+    }
     report.addTiming("refine", msSince(t0));
     report.setParameters(poseOptionsToJson(options.pose));
   } else {
@@ -98,7 +104,13 @@ int runPose(const PoseArgs& a) {
     report.addInput("right", a.right);
     report.addTiming("read", msSince(t0));
     t0 = std::chrono::steady_clock::now();
-    const DetectResult detected = detectAndRefine(rig, landmarks, images, options);
+    DetectResult detected;
+    try {
+      detected = detectAndRefine(rig, landmarks, images, options);
+    } catch (const PoseRejected& e) {
+      printSummary(e.result());
+      throw;
+    }
     report.addTiming("detect_and_refine", msSince(t0));
     result = detected.pose;
     report.setParameters(detectOptionsToJson(options));
@@ -117,18 +129,20 @@ int runPose(const PoseArgs& a) {
   report.setPoses(result.rig);
   report.results() = poseResultToJson(result);
   report.results()["start_poses"] = posesOf(rig);
+  report.doc()["warnings"] = poseWarningsToJson(result.warnings);
   if (!detection.is_null()) report.results()["detection"] = detection;
   report.addTiming("write", msSince(t0));
   report.addTiming("total", msSince(t_start));
   report.write(a.report);
-  printSummary(result.rig, result);
-  std::cerr << "pose: rms " << std::setprecision(3) << result.rms_px << " px"
+  printSummary(result);
+  std::cerr << "pose: " << (options.pose.joint ? "joint" : "independent") << ", rms " << std::setprecision(3)
+            << result.rms_px << " px over inliers, " << result.rms_all_px << " px over all"
             << (result.converged ? "" : " (solver did not converge)") << "\n";
   return 0;
 }
 
 const bool registered = registerCommand(
-    "pose", "Refine the rig's poses from known landmarks (seed 000, section II)",
+    "pose", "Refine the rig's poses from known landmarks (floor-plane rectification paper, section II)",
     [](CLI::App& sub) -> RunFn {
       auto a = std::make_shared<PoseArgs>();
       sub.add_option("--rig", a->rig, "rig file (fslab.rig.v1); its poses are the start")->required();
@@ -136,7 +150,11 @@ const bool registered = registerCommand(
       sub.add_option("--observations", a->observations, "observations (fslab.observations.v1)");
       sub.add_option("--left", a->left, "left fisheye image: detect the markers");
       sub.add_option("--right", a->right, "right fisheye image");
-      sub.add_flag("--joint", a->joint, "keep the rig's left-right relation fixed");
+      auto* joint = sub.add_flag("--joint", a->joint, "keep the rig's left-right relation fixed (the default)");
+      sub.add_flag("--independent", a->independent, "solve each camera's pose on its own")->excludes(joint);
+      sub.add_option("--max-rms-px", a->max_rms_px,
+                     "reject the solve when a camera's rms over all its observations exceeds this (px)")
+          ->capture_default_str();
       sub.add_option("--out", a->out, "rig file with the refined poses")->required();
       sub.add_option("--report", a->report, "report JSON");
       return [a] { return runPose(*a); };

@@ -92,13 +92,14 @@ ObservationSet detectLandmarks(const Rig& rig, const Landmarks& landmarks,
 }
 
 DetectResult detectAndRefine(const Rig& rig, const Landmarks& landmarks,
-                             const CameraImages& images, const DetectOptions& options) {
+                             const CameraImages& images, const DetectOptions& options,
+                             const Rig* relation) {
   options.check();
   DetectResult result;
   Rig current = rig;
   for (int round = 0; round < options.max_loop_iterations; ++round) {
     result.observations = detectLandmarks(current, landmarks, images, options.marker);
-    result.pose = refineRigPose(current, landmarks, result.observations, options.pose);
+    result.pose = refineRigPose(current, landmarks, result.observations, options.pose, relation ? relation : &rig);
     result.loop_iterations = round + 1;
     double moved_m = 0.0, turned_deg = 0.0;
     for (size_t c = 0; c < current.cameras.size(); ++c) {
@@ -121,13 +122,13 @@ DetectResult detectAndRefine(const Rig& rig, const Landmarks& landmarks,
 }
 
 DetectResult PoseTracker::update(const CameraImages& images) {
-  DetectResult result = detectAndRefine(rig_, landmarks_, images, options_);
+  DetectResult result = detectAndRefine(rig_, landmarks_, images, options_, &calibrated_);
   rig_ = result.pose.rig;
   return result;
 }
 
 PoseResult PoseTracker::update(const ObservationSet& observations) {
-  PoseResult result = refineRigPose(rig_, landmarks_, observations, options_.pose);
+  PoseResult result = refineRigPose(rig_, landmarks_, observations, options_.pose, &calibrated_);
   rig_ = result.rig;
   return result;
 }

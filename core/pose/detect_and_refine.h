@@ -1,4 +1,4 @@
-// The loop of seed 000, section II: predict each landmark's pixel from the current pose,
+// The loop of the floor-plane rectification paper, section II: predict each landmark's pixel from the current pose,
 // detect its marker there, update the pose from the detections, and repeat "until the
 // estimation converges". Also the helper for recordings, where each frame starts from
 // the previous frame's pose (spec, "Command line": "each frame's pose starts from the
@@ -46,16 +46,22 @@ struct DetectResult {
 ObservationSet detectLandmarks(const Rig& rig, const Landmarks& landmarks,
                                const CameraImages& images, const MarkerDetectOptions& options = {});
 
-// The loop. The rig's poses are the approximate starting poses. Throws InputError for
-// missing or wrongly sized images and for everything refineRigPose rejects.
+// The loop. The rig's poses are the approximate starting poses; `relation` is the rig
+// whose poses give the calibrated left-right relation (refineRigPose; null: `rig`).
+// Throws InputError for missing or wrongly sized images and for everything
+// refineRigPose rejects (PoseRejected included).
 DetectResult detectAndRefine(const Rig& rig, const Landmarks& landmarks,
-                             const CameraImages& images, const DetectOptions& options = {});
+                             const CameraImages& images, const DetectOptions& options = {},
+                             const Rig* relation = nullptr);
 
-// For a recording: keeps the last frame's poses as the next frame's start.
+// For a recording: keeps the last frame's poses as the next frame's start. The
+// left-right relation kept (joint mode) and compared with is the start rig's, every
+// frame.
 class PoseTracker {
  public:
   PoseTracker(Rig start, Landmarks landmarks, DetectOptions options = {})
-      : rig_(std::move(start)), landmarks_(std::move(landmarks)), options_(std::move(options)) {}
+      : rig_(start), calibrated_(std::move(start)), landmarks_(std::move(landmarks)),
+        options_(std::move(options)) {}
 
   DetectResult update(const CameraImages& images);
   PoseResult update(const ObservationSet& observations);
@@ -63,6 +69,7 @@ class PoseTracker {
 
  private:
   Rig rig_;
+  Rig calibrated_;  // the start: its relation is the calibration's
   Landmarks landmarks_;
   DetectOptions options_;
 };

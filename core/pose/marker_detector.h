@@ -1,6 +1,7 @@
-// Finding a landmark's ArUco marker near where the current pose predicts it (seed 000,
-// section II: "landmarks are detected around the positions on the input images which
-// are predicted from the known 3D position of landmarks and the approximate ... pose").
+// Finding a landmark's ArUco marker near where the current pose predicts it (the
+// floor-plane rectification paper, section II: "landmarks are detected around the
+// positions on the input images which are predicted from the known 3D position of
+// landmarks and the approximate ... pose").
 //
 // A fisheye image bends a square marker, more so toward the edge of the view, so the
 // marker is not looked for in the fisheye image itself: a small virtual pinhole view is

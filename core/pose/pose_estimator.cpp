@@ -1,7 +1,9 @@
 #include "core/pose/pose_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <ceres/ceres.h>
@@ -9,6 +11,7 @@
 #include <Eigen/SVD>
 
 #include "core/pose/absolute_pose.h"
+#include "core/pose/pose_checks.h"
 #include "core/pose/reprojection_cost.h"
 #include "core/util/error.h"
 
@@ -21,6 +24,9 @@ void PoseOptions::check() const {
   if (max_outlier_rounds < 1) fail("max_outlier_rounds: must be >= 1");
   if (max_iterations < 1) fail("max_iterations: must be >= 1");
   if (min_landmarks < 3) fail("min_landmarks: must be >= 3");
+  if (!(max_rms_px > 0)) fail("max_rms_px: must be > 0");
+  if (!(relation_tolerance_m > 0)) fail("relation_tolerance_m: must be > 0");
+  if (!(relation_tolerance_deg > 0)) fail("relation_tolerance_deg: must be > 0");
   if (!(pixel_sigma_px > 0)) fail("pixel_sigma_px: must be > 0");
   if (!(max_position_sigma_m > 0)) fail("max_position_sigma_m: must be > 0");
   if (!(max_orientation_sigma_deg > 0)) fail("max_orientation_sigma_deg: must be > 0");
@@ -47,7 +53,7 @@ struct GroupSolution {
   std::vector<LandmarkResidual> residuals;  // members' observations in order
   int iterations = 0;
   bool converged = false;
-  double position_sigma_m = 0.0, orientation_sigma_deg = 0.0;
+  double position_sigma_m = 0.0, orientation_sigma_deg = 0.0;  // at pixel_sigma_px
 };
 
 Eigen::Vector3d camPoint(const Pose& world_from_ref, const Member& m, const Eigen::Vector3d& X) {
@@ -161,6 +167,12 @@ GroupSolution solveGroup(const Rig& rig, const std::vector<Member>& members, con
       for (const PointObservation& o : members[k].obs)
         if (use[i++]) used_points.push_back(o.point_in_world);
     const int n_used = static_cast<int>(used_points.size());
+    if (n_used < options.min_landmarks && round > 0) {
+      // The last solve flagged nearly everything: keep it and its flags, for the fit
+      // check to name the cameras (refineRigPose rejects it).
+      sol.converged = false;
+      break;
+    }
     if (n_used < options.min_landmarks) {
       throw InputError(who + ": " + std::to_string(n_used) + " usable landmark observations" +
                        (count_landmarks ? "" : " over all cameras") + " (of " +
@@ -260,122 +272,173 @@ void checkPose(const RigCamera& cam) {
 }
 
 CameraFit fitOf(const std::string& camera, const GroupSolution& sol) {
-  CameraFit fit;
-  fit.camera = camera;
-  double sum2 = 0.0;
-  for (const LandmarkResidual& r : sol.residuals) {
-    if (r.camera != camera) continue;
-    ++fit.observations;
-    if (!r.outlier) {
-      ++fit.inliers;
-      sum2 += r.norm_px * r.norm_px;
-    }
-  }
-  fit.rms_px = fit.inliers > 0 ? std::sqrt(sum2 / fit.inliers) : 0.0;
+  CameraFit fit = cameraFit(camera, sol.residuals);
   fit.position_sigma_m = sol.position_sigma_m;
   fit.orientation_sigma_deg = sol.orientation_sigma_deg;
   return fit;
 }
 
 void finish(PoseResult* result) {
-  double sum2 = 0.0;
-  int n = 0;
+  double sum2 = 0.0, sum2_all = 0.0;
+  int n = 0, n_all = 0;
   for (const LandmarkResidual& r : result->residuals) {
+    if (!r.projects) continue;
+    sum2_all += r.norm_px * r.norm_px;
+    ++n_all;
     if (r.outlier) continue;
     sum2 += r.norm_px * r.norm_px;
     ++n;
   }
   result->rms_px = n > 0 ? std::sqrt(sum2 / n) : 0.0;
+  result->rms_all_px = n_all > 0 ? std::sqrt(sum2_all / n_all) : 0.0;
+}
+
+// The reference camera of the relation: "left", else the first.
+int referenceCamera(const Rig& rig) {
+  for (size_t c = 0; c < rig.cameras.size(); ++c)
+    if (rig.cameras[c].name == "left") return static_cast<int>(c);
+  return 0;
+}
+
+void checkObservedEnough(const RigCamera& cam, const std::vector<PointObservation>& obs,
+                         const PoseOptions& options) {
+  if (static_cast<int>(obs.size()) < options.min_landmarks) {
+    throw InputError("camera '" + cam.name + "': " + std::to_string(obs.size()) +
+                     " landmarks observed; at least " + std::to_string(options.min_landmarks) + " are needed");
+  }
+}
+
+// Camera `c` solved on its own from `start`.
+GroupSolution solveAlone(const Rig& rig, size_t c, const std::vector<PointObservation>& obs,
+                         const Pose& start, const PoseOptions& options) {
+  const std::string who = "camera '" + rig.cameras[c].name + "'";
+  checkObservedEnough(rig.cameras[c], obs, options);
+  Member m;
+  m.camera = static_cast<int>(c);
+  m.obs = obs;
+  return solveGroup(rig, {m}, start, options, who, true);
+}
+
+// A solo solve with its sigmas scaled from pixel_sigma_px to the noise its residuals show.
+SoloPose soloPose(const GroupSolution& sol, const std::string& camera, const PoseOptions& options) {
+  const double scale = residualNoisePx(sol.residuals, camera) / options.pixel_sigma_px;
+  return {sol.world_from_ref, sol.position_sigma_m * scale, sol.orientation_sigma_deg * scale};
+}
+
+// `relation` must describe the same cameras as `rig`.
+void checkSameCameras(const Rig& rig, const Rig& relation) {
+  bool same = rig.cameras.size() == relation.cameras.size();
+  for (size_t c = 0; same && c < rig.cameras.size(); ++c) same = rig.cameras[c].name == relation.cameras[c].name;
+  if (!same) {
+    throw InputError("rig: the calibrated relation's cameras (" + cameraList(relation) +
+                     ") are not the rig's (" + cameraList(rig) + ")");
+  }
+  for (const RigCamera& cam : relation.cameras) checkPose(cam);
 }
 
 }  // namespace
 
 PoseResult refineRigPose(const Rig& rig, const Landmarks& landmarks,
-                         const ObservationSet& observations, const PoseOptions& options) {
+                         const ObservationSet& observations, const PoseOptions& options,
+                         const Rig* relation) {
   options.check();
   if (rig.cameras.empty()) throw InputError("rig: has no cameras");
   for (const RigCamera& cam : rig.cameras) {
     cam.model.validate();
     checkPose(cam);
   }
+  const Rig& calibrated = relation ? *relation : rig;
+  if (relation) checkSameCameras(rig, *relation);
   const std::vector<std::vector<PointObservation>> per_camera = gather(rig, landmarks, observations);
+  const int ref = referenceCamera(rig);
 
   PoseResult result;
+  result.joint = options.joint;
   result.rig = rig;
   result.converged = true;
+  std::vector<std::optional<SoloPose>> solo(rig.cameras.size());
 
   if (!options.joint) {
     for (size_t c = 0; c < rig.cameras.size(); ++c) {
       const RigCamera& cam = rig.cameras[c];
-      const std::string who = "camera '" + cam.name + "'";
-      if (static_cast<int>(per_camera[c].size()) < options.min_landmarks) {
-        throw InputError(who + ": " + std::to_string(per_camera[c].size()) +
-                         " landmarks observed; at least " + std::to_string(options.min_landmarks) +
-                         " are needed");
-      }
       const bool from_initial = !options.use_prior || !cam.pose;
+      checkObservedEnough(cam, per_camera[c], options);
       const Pose start = from_initial ? initialPose(cam, per_camera[c], options) : *cam.pose;
-      Member m;
-      m.camera = static_cast<int>(c);
-      m.obs = per_camera[c];
-      const GroupSolution sol = solveGroup(rig, {m}, start, options, who, true);
+      const GroupSolution sol = solveAlone(rig, c, per_camera[c], start, options);
       result.rig.cameras[c].pose = sol.world_from_ref;
       result.residuals.insert(result.residuals.end(), sol.residuals.begin(), sol.residuals.end());
       result.iterations += sol.iterations;
       result.converged = result.converged && sol.converged;
       result.cameras.push_back(fitOf(cam.name, sol));
       result.cameras.back().from_initial_pose = from_initial;
+      solo[c] = soloPose(sol, cam.name, options);
     }
-    finish(&result);
-    return result;
-  }
-
-  // Joint: the reference is "left" (else the first camera); the rig's poses give each
-  // camera's fixed camera_from_reference.
-  int ref = 0;
-  for (size_t c = 0; c < rig.cameras.size(); ++c)
-    if (rig.cameras[c].name == "left") ref = static_cast<int>(c);
-  std::vector<Member> members;
-  for (size_t c = 0; c < rig.cameras.size(); ++c) {
-    const RigCamera& cam = rig.cameras[c];
-    if (!cam.pose) {
-      throw InputError("rig: camera '" + cam.name + "' has no pose; joint mode takes the " +
-                       "cameras' fixed relation from the rig's poses");
+  } else {
+    // Joint: the calibrated rig's poses give each camera's fixed camera_from_reference.
+    std::vector<Member> members;
+    for (size_t c = 0; c < rig.cameras.size(); ++c) {
+      const RigCamera& cam = calibrated.cameras[c];
+      if (!cam.pose || !calibrated.cameras[ref].pose) {
+        throw InputError("rig: camera '" + (cam.pose ? calibrated.cameras[ref].name : cam.name) +
+                         "' has no pose; joint mode takes the cameras' fixed relation from the rig's poses");
+      }
+      const Pose& world_from_ref = *calibrated.cameras[ref].pose;
+      Member m;
+      m.camera = static_cast<int>(c);
+      m.cam_from_ref_q = (cam.pose->orientation.conjugate() * world_from_ref.orientation).normalized();
+      m.cam_from_ref_t = cam.pose->camFromWorld(world_from_ref.position);
+      m.obs = per_camera[c];
+      members.push_back(m);
     }
-    const Pose& world_from_ref = *rig.cameras[ref].pose;
-    Member m;
-    m.camera = static_cast<int>(c);
-    m.cam_from_ref_q = (cam.pose->orientation.conjugate() * world_from_ref.orientation).normalized();
-    m.cam_from_ref_t = cam.pose->camFromWorld(world_from_ref.position);
-    m.obs = per_camera[c];
-    members.push_back(m);
+    const bool from_initial = !options.use_prior || !rig.cameras[ref].pose;
+    Pose start = rig.cameras[ref].pose.value_or(Pose());
+    if (from_initial) {
+      // Start from the camera that sees the most landmarks.
+      size_t best = 0;
+      for (size_t c = 1; c < members.size(); ++c)
+        if (members[c].obs.size() > members[best].obs.size()) best = c;
+      const Pose world_from_cam = initialPose(rig.cameras[best], members[best].obs, options);
+      // world_from_ref = world_from_cam * cam_from_ref
+      start.orientation = (world_from_cam.orientation * members[best].cam_from_ref_q).normalized();
+      start.position = world_from_cam.worldFromCam(members[best].cam_from_ref_t);
+    }
+    const GroupSolution sol = solveGroup(rig, members, start, options, "rig (joint)", false);
+    for (const Member& m : members) {
+      // world_from_cam = world_from_ref * ref_from_cam
+      Pose pose;
+      const Eigen::Quaterniond ref_from_cam_q = m.cam_from_ref_q.conjugate();
+      pose.orientation = (sol.world_from_ref.orientation * ref_from_cam_q).normalized();
+      pose.position = sol.world_from_ref.worldFromCam(-(ref_from_cam_q * m.cam_from_ref_t));
+      result.rig.cameras[m.camera].pose = pose;
+      result.cameras.push_back(fitOf(rig.cameras[m.camera].name, sol));
+      result.cameras.back().from_initial_pose = from_initial;
+    }
+    result.residuals = sol.residuals;
+    result.iterations = sol.iterations;
+    result.converged = sol.converged;
+    // Beside the joint pose, each camera on its own (from the joint pose): how far the
+    // landmarks would move the relation the joint pose keeps.
+    std::string unchecked;
+    for (size_t c = 0; c < rig.cameras.size() && unchecked.empty(); ++c) {
+      try {
+        const GroupSolution alone = solveAlone(rig, c, per_camera[c], *result.rig.cameras[c].pose, options);
+        solo[c] = soloPose(alone, rig.cameras[c].name, options);
+      } catch (const InputError& e) {
+        unchecked = e.what();
+      }
+    }
+    if (!unchecked.empty() && rig.cameras.size() > 1) {
+      std::fill(solo.begin(), solo.end(), std::nullopt);
+      result.warnings.push_back({"relation_unchecked",
+                                 "the rig's left-right relation is taken on trust: a camera's landmarks alone do "
+                                 "not determine its pose (" + unchecked + ")"});
+    }
   }
-  Pose start = *rig.cameras[ref].pose;
-  const bool from_initial = !options.use_prior;
-  if (from_initial) {
-    // Start from the camera that sees the most landmarks.
-    size_t best = 0;
-    for (size_t c = 1; c < members.size(); ++c)
-      if (members[c].obs.size() > members[best].obs.size()) best = c;
-    const Pose world_from_cam = initialPose(rig.cameras[best], members[best].obs, options);
-    // world_from_ref = world_from_cam * cam_from_ref
-    start.orientation = (world_from_cam.orientation * members[best].cam_from_ref_q).normalized();
-    start.position = world_from_cam.worldFromCam(members[best].cam_from_ref_t);
-  }
-  const GroupSolution sol = solveGroup(rig, members, start, options, "rig (joint)", false);
-  for (const Member& m : members) {
-    // world_from_cam = world_from_ref * ref_from_cam
-    Pose& pose = *result.rig.cameras[m.camera].pose;
-    const Eigen::Quaterniond ref_from_cam_q = m.cam_from_ref_q.conjugate();
-    pose.orientation = (sol.world_from_ref.orientation * ref_from_cam_q).normalized();
-    pose.position = sol.world_from_ref.worldFromCam(-(ref_from_cam_q * m.cam_from_ref_t));
-    result.cameras.push_back(fitOf(rig.cameras[m.camera].name, sol));
-    result.cameras.back().from_initial_pose = from_initial;
-  }
-  result.residuals = sol.residuals;
-  result.iterations = sol.iterations;
-  result.converged = sol.converged;
   finish(&result);
+  result.relation_changes = relationChanges(calibrated, ref, solo, !options.joint);
+  checkFits(result, options);
+  const std::vector<PoseWarning> relation_warnings = relationWarnings(result.relation_changes, options);
+  result.warnings.insert(result.warnings.end(), relation_warnings.begin(), relation_warnings.end());
   return result;
 }
 

@@ -1,5 +1,8 @@
 #include "core/pose/pose_json.h"
 
+#include <iomanip>
+#include <sstream>
+
 namespace fslab {
 namespace {
 
@@ -21,6 +24,9 @@ nlohmann::json poseOptionsToJson(const PoseOptions& o) {
           {"max_outlier_rounds", o.max_outlier_rounds},
           {"max_iterations", o.max_iterations},
           {"min_landmarks", o.min_landmarks},
+          {"max_rms_px", o.max_rms_px},
+          {"relation_tolerance_m", o.relation_tolerance_m},
+          {"relation_tolerance_deg", o.relation_tolerance_deg},
           {"pixel_sigma_px", o.pixel_sigma_px},
           {"max_position_sigma_m", o.max_position_sigma_m},
           {"max_orientation_sigma_deg", o.max_orientation_sigma_deg},
@@ -40,17 +46,45 @@ nlohmann::json detectOptionsToJson(const DetectOptions& o) {
           {"converged_orientation_deg", o.converged_orientation_deg}};
 }
 
-nlohmann::json poseResultToJson(const PoseResult& r) {
+nlohmann::json poseWarningsToJson(const std::vector<PoseWarning>& warnings) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const PoseWarning& w : warnings) out.push_back({{"code", w.code}, {"message", w.message}});
+  return out;
+}
+
+nlohmann::json poseFitsToJson(const PoseResult& r) {
   nlohmann::json cameras = nlohmann::json::array();
   for (const CameraFit& f : r.cameras) {
     cameras.push_back({{"camera", f.camera},
                        {"observations", f.observations},
                        {"inliers", f.inliers},
+                       {"outside_view", f.outside_view},
                        {"rms_px", f.rms_px},
+                       {"rms_all_px", f.rms_all_px},
                        {"position_sigma_m", f.position_sigma_m},
                        {"orientation_sigma_deg", f.orientation_sigma_deg},
                        {"from_initial_pose", f.from_initial_pose}});
   }
+  nlohmann::json relations = nlohmann::json::array();
+  for (const RelationChange& c : r.relation_changes) {
+    relations.push_back({{"camera", c.camera},
+                         {"reference", c.reference},
+                         {"translation_m", c.translation_m},
+                         {"rotation_deg", c.rotation_deg},
+                         {"translation_sigma_m", c.translation_sigma_m},
+                         {"rotation_sigma_deg", c.rotation_sigma_deg},
+                         {"baseline_m", c.baseline_m},
+                         {"applied", c.applied}});
+  }
+  return {{"joint", r.joint},
+          {"rms_px", r.rms_px},
+          {"rms_all_px", r.rms_all_px},
+          {"converged", r.converged},
+          {"cameras", cameras},
+          {"relation_changes", relations}};
+}
+
+nlohmann::json poseResultToJson(const PoseResult& r) {
   nlohmann::json residuals = nlohmann::json::array();
   for (const LandmarkResidual& res : r.residuals) {
     nlohmann::json j = {{"camera", res.camera},
@@ -65,11 +99,30 @@ nlohmann::json poseResultToJson(const PoseResult& r) {
     }
     residuals.push_back(j);
   }
-  return {{"rms_px", r.rms_px},
-          {"iterations", r.iterations},
-          {"converged", r.converged},
-          {"cameras", cameras},
-          {"residuals", residuals}};
+  nlohmann::json j = poseFitsToJson(r);
+  j["iterations"] = r.iterations;
+  j["residuals"] = residuals;
+  return j;
+}
+
+std::string poseFitsText(const PoseResult& r, const std::string& prefix) {
+  std::ostringstream s;
+  s << std::fixed;
+  for (const CameraFit& f : r.cameras) {
+    s << prefix << f.camera << ": " << f.inliers << "/" << f.observations << " inliers, rms "
+      << std::setprecision(3) << f.rms_px << " px over inliers, " << f.rms_all_px << " px over all";
+    if (f.outside_view) s << ", " << f.outside_view << " outside the view";
+    s << "\n";
+  }
+  for (const RelationChange& c : r.relation_changes) {
+    s << prefix << c.camera << " relative to " << c.reference << ": "
+      << (c.applied ? "moved by " : "independent solves would move it by ") << std::setprecision(2)
+      << c.translation_m * 1000.0 << " mm, " << std::setprecision(4) << c.rotation_deg << " deg (1 sigma "
+      << std::setprecision(2) << c.translation_sigma_m * 1000.0 << " mm, " << std::setprecision(4)
+      << c.rotation_sigma_deg << " deg)\n";
+  }
+  for (const PoseWarning& w : r.warnings) s << prefix << "warning " << w.code << ": " << w.message << "\n";
+  return s.str();
 }
 
 }  // namespace fslab

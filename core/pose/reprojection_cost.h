@@ -1,5 +1,6 @@
-// The reprojection residual of one landmark in one camera, for Ceres autodiff (seed 000,
-// section II: "the 2D distance between the predicted position and detected one").
+// The reprojection residual of one landmark in one camera, for Ceres autodiff (the
+// floor-plane rectification paper, section II: "the 2D distance between the predicted
+// position and detected one").
 //
 // Parameters: the reference camera's world_from_reference pose as an Eigen-ordered
 // quaternion [x, y, z, w] (ceres::EigenQuaternionManifold) and its position. The

@@ -1,12 +1,18 @@
 // Landmark picking and the pose solve driven through the real widgets: the demo scene's
 // rig is moved rigidly off its true pose, its observations cleared, landmarks picked by
 // mouse clicks at their true pixels (snapping to the ArUco centre), and "Solve pose"
-// must bring the left camera back to the renderer's true pose; undo removes a pick.
+// must bring the left camera back to the renderer's true pose, each camera's fit in the
+// fits table; undo removes a pick. A rig whose left-right relation is off is rejected
+// visibly, and solves (with a warning) when the cameras are solved independently.
 #include <QAction>
+#include <QCheckBox>
+#include <QHeaderView>
 #include <QTest>
 #include <QTableWidget>
 #include <QUndoStack>
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include <Eigen/Geometry>
 
@@ -88,6 +94,23 @@ TEST(LandmarkPick, ClickedLandmarksSolveTheTruePoseAndUndoRemovesThePick) {
   EXPECT_LT(solved.orientation.angularDistance(real.orientation) * 180 / kPi, 0.1);
   // The residual column is filled and residual lines are drawn, one per observation.
   EXPECT_FALSE(panel->table()->item(0, 6)->text().isEmpty());
+  // Each camera's fit: all its picks inliers, rms over all as over the inliers (the
+  // marker centres are within 0.5 px of the truth), the relation checked.
+  QTableWidget* fits = panel->fitsTable();
+  ASSERT_EQ(fits->columnCount(), 5);
+  const QStringList headers = {"camera", "inliers", "rms inliers px", "rms all px", "relation change"};
+  for (int c = 0; c < 5; ++c) EXPECT_EQ(fits->horizontalHeaderItem(c)->text(), headers[c]);
+  ASSERT_EQ(fits->rowCount(), 2);
+  for (int r = 0; r < 2; ++r) {
+    const std::string camera = fits->item(r, 0)->text().toStdString();
+    const int n = static_cast<int>(truth.observations.cameras.at(camera).size());
+    EXPECT_EQ(fits->item(r, 1)->text(), QString("%1 / %1").arg(n)) << camera;
+    EXPECT_LT(fits->item(r, 3)->text().toDouble(), 0.6) << camera;
+    EXPECT_EQ(fits->item(r, 2)->text(), fits->item(r, 3)->text()) << camera;
+  }
+  EXPECT_TRUE(fits->item(0, 4)->text().isEmpty());        // left: the reference
+  EXPECT_TRUE(fits->item(1, 4)->text().endsWith("if alone"));  // joint: what alone would do
+  EXPECT_TRUE(panel->statusText().startsWith("Pose solved (joint)")) << panel->statusText().toStdString();
   EXPECT_EQ(window.stereoView()->left()->outlines("residuals").size(),
             truth.observations.cameras.at("left").size());
 
@@ -130,6 +153,65 @@ TEST(LandmarkPick, TooFewPicksShowTheSolverMessage) {
                            kTimeoutMs);
   EXPECT_EQ(panel->poseController()->latest(), nullptr);
   EXPECT_EQ(window.workspace().rig.left().pose->position, before.left().pose->position);
+}
+
+// Each camera moved 5 cm and 3 degrees on its own (issue 12): the joint solve is
+// rejected in red, naming the camera, the fits table shows why and the rig is kept;
+// solved independently it is accepted, with the relation change as a warning in amber.
+TEST(LandmarkPick, DriftedRigIsRejectedVisiblyAndSolvesIndependently) {
+  const Workspace truth = builtinSceneWorkspace("floor", nullptr);
+  Workspace start = truth;
+  const Eigen::Vector3d axes[2] = {{1, 2, 0.5}, {-1, 0.3, 1}};
+  const Eigen::Vector3d shifts[2] = {{0.03, -0.03, 0.03}, {-0.03, 0.02, 0.03}};
+  for (int c = 0; c < 2; ++c) {
+    Pose& pose = *start.rig.cameras[c].pose;
+    pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(3 * kPi / 180, axes[c].normalized())) * pose.orientation;
+    pose.position += shifts[c];
+  }
+  MainWindow window;
+  window.setSaveSettingsOnClose(false);
+  window.resize(1400, 900);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  window.setWorkspace(start);
+  LandmarkPanel* panel = window.landmarkPanel();
+  ASSERT_TRUE(panel->jointCheckBox()->isChecked());  // the default
+
+  panel->solveAction()->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(!panel->poseController()->busy() && panel->statusText().startsWith("Pose rejected:"),
+                           kTimeoutMs);
+  EXPECT_TRUE(panel->statusText().contains("camera '")) << panel->statusText().toStdString();
+  EXPECT_TRUE(panel->statusText().contains("recalibrate the rig")) << panel->statusText().toStdString();
+  EXPECT_EQ(panel->poseController()->latest(), nullptr);
+  ASSERT_NE(panel->poseController()->rejectedResult(), nullptr);
+  EXPECT_EQ(window.workspace().rig.left().pose->position, start.rig.left().pose->position);
+  // The rejected camera's row is red and says why: few inliers or a high rms over all.
+  QTableWidget* fits = panel->fitsTable();
+  ASSERT_EQ(fits->rowCount(), 2);
+  int red = 0;
+  for (int r = 0; r < 2; ++r) {
+    if (fits->item(r, 0)->background().color() != QColor(255, 150, 150)) continue;
+    ++red;
+    const QStringList inliers = fits->item(r, 1)->text().split(" / ");
+    EXPECT_TRUE(inliers[0].toInt() < 4 || fits->item(r, 3)->text().toDouble() > 3.0)
+        << fits->item(r, 1)->text().toStdString() << " " << fits->item(r, 3)->text().toStdString();
+  }
+  EXPECT_GE(red, 1);
+  EXPECT_TRUE(fits->item(1, 4)->text().endsWith("if alone"));
+  const std::filesystem::path dir = std::filesystem::path(FSLAB_BINARY_DIR) / "test-output" / "landmark_pick";
+  std::filesystem::create_directories(dir);
+  ASSERT_TRUE(panel->grab().save(QString::fromStdString((dir / "rejected.png").string())));
+
+  panel->jointCheckBox()->setChecked(false);
+  panel->solveAction()->trigger();
+  QTRY_VERIFY_WITH_TIMEOUT(!panel->poseController()->busy() && panel->poseController()->latest() != nullptr,
+                           kTimeoutMs);
+  EXPECT_TRUE(panel->statusText().startsWith("Pose solved (independent)")) << panel->statusText().toStdString();
+  EXPECT_TRUE(panel->warningText().contains("moved 'right' relative to 'left'")) << panel->warningText().toStdString();
+  EXPECT_LT((window.workspace().rig.right().pose->position - truth.rig.right().pose->position).norm(), 0.005);
+  EXPECT_FALSE(fits->item(1, 4)->text().endsWith("if alone"));
+  EXPECT_EQ(fits->item(1, 4)->background().color(), QColor(255, 205, 120));
+  ASSERT_TRUE(panel->grab().save(QString::fromStdString((dir / "independent.png").string())));
 }
 
 // Typing a landmark's position moves its prediction to where the rig sees that point;

@@ -1,4 +1,4 @@
-// The loop of seed 000, section II, on rendered images of builtinScene("floor") (12
+// The loop of the floor-plane rectification paper, section II, on rendered images of builtinScene("floor") (12
 // ArUco markers around the room, grey noise sigma 1): from poses 10 cm / 5 degrees off,
 // marker detection near the predictions and refinement reach the true poses.
 #include <cmath>
@@ -61,6 +61,12 @@ class DetectAndRefineTest : public ::testing::Test {
     return rig;
   }
 
+  static DetectOptions independent() {
+    DetectOptions options;
+    options.pose.joint = false;
+    return options;
+  }
+
   void expectNearTruth(const Rig& rig) const {
     for (size_t c = 0; c < truth().cameras.size(); ++c) {
       SCOPED_TRACE(truth().cameras[c].name);
@@ -99,7 +105,7 @@ TEST_F(DetectAndRefineTest, MarkersAreFoundAtTheirTruePixels) {
 }
 
 TEST_F(DetectAndRefineTest, IndependentFromPerturbedStart) {
-  const DetectResult r = detectAndRefine(perturbedIndependently(), rendered_->landmarks, images());
+  const DetectResult r = detectAndRefine(perturbedIndependently(), rendered_->landmarks, images(), independent());
   expectNearTruth(r.pose.rig);
   EXPECT_TRUE(r.converged);
   EXPECT_GE(r.loop_iterations, 2);
@@ -109,16 +115,23 @@ TEST_F(DetectAndRefineTest, IndependentFromPerturbedStart) {
 }
 
 TEST_F(DetectAndRefineTest, JointFromPerturbedStart) {
-  DetectOptions options;
-  options.pose.joint = true;
-  const DetectResult r = detectAndRefine(perturbedRigidly(), rendered_->landmarks, images(), options);
+  const DetectResult r = detectAndRefine(perturbedRigidly(), rendered_->landmarks, images());
   expectNearTruth(r.pose.rig);
   EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(r.pose.warnings.empty()) << r.pose.warnings[0].message;
+  // The independent start: its relation is 10 cm and 5 degrees off, and one rig pose
+  // cannot fit both cameras' markers.
+  try {
+    detectAndRefine(perturbedIndependently(), rendered_->landmarks, images());
+    FAIL() << "accepted";
+  } catch (const PoseRejected& e) {
+    EXPECT_NE(std::string(e.what()).find("recalibrate the rig"), std::string::npos) << e.what();
+  }
 }
 
 // A recording: the second frame starts where the first ended and settles at once.
 TEST_F(DetectAndRefineTest, TrackerStartsFromThePreviousFrame) {
-  PoseTracker tracker(perturbedIndependently(), rendered_->landmarks);
+  PoseTracker tracker(perturbedIndependently(), rendered_->landmarks, independent());
   const DetectResult first = tracker.update(images());
   expectNearTruth(tracker.rig());
   const DetectResult second = tracker.update(images());
@@ -130,8 +143,10 @@ TEST_F(DetectAndRefineTest, TrackerStartsFromThePreviousFrame) {
 TEST_F(DetectAndRefineTest, NoStartingPose) {
   Rig rig = truth();
   for (RigCamera& cam : rig.cameras) cam.pose.reset();
-  const DetectResult r = detectAndRefine(rig, rendered_->landmarks, images());
+  const DetectResult r = detectAndRefine(rig, rendered_->landmarks, images(), independent());
   expectNearTruth(r.pose.rig);
+  // Joint mode has no relation to keep without poses: it says so.
+  EXPECT_THROW(detectAndRefine(rig, rendered_->landmarks, images()), InputError);
 }
 
 TEST_F(DetectAndRefineTest, BadImagesAreInputErrors) {
