@@ -83,14 +83,18 @@ std::vector<LandmarkResidual> residualsAt(const Rig& rig, const std::vector<Memb
   return out;
 }
 
-void checkNotCollinear(const std::vector<Eigen::Vector3d>& points, const std::string& who) {
+bool collinear(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : points) mean += p;
   mean /= static_cast<double>(points.size());
   Eigen::MatrixXd centred(points.size(), 3);
   for (size_t i = 0; i < points.size(); ++i) centred.row(i) = (points[i] - mean).transpose();
   const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::MatrixXd>(centred).singularValues();
-  if (!(s(0) > 1e-9) || s(1) < kCollinearRatio * s(0)) {
+  return !(s(0) > 1e-9) || s(1) < kCollinearRatio * s(0);
+}
+
+void checkNotCollinear(const std::vector<Eigen::Vector3d>& points, const std::string& who) {
+  if (collinear(points)) {
     throw InputError(who + ": the " + std::to_string(points.size()) +
                      " landmarks used are collinear, which leaves the rotation about their " +
                      "line undetermined; add landmarks off that line");
@@ -167,9 +171,12 @@ GroupSolution solveGroup(const Rig& rig, const std::vector<Member>& members, con
       for (const PointObservation& o : members[k].obs)
         if (use[i++]) used_points.push_back(o.point_in_world);
     const int n_used = static_cast<int>(used_points.size());
-    if (n_used < options.min_landmarks && round > 0) {
-      // The last solve flagged nearly everything: keep it and its flags, for the fit
-      // check to name the cameras (refineRigPose rejects it).
+    // After the first solve, inliers too few, too collinear or (below) too bunched to
+    // solve again end the rounds: the last solve and its flags stand, for the fit check
+    // to name the cameras (refineRigPose rejects such a fit). The outcome then does not
+    // hang on which of these the rounds ran into.
+    const bool later = round > 0;
+    if (later && (n_used < options.min_landmarks || collinear(used_points))) {
       sol.converged = false;
       break;
     }
@@ -212,10 +219,19 @@ GroupSolution solveGroup(const Rig& rig, const std::vector<Member>& members, con
       throw InputError(who + ": the pose solve failed: " + summary.message);
     }
     sol.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
+    // An undetermined pose must not go on to judge outliers: check it after every solve.
+    GroupSolution conditioned;
+    try {
+      checkConditioning(costs, q.data(), p.data(), options, who, &conditioned);
+    } catch (const InputError&) {
+      if (!later) throw;
+      sol.converged = false;
+      break;
+    }
+    sol.position_sigma_m = conditioned.position_sigma_m;
+    sol.orientation_sigma_deg = conditioned.orientation_sigma_deg;
     sol.world_from_ref.orientation = Eigen::Quaterniond(q(3), q(0), q(1), q(2)).normalized();
     sol.world_from_ref.position = p;
-    // An undetermined pose must not go on to judge outliers: check it after every solve.
-    checkConditioning(costs, q.data(), p.data(), options, who, &sol);
 
     current = residualsAt(rig, members, sol.world_from_ref, options.outlier_px);
     bool changed = false;

@@ -247,10 +247,12 @@ TEST_F(PoseTest, NoPriorReachesTheSameAccuracy) {
   PoseOptions options;
   options.joint = true;
   options.use_prior = false;  // joint: the relation from the poses, the start from none
-  const PoseResult j = refineRigPose(start_, landmarks_, obs_, options);
-  // start_'s relation is not the true one, so only the reference camera is checked.
-  EXPECT_LT((j.rig.cameras[0].pose->position - truth_.cameras[0].pose->position).norm(), 0.005);
-  EXPECT_LT(angleDeg(j.rig.cameras[0].pose->orientation, truth_.cameras[0].pose->orientation), 0.1);
+  const PoseResult j = refineRigPose(truth_, landmarks_, obs_, options);
+  expectNearTruth(j.rig);
+  for (const CameraFit& fit : j.cameras) EXPECT_TRUE(fit.from_initial_pose);
+  // start_'s relation is 10 cm / 5 degrees off: joint mode cannot fit both cameras with
+  // it, from any start (this was once accepted with the right camera all outliers).
+  EXPECT_THROW(refineRigPose(start_, landmarks_, obs_, options), PoseRejected);
 }
 
 TEST_F(PoseTest, InitialPoseAloneIsClose) {
@@ -388,10 +390,17 @@ TEST_F(PoseTest, DriftedRigIsRejectedByNameForEverySeed) {
                                     std::to_string(f.observations)));
       }
       EXPECT_GE(rejected, 1);
-      // Independent solves beside the joint one measured the relation change: several
-      // cm and degrees, not noise.
+      // Independent solves beside the joint one measured the relation change: the
+      // drift put in, within the landmarks' noise.
+      const Pose& l = *rig.cameras[0].pose;
+      const Pose& r = *rig.cameras[1].pose;
+      const Pose& tl = *truth_.cameras[0].pose;
+      const Pose& tr = *truth_.cameras[1].pose;
+      const double drift_m = (l.camFromWorld(r.position) - tl.camFromWorld(tr.position)).norm();
+      const double drift_deg = angleDeg(l.orientation.conjugate() * r.orientation, tl.orientation.conjugate() * tr.orientation);
       ASSERT_EQ(e.result().relation_changes.size(), 1u);
-      EXPECT_GT(e.result().relation_changes[0].rotation_deg, 0.5);
+      EXPECT_NEAR(e.result().relation_changes[0].translation_m, drift_m, 0.005);
+      EXPECT_NEAR(e.result().relation_changes[0].rotation_deg, drift_deg, 0.1);
       EXPECT_THAT(what, HasSubstr("solved on its own, 'right' sits"));
     } catch (const InputError& e) {
       FAIL() << "not a PoseRejected: " << e.what();
