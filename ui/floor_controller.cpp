@@ -1,5 +1,7 @@
 #include "ui/floor_controller.h"
 
+#include "core/floor/floor_warnings.h"
+
 #include "ui/job_controller.h"
 #include "ui/workspace.h"
 
@@ -107,6 +109,9 @@ void FloorController::startNext() {
         run.grid = true;
         c.result = input->fields ? pipeline->processFields(input->left, input->right, input->swap_fields, run)
                                  : pipeline->process(input->left, input->right, run);
+        const bool pose_refined = tracker && c.pose_error.empty();
+        c.warnings = floorWarnings(c.result, params, pose_refined ? std::optional<double>(c.pose_rms_px) : std::nullopt,
+                                   std::nullopt);
         return c;
       },
       [this, input](FloorComputation& c) {
@@ -131,7 +136,8 @@ QString FloorController::statusLine(const FloorComputation& c) {
       .arg(t.maps_ms, 0, 'f', 0)
       .arg(t.rectify_ms, 0, 'f', 0)
       .arg(t.match_ms, 0, 'f', 0)
-      .arg(t.heights_ms, 0, 'f', 0);
+      .arg(t.heights_ms, 0, 'f', 0) +
+         (c.warnings.empty() ? QString() : tr(" · %n warning(s)", "", static_cast<int>(c.warnings.size())));
 }
 
 }  // namespace fslab::ui

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <QMetaType>
 #include <QObject>
@@ -36,6 +37,8 @@ struct FloorComputation {
   std::optional<Rig> tracked_rig;
   double pose_rms_px = 0;
   std::string pose_error;
+  // The frame's warnings (core/floor/floor_warnings.h), as `fslab-cli floor` gives them.
+  std::vector<Warning> warnings;
 };
 
 class FloorController : public QObject {

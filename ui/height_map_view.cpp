@@ -33,9 +33,14 @@ void HeightMapView::setGrid(const HeightGrid& grid) {
   grid_ = grid;
   frame_ = gridFrame(grid_);
   std::vector<double> means;
-  for (const HeightCell& c : grid_.cells)
-    if (c.count > 0) means.push_back(c.mean);
+  double sigma_max = 0;
+  for (const HeightCell& c : grid_.cells) {
+    if (c.count == 0) continue;
+    means.push_back(c.mean);
+    if (std::isfinite(c.sigma)) sigma_max = std::max(sigma_max, c.sigma);
+  }
   range_ = fixed_range_ ? *fixed_range_ : rangeOf(means, 0.01, 0.02);
+  sigma_range_ = {0.0, std::max(0.001, std::ceil(sigma_max * 1000 - 1e-9) / 1000)};
   if (hasGrid()) {
     lo_ = Eigen::Vector2d::Constant(INFINITY);
     hi_ = Eigen::Vector2d::Constant(-INFINITY);
@@ -55,6 +60,15 @@ void HeightMapView::clear() { setGrid(HeightGrid{}); }
 void HeightMapView::setColorRange(const std::optional<ColorRange>& range) {
   fixed_range_ = range;
   setGrid(grid_);
+}
+
+void HeightMapView::setLayer(HeightMapLayer layer) {
+  layer_ = layer;
+  update();
+}
+
+QColor HeightMapView::cellColor(const HeightCell& c) const {
+  return layer_ == HeightMapLayer::kSigma ? sigma_range_.colorOf(c.sigma) : range_.colorOf(c.mean);
 }
 
 void HeightMapView::setSection(const std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& section) {
@@ -87,8 +101,9 @@ QString HeightMapView::describe(const QPointF& p) const {
   if (k < 0) return s + "  (outside the grid)";
   const HeightCell& c = grid_.cells[k];
   if (c.count == 0) return s + "  no data";
-  return s + QString("  %1 mm  (%2 samples, std %3 mm)")
+  return s + QString("  %1 ± %2 mm  (%3 samples, std %4 mm)")
                  .arg(1000 * c.mean, 0, 'f', 1)
+                 .arg(1000 * c.sigma, 0, 'f', 1)
                  .arg(c.count)
                  .arg(1000 * c.std, 0, 'f', 1);
 }
@@ -124,7 +139,7 @@ void HeightMapView::paintEvent(QPaintEvent*) {
   for (int k = 0; k < n; ++k) {
     const HeightCell& c = grid_.cells[k];
     if (c.count == 0) continue;
-    p.setBrush(range_.colorOf(c.mean));
+    p.setBrush(cellColor(c));
     p.drawPolygon(polygonOf(cellCorners(grid_, frame_, k), *this));
   }
   p.setRenderHint(QPainter::Antialiasing, true);
@@ -193,10 +208,12 @@ void HeightMapView::drawColorBar(QPainter& p) const {
   p.setPen(palette().color(QPalette::WindowText));
   p.setBrush(Qt::NoBrush);
   p.drawRect(bar);
-  const QString title = tr("height (mm)");
+  const bool sigma = layer_ == HeightMapLayer::kSigma;
+  const ColorRange& range = sigma ? sigma_range_ : range_;
+  const QString title = sigma ? tr("σ (mm)") : tr("height (mm)");
   p.drawText(QPointF(std::min(bar.left() - 8, width() - fm.horizontalAdvance(title) - 2), r.top() + fm.ascent()), title);
-  for (double mm : niceTicks(1000 * range_.lo, 1000 * range_.hi, std::max(2, int(bar.height() / 35)))) {
-    const double t = range_.normalized(mm / 1000);
+  for (double mm : niceTicks(1000 * range.lo, 1000 * range.hi, std::max(2, int(bar.height() / 35)))) {
+    const double t = range.normalized(mm / 1000);
     const double y = bar.bottom() - t * bar.height();
     p.drawLine(QPointF(bar.right(), y), QPointF(bar.right() + 4, y));
     p.drawText(QPointF(bar.right() + 6, y + fm.ascent() / 2 - 1), QString::number(mm, 'f', 0));

@@ -1,7 +1,9 @@
 // A top-view heat map of the world-grid heights (core HeightGrid, the `--grid-out` map):
 // each cell with samples filled with colorFor() of its mean height (ui/colormap.h, the
 // map the 3D surface uses), cells without data left transparent over a hatched target
-// area, a colour bar in mm at the right, X and Z ticks in metres.
+// area, a colour bar in mm at the right, X and Z ticks in metres. The sigma layer
+// (setLayer) colours each cell by its sigma instead (HeightCell::sigma, the uncertainty
+// of its mean, from 0 up), with its own colour bar.
 //
 // Orientation as TargetAreaView: seen from above, world +X to the right, world +Z down
 // the widget (so -Z is up and the picture is not mirrored). Mapping (TopViewMapping,
@@ -32,6 +34,9 @@
 
 namespace fslab::ui {
 
+// What the cells' colours show.
+enum class HeightMapLayer { kHeight, kSigma };
+
 class HeightMapView : public QWidget {
   Q_OBJECT
 
@@ -48,6 +53,13 @@ class HeightMapView : public QWidget {
   // Heights in metres; nullopt: automatic (above).
   void setColorRange(const std::optional<ColorRange>& range);
   ColorRange colorRange() const { return range_; }
+
+  void setLayer(HeightMapLayer layer);
+  HeightMapLayer layer() const { return layer_; }
+  // The sigma layer's range: 0 to its largest cell sigma, whole mm, at least 1 mm.
+  ColorRange sigmaRange() const { return sigma_range_; }
+  // A cell's colour in the current layer.
+  QColor cellColor(const HeightCell& cell) const;
 
   // Shows a section without emitting sectionChanged(); nullopt hides it.
   void setSection(const std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& section);
@@ -86,7 +98,8 @@ class HeightMapView : public QWidget {
   HeightGrid grid_;
   HeightGridFrame frame_;
   std::optional<ColorRange> fixed_range_;
-  ColorRange range_;
+  ColorRange range_, sigma_range_{0.0, 0.001};
+  HeightMapLayer layer_ = HeightMapLayer::kHeight;
   std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> section_;
   TopViewMapping mapping_{1.0, Eigen::Vector2d::Zero()};
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero(), hi_ = Eigen::Vector2d::Zero();  // grid bounding box

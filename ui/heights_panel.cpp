@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include <QComboBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
@@ -12,12 +13,13 @@
 #include "ui/floor_controller.h"
 #include "ui/height_map_view.h"
 #include "ui/profile_view.h"
+#include "ui/warnings_label.h"
 
 namespace fslab::ui {
 
 HeightsPanel::HeightsPanel(QWidget* parent)
     : QWidget(parent), map_(new HeightMapView), profile_(new ProfileView), hover_(new QLabel),
-      keep_(new QPushButton(tr("Keep for comparison"))) {
+      warnings_(new QLabel), layer_(new QComboBox), keep_(new QPushButton(tr("Keep for comparison"))) {
   auto* split = new QSplitter(Qt::Horizontal);
   split->addWidget(map_);
   split->addWidget(profile_);
@@ -29,14 +31,21 @@ HeightsPanel::HeightsPanel(QWidget* parent)
   keep_->setShortcut(QKeySequence(QStringLiteral("Ctrl+K")));
   keep_->setEnabled(false);
   map_->setToolTip(tr("World-grid heights seen from above. Drag a line to choose the profile's section."));
+  warnings_->setWordWrap(true);
+  warnings_->hide();
+  layer_->addItem(tr("Map: height"));
+  layer_->addItem(tr("Map: σ (uncertainty)"));
+  layer_->setToolTip(tr("Colour the map by each cell's mean height or by its 1σ uncertainty"));
   auto* row = new QHBoxLayout;
   row->setContentsMargins(4, 0, 4, 0);
+  row->addWidget(layer_);
   row->addWidget(hover_, 1);
   row->addWidget(keep_);
   row->addWidget(clear);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->setSpacing(2);
+  layout->addWidget(warnings_);
   layout->addWidget(split, 1);
   layout->addLayout(row);
 
@@ -47,6 +56,9 @@ HeightsPanel::HeightsPanel(QWidget* parent)
     hover_->setText(std::isnan(h) ? tr("X %1 m, Z %2 m: no data").arg(x, 0, 'f', 3).arg(z, 0, 'f', 3)
                                   : tr("X %1 m, Z %2 m: height %3 mm").arg(x, 0, 'f', 3).arg(z, 0, 'f', 3).arg(h * 1000, 0, 'f', 1));
   });
+  connect(layer_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) {
+    map_->setLayer(i == 1 ? HeightMapLayer::kSigma : HeightMapLayer::kHeight);
+  });
   connect(keep_, &QPushButton::clicked, this, &HeightsPanel::keepCurrent);
   connect(clear, &QPushButton::clicked, this, &HeightsPanel::clearKept);
 }
@@ -54,6 +66,7 @@ HeightsPanel::HeightsPanel(QWidget* parent)
 void HeightsPanel::showComputation(const std::shared_ptr<const FloorComputation>& c) {
   current_ = c;
   keep_->setEnabled(c != nullptr);
+  showWarnings(warnings_, c ? c->warnings : std::vector<Warning>{});
   if (!c) return;
   if (c->result.grid) map_->setGrid(*c->result.grid);
   profile_->addResult(tr("current"), std::shared_ptr<const FloorResult>(c, &c->result));
@@ -71,6 +84,8 @@ void HeightsPanel::showComputation(const std::shared_ptr<const FloorComputation>
     sectioned_area_ = a;
   }
 }
+
+QString HeightsPanel::warningsText() const { return warnings_->isHidden() ? QString() : warnings_->text(); }
 
 void HeightsPanel::setTruth(std::function<double(double, double)> height_at) {
   profile_->setTruth(std::move(height_at));
@@ -94,6 +109,7 @@ void HeightsPanel::clear() {
   map_->clear();
   map_->setSection(std::nullopt);
   current_.reset();
+  showWarnings(warnings_, {});
   sectioned_area_.reset();
   user_section_ = false;
   keep_->setEnabled(false);

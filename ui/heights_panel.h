@@ -3,7 +3,10 @@
 // computation replaces the "current" curves; "Keep" adds the current result as a named
 // series (another pose, other parameters) that stays overlaid until cleared. For demo
 // scenes the truth is drawn too. Until the user draws a section, the section runs along
-// the target area's length through its centre and follows the area.
+// the target area's length through its centre and follows the area. The map shows the
+// heights or their sigma (a layer chosen below it); the profile's measured samples carry
+// +-1 sigma error bars. A frame with warnings (floor_warnings.h) lists them in amber
+// above the map.
 #pragma once
 
 #include <functional>
@@ -14,6 +17,7 @@
 
 #include "core/io/floor_params.h"
 
+class QComboBox;
 class QLabel;
 class QPushButton;
 
@@ -37,6 +41,9 @@ class HeightsPanel : public QWidget {
   void setTruth(std::function<double(double, double)> height_at);
   void clear();
   int keptCount() const { return kept_; }
+  // The amber warnings' text ("" when the shown frame has none).
+  QString warningsText() const;
+  QComboBox* layerBox() const { return layer_; }
 
  public slots:
   // Keeps the current result in the profile as "kept N".
@@ -47,6 +54,8 @@ class HeightsPanel : public QWidget {
   HeightMapView* map_;
   ProfileView* profile_;
   QLabel* hover_;
+  QLabel* warnings_;
+  QComboBox* layer_;
   QPushButton* keep_;
   std::shared_ptr<const FloorComputation> current_;
   std::optional<TargetArea> sectioned_area_;  // the area the default section was made for

@@ -53,6 +53,7 @@
 #include "ui/session_manager.h"
 #include "ui/stereo_view.h"
 #include "ui/target_area_view.h"
+#include "ui/warnings_label.h"
 
 namespace fslab::ui {
 namespace {
@@ -764,6 +765,10 @@ void MainWindow::showFloorComputation() {
                                   : tr(" · pose kept: %1").arg(QString::fromStdString(c->pose_error));
   }
   floor_label_->setText(line);
+  // A frame with warnings: the line in amber, the warnings as its tooltip (and listed in
+  // the heights panel).
+  floor_label_->setStyleSheet(c->warnings.empty() ? QString() : QString(kWarningStyle));
+  floor_label_->setToolTip(warningsText(c->warnings));
   const TargetArea& area = c->params.target_area;
   scene_->setTargetArea(area);
   for (const char* name : {"left", "right"}) {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/objects/objects_warnings.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
 #include "ui/job_controller.h"
@@ -117,6 +118,8 @@ void ObjectsController::startNext() {
         c.rectified_height = pipeline->rectification().height();
         c.rect_step_deg = pipeline->rectification().stepRad() * 180.0 / M_PI;
         c.background_filled_fraction = pipeline->background().filledFraction();
+        c.warnings = backgroundWarnings(pipeline->background(), params);
+        for (Warning& w : objectsWarnings(c.result, params, std::nullopt)) c.warnings.push_back(std::move(w));
         ctx.setProgress(1.0);
         return run;
       },

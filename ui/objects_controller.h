@@ -50,6 +50,8 @@ struct ObjectsComputation {
   double rect_step_deg = 0;
   double background_filled_fraction = 0;
   double background_ms = 0;  // maps and background of this run; 0 when reused
+  // The frame's and the background's warnings (core/objects/objects_warnings.h).
+  std::vector<Warning> warnings;
 };
 
 class ObjectsController : public QObject {

@@ -16,6 +16,7 @@
 
 #include "ui/objects_controller.h"
 #include "ui/param_fields.h"
+#include "ui/warnings_label.h"
 
 namespace fslab::ui {
 namespace {
@@ -118,8 +119,12 @@ ObjectsPanel::ObjectsPanel(QWidget* parent) : QWidget(parent) {
   // Room for the counts and the timings: a wrapped label is not given its second line.
   status_->setMinimumHeight(2 * status_->fontMetrics().lineSpacing() + 4);
   status_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  warnings_ = new QLabel;
+  warnings_->setWordWrap(true);
+  warnings_->hide();
   auto* results = new QVBoxLayout;
   results->addWidget(table_, 1);
+  results->addWidget(warnings_);
   results->addWidget(status_);
   auto* layout = new QHBoxLayout(this);
   layout->addWidget(params_box);
@@ -178,6 +183,8 @@ void ObjectsPanel::setTruths(std::vector<synth::ObjectTruth> truths) {
 QString ObjectsPanel::errorText() const { return error_->text(); }
 QString ObjectsPanel::statusText() const { return status_->text(); }
 
+QString ObjectsPanel::warningsText() const { return warnings_->isHidden() ? QString() : warnings_->text(); }
+
 void ObjectsPanel::edited() {
   if (silent_) return;
   const ObjectsParams p = params();
@@ -191,6 +198,7 @@ void ObjectsPanel::showResult(std::shared_ptr<const ObjectsComputation> computat
   shown_ = std::move(computation);
   status_->setStyleSheet(QString());
   status_->setText(shown_ ? ObjectsController::statusLine(*shown_) : tr("No objects computed"));
+  showWarnings(warnings_, shown_ ? shown_->warnings : std::vector<Warning>{});
   fillTable();
 }
 

@@ -50,6 +50,8 @@ class ObjectsPanel : public QWidget {
   // The message shown for invalid values; empty while they are valid.
   QString errorText() const;
   QString statusText() const;
+  // The amber warnings' text ("" when the shown result has none).
+  QString warningsText() const;
 
   // The fields by key, for tests: "rect_scale", "corr_thresh", "lr_tolerance",
   // "min_range", "min_height", "max_height", "max_range", "cluster_distance",
@@ -83,6 +85,7 @@ class ObjectsPanel : public QWidget {
   QCheckBox* subpixel_;
   QLabel* error_;
   QLabel* status_;
+  QLabel* warnings_;  // the shown frame's warnings, amber (hidden without)
   QTableWidget* table_;
   ObjectsParams base_;  // keys without a field
   std::vector<synth::ObjectTruth> truths_;

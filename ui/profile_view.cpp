@@ -113,8 +113,9 @@ void ProfileView::resample() {
         c.setAlpha(150);
         out.push_back({s.name + tr(" grid"), c, ProfileSeries::Style::kLine, sampleProfile(*r.grid, a, b, sampling_.step)});
       }
-      out.push_back({s.name + tr(" measured"), s.color, ProfileSeries::Style::kCrosses,
-                     sampleProfile(r.samples, a, b, half_width, SampleHeight::kMeasured)});
+      HeightProfile measured = sampleProfile(r.samples, a, b, half_width, SampleHeight::kMeasured);
+      if (!sampling_.show_sigma) measured.sigma.clear();
+      out.push_back({s.name + tr(" measured"), s.color, ProfileSeries::Style::kCrosses, std::move(measured)});
       if (sampling_.show_approx && r.rect) {
         const double hr_mm = 1000 * r.rect->params().height_resolution;
         out.push_back({s.name + tr(" disparity × %1 mm").arg(hr_mm, 0, 'g', 3), s.color.darker(170),
@@ -134,8 +135,9 @@ void ProfileView::updateRanges() {
       x_hi_ = std::max(x_hi_, s.profile.distance[i]);
       const double h = s.profile.height[i];
       if (!std::isfinite(h)) continue;
-      lo = std::min(lo, 1000 * h);
-      hi = std::max(hi, 1000 * h);
+      const double e = i < s.profile.sigma.size() && std::isfinite(s.profile.sigma[i]) ? s.profile.sigma[i] : 0.0;
+      lo = std::min(lo, 1000 * (h - e));
+      hi = std::max(hi, 1000 * (h + e));
     }
   }
   if (!(x_hi_ > x_lo_)) x_hi_ = x_lo_ + 1;
@@ -221,6 +223,7 @@ void ProfileView::paintEvent(QPaintEvent*) {
       p.setBrush(Qt::NoBrush);
       p.drawPath(path);
     } else {
+      drawErrorBars(p, s);
       for (size_t i = 0; i < s.profile.size(); ++i)
         if (std::isfinite(s.profile.height[i]))
           drawMarker(p, s.style, widgetFromPlot(s.profile.distance[i], s.profile.height[i]), s.color);
@@ -228,6 +231,23 @@ void ProfileView::paintEvent(QPaintEvent*) {
   }
   p.restore();
   drawLegend(p);
+}
+
+void ProfileView::drawErrorBars(QPainter& p, const ProfileSeries& s) const {
+  if (s.profile.sigma.size() != s.profile.size()) return;
+  QColor c = s.color;
+  c.setAlpha(140);
+  p.setPen(QPen(c, 1.0));
+  constexpr double cap = 2.5;
+  for (size_t i = 0; i < s.profile.size(); ++i) {
+    const double h = s.profile.height[i], e = s.profile.sigma[i];
+    if (!std::isfinite(h) || !std::isfinite(e) || e <= 0) continue;
+    const QPointF top = widgetFromPlot(s.profile.distance[i], h + e);
+    const QPointF bottom = widgetFromPlot(s.profile.distance[i], h - e);
+    p.drawLine(top, bottom);
+    p.drawLine(top - QPointF(cap, 0), top + QPointF(cap, 0));
+    p.drawLine(bottom - QPointF(cap, 0), bottom + QPointF(cap, 0));
+  }
 }
 
 void ProfileView::drawLegend(QPainter& p) const {
@@ -253,6 +273,10 @@ void ProfileView::drawLegend(QPainter& p) const {
       p.setPen(QPen(s.color, 1.6));
       p.drawLine(c - QPointF(swatch / 2, 0), c + QPointF(swatch / 2, 0));
     } else {
+      if (!s.profile.sigma.empty()) {  // the error bar's sign beside the marker
+        p.setPen(QPen(s.color, 1.0));
+        p.drawLine(c - QPointF(0, line / 2 - 1), c + QPointF(0, line / 2 - 1));
+      }
       drawMarker(p, s.style, c, s.color);
     }
     p.setPen(QColor(30, 30, 30));

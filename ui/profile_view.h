@@ -2,6 +2,7 @@
 // distance along the section from its start A (m), y = height (mm). Each floor result
 // (one per pose) is a named source drawn in its own colour:
 //   "<name> measured"                 the samples' ray-intersection heights (IV.B), crosses
+//                                     with +-1 sigma error bars (FloorSample::sigma)
 //   "<name> grid"                     the world-grid cell means under the section, a line
 //                                     (only when the result has a grid)
 //   "<name> disparity × <hr> mm"      the same samples' disparity × height_resolution, dots
@@ -47,6 +48,7 @@ struct ProfileSampling {
   double half_width = 0;
   bool show_grid = true;
   bool show_approx = true;
+  bool show_sigma = true;  // error bars on the measured samples
 };
 
 class ProfileView : public QWidget {
@@ -97,6 +99,7 @@ class ProfileView : public QWidget {
   void resample();
   void updateRanges();
   void drawLegend(class QPainter& p) const;
+  void drawErrorBars(class QPainter& p, const ProfileSeries& s) const;
 
   std::vector<Source> sources_;
   std::function<double(double, double)> truth_;

@@ -9,6 +9,7 @@
 #include "core/io/report.h"
 #include "core/floor/floor_output.h"
 #include "core/floor/floor_pipeline.h"
+#include "core/floor/floor_warnings.h"
 #include "core/io/floor_params.h"
 #include "core/io/image_io.h"
 #include "core/io/landmarks.h"
@@ -25,7 +26,7 @@ namespace {
 
 struct FloorArgs {
   std::string rig, left, right, recording, params, landmarks, observations;
-  std::string rig_out, out, grid_out, report;
+  std::string rig_out, out, grid_out, report, frames_out;
   bool joint = false;
   std::string rectified_left, rectified_right, disparity;
 };
@@ -36,6 +37,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 struct FramePaths {
   std::optional<long> index;  // set for recordings
+  std::int64_t t_ns = 0;      // a recording's time (the left camera's for a pair)
   std::filesystem::path left, right;
   std::filesystem::path mixed;  // a mixed recording's frame (then left, right are empty)
 };
@@ -50,6 +52,7 @@ int runFloor(const FloorArgs& a) {
     throw InputError("--observations needs --landmarks");
   if (from_recording && (!a.rectified_left.empty() || !a.rectified_right.empty() || !a.disparity.empty()))
     throw InputError("--rectified-left/--rectified-right/--disparity are for a single pair, not --recording");
+  if (!from_recording && !a.frames_out.empty()) throw InputError("--frames-out is for --recording");
 
   Report report("floor");
   Rig rig = readRig(a.rig);
@@ -74,11 +77,11 @@ int runFloor(const FloorArgs& a) {
     if (rec.frames.empty()) throw InputError(a.recording + ": the recording has no frames");
     if (rec.mixed) mixed_swap = recordingSwapFields(rec);
     for (const RecordingFrame& f : rec.frames) {
-      if (rec.mixed) frames.push_back({f.index, {}, {}, f.mixed});
-      else frames.push_back({f.index, f.left, f.right, {}});
+      if (rec.mixed) frames.push_back({f.index, f.t_ns, {}, {}, f.mixed});
+      else frames.push_back({f.index, f.t_left_ns, f.left, f.right, {}});
     }
   } else {
-    frames.push_back({std::nullopt, a.left, a.right, {}});
+    frames.push_back({std::nullopt, 0, a.left, a.right, {}});
     report.addInput("left", a.left);
     report.addInput("right", a.right);
   }
@@ -104,6 +107,8 @@ int runFloor(const FloorArgs& a) {
   run.dense = !a.disparity.empty();
   run.grid = !a.grid_out.empty() && !from_recording;
   std::string csv = floorCsvHeader(from_recording);
+  std::string frames_csv = floorFramesCsvHeader();
+  std::vector<Warning> warnings;
   nlohmann::json per_frame = nlohmann::json::array();
   FloorResult result;
   double pose_ms = 0, total_ms = 0;
@@ -125,6 +130,7 @@ int runFloor(const FloorArgs& a) {
     }
     nlohmann::json frame_report;
     if (f.index) frame_report["frame"] = *f.index;
+    std::optional<double> pose_rms_px;
     if (tracker) {
       const auto t0 = std::chrono::steady_clock::now();
       if (observations) {
@@ -136,6 +142,7 @@ int runFloor(const FloorArgs& a) {
             throw InputError(a.observations + ": no observations for frame " + std::to_string(*f.index));
         }
         const PoseResult pose = tracker->update(*obs);
+        pose_rms_px = pose.rms_px;
         frame_report["pose_rms_px"] = pose.rms_px;
       } else {
         CameraImages images{{"left", left_image}, {"right", right_image}};
@@ -146,6 +153,7 @@ int runFloor(const FloorArgs& a) {
                     {"right", fieldToFullFrame(right_image, fieldLayout(false, mixed_swap), rig.right().height)}};
         }
         const DetectResult det = tracker->update(images);
+        pose_rms_px = det.pose.rms_px;
         frame_report["pose_rms_px"] = det.pose.rms_px;
         frame_report["landmarks_detected"] = det.observations.count("left") ? det.observations.at("left").size() : 0;
       }
@@ -162,7 +170,11 @@ int runFloor(const FloorArgs& a) {
     samples += result.samples.size();
     total_ms += result.timings.total_ms;
     frame_report["valid_fraction"] = result.valid_fraction;
+    const std::vector<Warning> frame_warnings = floorWarnings(result, params, pose_rms_px, f.index);
+    for (const Warning& w : frame_warnings) std::cerr << warningLine(w) << "\n";
+    warnings.insert(warnings.end(), frame_warnings.begin(), frame_warnings.end());
     if (from_recording) {
+      appendFloorFramesCsvRow(&frames_csv, *f.index, f.t_ns, result.valid_fraction, pose_rms_px, frame_warnings);
       per_frame.push_back(frame_report);
       std::cerr << "frame " << *f.index << ": " << frame_valid << "/" << result.samples.size() << " matched\n";
     } else {
@@ -178,6 +190,7 @@ int runFloor(const FloorArgs& a) {
   if (!a.rectified_right.empty()) writePngAtomic(a.rectified_right, result.rect_right);
   if (!a.disparity.empty()) writePngAtomic(a.disparity, disparityImage(result.disparity, params.searchRangePx()));
   if (!a.rig_out.empty()) writeRig(a.rig_out, rig);
+  if (!a.frames_out.empty()) writeFileAtomic(a.frames_out, frames_csv);
 
   const double valid_fraction = samples ? double(valid) / samples : 0.0;
   std::cerr << "floor: psize " << rect.psize() * 1000.0 << " mm, rectified " << rect.width() << "x"
@@ -186,6 +199,7 @@ int runFloor(const FloorArgs& a) {
 
   report.setParameters(floorParamsToJson(params));
   report.setPoses(rig);
+  report.addWarnings(warnings);
   if (tracker) report.addTiming("pose", pose_ms);
   report.addTiming("maps", result.timings.maps_ms);
   report.addTiming("rectify", result.timings.rectify_ms);
@@ -221,6 +235,7 @@ const bool registered = registerCommand(
       sub.add_option("--out", a->out, "heights CSV")->required();
       sub.add_option("--grid-out", a->grid_out, "world-grid height map CSV");
       sub.add_option("--report", a->report, "report JSON");
+      sub.add_option("--frames-out", a->frames_out, "per-frame CSV of a recording (matched, pose rms, warnings)");
       sub.add_option("--rectified-left", a->rectified_left, "left rectified image PNG");
       sub.add_option("--rectified-right", a->rectified_right, "right rectified image PNG");
       sub.add_option("--disparity", a->disparity, "disparity image PNG (seed 000 Fig. 8(c))");

@@ -13,6 +13,7 @@
 #include "core/io/rig.h"
 #include "core/objects/objects_output.h"
 #include "core/objects/objects_pipeline.h"
+#include "core/objects/objects_warnings.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
@@ -20,7 +21,7 @@ namespace fslab::cli {
 namespace {
 
 struct ObjectsArgs {
-  std::string rig, left, right, mixed, recording, params, out, points_out, report;
+  std::string rig, left, right, mixed, recording, params, out, points_out, report, frames_out;
   std::vector<std::string> background_left, background_right, background_mixed;
   bool swap_fields = false;
 };
@@ -62,6 +63,7 @@ int runObjects(const ObjectsArgs& a) {
     throw InputError("give exactly one of --left/--right, --mixed or --recording");
   }
   if (a.left.empty() != a.right.empty()) throw InputError("--left and --right go together");
+  if (!a.frames_out.empty() && a.recording.empty()) throw InputError("--frames-out is for --recording");
   if (a.background_left.size() != a.background_right.size()) {
     throw InputError("--background-left and --background-right must be given the same number of times (" +
                      std::to_string(a.background_left.size()) + " vs " + std::to_string(a.background_right.size()) + ")");
@@ -97,9 +99,18 @@ int runObjects(const ObjectsArgs& a) {
   }
   pipeline.setBackground(background);
   background.clear();
+  std::vector<Warning> warnings = backgroundWarnings(pipeline.background(), params);
+  for (const Warning& w : warnings) std::cerr << warningLine(w) << "\n";
+  // Each frame's warnings: on stderr at once, kept for the report.
+  auto frameWarnings = [&](const ObjectsResult& r, std::optional<long> frame) {
+    std::vector<Warning> list = objectsWarnings(r, params, frame);
+    for (const Warning& w : list) std::cerr << warningLine(w) << "\n";
+    warnings.insert(warnings.end(), list.begin(), list.end());
+    return list;
+  };
 
   // Every frame is computed before anything is written.
-  std::string csv;
+  std::string csv, frames_csv = objectsFramesCsvHeader();
   nlohmann::json per_frame = nlohmann::json::array();
   std::unique_ptr<ObjectsResult> last;
   std::size_t frames = 0;
@@ -113,8 +124,11 @@ int runObjects(const ObjectsArgs& a) {
                                                           rf.left.string() + " / " + rf.right.string());
       ObjectsResult r = pipeline.process(f);
       appendObjectsCsvRows(&csv, r.objects, rf.index);
+      appendObjectsFramesCsvRow(&frames_csv, rf.index, rec->mixed ? rf.t_ns : rf.t_left_ns, r,
+                                frameWarnings(r, rf.index));
       per_frame.push_back({{"frame", rf.index}, {"objects", r.objects.size()},
-                           {"points", r.measurement.cloud.size()}, {"total_ms", r.timings.total_ms}});
+                           {"points", r.measurement.cloud.size()},
+                           {"matched_fraction", r.measurement.matched_fraction}, {"total_ms", r.timings.total_ms}});
       std::cerr << "objects: frame " << rf.index << ": " << r.objects.size() << " objects, "
                 << r.timings.total_ms << " ms\n";
       last = std::make_unique<ObjectsResult>(std::move(r));
@@ -124,11 +138,13 @@ int runObjects(const ObjectsArgs& a) {
     const FrameImages f = !a.mixed.empty() ? readMixed(a.mixed, &report, "frame")
                                            : readPair(a.left, a.right, &report, "frame");
     last = std::make_unique<ObjectsResult>(pipeline.process(f));
+    frameWarnings(*last, std::nullopt);
     csv = objectsCsv(last->objects);
     frames = 1;
   }
 
   writeFileAtomic(a.out, csv);
+  if (!a.frames_out.empty()) writeFileAtomic(a.frames_out, frames_csv);
   if (!a.points_out.empty()) writeLabelledCloudPly(a.points_out, last->measurement.cloud, last->labels);
 
   const ObjectsResult& r = *last;
@@ -142,6 +158,7 @@ int runObjects(const ObjectsArgs& a) {
 
   report.setParameters(objectsParamsToJson(params));
   report.setPoses(rig);
+  report.addWarnings(warnings);
   addTimings(&report, r.timings, frames > 1 ? "last_frame_" : "");
   auto& res = report.results();
   res["rectified_size"] = {pipeline.rectification().width(), pipeline.rectification().height()};
@@ -149,6 +166,7 @@ int runObjects(const ObjectsArgs& a) {
   res["background_filled_fraction"] = pipeline.background().filledFraction();
   res["frames"] = frames;
   res["points"] = r.measurement.cloud.size();
+  res["matched_fraction"] = r.measurement.matched_fraction;
   res["objects"] = objectsJson(r.objects);
   if (!per_frame.empty()) res["per_frame"] = per_frame;
   report.write(a.report);
@@ -172,6 +190,7 @@ const bool registered = registerCommand(
       sub.add_option("--out", a->out, "objects CSV")->required();
       sub.add_option("--points-out", a->points_out, "labelled point cloud PLY");
       sub.add_option("--report", a->report, "report JSON");
+      sub.add_option("--frames-out", a->frames_out, "per-frame CSV of a recording (matched, points, objects, warnings)");
       return [a] { return runObjects(*a); };
     });
 

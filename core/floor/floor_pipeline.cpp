@@ -173,16 +173,19 @@ FloorResult FloorPipeline::run(const cv::Mat& left, const cv::Mat& right,
   MatchOptions match = MatchOptions::fromFloorParams(params_);
   const bool dense = options.dense || options.grid;
   if (dense) match.sample = 1;
+  // Sigma where it is used: the samples, or every pixel for the grid.
+  match.sigma_step = options.grid ? 1 : params_.sample;
+  cv::Mat sigma_d;
   result.disparity = matchBidirectional(result.rect_left, result.rect_right, maps->left_valid,
-                                        maps->right_valid, maps->usable, match);
+                                        maps->right_valid, maps->usable, match, &sigma_d);
   result.timings.match_ms = msSince(t0);
 
   t0 = std::chrono::steady_clock::now();
-  result.samples = collectSamples(*rect_, maps->usable, result.disparity, params_.sample);
+  result.samples = collectSamples(*rect_, *maps, result.disparity, sigma_d, params_.sample);
   size_t valid = 0;
   for (const FloorSample& s : result.samples) valid += s.valid;
   result.valid_fraction = result.samples.empty() ? 0.0 : double(valid) / result.samples.size();
-  if (options.grid) result.grid = buildHeightGrid(*rect_, maps->usable, result.disparity, params_.grid_cell);
+  if (options.grid) result.grid = buildHeightGrid(*rect_, *maps, result.disparity, sigma_d, params_.grid_cell);
   result.timings.heights_ms = msSince(t0);
   result.timings.total_ms = msSince(t_start) + result.timings.maps_ms;
   return result;

@@ -1,5 +1,6 @@
 #include "core/floor/heights.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/core/utility.hpp>
@@ -27,8 +28,36 @@ std::optional<Eigen::Vector3d> triangulateFloorPixel(const FloorRectification& r
                        p_right - rect.rightCenter());
 }
 
-std::vector<FloorSample> collectSamples(const FloorRectification& rect, const cv::Mat& usable,
-                                        const cv::Mat& disparity, int sample) {
+namespace {
+
+// |det| of a map's Jacobian at (u, v) by central differences (one-sided at the border).
+double mapArea(const cv::Mat& map, int u, int v) {
+  const int u0 = std::max(u - 1, 0), u1 = std::min(u + 1, map.cols - 1);
+  const int v0 = std::max(v - 1, 0), v1 = std::min(v + 1, map.rows - 1);
+  if (u1 == u0 || v1 == v0) return 1.0;
+  const cv::Vec2f du = (map.at<cv::Vec2f>(v, u1) - map.at<cv::Vec2f>(v, u0)) / static_cast<float>(u1 - u0);
+  const cv::Vec2f dv = (map.at<cv::Vec2f>(v1, u) - map.at<cv::Vec2f>(v0, u)) / static_cast<float>(v1 - v0);
+  return std::abs(static_cast<double>(du[0]) * dv[1] - static_cast<double>(du[1]) * dv[0]);
+}
+
+}  // namespace
+
+double noiseCorrelation(const RectificationMaps& maps, int u, int v) {
+  auto widening = [](double area) { return area > 0 ? std::max(1.0, 2.25 / area) : 1.0; };
+  return 0.5 * (widening(mapArea(maps.left_map, u, v)) + widening(mapArea(maps.right_map, u, v)));
+}
+
+double heightSigma(const FloorRectification& rect, const RectificationMaps& maps, int u, int v, double disparity,
+                   double sigma_d) {
+  const auto lo = triangulateFloorPixel(rect, u, v, disparity - 0.5);
+  const auto hi = triangulateFloorPixel(rect, u, v, disparity + 0.5);
+  const double dy_dd = lo && hi ? std::abs(hi->y() - lo->y()) : rect.params().height_resolution;
+  return dy_dd * sigma_d * std::sqrt(noiseCorrelation(maps, u, v));
+}
+
+std::vector<FloorSample> collectSamples(const FloorRectification& rect, const RectificationMaps& maps,
+                                        const cv::Mat& disparity, const cv::Mat& sigma_d, int sample) {
+  const cv::Mat& usable = maps.usable;
   std::vector<FloorSample> samples;
   const double hr = rect.params().height_resolution;
   for (int v = 0; v < usable.rows; v += sample) {
@@ -45,6 +74,7 @@ std::vector<FloorSample> collectSamples(const FloorRectification& rect, const cv
           s.disparity = disp[u];
           s.point = *p;
           s.height_approx = disp[u] * hr;
+          s.sigma = heightSigma(rect, maps, u, v, disp[u], sigma_d.at<float>(v, u));
         }
       }
       samples.push_back(s);
@@ -53,8 +83,9 @@ std::vector<FloorSample> collectSamples(const FloorRectification& rect, const cv
   return samples;
 }
 
-HeightGrid buildHeightGrid(const FloorRectification& rect, const cv::Mat& usable,
-                           const cv::Mat& disparity, double cell) {
+HeightGrid buildHeightGrid(const FloorRectification& rect, const RectificationMaps& maps,
+                           const cv::Mat& disparity, const cv::Mat& sigma_d, double cell) {
+  const cv::Mat& usable = maps.usable;
   const TargetArea& area = rect.params().target_area;
   const double theta = area.direction_deg * M_PI / 180.0;
   const Eigen::Vector2d length_axis(std::sin(theta), std::cos(theta));  // (X, Z)
@@ -71,7 +102,7 @@ HeightGrid buildHeightGrid(const FloorRectification& rect, const cv::Mat& usable
       grid.cells[static_cast<size_t>(j) * grid.cols + i].center_xz =
           corner + (i + 0.5) * cell * width_axis + (j + 0.5) * cell * length_axis;
 
-  std::vector<double> sum(grid.cells.size(), 0.0), sumsq(grid.cells.size(), 0.0);
+  std::vector<double> sum(grid.cells.size(), 0.0), sumsq(grid.cells.size(), 0.0), sumvar(grid.cells.size(), 0.0);
   for (int v = 0; v < usable.rows; ++v) {
     const auto* ok = usable.ptr<unsigned char>(v);
     const float* disp = disparity.ptr<float>(v);
@@ -92,6 +123,8 @@ HeightGrid buildHeightGrid(const FloorRectification& rect, const cv::Mat& usable
       ++c.count;
       sum[k] += y;
       sumsq[k] += y * y;
+      const double sigma = heightSigma(rect, maps, u, v, disp[u], sigma_d.at<float>(v, u));
+      sumvar[k] += sigma * sigma;
     }
   }
   for (size_t k = 0; k < grid.cells.size(); ++k) {
@@ -99,6 +132,7 @@ HeightGrid buildHeightGrid(const FloorRectification& rect, const cv::Mat& usable
     if (c.count == 0) continue;
     c.mean = sum[k] / c.count;
     c.std = std::sqrt(std::max(0.0, sumsq[k] / c.count - c.mean * c.mean));
+    c.sigma = std::sqrt(sumvar[k] / c.count);
   }
   return grid;
 }

@@ -28,6 +28,23 @@ MatchOptions MatchOptions::fromFloorParams(const FloorParams& params) {
   return o;
 }
 
+double disparitySigma(const MatchOptions& o, double cm, double c0, double cp, double mean_diff) {
+  const double n = static_cast<double>(o.patch_size) * o.patch_size;
+  double curvature = 0, residual = c0;
+  if (std::isfinite(cm) && std::isfinite(cp) && cm - 2.0 * c0 + cp > 0.0) {
+    curvature = cm - 2.0 * c0 + cp;
+    residual = c0 - (cm - cp) * (cm - cp) / (8.0 * curvature);  // the parabola's least value
+  } else {
+    // At an end of the search range: the one side's slope as a parabola's.
+    const double side = std::max(std::isfinite(cm) ? cm - c0 : 0.0, std::isfinite(cp) ? cp - c0 : 0.0);
+    curvature = 2.0 * side;
+  }
+  if (!(curvature > 0.0)) return o.search_range;
+  const double noise = std::max(residual - mean_diff * mean_diff, 0.0);
+  const double var = 2.0 * noise / (n * curvature) + (o.subpixel ? 0.0 : 1.0 / 12.0);
+  return std::sqrt(var);
+}
+
 namespace {
 
 constexpr float kNoCost = std::numeric_limits<float>::infinity();
@@ -41,6 +58,7 @@ struct MatchContext {
   cv::Mat left_sum, left_sqsum, right_sum, right_sqsum;  // CV_64F integrals (zero-mean costs)
   const cv::Mat& targets;
   cv::Mat left_valid, right_valid;     // CV_8UC1, nonzero where seen
+  cv::Mat* sigma;                      // CV_32FC1 output, or null
 
   static double box(const cv::Mat& integral, int u, int v, int half) {
     using T = double;
@@ -53,6 +71,51 @@ struct MatchContext {
            integral.at<double>(y0, x0);
   }
 };
+
+// Per-row sums of intensity over the patch's rows, for the brightness difference of a
+// left and a right patch (ssd's sigma, disparitySigma).
+class PatchSums {
+ public:
+  explicit PatchSums(const MatchContext& c)
+      : c_(c), left_(c.w, 0), right_(c.right_padded.cols, 0),
+        inv_n_(1.0 / (static_cast<double>(c.opt.patch_size) * c.opt.patch_size)) {}
+
+  // Moves to row v: slid from row v - 1, else summed afresh.
+  void row(int v) {
+    if (v == row_) return;
+    if (v == row_ + 1) {
+      add(v + c_.half, +1);
+      add(v - c_.half - 1, -1);
+    } else {
+      std::fill(left_.begin(), left_.end(), 0);
+      std::fill(right_.begin(), right_.end(), 0);
+      for (int y = v - c_.half; y <= v + c_.half; ++y) add(y, +1);
+    }
+    row_ = v;
+  }
+  // Mean of the left patch at u less that of the right patch at u + di - range.
+  double meanDiff(int u, int di) const {
+    long sum = 0;
+    for (int x = -c_.half; x <= c_.half; ++x) sum += left_[u + x] - right_[u + di + x];
+    return sum * inv_n_;
+  }
+
+ private:
+  void add(int y, int sign) {
+    const unsigned char* l = c_.left.ptr<unsigned char>(y);
+    const unsigned char* r = c_.right_padded.ptr<unsigned char>(y);
+    for (int x = 0; x < c_.w; ++x) left_[x] += sign * l[x];
+    for (size_t x = 0; x < right_.size(); ++x) right_[x] += sign * r[x];
+  }
+
+  const MatchContext& c_;
+  std::vector<int> left_, right_;  // right_ over right_padded's columns
+  const double inv_n_;
+  int row_ = -2;
+};
+
+// The first column at or after `from` on the sigma grid.
+int firstOnGrid(int from, int step) { return (from + step - 1) / step * step; }
 
 // Per-row state: column sums of squared differences for each disparity.
 class RowMatcher {
@@ -212,9 +275,25 @@ class RowMatcher {
       }
       out[u] = static_cast<float>(disp);
     }
+    if (c_.sigma && v % c_.opt.sigma_step == 0) sigmaRow(v, *disparity);
   }
 
  private:
+  void sigmaRow(int v, const cv::Mat& disparity) {
+    const bool ssd = c_.opt.cost == MatchCost::kSsd;
+    if (ssd) sums_.row(v);
+    const float* disp = disparity.ptr<float>(v);
+    float* out = c_.sigma->ptr<float>(v);
+    const int w = c_.w, ndisp = c_.ndisp, step = c_.opt.sigma_step;
+    for (int u = firstOnGrid(c_.half, step); u < w - c_.half; u += step) {
+      if (!std::isfinite(disp[u])) continue;
+      const int best = fwd_di_[u];
+      const float cm = best > 0 ? cost_[static_cast<size_t>(best - 1) * w + u] : kNoCost;
+      const float cp = best < ndisp - 1 ? cost_[static_cast<size_t>(best + 1) * w + u] : kNoCost;
+      out[u] = static_cast<float>(disparitySigma(c_.opt, cm, fwd_cost_[u], cp, ssd ? sums_.meanDiff(u, best) : 0.0));
+    }
+  }
+
   void addRow(int y, int sign) {
     const int w = c_.w;
     const unsigned char* l = c_.left.ptr<unsigned char>(y);
@@ -238,6 +317,7 @@ class RowMatcher {
   std::vector<float> fwd_cost_, back_cost_;
   std::vector<int> fwd_di_, back_di_;
   std::vector<double> ls_, lss_, rs_, rss_;
+  PatchSums sums_{c_};
 };
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -274,7 +354,7 @@ class SsdRowKernel {
         bits_(keyBits(c.ndisp)),
         pad_(c.range + kLanes),
         colsum_(static_cast<size_t>(c.w) * kLanes, 0),
-        keys_(c_.opt.subpixel ? static_cast<size_t>(c.w) * kLanes : 0),
+        keys_(c_.opt.subpixel || c.sigma ? static_cast<size_t>(c.w) * kLanes : 0),
         fwd_(c.w, kInvalid),
         back_(c.w + 2 * pad_, kInvalid),
         mask_left_(c.w, kInvalid),
@@ -349,11 +429,29 @@ class SsdRowKernel {
   }
 
   // Decides the matches of row v at the given columns (section IV.A).
-  void decide(int v, int u_step, cv::Mat* disparity) const {
+  void decide(int v, int u_step, cv::Mat* disparity) {
     if (u_step == 1) decideDense(v, disparity); else decideRange(v, 0, c_.w, u_step, disparity);
+    if (c_.sigma && v % c_.opt.sigma_step == 0) sigmaRow(v, *disparity);
   }
 
  private:
+  void sigmaRow(int v, const cv::Mat& disparity) {
+    sums_.row(v);
+    const int32_t di_mask = (1 << bits_) - 1;
+    const float* disp = disparity.ptr<float>(v);
+    float* out = c_.sigma->ptr<float>(v);
+    const int w = c_.w, ndisp = c_.ndisp, step = c_.opt.sigma_step;
+    for (int u = firstOnGrid(c_.half, step); u < w - c_.half; u += step) {
+      if (!std::isfinite(disp[u])) continue;
+      const int best = fwd_[u] & di_mask;
+      const int32_t* k = keys_.data() + static_cast<size_t>(u) * kLanes;
+      const float cm = best > 0 ? costOf(k[best - 1]) : kNoCost;
+      const float cp = best < ndisp - 1 ? costOf(k[best + 1]) : kNoCost;
+      out[u] = static_cast<float>(disparitySigma(c_.opt, cm, costOf(fwd_[u]), cp, sums_.meanDiff(u, best)));
+    }
+  }
+  float costOf(int32_t key) const { return key == kInvalid ? kNoCost : static_cast<float>(key >> bits_) * inv_n_; }
+
   // decide at u = u_begin, u_begin + u_step, ... below u_end.
   void decideRange(int v, int u_begin, int u_end, int u_step, cv::Mat* disparity) const {
     const int w = c_.w, half = c_.half, range = c_.range, ndisp = c_.ndisp;
@@ -553,6 +651,7 @@ class SsdRowKernel {
   std::vector<int32_t> bad_left_ = std::vector<int32_t>(c_.w, 0), bad_right_ = std::vector<int32_t>(c_.w, 0);
   alignas(32) int32_t lane_di_[kLanes];
   const float inv_n_;
+  PatchSums sums_{c_};
 };
 
 // Runs the AVX2 kernel over the sampled rows [i0, i1).
@@ -600,19 +699,24 @@ void checkInputs(const cv::Mat& left, const cv::Mat& right, const cv::Mat& left_
 
 cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::Mat& left_valid,
                            const cv::Mat& right_valid, const cv::Mat& targets,
-                           const MatchOptions& options) {
+                           const MatchOptions& options, cv::Mat* sigma) {
   checkInputs(left, right, left_valid, right_valid, targets, options);
   const int w = left.cols, h = left.rows;
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   cv::Mat disparity(h, w, CV_32FC1);  // NaN-filled below, each row band by its own thread
+  if (sigma) {
+    if (options.sigma_step < 1) throw InputError("sigma_step: must be >= 1");
+    sigma->create(h, w, CV_32FC1);
+  }
   const int half = options.patch_size / 2;
   if (w < options.patch_size || h < options.patch_size) {
     disparity.setTo(kNaN);
+    if (sigma) sigma->setTo(kNaN);
     return disparity;
   }
 
   MatchContext c{options, w, h, half, options.search_range, 2 * options.search_range + 1,
-                 left, {}, {}, {}, {}, {}, {}, {}, targets, left_valid, right_valid};
+                 left, {}, {}, {}, {}, {}, {}, {}, targets, left_valid, right_valid, sigma};
   // Extra zero columns on the right for the AVX2 kernel's disparity lanes past ndisp.
   cv::copyMakeBorder(right, c.right_padded, 0, 0, c.range, c.range + 32, cv::BORDER_CONSTANT, 0);
 #ifdef FSLAB_SSD_AVX2
@@ -634,6 +738,7 @@ cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::
   const int v_end = h - half;
   if (v_first >= v_end) {
     disparity.setTo(kNaN);
+    if (sigma) sigma->setTo(kNaN);
     return disparity;
   }
   const int nrows = (v_end - v_first + step - 1) / step;
@@ -647,6 +752,7 @@ cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::
       const int i1 = static_cast<int>(static_cast<long long>(nrows) * (s + 1) / nstripes);
       const int row0 = s == 0 ? 0 : v_first + i0 * step, row1 = s + 1 == nstripes ? h : v_first + i1 * step;
       disparity.rowRange(row0, row1).setTo(kNaN);
+      if (sigma) sigma->rowRange(row0, row1).setTo(kNaN);
 #ifdef FSLAB_SSD_AVX2
       switch (nv) {
         case 1: matchRowsAvx2<1>(c, v_first, step, i0, i1, &disparity); continue;

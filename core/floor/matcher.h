@@ -13,6 +13,17 @@
 // subpixel refinement fits a parabola through the costs at d* - 1, d*, d* + 1 (beyond
 // the paper; off gives the paper's integer disparities).
 //
+// The disparity's uncertainty (docs/algorithms.md, "Height uncertainty"): near its
+// minimum the SSD of a patch of n pixels is C(d) = (1/n) sum (e_i - g_i (d - d0))^2, e the
+// two images' noise difference and g the right image's gradient, so the least-squares
+// minimum has variance var(e) / sum g^2 = 2 var(e) / (n C''), with C'' the costs' second
+// difference at the minimum and var(e) the least cost (the residual) less the patch's
+// squared brightness offset, which shifts every cost alike and does not move the
+// minimum. Zero-mean costs have no offset; zncc's cost is that ratio times a constant, so
+// the same formula holds. Integer disparities add the rounding's variance 1/12 px^2. The
+// pixels are taken as independent: FloorPipeline scales sigma for the correlation the
+// rectification's resampling gives them.
+//
 // Patches never use pixels a camera cannot see: a cost exists only where the whole left
 // patch and the whole right patch are valid. Implementation: per row, per disparity,
 // running column sums of squared differences (exact integers), a horizontal running sum,
@@ -40,6 +51,9 @@ struct MatchOptions {
   // Use the AVX2 SSD kernel when the CPU has AVX2 and the cost is ssd (same results as
   // the portable path, which tests compare it with); false forces the portable path.
   bool vectorised = true;
+  // With a sigma output: the disparity's sigma at matched pixels whose u and v are
+  // multiples of this (1: every matched pixel).
+  int sigma_step = 1;
 
   static MatchOptions fromFloorParams(const FloorParams& params);
 };
@@ -48,9 +62,16 @@ struct MatchOptions {
 // nonzero where the camera sees the pixel. targets: CV_8UC1, nonzero at the left pixels
 // to match (further restricted to the sample grid). Returns CV_32FC1 disparities, NaN
 // where a pixel was not matched or not a target. Throws InputError on mismatched sizes
-// or types.
+// or types. sigma, when given, becomes CV_32FC1: the disparity's 1-sigma uncertainty in px
+// (top of this file) at the matched pixels of the sigma_step grid, NaN elsewhere.
 cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::Mat& left_valid,
                            const cv::Mat& right_valid, const cv::Mat& targets,
-                           const MatchOptions& options);
+                           const MatchOptions& options, cv::Mat* sigma = nullptr);
+
+// The disparity's sigma (px) from the costs at the best integer disparity and its two
+// neighbours (cm or cp infinite where absent), the patch's mean brightness difference
+// (0 for zero-mean costs) and its pixel count. Without a finite curvature it is the whole
+// search range: the cost curve then does not locate the match.
+double disparitySigma(const MatchOptions& options, double cm, double c0, double cp, double mean_diff);
 
 }  // namespace fslab

@@ -87,19 +87,20 @@ HeightProfile sampleProfile(const std::vector<FloorSample>& samples, const Eigen
   HeightProfile p;
   if (length <= 0) return p;
   const Eigen::Vector2d dir = (b - a) / length;
-  std::vector<std::pair<double, double>> hits;
+  std::vector<std::array<double, 3>> hits;  // distance, height, sigma
   for (const FloorSample& s : samples) {
     if (!s.valid) continue;
     const Eigen::Vector2d d = Eigen::Vector2d(s.point.x(), s.point.z()) - a;
     const double along = d.dot(dir);
     const double across = d.x() * dir.y() - d.y() * dir.x();
     if (along < 0 || along > length || std::abs(across) > half_width) continue;
-    hits.emplace_back(along, which == SampleHeight::kMeasured ? s.point.y() : s.height_approx);
+    hits.push_back({along, which == SampleHeight::kMeasured ? s.point.y() : s.height_approx, s.sigma});
   }
   std::sort(hits.begin(), hits.end());
-  for (const auto& [along, h] : hits) {
+  for (const auto& [along, h, sigma] : hits) {
     p.distance.push_back(along);
     p.height.push_back(h);
+    if (which == SampleHeight::kMeasured) p.sigma.push_back(sigma);
   }
   return p;
 }

@@ -20,6 +20,7 @@ namespace fslab {
 struct HeightProfile {
   std::vector<double> distance;  // m from the section's start a, increasing
   std::vector<double> height;    // m; NaN where there is no data
+  std::vector<double> sigma;     // m, 1 sigma of each height; empty when not known
   size_t size() const { return distance.size(); }
 };
 
@@ -44,7 +45,8 @@ enum class SampleHeight { kMeasured, kApprox };
 // The valid samples whose measured (X, Z) lies within half_width of the segment (by
 // perpendicular distance, and between its ends), each at the distance of its (X, Z)
 // projected on the segment, sorted by distance. Both kinds of height of one sample sit at
-// the same abscissa, as in Fig. 11, so the two can be compared sample by sample.
+// the same abscissa, as in Fig. 11, so the two can be compared sample by sample. Measured
+// heights carry their sigma (FloorSample::sigma).
 HeightProfile sampleProfile(const std::vector<FloorSample>& samples, const Eigen::Vector2d& a,
                             const Eigen::Vector2d& b, double half_width, SampleHeight which);
 

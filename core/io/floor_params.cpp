@@ -77,12 +77,18 @@ void FloorParams::check() const {
   }
   if (sample < 1) fail("sample", "must be >= 1, got " + std::to_string(sample));
   requirePositive("grid_cell", grid_cell);
+  const FloorWarningLimits& w = warnings;
+  if (!(w.min_valid_fraction >= 0 && w.min_valid_fraction <= 1))
+    fail("warnings.min_valid_fraction", "must be in [0, 1], got " + str(w.min_valid_fraction));
+  requirePositive("warnings.max_pose_rms_px", w.max_pose_rms_px);
+  if (!(w.max_at_range_fraction >= 0 && w.max_at_range_fraction <= 1))
+    fail("warnings.max_at_range_fraction", "must be in [0, 1], got " + str(w.max_at_range_fraction));
 }
 
 FloorParams floorParamsFromJson(const json& j) {
   const JsonReader r(j);
   r.allowKeys({"format", "target_area", "height_resolution", "max_height", "patch_size",
-               "corr_thresh", "sample", "subpixel", "cost", "grid_cell", "extra"});
+               "corr_thresh", "sample", "subpixel", "cost", "grid_cell", "warnings", "extra"});
   const JsonReader format = r.member("format");
   if (format.asString() != kFloorFormat) {
     format.fail(std::string("expected '") + kFloorFormat + "', got '" + format.asString() + "'");
@@ -112,6 +118,13 @@ FloorParams floorParamsFromJson(const json& j) {
   } else if (p.cost == MatchCost::kZncc) {
     p.corr_thresh = kZnccDefaultCorrThresh;
   }
+  if (r.has("warnings")) {
+    const JsonReader w = r.member("warnings");
+    w.allowKeys({"min_valid_fraction", "max_pose_rms_px", "max_at_range_fraction"});
+    if (w.has("min_valid_fraction")) p.warnings.min_valid_fraction = w.number("min_valid_fraction");
+    if (w.has("max_pose_rms_px")) p.warnings.max_pose_rms_px = w.number("max_pose_rms_px");
+    if (w.has("max_at_range_fraction")) p.warnings.max_at_range_fraction = w.number("max_at_range_fraction");
+  }
   p.extra = r.extra();
   p.check();
   return p;
@@ -133,7 +146,10 @@ ordered_json floorParamsToOrderedJson(const FloorParams& p) {
       {"sample", p.sample},
       {"subpixel", p.subpixel},
       {"cost", std::string(matchCostName(p.cost))},
-      {"grid_cell", p.grid_cell}};
+      {"grid_cell", p.grid_cell},
+      {"warnings", {{"min_valid_fraction", p.warnings.min_valid_fraction},
+                    {"max_pose_rms_px", p.warnings.max_pose_rms_px},
+                    {"max_at_range_fraction", p.warnings.max_at_range_fraction}}}};
   if (!p.extra.is_null()) j["extra"] = ordered_json(p.extra);
   return j;
 }

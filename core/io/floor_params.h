@@ -36,6 +36,14 @@ std::optional<MatchCost> matchCostFromName(std::string_view name);
 
 constexpr double kZnccDefaultCorrThresh = 0.8;
 
+// When a frame's result is out of the ordinary and gets a warning (docs/quality.md).
+// The `warnings` object of the file; every key may be left out.
+struct FloorWarningLimits {
+  double min_valid_fraction = 0.5;     // fewer samples matched (0 % always warns)
+  double max_pose_rms_px = 2.0;        // the refined pose's rms over its landmarks
+  double max_at_range_fraction = 0.05; // more matches at +-search range: heights beyond max_height
+};
+
 struct FloorParams {
   TargetArea target_area;
   double height_resolution = 0.02;  // m of height per px of disparity (fixes psize)
@@ -46,6 +54,7 @@ struct FloorParams {
   bool subpixel = true;             // false: integer disparities, as seed 000
   MatchCost cost = MatchCost::kSsd;
   double grid_cell = 0.02;          // m, cell of the world-grid height map
+  FloorWarningLimits warnings;
   nlohmann::json extra;             // the top-level `extra` object; null when absent
 
   // Throws InputError naming the key: "patch_size: must be odd and >= 3, got 30".

@@ -46,6 +46,29 @@ void Report::setPoses(const Rig& rig) {
   doc_["poses"] = poses;
 }
 
+nlohmann::json warningToJson(const Warning& w) {
+  nlohmann::json j{{"code", w.code}, {"message", w.message}};
+  if (w.frame) j["frame"] = *w.frame;
+  return j;
+}
+
+std::string warningLine(const Warning& w) {
+  return (w.frame ? "frame " + std::to_string(*w.frame) + ": " : std::string()) + "warning " + w.code + ": " +
+         w.message;
+}
+
+std::string warningCodes(const std::vector<Warning>& warnings) {
+  std::string out;
+  for (const Warning& w : warnings) out += (out.empty() ? "" : ";") + w.code;
+  return out;
+}
+
+void Report::addWarnings(const std::vector<Warning>& warnings) {
+  nlohmann::json& list = doc_["warnings"];
+  if (!list.is_array()) list = nlohmann::json::array();
+  for (const Warning& w : warnings) list.push_back(warningToJson(w));
+}
+
 void Report::write(const std::filesystem::path& path) const {
   if (path.empty()) return;
   writeFileAtomic(path, doc_.dump(2) + "\n");

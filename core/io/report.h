@@ -5,7 +5,9 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +23,20 @@ const char* softwareLicense();
 // the licence and where its text is.
 std::string versionText(const std::string& program);
 
+// A result out of the ordinary (docs/quality.md): on stderr, in the report's `warnings`
+// array as {"code", "message", "frame" (from a recording)}, and in the app. The run
+// still exits 0: a script checks `warnings`.
+struct Warning {
+  std::string code;           // stable, for scripts ("low_match", ...)
+  std::string message;        // what is out of the ordinary and what to do
+  std::optional<long> frame;  // a recording's frame index
+};
+nlohmann::json warningToJson(const Warning& warning);
+// "frame 12: warning low_match: ..." (without "frame N: " when there is no frame).
+std::string warningLine(const Warning& warning);
+// The codes joined by ';' ("" for none), as the per-frame CSVs hold them.
+std::string warningCodes(const std::vector<Warning>& warnings);
+
 class Report {
  public:
   explicit Report(const std::string& subcommand);
@@ -30,6 +46,8 @@ class Report {
   // Every camera's pose as {"position": [..], "orientation": [w, x, y, z]}.
   void setPoses(const Rig& rig);
   void addTiming(const std::string& stage, double ms) { doc_["timings_ms"][stage] = ms; }
+  // Appends to `warnings`, which exists (empty) after the first call, even with none.
+  void addWarnings(const std::vector<Warning>& warnings);
   nlohmann::json& results() { return doc_["results"]; }
   nlohmann::json& doc() { return doc_; }
   // Atomic write; no-op for an empty path.

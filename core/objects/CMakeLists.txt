@@ -4,6 +4,7 @@
 fslab_add_library(objects
   SOURCES objects_params.cpp correction.cpp row_matcher.cpp point_cloud.cpp
           background.cpp clustering.cpp object_model.cpp objects_pipeline.cpp objects_output.cpp
+          objects_warnings.cpp
   DEPS fslab_io ${OpenCV_LIBS})
 # The row matcher is compiled for AVX-512 and AVX2 besides the baseline (target_clones);
 # no fused multiply-adds, so that every clone gives bit-identical costs.

@@ -14,6 +14,16 @@ std::string objectsCsvHeader(bool with_frame) {
   return std::string(with_frame ? "frame," : "") + "id,X,Z,angle_deg,major,minor,height,points\n";
 }
 
+std::string objectsFramesCsvHeader() { return "frame,t_ns,matched_fraction,points,objects,warnings\n"; }
+
+void appendObjectsFramesCsvRow(std::string* out, long frame, std::int64_t t_ns, const ObjectsResult& result,
+                               const std::vector<Warning>& warnings) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%ld,%lld,%.6f,%zu,%zu,", frame, static_cast<long long>(t_ns),
+                result.measurement.matched_fraction, result.measurement.cloud.size(), result.objects.size());
+  out->append(buf).append(warningCodes(warnings)).push_back('\n');
+}
+
 void appendObjectsCsvRows(std::string* out, const std::vector<ObjectModel>& objects,
                           std::optional<long> frame) {
   char buf[256];

@@ -2,11 +2,13 @@
 // and the labelled point cloud as PLY. The CLI and the GUI's export write through these.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/io/report.h"
 #include "core/objects/objects_pipeline.h"
 
 namespace fslab {
@@ -19,6 +21,12 @@ void appendObjectsCsvRows(std::string* out, const std::vector<ObjectModel>& obje
 // The whole CSV of one frame (no frame column): what `fslab-cli objects --out` writes for
 // a pair or a mixed frame, and the GUI's export.
 std::string objectsCsv(const std::vector<ObjectModel>& objects);
+
+// The per-frame CSV of a recording (`--frames-out`): header
+// `frame,t_ns,matched_fraction,points,objects,warnings`, warnings the codes joined by ';'.
+std::string objectsFramesCsvHeader();
+void appendObjectsFramesCsvRow(std::string* out, long frame, std::int64_t t_ns, const ObjectsResult& result,
+                               const std::vector<Warning>& warnings);
 
 // Binary little-endian PLY: vertex x y z (float, world m), label (int: object id >= 1,
 // 0 background, -1 above the background but dropped by clustering), u v (float, the

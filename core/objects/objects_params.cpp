@@ -82,6 +82,10 @@ void ObjectsParams::check() const {
   if (cells > 20000) {
     fail("max_range", "too large for the grid cells (" + str(cells) + " cells across, at most 20000)");
   }
+  if (!(warnings.min_matched_fraction >= 0 && warnings.min_matched_fraction <= 1))
+    fail("warnings.min_matched_fraction", "must be in [0, 1], got " + str(warnings.min_matched_fraction));
+  if (!(warnings.min_background_filled >= 0 && warnings.min_background_filled <= 1))
+    fail("warnings.min_background_filled", "must be in [0, 1], got " + str(warnings.min_background_filled));
 }
 
 ObjectsParams objectsParamsFromJson(const json& j) {
@@ -90,7 +94,7 @@ ObjectsParams objectsParamsFromJson(const json& j) {
   r.allowKeys({"format", "rect_scale", "rect_fov_deg", "patch_size", "max_disparity", "cost",
                "corr_thresh", "subpixel", "lr_tolerance", "sample", "min_range", "background_cell", "min_height",
                "max_height", "max_range", "support_radius", "min_support", "cluster_distance", "min_points", "footprint_cell",
-               "footprint_min_points", "footprint_close", "height_percentile", "top_band", "extra"});
+               "footprint_min_points", "footprint_close", "height_percentile", "top_band", "warnings", "extra"});
   const JsonReader format = r.member("format");
   if (format.asString() != kObjectsFormat) {
     format.fail(std::string("expected '") + kObjectsFormat + "', got '" + format.asString() + "'");
@@ -128,6 +132,12 @@ ObjectsParams objectsParamsFromJson(const json& j) {
   num("footprint_close", &p.footprint_close);
   num("height_percentile", &p.height_percentile);
   num("top_band", &p.top_band);
+  if (r.has("warnings")) {
+    const JsonReader w = r.member("warnings");
+    w.allowKeys({"min_matched_fraction", "min_background_filled"});
+    if (w.has("min_matched_fraction")) p.warnings.min_matched_fraction = w.number("min_matched_fraction");
+    if (w.has("min_background_filled")) p.warnings.min_background_filled = w.number("min_background_filled");
+  }
   p.extra = r.extra();
   p.check();
   return p;
@@ -159,7 +169,9 @@ ordered_json toOrdered(const ObjectsParams& p) {
                  {"footprint_min_points", p.footprint_min_points},
                  {"footprint_close", p.footprint_close},
                  {"height_percentile", p.height_percentile},
-                 {"top_band", p.top_band}};
+                 {"top_band", p.top_band},
+                 {"warnings", {{"min_matched_fraction", p.warnings.min_matched_fraction},
+                               {"min_background_filled", p.warnings.min_background_filled}}}};
   if (!p.extra.is_null()) j["extra"] = ordered_json(p.extra);
   return j;
 }

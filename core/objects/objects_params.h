@@ -15,6 +15,13 @@
 
 namespace fslab {
 
+// When a frame's result is out of the ordinary and gets a warning (objects_warnings.h,
+// docs/quality.md): the `warnings` object of the file; every key may be left out.
+struct ObjectsWarningLimits {
+  double min_matched_fraction = 0.1;   // of the left correction image's seen pixels (0 % always warns)
+  double min_background_filled = 0.3;  // of the background grid's cells measured directly
+};
+
 struct ObjectsParams {
   // --- correction image (seed 001, section 3.1): latitude-longitude about the baseline
   double rect_scale = 1.0;      // rectified px per lens px at the left lens's centre
@@ -49,6 +56,7 @@ struct ObjectsParams {
   double footprint_close = 0.2;     // m, gaps narrower than twice this are closed
   double height_percentile = 98.0;  // the top: this percentile of the points' heights ...
   double top_band = 0.1;            // m, ... and the median of the points this far below it
+  ObjectsWarningLimits warnings;
   nlohmann::json extra;             // the top-level `extra` object; null when absent
 
   // Throws InputError naming the key: "patch_size: must be odd and >= 3, got 8".

@@ -114,6 +114,10 @@ StereoMeasurement ObjectsPipeline::measure(const FrameImages& frame) {
   o.subpixel = params_.subpixel;
   o.lr_tolerance = params_.lr_tolerance;
   out.disparity = matchRows(out.rect_left, out.rect_right, m.left.valid, m.right.valid, o);
+  const int seen = cv::countNonZero(m.left.valid);
+  // NaN != NaN: the matched pixels are those equal to themselves.
+  const int matched = cv::countNonZero((out.disparity == out.disparity) & m.left.valid);
+  out.matched_fraction = seen > 0 ? double(matched) / seen : 0.0;
   out.timings.match_ms = msSince(t);
 
   t = Clock::now();
@@ -202,6 +206,7 @@ ObjectsResult ObjectsPipeline::extract(StereoMeasurement measurement) const {
       r.labels[index[k]] = -1;
     }
   }
+  r.candidate_points = index.size();
   index.swap(kept_index);
   candidates.swap(kept);
   const Clusters clusters = clusterPoints(candidates, params_.cluster_distance, params_.min_points);

@@ -43,6 +43,7 @@ struct StereoMeasurement {
   cv::Mat rect_left, rect_right;  // CV_8UC1 correction images
   cv::Mat disparity;              // CV_32FC1, NaN where no match
   PointCloud cloud;               // the `sample` grid (object regions densified by extract)
+  double matched_fraction = 0;    // share of the left correction image's seen pixels matched
   bool mixed = false;             // measured from a mixed frame
   ObjectsTimings timings;
 };
@@ -52,6 +53,7 @@ struct ObjectsResult {
   std::vector<double> height;     // per cloud point: Y above the background
   std::vector<int> labels;        // per cloud point: object id >= 1; 0 background; -1 dropped
   std::vector<ObjectModel> objects;
+  std::size_t candidate_points = 0;  // above the background, in range (before clustering)
   ObjectsTimings timings;
 };
 

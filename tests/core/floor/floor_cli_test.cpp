@@ -70,7 +70,7 @@ TEST_F(FloorCli, WritesHeightsGridDisparityAndReport) {
   std::istringstream csv(slurp(out));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "u,v,valid,disparity,X,Y,Z,height_approx");
+  EXPECT_EQ(line, "u,v,valid,disparity,X,Y,Z,height_approx,sigma");
   int rows = 0, valid = 0;
   while (std::getline(csv, line)) {
     ++rows;
@@ -80,18 +80,22 @@ TEST_F(FloorCli, WritesHeightsGridDisparityAndReport) {
     EXPECT_EQ(v % 20, 0);
     if (ok) {
       ++valid;
-      double d, x, y, z, approx;
-      ASSERT_EQ(std::sscanf(line.c_str(), "%*d,%*d,%*d,%lf,%lf,%lf,%lf,%lf", &d, &x, &y, &z, &approx), 5) << line;
+      double d, x, y, z, approx, sigma;
+      ASSERT_EQ(std::sscanf(line.c_str(), "%*d,%*d,%*d,%lf,%lf,%lf,%lf,%lf,%lf", &d, &x, &y, &z, &approx, &sigma), 6)
+          << line;
       EXPECT_NEAR(approx, d * 0.02, 1e-6);
       EXPECT_NEAR(y, approx, 0.03);  // near the cameras the approximation is close (Fig. 11)
+      // A 1 sigma of Y: positive, and far below the search's +-0.2 m on this textured floor.
+      EXPECT_GT(sigma, 0) << line;
+      EXPECT_LT(sigma, 0.02) << line;
     } else {
-      EXPECT_EQ(line.substr(line.size() - 5), ",,,,,") << line;
+      EXPECT_EQ(line.substr(line.size() - 6), ",,,,,,") << line;
     }
   }
   EXPECT_GT(rows, 1000);
   EXPECT_GT(valid, rows * 3 / 4);
 
-  EXPECT_EQ(slurp(grid).substr(0, 27), "X,Z,count,mean,min,max,std\n");
+  EXPECT_EQ(slurp(grid).substr(0, 33), "X,Z,count,mean,min,max,std,sigma\n");
 
   const auto r = nlohmann::json::parse(slurp(report));
   const auto& res = r["results"];
@@ -104,6 +108,9 @@ TEST_F(FloorCli, WritesHeightsGridDisparityAndReport) {
   for (const auto& in : r["inputs"]) EXPECT_EQ(in["sha256"].get<std::string>().size(), 64u);
   EXPECT_TRUE(r["timings_ms"].contains("match"));
   EXPECT_TRUE(r["poses"].contains("left"));
+  // A good frame: the warnings array is there, and empty.
+  ASSERT_TRUE(r["warnings"].is_array());
+  EXPECT_TRUE(r["warnings"].empty()) << r["warnings"].dump();
 
   // Fig. 8(c): grey 128 = 0 on the floor, 0 = no match, the rectified size.
   const cv::Mat d = cv::imread(disp.string(), cv::IMREAD_GRAYSCALE);
@@ -199,7 +206,7 @@ TEST_F(FloorCli, MixedRecordingGivesThePairsHeights) {
                   params.string() + " --out " + out.string()),
               0)
         << slurp("/tmp/fslab-floor-cli-stderr.txt");
-    EXPECT_EQ(slurp(out).substr(0, slurp(out).find('\n')), "frame,u,v,valid,disparity,X,Y,Z,height_approx");
+    EXPECT_EQ(slurp(out).substr(0, slurp(out).find('\n')), "frame,u,v,valid,disparity,X,Y,Z,height_approx,sigma");
     for (long frame : {0L, 1L}) {
       const auto mixed = validHeights(out, frame);
       EXPECT_GT(mixed.size(), pair.size() / 2) << "frame " << frame;
@@ -214,6 +221,87 @@ TEST_F(FloorCli, MixedRecordingGivesThePairsHeights) {
       EXPECT_LT(diffs[diffs.size() * 9 / 10], 0.006) << "frame " << frame;
     }
   }
+}
+
+// A frame that matches nothing is never silent: a `low_match` warning on stderr and in the
+// report, and exit 0 (a script checks `warnings`). The right image replaced by a flat grey
+// one matches nowhere.
+TEST_F(FloorCli, UnmatchedFrameWarns) {
+  const fs::path params = writeParams("params.json", kParams);
+  const fs::path s = dir_ / "scene", out = dir_ / "flat.csv", report = dir_ / "flat.json";
+  const cv::Mat right = cv::imread((s / "right.png").string(), cv::IMREAD_GRAYSCALE);
+  cv::imwrite((dir_ / "flat.png").string(), cv::Mat(right.size(), CV_8U, cv::Scalar(128)));
+  ASSERT_EQ(run("floor --rig " + (s / "rig.json").string() + " --left " + (s / "left.png").string() + " --right " +
+                (dir_ / "flat.png").string() + " --params " + params.string() + " --out " + out.string() +
+                " --report " + report.string()),
+            0);
+  const std::string err = slurp("/tmp/fslab-floor-cli-stderr.txt");
+  EXPECT_NE(err.find("warning low_match: 0/"), std::string::npos) << err;
+  const auto r = nlohmann::json::parse(slurp(report));
+  ASSERT_EQ(r["warnings"].size(), 1u) << r["warnings"].dump();
+  EXPECT_EQ(r["warnings"][0]["code"], "low_match");
+  EXPECT_FALSE(r["warnings"][0].contains("frame"));
+  EXPECT_EQ(r["results"]["valid_samples"].get<int>(), 0);
+}
+
+// A target area above an object taller than max_height: the matches pile up at the search
+// range's end and `at_search_range` says so. The box "box-a" is 0.15 m tall; searched to
+// +-0.06 m, its top is beyond the range.
+TEST_F(FloorCli, SearchRangeLimitWarns) {
+  const fs::path params = writeParams("short.json", R"({"format": "fslab.floor.v1", "max_height": 0.06,
+  "target_area": {"center": [-0.9, 0.0, -1.4], "width": 0.4, "length": 0.4}})");
+  const fs::path out = dir_ / "short.csv", report = dir_ / "short.json";
+  ASSERT_EQ(run("floor " + inputs() + " --params " + params.string() + " --out " + out.string() + " --report " +
+                report.string()),
+            0);
+  const auto r = nlohmann::json::parse(slurp(report));
+  std::vector<std::string> codes;
+  for (const auto& w : r["warnings"]) codes.push_back(w["code"]);
+  EXPECT_NE(std::find(codes.begin(), codes.end(), "at_search_range"), codes.end()) << r["warnings"].dump();
+}
+
+// --frames-out: one row per frame of the recording, its matched share, the pose's rms and
+// its warnings; a frame whose right image is flat is flagged, the good one is not.
+TEST_F(FloorCli, FramesOutListsEachFramesWarnings) {
+  const fs::path params = writeParams("params.json", kParams);
+  const fs::path s = dir_ / "scene", rec = dir_ / "rec-flat";
+  fs::create_directories(rec / "left");
+  fs::create_directories(rec / "right");
+  fs::copy_file(s / "left.png", rec / "left/000000.png", fs::copy_options::overwrite_existing);
+  fs::copy_file(s / "right.png", rec / "right/000000.png", fs::copy_options::overwrite_existing);
+  fs::copy_file(s / "left.png", rec / "left/000001.png", fs::copy_options::overwrite_existing);
+  const cv::Mat right = cv::imread((s / "right.png").string(), cv::IMREAD_GRAYSCALE);
+  cv::imwrite((rec / "right/000001.png").string(), cv::Mat(right.size(), CV_8U, cv::Scalar(128)));
+  std::ofstream(rec / "frames.csv") << "index,t_left_ns,t_right_ns,left,right\n"
+                                    << "0,1000,1001,left/000000.png,right/000000.png\n"
+                                    << "1,2000,2001,left/000001.png,right/000001.png\n";
+  const fs::path out = dir_ / "rec.csv", frames = dir_ / "rec-frames.csv", report = dir_ / "rec.json";
+  ASSERT_EQ(run("floor --rig " + (s / "rig.json").string() + " --recording " + rec.string() + " --params " +
+                params.string() + " --out " + out.string() + " --frames-out " + frames.string() + " --report " +
+                report.string()),
+            0)
+      << slurp("/tmp/fslab-floor-cli-stderr.txt");
+  std::istringstream csv(slurp(frames));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "frame,t_ns,valid_fraction,pose_rms_px,warnings");
+  std::getline(csv, line);
+  long frame, t;
+  double fraction;
+  ASSERT_EQ(std::sscanf(line.c_str(), "%ld,%ld,%lf,", &frame, &t, &fraction), 3) << line;
+  EXPECT_EQ(frame, 0);
+  EXPECT_EQ(t, 1000);
+  EXPECT_GT(fraction, 0.75);
+  EXPECT_EQ(line.substr(line.size() - 2), ",,") << line;  // no pose refinement, no warnings
+  std::getline(csv, line);
+  EXPECT_EQ(line, "1,2000,0.000000,,low_match");
+  EXPECT_FALSE(std::getline(csv, line));
+  const auto r = nlohmann::json::parse(slurp(report));
+  ASSERT_EQ(r["warnings"].size(), 1u);
+  EXPECT_EQ(r["warnings"][0]["frame"].get<long>(), 1);
+  EXPECT_NE(slurp("/tmp/fslab-floor-cli-stderr.txt").find("frame 1: warning low_match"), std::string::npos);
+  // Not for a single pair.
+  EXPECT_EQ(run("floor " + inputs() + " --out " + out.string() + " --frames-out " + frames.string()), 2);
 }
 
 // Landmarks on a mixed recording: the markers are found in the fields shown at full size

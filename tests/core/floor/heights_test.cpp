@@ -1,0 +1,150 @@
+// Honesty of the heights' sigma (issue 12): on synthetic scenes with sensor noise and a
+// gain difference between the cameras, 90-98 % of the valid samples on the floor and on
+// object tops, away from step edges, lie within 2 sigma of the true height at their own
+// (X, Z) — and not so with sigma halved or doubled, so the band means something.
+#include "core/floor/heights.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/floor/floor_pipeline.h"
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+
+namespace fslab {
+namespace {
+
+FloorParams paperParams() {
+  FloorParams p;
+  p.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
+  return p;
+}
+
+// Flat floor or object top at least `margin` from a height step (false: near a step).
+bool awayFromSteps(const synth::Scene& scene, double x, double z, double margin) {
+  const double h = scene.heightAt(x, z);
+  for (int k = 0; k < 16; ++k) {
+    const double a = k * M_PI / 8;
+    for (double r = 0.01; r <= margin + 1e-9; r += 0.01)
+      if (std::abs(scene.heightAt(x + r * std::cos(a), z + r * std::sin(a)) - h) > 0.006) return false;
+  }
+  return true;
+}
+
+struct Coverage {
+  int samples = 0;             // valid samples away from steps
+  int within[3] = {0, 0, 0};   // within the band with sigma x 0.5, x 1, x 2
+  double share(int k) const { return samples ? double(within[k]) / samples : 0; }
+};
+
+// Samples within `band` sigma (scaled by 0.5, 1 and 2) of the truth.
+Coverage coverage(const synth::Scene& scene, const FloorResult& result, double margin, double band = 2.0) {
+  Coverage c;
+  for (const FloorSample& s : result.samples) {
+    if (!s.valid || !awayFromSteps(scene, s.point.x(), s.point.z(), margin)) continue;
+    ++c.samples;
+    const double err = std::abs(s.point.y() - scene.heightAt(s.point.x(), s.point.z()));
+    const double scale[3] = {0.5, 1.0, 2.0};
+    for (int k = 0; k < 3; ++k) c.within[k] += err <= band * scale[k] * s.sigma;
+  }
+  return c;
+}
+
+FloorResult run(const synth::Scene& scene, const FloorParams& params) {
+  const synth::RenderedScene r = synth::renderScene(scene);
+  FloorPipeline pipeline;
+  pipeline.configure(r.rig.left(), r.rig.right(), params);
+  return pipeline.process(r.left, r.right);
+}
+
+// The band is honest with the true sigma and fails with half or twice it.
+void expectHonest(const synth::Scene& scene, const FloorParams& params, const std::string& what) {
+  SCOPED_TRACE(what);
+  const FloorResult result = run(scene, params);
+  // A patch is 31 px of 2.6 mm: samples within half a patch of a step see both levels.
+  const double margin = 0.5 * params.patch_size * result.rect->psize();
+  const Coverage c = coverage(scene, result, margin);
+  std::printf("%s: %d samples, within 2 sigma: %.1f %% (sigma x0.5: %.1f %%, x2: %.1f %%)\n", what.c_str(),
+              c.samples, 100 * c.share(1), 100 * c.share(0), 100 * c.share(2));
+  ASSERT_GT(c.samples, 300);
+  EXPECT_GE(c.share(1), 0.90);
+  EXPECT_LE(c.share(1), 0.98);
+  EXPECT_LT(c.share(0), 0.90);
+  EXPECT_GT(c.share(2), 0.98);
+}
+
+synth::Scene floorOnly() {
+  synth::Scene s = synth::builtinScene("floor");
+  s.boxes.clear();
+  s.cylinders.clear();
+  s.ramps.clear();
+  return s;
+}
+
+TEST(HeightSigma, FloorWithNoiseAndDarkerRightCamera) {
+  synth::Scene scene = floorOnly();
+  scene.noise_sigma = 2.0;
+  scene.gain_right = 0.97;
+  expectHonest(scene, paperParams(), "floor, ssd, noise 2, right gain 0.97");
+}
+
+TEST(HeightSigma, BoxesWithNoiseAndGainZssd) {
+  synth::Scene scene = synth::builtinScene("floor");
+  scene.noise_sigma = 1.5;
+  scene.gain_right = 0.85;
+  FloorParams params = paperParams();
+  params.cost = MatchCost::kZssd;
+  params.corr_thresh = 85;  // the gain adds 0.15^2 of the texture's variance (floor_pipeline_test)
+  expectHonest(scene, params, "boxes, zssd, noise 1.5, right gain 0.85");
+}
+
+// Integer disparities: the rounding (uniform over one pixel, sigma 1/sqrt(12) px) rules,
+// so a 1 sigma band holds ~58 % (2 sigma holds everything): the band at 1 sigma is tested.
+TEST(HeightSigma, BoxesIntegerDisparities) {
+  synth::Scene scene = synth::builtinScene("floor");
+  scene.noise_sigma = 2.0;
+  scene.gain_right = 0.97;
+  FloorParams params = paperParams();
+  params.subpixel = false;
+  const FloorResult result = run(scene, params);
+  const Coverage c = coverage(scene, result, 0.5 * params.patch_size * result.rect->psize(), 0.5);
+  std::printf("integer: %d samples, within 1 sigma: %.1f %% (sigma x0.5: %.1f %%, x2: %.1f %%)\n", c.samples,
+              100 * c.share(1), 100 * c.share(0), 100 * c.share(2));
+  ASSERT_GT(c.samples, 300);
+  EXPECT_GE(c.share(1), 0.50);
+  EXPECT_LE(c.share(1), 0.70);
+  EXPECT_LT(c.share(0), 0.40);
+  EXPECT_GT(c.share(2), 0.95);
+}
+
+}  // namespace
+}  // namespace fslab
+
+namespace fslab {
+namespace {
+// Diagnostics (temporary).
+TEST(HeightSigma, DISABLED_Diagnose) {
+  synth::Scene scene = floorOnly();
+  scene.noise_sigma = std::getenv("NOISE") ? std::atof(std::getenv("NOISE")) : 2.0;
+  scene.gain_right = std::getenv("GAIN") ? std::atof(std::getenv("GAIN")) : 0.97;
+  FloorParams params = paperParams();
+  const synth::RenderedScene r = synth::renderScene(scene);
+  FloorPipeline pipeline;
+  pipeline.configure(r.rig.left(), r.rig.right(), params);
+  const FloorResult res = pipeline.process(r.left, r.right);
+  const RectificationMaps& maps = *res.maps;
+  std::printf("u v disp err_mm sigma_mm corr\n");
+  for (const FloorSample& s : res.samples) {
+    if (!s.valid) continue;
+    const double err = s.point.y() - scene.heightAt(s.point.x(), s.point.z());
+    std::printf("%d %d %.4f %.4f %.4f %.3f\n", s.u, s.v, s.disparity, 1000 * err, 1000 * s.sigma,
+                noiseCorrelation(maps, s.u, s.v));
+  }
+}
+}  // namespace
+}  // namespace fslab
