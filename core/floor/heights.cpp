@@ -48,11 +48,12 @@ double noiseCorrelation(const RectificationMaps& maps, int u, int v) {
 }
 
 double heightSigma(const FloorRectification& rect, const RectificationMaps& maps, int u, int v, double disparity,
-                   double sigma_d) {
+                   const cv::Vec2f& sigma_d) {
   const auto lo = triangulateFloorPixel(rect, u, v, disparity - 0.5);
   const auto hi = triangulateFloorPixel(rect, u, v, disparity + 0.5);
   const double dy_dd = lo && hi ? std::abs(hi->y() - lo->y()) : rect.params().height_resolution;
-  return dy_dd * sigma_d * std::sqrt(noiseCorrelation(maps, u, v));
+  const double noise = sigma_d[0], other = sigma_d[1];
+  return dy_dd * std::sqrt(noiseCorrelation(maps, u, v) * noise * noise + other * other);
 }
 
 std::vector<FloorSample> collectSamples(const FloorRectification& rect, const RectificationMaps& maps,
@@ -74,7 +75,7 @@ std::vector<FloorSample> collectSamples(const FloorRectification& rect, const Re
           s.disparity = disp[u];
           s.point = *p;
           s.height_approx = disp[u] * hr;
-          s.sigma = heightSigma(rect, maps, u, v, disp[u], sigma_d.at<float>(v, u));
+          s.sigma = heightSigma(rect, maps, u, v, disp[u], sigma_d.at<cv::Vec2f>(v, u));
         }
       }
       samples.push_back(s);
@@ -123,7 +124,7 @@ HeightGrid buildHeightGrid(const FloorRectification& rect, const RectificationMa
       ++c.count;
       sum[k] += y;
       sumsq[k] += y * y;
-      const double sigma = heightSigma(rect, maps, u, v, disp[u], sigma_d.at<float>(v, u));
+      const double sigma = heightSigma(rect, maps, u, v, disp[u], sigma_d.at<cv::Vec2f>(v, u));
       sumvar[k] += sigma * sigma;
     }
   }

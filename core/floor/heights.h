@@ -49,9 +49,10 @@ std::optional<Eigen::Vector3d> triangulateFloorPixel(const FloorRectification& r
 // pixel (u, v) (top of this file): max(1, (9/4) / |det J|), the mean of the two maps'.
 double noiseCorrelation(const RectificationMaps& maps, int u, int v);
 
-// The height's sigma (m) of a pixel with disparity d and the matcher's sigma_d (px).
+// The height's sigma (m) of a pixel with disparity d and the matcher's sigma_d (px, its
+// two parts: DisparitySigma): the noise part widened by noiseCorrelation.
 double heightSigma(const FloorRectification& rect, const RectificationMaps& maps, int u, int v, double disparity,
-                   double sigma_d);
+                   const cv::Vec2f& sigma_d);
 
 // One sample per pixel of the `sample` grid whose floor point is usable (in the target
 // area, seen by both cameras, unmasked), in row-major order. `disparity` is CV_32FC1 with

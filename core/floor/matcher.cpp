@@ -28,7 +28,8 @@ MatchOptions MatchOptions::fromFloorParams(const FloorParams& params) {
   return o;
 }
 
-double disparitySigma(const MatchOptions& o, double cm, double c0, double cp, double mean_diff) {
+DisparitySigma disparitySigma(const MatchOptions& o, double cm, double c0, double cp, double mean_diff,
+                              double gradient_sum) {
   const double n = static_cast<double>(o.patch_size) * o.patch_size;
   double curvature = 0, residual = c0;
   if (std::isfinite(cm) && std::isfinite(cp) && cm - 2.0 * c0 + cp > 0.0) {
@@ -39,10 +40,12 @@ double disparitySigma(const MatchOptions& o, double cm, double c0, double cp, do
     const double side = std::max(std::isfinite(cm) ? cm - c0 : 0.0, std::isfinite(cp) ? cp - c0 : 0.0);
     curvature = 2.0 * side;
   }
-  if (!(curvature > 0.0)) return o.search_range;
+  if (!(curvature > 0.0)) return {0.0, static_cast<double>(o.search_range)};
   const double noise = std::max(residual - mean_diff * mean_diff, 0.0);
-  const double var = 2.0 * noise / (n * curvature) + (o.subpixel ? 0.0 : 1.0 / 12.0);
-  return std::sqrt(var);
+  // The offset b moves the minimum by b sum(g) / sum(g^2), sum(g^2) = n C'' / 2.
+  const double offset_shift = mean_diff * gradient_sum * 2.0 / (n * curvature);
+  const double rounding = o.subpixel ? 0.0 : 1.0 / 12.0;
+  return {std::sqrt(2.0 * noise / (n * curvature)), std::sqrt(offset_shift * offset_shift / 2.0 + rounding)};
 }
 
 namespace {
@@ -58,7 +61,7 @@ struct MatchContext {
   cv::Mat left_sum, left_sqsum, right_sum, right_sqsum;  // CV_64F integrals (zero-mean costs)
   const cv::Mat& targets;
   cv::Mat left_valid, right_valid;     // CV_8UC1, nonzero where seen
-  cv::Mat* sigma;                      // CV_32FC1 output, or null
+  cv::Mat* sigma;                      // CV_32FC2 output (DisparitySigma), or null
 
   static double box(const cv::Mat& integral, int u, int v, int half) {
     using T = double;
@@ -99,6 +102,9 @@ class PatchSums {
     for (int x = -c_.half; x <= c_.half; ++x) sum += left_[u + x] - right_[u + di + x];
     return sum * inv_n_;
   }
+  // The right patch's horizontal gradient summed over the patch: its rows' last pixel
+  // less their first.
+  double gradientSum(int u, int di) const { return right_[u + di + c_.half] - right_[u + di - c_.half]; }
 
  private:
   void add(int y, int sign) {
@@ -283,14 +289,17 @@ class RowMatcher {
     const bool ssd = c_.opt.cost == MatchCost::kSsd;
     if (ssd) sums_.row(v);
     const float* disp = disparity.ptr<float>(v);
-    float* out = c_.sigma->ptr<float>(v);
+    cv::Vec2f* out = c_.sigma->ptr<cv::Vec2f>(v);
     const int w = c_.w, ndisp = c_.ndisp, step = c_.opt.sigma_step;
     for (int u = firstOnGrid(c_.half, step); u < w - c_.half; u += step) {
       if (!std::isfinite(disp[u])) continue;
       const int best = fwd_di_[u];
       const float cm = best > 0 ? cost_[static_cast<size_t>(best - 1) * w + u] : kNoCost;
       const float cp = best < ndisp - 1 ? cost_[static_cast<size_t>(best + 1) * w + u] : kNoCost;
-      out[u] = static_cast<float>(disparitySigma(c_.opt, cm, fwd_cost_[u], cp, ssd ? sums_.meanDiff(u, best) : 0.0));
+      const DisparitySigma s = ssd ? disparitySigma(c_.opt, cm, fwd_cost_[u], cp, sums_.meanDiff(u, best),
+                                                    sums_.gradientSum(u, best))
+                                   : disparitySigma(c_.opt, cm, fwd_cost_[u], cp, 0.0, 0.0);
+      out[u] = cv::Vec2f(static_cast<float>(s.noise), static_cast<float>(s.other));
     }
   }
 
@@ -439,7 +448,7 @@ class SsdRowKernel {
     sums_.row(v);
     const int32_t di_mask = (1 << bits_) - 1;
     const float* disp = disparity.ptr<float>(v);
-    float* out = c_.sigma->ptr<float>(v);
+    cv::Vec2f* out = c_.sigma->ptr<cv::Vec2f>(v);
     const int w = c_.w, ndisp = c_.ndisp, step = c_.opt.sigma_step;
     for (int u = firstOnGrid(c_.half, step); u < w - c_.half; u += step) {
       if (!std::isfinite(disp[u])) continue;
@@ -447,7 +456,9 @@ class SsdRowKernel {
       const int32_t* k = keys_.data() + static_cast<size_t>(u) * kLanes;
       const float cm = best > 0 ? costOf(k[best - 1]) : kNoCost;
       const float cp = best < ndisp - 1 ? costOf(k[best + 1]) : kNoCost;
-      out[u] = static_cast<float>(disparitySigma(c_.opt, cm, costOf(fwd_[u]), cp, sums_.meanDiff(u, best)));
+      const DisparitySigma s = disparitySigma(c_.opt, cm, costOf(fwd_[u]), cp, sums_.meanDiff(u, best),
+                                              sums_.gradientSum(u, best));
+      out[u] = cv::Vec2f(static_cast<float>(s.noise), static_cast<float>(s.other));
     }
   }
   float costOf(int32_t key) const { return key == kInvalid ? kNoCost : static_cast<float>(key >> bits_) * inv_n_; }
@@ -706,7 +717,7 @@ cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::
   cv::Mat disparity(h, w, CV_32FC1);  // NaN-filled below, each row band by its own thread
   if (sigma) {
     if (options.sigma_step < 1) throw InputError("sigma_step: must be >= 1");
-    sigma->create(h, w, CV_32FC1);
+    sigma->create(h, w, CV_32FC2);
   }
   const int half = options.patch_size / 2;
   if (w < options.patch_size || h < options.patch_size) {

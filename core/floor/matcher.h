@@ -18,9 +18,10 @@
 // two images' noise difference and g the right image's gradient, so the least-squares
 // minimum has variance var(e) / sum g^2 = 2 var(e) / (n C''), with C'' the costs' second
 // difference at the minimum and var(e) the least cost (the residual) less the patch's
-// squared brightness offset, which shifts every cost alike and does not move the
-// minimum. Zero-mean costs have no offset; zncc's cost is that ratio times a constant, so
-// the same formula holds. Integer disparities add the rounding's variance 1/12 px^2. The
+// squared brightness offset b (two cameras' gains differ). That offset is no noise: it
+// moves ssd's minimum by b sum(g) / sum(g^2), which is added as a second error term.
+// Zero-mean costs have no offset; zncc's cost is that ratio times a constant, so the
+// same formula holds. Integer disparities add the rounding's variance 1/12 px^2. The
 // pixels are taken as independent: FloorPipeline scales sigma for the correlation the
 // rectification's resampling gives them.
 //
@@ -62,16 +63,27 @@ struct MatchOptions {
 // nonzero where the camera sees the pixel. targets: CV_8UC1, nonzero at the left pixels
 // to match (further restricted to the sample grid). Returns CV_32FC1 disparities, NaN
 // where a pixel was not matched or not a target. Throws InputError on mismatched sizes
-// or types. sigma, when given, becomes CV_32FC1: the disparity's 1-sigma uncertainty in px
-// (top of this file) at the matched pixels of the sigma_step grid, NaN elsewhere.
+// or types. sigma, when given, becomes CV_32FC2: the disparity's 1-sigma uncertainty in px
+// as DisparitySigma's two parts (noise, other) at the matched pixels of the sigma_step
+// grid, NaN elsewhere.
 cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::Mat& left_valid,
                            const cv::Mat& right_valid, const cv::Mat& targets,
                            const MatchOptions& options, cv::Mat* sigma = nullptr);
 
+// The disparity's sigma (px) in two parts: `noise`, from the residual as if the pixels'
+// noise were independent (FloorPipeline widens it for the resampling's correlation), and
+// `other`, the brightness offset's shift and the rounding of integer disparities. The
+// whole sigma is sqrt(noise^2 + other^2) for independent pixels.
+struct DisparitySigma {
+  double noise = 0, other = 0;
+};
+
 // The disparity's sigma (px) from the costs at the best integer disparity and its two
-// neighbours (cm or cp infinite where absent), the patch's mean brightness difference
-// (0 for zero-mean costs) and its pixel count. Without a finite curvature it is the whole
-// search range: the cost curve then does not locate the match.
-double disparitySigma(const MatchOptions& options, double cm, double c0, double cp, double mean_diff);
+// neighbours (cm or cp infinite where absent), the patch's mean brightness difference b
+// and the right patch's gradient summed over its pixels (both 0 for zero-mean costs).
+// Without a finite curvature it is the whole search range: the cost curve then does not
+// locate the match.
+DisparitySigma disparitySigma(const MatchOptions& options, double cm, double c0, double cp, double mean_diff,
+                              double gradient_sum);
 
 }  // namespace fslab

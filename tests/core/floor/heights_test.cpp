@@ -5,7 +5,6 @@
 #include "core/floor/heights.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -93,6 +92,13 @@ TEST(HeightSigma, FloorWithNoiseAndDarkerRightCamera) {
   expectHonest(scene, paperParams(), "floor, ssd, noise 2, right gain 0.97");
 }
 
+TEST(HeightSigma, BoxesWithNoiseAndDarkerRightCameraSsd) {
+  synth::Scene scene = synth::builtinScene("floor");
+  scene.noise_sigma = 2.0;
+  scene.gain_right = 0.97;
+  expectHonest(scene, paperParams(), "boxes, ssd, noise 2, right gain 0.97");
+}
+
 TEST(HeightSigma, BoxesWithNoiseAndGainZssd) {
   synth::Scene scene = synth::builtinScene("floor");
   scene.noise_sigma = 1.5;
@@ -103,48 +109,30 @@ TEST(HeightSigma, BoxesWithNoiseAndGainZssd) {
   expectHonest(scene, params, "boxes, zssd, noise 1.5, right gain 0.85");
 }
 
-// Integer disparities: the rounding (uniform over one pixel, sigma 1/sqrt(12) px) rules,
-// so a 1 sigma band holds ~58 % (2 sigma holds everything): the band at 1 sigma is tested.
-TEST(HeightSigma, BoxesIntegerDisparities) {
+// Integer disparities: each sigma holds the rounding (1/sqrt(12) px, the floor of an
+// unknown true disparity's rounding), so it is never below that. The floor's true
+// disparity is 0, an integer, where rounding loses nothing: the band then over-covers,
+// and only its lower side is tested.
+TEST(HeightSigma, BoxesIntegerDisparitiesHoldTheRounding) {
   synth::Scene scene = synth::builtinScene("floor");
   scene.noise_sigma = 2.0;
   scene.gain_right = 0.97;
   FloorParams params = paperParams();
   params.subpixel = false;
   const FloorResult result = run(scene, params);
-  const Coverage c = coverage(scene, result, 0.5 * params.patch_size * result.rect->psize(), 0.5);
-  std::printf("integer: %d samples, within 1 sigma: %.1f %% (sigma x0.5: %.1f %%, x2: %.1f %%)\n", c.samples,
-              100 * c.share(1), 100 * c.share(0), 100 * c.share(2));
+  const Coverage c = coverage(scene, result, 0.5 * params.patch_size * result.rect->psize());
+  std::printf("integer: %d samples, within 2 sigma: %.1f %%\n", c.samples, 100 * c.share(1));
   ASSERT_GT(c.samples, 300);
-  EXPECT_GE(c.share(1), 0.50);
-  EXPECT_LE(c.share(1), 0.70);
-  EXPECT_LT(c.share(0), 0.40);
-  EXPECT_GT(c.share(2), 0.95);
-}
-
-}  // namespace
-}  // namespace fslab
-
-namespace fslab {
-namespace {
-// Diagnostics (temporary).
-TEST(HeightSigma, DISABLED_Diagnose) {
-  synth::Scene scene = floorOnly();
-  scene.noise_sigma = std::getenv("NOISE") ? std::atof(std::getenv("NOISE")) : 2.0;
-  scene.gain_right = std::getenv("GAIN") ? std::atof(std::getenv("GAIN")) : 0.97;
-  FloorParams params = paperParams();
-  const synth::RenderedScene r = synth::renderScene(scene);
-  FloorPipeline pipeline;
-  pipeline.configure(r.rig.left(), r.rig.right(), params);
-  const FloorResult res = pipeline.process(r.left, r.right);
-  const RectificationMaps& maps = *res.maps;
-  std::printf("u v disp err_mm sigma_mm corr\n");
-  for (const FloorSample& s : res.samples) {
+  EXPECT_GE(c.share(1), 0.90);
+  for (const FloorSample& s : result.samples) {
     if (!s.valid) continue;
-    const double err = s.point.y() - scene.heightAt(s.point.x(), s.point.z());
-    std::printf("%d %d %.4f %.4f %.4f %.3f\n", s.u, s.v, s.disparity, 1000 * err, 1000 * s.sigma,
-                noiseCorrelation(maps, s.u, s.v));
+    const auto lo = triangulateFloorPixel(*result.rect, s.u, s.v, s.disparity - 0.5);
+    const auto hi = triangulateFloorPixel(*result.rect, s.u, s.v, s.disparity + 0.5);
+    ASSERT_TRUE(lo && hi);
+    ASSERT_GE(s.sigma, 0.999 * std::abs(hi->y() - lo->y()) / std::sqrt(12.0)) << s.u << "," << s.v;
   }
 }
+
 }  // namespace
 }  // namespace fslab
+

@@ -224,3 +224,113 @@ TEST(Matcher, RejectsBadInput) {
 
 }  // namespace
 }  // namespace fslab
+
+namespace fslab {
+namespace {
+
+// Noise added to a texture (grey levels, Gaussian, one value per pixel, 8-bit rounded).
+cv::Mat withNoise(const cv::Mat& image, double sigma, double gain, unsigned seed) {
+  cv::Mat f;
+  image.convertTo(f, CV_32F, gain);
+  cv::Mat n(image.size(), CV_32F);
+  cv::RNG(seed).fill(n, cv::RNG::NORMAL, 0, sigma);
+  cv::Mat out;
+  cv::Mat(f + n).convertTo(out, CV_8U);
+  return out;
+}
+
+struct Spread {
+  double error_mean = 0, error_sd = 0, error_rms = 0, sigma_rms = 0, other_rms = 0;
+  int n = 0;
+};
+
+// Over matched pixels a patch apart (independent patches): the rms of the disparity's
+// error against `truth` and the rms of the matcher's sigma (its noise part, and the rest).
+Spread spread(const cv::Mat& left, const cv::Mat& right, double truth, const MatchOptions& o) {
+  const cv::Mat all(left.size(), CV_8U, cv::Scalar(255));
+  cv::Mat sigma;
+  const cv::Mat d = matchBidirectional(left, right, all, all, all, o, &sigma);
+  EXPECT_EQ(sigma.type(), CV_32FC2);
+  Spread s;
+  for (int v = o.patch_size; v < d.rows - o.patch_size; v += o.patch_size)
+    for (int u = o.patch_size; u < d.cols - o.patch_size; u += o.patch_size) {
+      if (!std::isfinite(d.at<float>(v, u))) continue;
+      const cv::Vec2f sg = sigma.at<cv::Vec2f>(v, u);
+      const double e = d.at<float>(v, u) - truth;
+      s.error_mean += e;
+      s.error_rms += e * e;
+      s.sigma_rms += sg[0] * sg[0];
+      s.other_rms += sg[1] * sg[1];
+      ++s.n;
+    }
+  s.error_mean /= s.n;
+  s.error_sd = std::sqrt(std::max(0.0, s.error_rms / s.n - s.error_mean * s.error_mean));
+  s.error_rms = std::sqrt(s.error_rms / s.n);
+  s.sigma_rms = std::sqrt(s.sigma_rms / s.n);
+  s.other_rms = std::sqrt(s.other_rms / s.n);
+  return s;
+}
+
+// The least-squares sigma 2 var(e) / (n C'') against the spread of real matches: a smooth
+// texture shifted by 0.25 px, independent noise of 3 grey levels in both images. The
+// predicted rms and the errors' spread about their mean (the parabola's own bias at a
+// quarter pixel is no noise) agree within 15 % for ssd and zssd, 25 % for zncc.
+TEST(MatcherSigma, PredictsTheSpreadOfNoisyMatches) {
+  cv::Mat texture(800, 800, CV_32F);
+  cv::RNG(5).fill(texture, cv::RNG::UNIFORM, 0, 255);
+  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 2.5);
+  cv::normalize(texture, texture, 30, 225, cv::NORM_MINMAX);
+  cv::Mat clean;
+  texture.convertTo(clean, CV_8U);
+  const cv::Mat left = withNoise(clean, 3.0, 1.0, 1);
+  const cv::Mat right = withNoise(shifted(clean, [](int, int) { return 0.25; }), 3.0, 1.0, 2);
+  for (MatchCost cost : {MatchCost::kSsd, MatchCost::kZssd, MatchCost::kZncc}) {
+    SCOPED_TRACE(std::string(matchCostName(cost)));
+    MatchOptions o;
+    o.patch_size = 15;
+    o.search_range = 4;
+    o.cost = cost;
+    o.corr_thresh = cost == MatchCost::kZncc ? 0.5 : 200;
+    const Spread s = spread(left, right, 0.25, o);
+    std::printf("%s: %d matches, error mean %.4f px, sd %.4f px; sigma rms %.4f px, other %.4f px\n",
+                std::string(matchCostName(cost)).c_str(), s.n, s.error_mean, s.error_sd, s.sigma_rms, s.other_rms);
+    ASSERT_GT(s.n, 2000);
+    // zncc's cost is the others' only up to its patches' normalisation: ~20 % low here.
+    EXPECT_NEAR(std::hypot(s.sigma_rms, s.other_rms) / s.error_sd, 1.0, cost == MatchCost::kZncc ? 0.25 : 0.15);
+    // No offset between the images: ssd's other part is the noise's own offset, small.
+    EXPECT_LT(s.other_rms, 0.5 * s.sigma_rms);
+  }
+}
+
+// A brightness offset between the cameras moves ssd's minimum: the part beside the
+// noise grows with it, and the whole sigma still covers the error. Integer disparities
+// hold the rounding, 1/sqrt(12) px.
+TEST(MatcherSigma, OffsetAndRoundingAreInTheOtherPart) {
+  const cv::Mat clean = randomTexture(620, 620, 9);
+  const cv::Mat left = withNoise(clean, 2.0, 1.0, 3);
+  cv::Mat right = withNoise(shifted(clean, [](int, int) { return 0.25; }), 2.0, 1.0, 4);
+  MatchOptions o;
+  o.patch_size = 15;
+  o.search_range = 4;
+  o.corr_thresh = 400;
+  const Spread even = spread(left, right, 0.25, o);
+  cv::Mat brighter;
+  right.convertTo(brighter, CV_8U, 1.0, 8.0);
+  const Spread offset = spread(left, brighter, 0.25, o);
+  EXPECT_GT(offset.other_rms, 5 * even.other_rms);
+  EXPECT_GT(std::hypot(offset.sigma_rms, offset.other_rms), 0.7 * offset.error_rms);
+  o.subpixel = false;
+  const Spread integer = spread(left, right, 0.25, o);
+  EXPECT_NEAR(integer.other_rms, 1 / std::sqrt(12.0), 0.01);
+  EXPECT_THROW(
+      {
+        o.sigma_step = 0;
+        cv::Mat s;
+        const cv::Mat all(left.size(), CV_8U, cv::Scalar(255));
+        matchBidirectional(left, right, all, all, all, o, &s);
+      },
+      InputError);
+}
+
+}  // namespace
+}  // namespace fslab
