@@ -1,0 +1,195 @@
+// The heights' uncertainty and warnings in the app, on the real floor pipeline's result
+// for the built-in floor scene: the map's sigma layer colours each cell by its sigma, the
+// profile's measured samples carry their +-1 sigma error bars, and a frame that matches
+// nothing lists its low_match warning in amber above the map (the objects panel likewise).
+// The widgets are saved as PNGs under the build folder for a look.
+#include <cmath>
+#include <filesystem>
+
+#include <QComboBox>
+#include <QLabel>
+#include <QTest>
+#include <gtest/gtest.h>
+
+#include "core/floor/floor_pipeline.h"
+#include "core/floor/floor_warnings.h"
+#include "core/floor/profile.h"
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+#include "ui/floor_controller.h"
+#include "ui/height_map_view.h"
+#include "ui/heights_panel.h"
+#include "ui/objects_controller.h"
+#include "ui/objects_panel.h"
+#include "ui/profile_view.h"
+
+namespace fslab::ui {
+namespace {
+
+void save(QWidget* w, const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(FSLAB_BINARY_DIR) / "test-output";
+  std::filesystem::create_directories(dir);
+  ASSERT_TRUE(w->grab().save(QString::fromStdString((dir / name).string())));
+}
+
+// The floor scene measured as the app does (dense, with the grid), with its warnings;
+// `flat_right` replaces the right image by a flat grey one, which matches nowhere.
+std::shared_ptr<const FloorComputation> compute(const synth::RenderedScene& r, bool flat_right) {
+  auto c = std::make_shared<FloorComputation>();
+  c->params.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
+  FloorPipeline pipeline;
+  pipeline.configure(r.rig.left(), r.rig.right(), c->params);
+  const cv::Mat right = flat_right ? cv::Mat(r.right.size(), CV_8U, cv::Scalar(128)) : r.right;
+  c->result = pipeline.process(r.left, right, {.dense = true, .grid = true});
+  c->warnings = floorWarnings(c->result, c->params, std::nullopt, std::nullopt);
+  return c;
+}
+
+class HeightsSigmaTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    rendered = new synth::RenderedScene(synth::renderScene(synth::builtinScene("floor")));
+    good = compute(*rendered, false);
+    ASSERT_TRUE(good->result.grid);
+  }
+  static void TearDownTestSuite() {
+    delete rendered;
+    rendered = nullptr;
+    good.reset();
+  }
+  void SetUp() override {
+    panel.resize(1200, 520);
+    panel.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&panel));
+  }
+
+  static synth::RenderedScene* rendered;
+  static std::shared_ptr<const FloorComputation> good;
+  HeightsPanel panel;
+};
+synth::RenderedScene* HeightsSigmaTest::rendered = nullptr;
+std::shared_ptr<const FloorComputation> HeightsSigmaTest::good;
+
+TEST_F(HeightsSigmaTest, SigmaLayerColoursEachCellByItsSigma) {
+  panel.showComputation(good);
+  HeightMapView* map = panel.heightMap();
+  ASSERT_EQ(map->layer(), HeightMapLayer::kHeight);
+  panel.layerBox()->setCurrentIndex(1);
+  ASSERT_EQ(map->layer(), HeightMapLayer::kSigma);
+  const ColorRange range = map->sigmaRange();
+  EXPECT_EQ(range.lo, 0.0);
+  const HeightGrid& g = *good->result.grid;
+  double sigma_max = 0;
+  for (const HeightCell& c : g.cells)
+    if (c.count > 0) sigma_max = std::max(sigma_max, c.sigma);
+  EXPECT_GE(range.hi, sigma_max);
+  EXPECT_LT(range.hi, sigma_max + 0.001 + 1e-9);
+  QTest::qWait(20);
+  const QImage shot = map->grab().toImage();
+  const HeightGridFrame f = gridFrame(g);
+  int checked = 0, differs = 0;
+  // Near (Z -0.2) and far (Z -1.8) floor, box-a's top, the step.
+  for (const Eigen::Vector2d& xz : {Eigen::Vector2d(-0.6, -0.2), Eigen::Vector2d(-0.6, -1.8),
+                                   Eigen::Vector2d(-0.90, -1.40), Eigen::Vector2d(-0.35, -0.70)}) {
+    const int k = cellIndexAt(g, f, xz);
+    ASSERT_GE(k, 0);
+    const HeightCell& c = g.cells[k];
+    ASSERT_GT(c.count, 0);
+    EXPECT_GT(c.sigma, 0.0);
+    const QPointF p = map->widgetFromWorld(c.center_xz);
+    const QColor got(shot.pixel(int(p.x()), int(p.y())));
+    EXPECT_EQ(got, range.colorOf(c.sigma)) << "cell at " << xz.transpose();
+    differs += got != map->colorRange().colorOf(c.mean);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);
+  EXPECT_GE(differs, 3);  // not the height layer's colours
+  // The far floor is less certain than the near one (the fisheye's pixels are larger).
+  EXPECT_GT(g.cells[cellIndexAt(g, f, {-0.6, -1.8})].sigma, g.cells[cellIndexAt(g, f, {-0.6, -0.2})].sigma);
+  EXPECT_TRUE(map->describe(map->widgetFromWorld({-0.90, -1.40})).contains(" ± ")) ;
+  save(map, "height_map_sigma.png");
+  panel.layerBox()->setCurrentIndex(0);
+  EXPECT_EQ(map->layer(), HeightMapLayer::kHeight);
+}
+
+TEST_F(HeightsSigmaTest, ProfileSamplesCarryTheirSigmaAsErrorBars) {
+  panel.showComputation(good);
+  ProfileView* profile = panel.profile();
+  // A section across box-a along X at its centre.
+  const Eigen::Vector2d a(-1.2, -1.40), b(-0.5, -1.40);
+  profile->setSection(a, b);
+  const ProfileSeries* measured = nullptr;
+  for (const ProfileSeries& s : profile->series())
+    if (s.name == "current measured") measured = &s;
+  ASSERT_NE(measured, nullptr);
+  const HeightProfile want = sampleProfile(good->result.samples, a, b,
+                                           0.5 * good->params.sample * good->result.rect->psize(),
+                                           SampleHeight::kMeasured);
+  ASSERT_GT(want.size(), 5u);
+  ASSERT_EQ(measured->profile.sigma, want.sigma);
+  for (double s : measured->profile.sigma) EXPECT_GT(s, 0.0);
+  QTest::qWait(20);
+  const QImage with_bars = profile->grab().toImage();
+  save(profile, "profile_error_bars.png");
+  ProfileSampling no_bars = profile->sampling();
+  no_bars.show_sigma = false;
+  profile->setSampling(no_bars);
+  const QImage without = profile->grab().toImage();
+  // Each bar: pixels along the sample's column, between the marker and the bar's end,
+  // that the drawing without bars leaves white.
+  int bars = 0, long_bars = 0;
+  for (size_t i = 0; i < measured->profile.size(); ++i) {
+    const double d = measured->profile.distance[i], h = measured->profile.height[i], e = measured->profile.sigma[i];
+    const QPointF top = profile->widgetFromPlot(d, h + e), mid = profile->widgetFromPlot(d, h);
+    if (mid.y() - top.y() < 8) continue;  // too short to tell from the marker
+    ++long_bars;
+    int drawn = 0;
+    for (int y = int(top.y()) + 1; y < int(mid.y()) - 5; ++y)
+      drawn += with_bars.pixel(int(std::round(top.x())), y) != without.pixel(int(std::round(top.x())), y);
+    bars += drawn > 0;
+  }
+  no_bars.show_sigma = true;
+  profile->setSampling(no_bars);
+  EXPECT_GT(long_bars, 0);
+  EXPECT_EQ(bars, long_bars);
+}
+
+TEST_F(HeightsSigmaTest, AFrameThatMatchesNothingIsAmberWithItsWarning) {
+  panel.showComputation(good);
+  EXPECT_TRUE(good->warnings.empty());
+  EXPECT_EQ(panel.warningsText(), QString());
+  const auto flat = compute(*rendered, true);
+  ASSERT_EQ(flat->warnings.size(), 1u);
+  panel.showComputation(flat);
+  EXPECT_TRUE(panel.warningsText().contains("low_match: 0/")) << panel.warningsText().toStdString();
+  QLabel* label = nullptr;
+  for (QLabel* l : panel.findChildren<QLabel*>())
+    if (l->text() == panel.warningsText()) label = l;
+  ASSERT_NE(label, nullptr);
+  QTest::qWait(20);
+  const QImage shot = label->grab().toImage();
+  EXPECT_EQ(QColor(shot.pixel(2, 2)), QColor(0xff, 0xbf, 0x00));  // amber
+  EXPECT_TRUE(FloorController::statusLine(*flat).contains("1 warning")) << FloorController::statusLine(*flat).toStdString();
+  save(&panel, "heights_panel_warning.png");
+  // The next ordinary frame clears it.
+  panel.showComputation(good);
+  EXPECT_EQ(panel.warningsText(), QString());
+  EXPECT_TRUE(label->isHidden());
+}
+
+TEST(ObjectsPanelWarnings, ShowsTheComputationsWarningsInAmber) {
+  ObjectsPanel panel;
+  panel.resize(900, 400);
+  panel.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&panel));
+  auto c = std::make_shared<ObjectsComputation>();
+  c->warnings = {{"low_match", "0.0 % of the seen pixels matched (below 10.0 %)", std::nullopt}};
+  panel.showResult(c);
+  EXPECT_TRUE(panel.warningsText().contains("low_match: 0.0 %")) << panel.warningsText().toStdString();
+  save(&panel, "objects_panel_warning.png");
+  panel.showResult(std::make_shared<ObjectsComputation>());
+  EXPECT_EQ(panel.warningsText(), QString());
+}
+
+}  // namespace
+}  // namespace fslab::ui
