@@ -20,6 +20,7 @@
 #include "core/floor/floor_pipeline.h"
 #include "core/io/floor_params.h"
 #include "core/io/landmarks.h"
+#include "core/io/report.h"
 #include "core/io/rig.h"
 #include "core/pose/detect_and_refine.h"
 

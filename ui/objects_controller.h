@@ -23,6 +23,7 @@
 #include <QObject>
 #include <QString>
 
+#include "core/io/report.h"
 #include "core/io/rig.h"
 #include "core/objects/objects_params.h"
 #include "core/objects/objects_pipeline.h"

@@ -100,6 +100,9 @@ TEST(ObjectsCli, WritesTheSpecCsvPlyAndReport) {
   EXPECT_EQ(rep["results"]["objects"].size(), 6u);
   EXPECT_TRUE(rep["timings_ms"].contains("match"));
   EXPECT_EQ(rep["results"]["rectified_size"][0], 961);
+  // An ordinary frame: the warnings array is there, and empty.
+  ASSERT_TRUE(rep["warnings"].is_array());
+  EXPECT_TRUE(rep["warnings"].empty()) << rep["warnings"].dump();
 }
 
 TEST(ObjectsCli, MixedFramesAndRecording) {
@@ -111,12 +114,38 @@ TEST(ObjectsCli, MixedFramesAndRecording) {
   // A two-frame stereo recording: the CSV gains a leading frame column.
   const fs::path rec = dir() / "rec";
   fs::create_directories(rec);
+  // A third frame whose right image is flat grey matches nowhere: a warning, not silence.
+  const cv::Mat right = cv::imread(path("road/right.png"), cv::IMREAD_GRAYSCALE);
+  cv::imwrite(path("flat.png"), cv::Mat(right.size(), CV_8U, cv::Scalar(128)));
   std::ofstream(rec / "frames.csv") << "index,t_left_ns,t_right_ns,left,right\n"
                                     << "0,0,0,../road/left.png,../road/right.png\n"
-                                    << "1,1,1,../bg/left.png,../bg/right.png\n";
+                                    << "1,1,1,../bg/left.png,../bg/right.png\n"
+                                    << "2,2,2,../road/left.png,../flat.png\n";
   const CliRun r = cli("--rig " + path("road/rig.json") + " --recording " + rec.string() + " --background-left " +
-                    path("bg/left.png") + " --background-right " + path("bg/right.png") + " --out " + path("r.csv"));
+                    path("bg/left.png") + " --background-right " + path("bg/right.png") + " --out " + path("r.csv") +
+                    " --frames-out " + path("r-frames.csv") + " --report " + path("r.json"));
   ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.err.find("frame 2: warning low_match"), std::string::npos) << r.err;
+  std::istringstream frames(read(dir() / "r-frames.csv"));
+  std::string row;
+  std::getline(frames, row);
+  EXPECT_EQ(row, "frame,t_ns,matched_fraction,points,objects,warnings");
+  for (int f = 0; f < 3; ++f) {
+    ASSERT_TRUE(std::getline(frames, row));
+    long index, t;
+    double matched;
+    size_t points, objects;
+    char warnings[128] = "";
+    ASSERT_GE(std::sscanf(row.c_str(), "%ld,%ld,%lf,%zu,%zu,%127s", &index, &t, &matched, &points, &objects, warnings), 5)
+        << row;
+    EXPECT_EQ(index, f);
+    EXPECT_EQ(objects, f == 0 ? 6u : 0u) << row;
+    EXPECT_EQ(std::string(warnings), f == 2 ? "low_match;no_points" : "") << row;
+    if (f < 2) EXPECT_GT(matched, 0.3) << row;
+  }
+  const auto report = nlohmann::json::parse(read(dir() / "r.json"));
+  ASSERT_EQ(report["warnings"].size(), 2u) << report["warnings"].dump();
+  EXPECT_EQ(report["warnings"][0]["frame"], 2);
   std::istringstream csv(read(dir() / "r.csv"));
   std::string line;
   std::getline(csv, line);
@@ -124,7 +153,7 @@ TEST(ObjectsCli, MixedFramesAndRecording) {
   int frame0 = 0, frame1 = 0;
   while (std::getline(csv, line)) (line.rfind("0,", 0) == 0 ? frame0 : frame1)++;
   EXPECT_EQ(frame0, 6);
-  EXPECT_EQ(frame1, 0);  // the empty scene has no objects
+  EXPECT_EQ(frame1, 0);  // the empty scene has no objects, the flat frame none either
 }
 
 TEST(ObjectsCli, BadInputExitsTwoAndWritesNothing) {
