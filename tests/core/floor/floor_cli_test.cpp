@@ -244,20 +244,24 @@ TEST_F(FloorCli, UnmatchedFrameWarns) {
   EXPECT_EQ(r["results"]["valid_samples"].get<int>(), 0);
 }
 
-// A target area above an object taller than max_height: the matches pile up at the search
-// range's end and `at_search_range` says so. The box "box-a" is 0.15 m tall; searched to
-// +-0.06 m, its top is beyond the range.
-TEST_F(FloorCli, SearchRangeLimitWarns) {
-  const fs::path params = writeParams("short.json", R"({"format": "fslab.floor.v1", "max_height": 0.06,
-  "target_area": {"center": [-0.9, 0.0, -1.4], "width": 0.4, "length": 0.4}})");
-  const fs::path out = dir_ / "short.csv", report = dir_ / "short.json";
-  ASSERT_EQ(run("floor " + inputs() + " --params " + params.string() + " --out " + out.string() + " --report " +
-                report.string()),
-            0);
-  const auto r = nlohmann::json::parse(slurp(report));
-  std::vector<std::string> codes;
-  for (const auto& w : r["warnings"]) codes.push_back(w["code"]);
-  EXPECT_NE(std::find(codes.begin(), codes.end(), "at_search_range"), codes.end()) << r["warnings"].dump();
+// An object taller than max_height is not silent either: box-a (0.15 m) searched to
+// +-0.06 m loses its top's matches (the bidirectional check refuses the range's ends),
+// and the frame over it warns low_match; searched to the default 0.2 m it does not.
+TEST_F(FloorCli, AnObjectAboveTheSearchRangeWarns) {
+  const std::string area = R"("target_area": {"center": [-0.9, 0.0, -1.4], "width": 0.6, "length": 0.6})";
+  for (const bool short_range : {true, false}) {
+    const fs::path params = writeParams("box-a.json", std::string(R"({"format": "fslab.floor.v1", )") + area +
+                                                          (short_range ? R"(, "max_height": 0.06})" : "}"));
+    const fs::path out = dir_ / "box-a.csv", report = dir_ / "box-a.json";
+    ASSERT_EQ(run("floor " + inputs() + " --params " + params.string() + " --out " + out.string() + " --report " +
+                  report.string()),
+              0);
+    const auto r = nlohmann::json::parse(slurp(report));
+    std::vector<std::string> codes;
+    for (const auto& w : r["warnings"]) codes.push_back(w["code"]);
+    EXPECT_EQ(codes, short_range ? std::vector<std::string>{"low_match"} : std::vector<std::string>{})
+        << r["warnings"].dump();
+  }
 }
 
 // --frames-out: one row per frame of the recording, its matched share, the pose's rms and

@@ -141,7 +141,9 @@ TEST(ObjectsCli, MixedFramesAndRecording) {
     EXPECT_EQ(index, f);
     EXPECT_EQ(objects, f == 0 ? 6u : 0u) << row;
     EXPECT_EQ(std::string(warnings), f == 2 ? "low_match;no_points" : "") << row;
-    if (f < 2) EXPECT_GT(matched, 0.3) << row;
+    if (f < 2) {
+      EXPECT_GT(matched, 0.3) << row;
+    }
   }
   const auto report = nlohmann::json::parse(read(dir() / "r.json"));
   ASSERT_EQ(report["warnings"].size(), 2u) << report["warnings"].dump();
