@@ -206,9 +206,9 @@ ObjectsResult ObjectsPipeline::extract(StereoMeasurement measurement) const {
       r.labels[index[k]] = -1;
     }
   }
-  r.candidate_points = index.size();
   index.swap(kept_index);
   candidates.swap(kept);
+  r.candidate_points = index.size();
   const Clusters clusters = clusterPoints(candidates, params_.cluster_distance, params_.min_points);
   std::vector<std::vector<Eigen::Vector3d>> pts(clusters.count);
   std::vector<std::vector<double>> hs(clusters.count);

@@ -53,7 +53,7 @@ struct ObjectsResult {
   std::vector<double> height;     // per cloud point: Y above the background
   std::vector<int> labels;        // per cloud point: object id >= 1; 0 background; -1 dropped
   std::vector<ObjectModel> objects;
-  std::size_t candidate_points = 0;  // above the background, in range (before clustering)
+  std::size_t candidate_points = 0;  // above the background, in range, not strays (clustered next)
   ObjectsTimings timings;
 };
 

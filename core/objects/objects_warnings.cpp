@@ -31,8 +31,8 @@ std::vector<Warning> objectsWarnings(const ObjectsResult& result, const ObjectsP
   if (result.objects.empty() && result.candidate_points >= static_cast<std::size_t>(params.min_points)) {
     out.push_back({"points_without_objects",
                    std::to_string(result.candidate_points) +
-                       " points stand above the background but no object was kept: they are strays or "
-                       "clusters of fewer than min_points (" + std::to_string(params.min_points) +
+                       " points stand above the background but no object was kept: they form clusters of "
+                       "fewer than min_points (" + std::to_string(params.min_points) +
                        "); check the background frames or lower min_points",
                    frame});
   }

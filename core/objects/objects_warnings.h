@@ -4,8 +4,8 @@
 //   low_match              fewer than min_matched_fraction of the left correction
 //                          image's seen pixels matched (0 % always warns)
 //   no_points              the frame gave no 3D points at all
-//   points_without_objects at least min_points points stand above the background but
-//                          no object was kept (strays, or clusters under min_points)
+//   points_without_objects at least min_points points (strays dropped) stand above the
+//                          background but no object was kept: clusters under min_points
 //   sparse_background      (not per frame) fewer than min_background_filled of the
 //                          background grid's cells were measured: heights above it are
 //                          interpolated over large gaps
