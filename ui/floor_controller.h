@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <QMetaType>
 #include <QObject>
@@ -19,6 +20,7 @@
 #include "core/floor/floor_pipeline.h"
 #include "core/io/floor_params.h"
 #include "core/io/landmarks.h"
+#include "core/io/report.h"
 #include "core/io/rig.h"
 #include "core/pose/detect_and_refine.h"
 
@@ -36,6 +38,8 @@ struct FloorComputation {
   std::optional<Rig> tracked_rig;
   double pose_rms_px = 0;
   std::string pose_error;
+  // The frame's warnings (core/floor/floor_warnings.h), as `fslab-cli floor` gives them.
+  std::vector<Warning> warnings;
 };
 
 class FloorController : public QObject {

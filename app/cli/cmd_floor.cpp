@@ -9,6 +9,7 @@
 #include "core/io/report.h"
 #include "core/floor/floor_output.h"
 #include "core/floor/floor_pipeline.h"
+#include "core/floor/floor_warnings.h"
 #include "core/io/floor_params.h"
 #include "core/io/image_io.h"
 #include "core/io/landmarks.h"
@@ -26,7 +27,7 @@ namespace {
 
 struct FloorArgs {
   std::string rig, left, right, recording, params, landmarks, observations;
-  std::string rig_out, out, grid_out, report;
+  std::string rig_out, out, grid_out, report, frames_out;
   bool joint = false, independent = false;
   double max_rms_px = PoseOptions().max_rms_px;
   std::string rectified_left, rectified_right, disparity;
@@ -38,23 +39,21 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 struct FramePaths {
   std::optional<long> index;  // set for recordings
+  std::int64_t t_ns = 0;      // a recording's time (the left camera's for a pair)
   std::filesystem::path left, right;
   std::filesystem::path mixed;  // a mixed recording's frame (then left, right are empty)
 };
 
-// A refined pose's fits into the frame's report and stderr, its warnings into the
-// report's `warnings` ({"code", "message", "frame"}) and stderr.
-void reportPose(const PoseResult& pose, const std::optional<long>& frame, nlohmann::json* frame_report,
-                Report* report) {
+// A refined pose's fits into the frame's report and stderr (with its warnings); the
+// warnings are returned to join the frame's (report `warnings`, --frames-out).
+std::vector<Warning> reportPose(const PoseResult& pose, const std::optional<long>& frame,
+                                nlohmann::json* frame_report) {
   const std::string prefix = frame ? "frame " + std::to_string(*frame) + ": pose: " : "pose: ";
   std::cerr << poseFitsText(pose, prefix);
   (*frame_report)["pose"] = poseFitsToJson(pose);
-  nlohmann::json& list = report->doc()["warnings"];
-  if (!list.is_array()) list = nlohmann::json::array();
-  for (nlohmann::json w : poseWarningsToJson(pose.warnings)) {
-    if (frame) w["frame"] = *frame;
-    list.push_back(w);
-  }
+  std::vector<Warning> warnings;
+  for (const PoseWarning& w : pose.warnings) warnings.push_back({w.code, w.message, frame});
+  return warnings;
 }
 
 // Runs one frame's pose update; a rejected pose names the frame and shows its fits.
@@ -79,6 +78,7 @@ int runFloor(const FloorArgs& a) {
     throw InputError("--observations needs --landmarks");
   if (from_recording && (!a.rectified_left.empty() || !a.rectified_right.empty() || !a.disparity.empty()))
     throw InputError("--rectified-left/--rectified-right/--disparity are for a single pair, not --recording");
+  if (!from_recording && !a.frames_out.empty()) throw InputError("--frames-out is for --recording");
 
   Report report("floor");
   Rig rig = readRig(a.rig);
@@ -103,11 +103,11 @@ int runFloor(const FloorArgs& a) {
     if (rec.frames.empty()) throw InputError(a.recording + ": the recording has no frames");
     if (rec.mixed) mixed_swap = recordingSwapFields(rec);
     for (const RecordingFrame& f : rec.frames) {
-      if (rec.mixed) frames.push_back({f.index, {}, {}, f.mixed});
-      else frames.push_back({f.index, f.left, f.right, {}});
+      if (rec.mixed) frames.push_back({f.index, f.t_ns, {}, {}, f.mixed});
+      else frames.push_back({f.index, f.t_left_ns, f.left, f.right, {}});
     }
   } else {
-    frames.push_back({std::nullopt, a.left, a.right, {}});
+    frames.push_back({std::nullopt, 0, a.left, a.right, {}});
     report.addInput("left", a.left);
     report.addInput("right", a.right);
   }
@@ -134,6 +134,8 @@ int runFloor(const FloorArgs& a) {
   run.dense = !a.disparity.empty();
   run.grid = !a.grid_out.empty() && !from_recording;
   std::string csv = floorCsvHeader(from_recording);
+  std::string frames_csv = floorFramesCsvHeader();
+  std::vector<Warning> warnings;
   nlohmann::json per_frame = nlohmann::json::array();
   FloorResult result;
   double pose_ms = 0, total_ms = 0;
@@ -155,6 +157,8 @@ int runFloor(const FloorArgs& a) {
     }
     nlohmann::json frame_report;
     if (f.index) frame_report["frame"] = *f.index;
+    std::optional<double> pose_rms_px;
+    std::vector<Warning> pose_warnings;  // printed with the pose's fits
     if (tracker) {
       const auto t0 = std::chrono::steady_clock::now();
       if (observations) {
@@ -166,7 +170,8 @@ int runFloor(const FloorArgs& a) {
             throw InputError(a.observations + ": no observations for frame " + std::to_string(*f.index));
         }
         const PoseResult pose = trackPose(f.index, [&] { return tracker->update(*obs); });
-        reportPose(pose, f.index, &frame_report, &report);
+        pose_warnings = reportPose(pose, f.index, &frame_report);
+        pose_rms_px = pose.rms_px;
         frame_report["pose_rms_px"] = pose.rms_px;
       } else {
         CameraImages images{{"left", left_image}, {"right", right_image}};
@@ -177,7 +182,8 @@ int runFloor(const FloorArgs& a) {
                     {"right", fieldToFullFrame(right_image, fieldLayout(false, mixed_swap), rig.right().height)}};
         }
         const DetectResult det = trackPose(f.index, [&] { return tracker->update(images); });
-        reportPose(det.pose, f.index, &frame_report, &report);
+        pose_warnings = reportPose(det.pose, f.index, &frame_report);
+        pose_rms_px = det.pose.rms_px;
         frame_report["pose_rms_px"] = det.pose.rms_px;
         frame_report["landmarks_detected"] = det.observations.count("left") ? det.observations.at("left").size() : 0;
       }
@@ -194,7 +200,12 @@ int runFloor(const FloorArgs& a) {
     samples += result.samples.size();
     total_ms += result.timings.total_ms;
     frame_report["valid_fraction"] = result.valid_fraction;
+    std::vector<Warning> frame_warnings = floorWarnings(result, params, pose_rms_px, f.index);
+    for (const Warning& w : frame_warnings) std::cerr << warningLine(w) << "\n";
+    frame_warnings.insert(frame_warnings.begin(), pose_warnings.begin(), pose_warnings.end());
+    warnings.insert(warnings.end(), frame_warnings.begin(), frame_warnings.end());
     if (from_recording) {
+      appendFloorFramesCsvRow(&frames_csv, *f.index, f.t_ns, result.valid_fraction, pose_rms_px, frame_warnings);
       per_frame.push_back(frame_report);
       std::cerr << "frame " << *f.index << ": " << frame_valid << "/" << result.samples.size() << " matched\n";
     } else {
@@ -210,6 +221,7 @@ int runFloor(const FloorArgs& a) {
   if (!a.rectified_right.empty()) writePngAtomic(a.rectified_right, result.rect_right);
   if (!a.disparity.empty()) writePngAtomic(a.disparity, disparityImage(result.disparity, params.searchRangePx()));
   if (!a.rig_out.empty()) writeRig(a.rig_out, rig);
+  if (!a.frames_out.empty()) writeFileAtomic(a.frames_out, frames_csv);
 
   const double valid_fraction = samples ? double(valid) / samples : 0.0;
   std::cerr << "floor: psize " << rect.psize() * 1000.0 << " mm, rectified " << rect.width() << "x"
@@ -218,6 +230,7 @@ int runFloor(const FloorArgs& a) {
 
   report.setParameters(floorParamsToJson(params));
   report.setPoses(rig);
+  report.addWarnings(warnings);
   if (tracker) report.addTiming("pose", pose_ms);
   report.addTiming("maps", result.timings.maps_ms);
   report.addTiming("rectify", result.timings.rectify_ms);
@@ -256,6 +269,7 @@ const bool registered = registerCommand(
       sub.add_option("--out", a->out, "heights CSV")->required();
       sub.add_option("--grid-out", a->grid_out, "world-grid height map CSV");
       sub.add_option("--report", a->report, "report JSON");
+      sub.add_option("--frames-out", a->frames_out, "per-frame CSV of a recording (matched, pose rms, warnings)");
       sub.add_option("--rectified-left", a->rectified_left, "left rectified image PNG");
       sub.add_option("--rectified-right", a->rectified_right, "right rectified image PNG");
       sub.add_option("--disparity", a->disparity, "disparity image PNG (seed 000 Fig. 8(c))");
