@@ -8,6 +8,7 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace fslab {
 namespace {
@@ -15,8 +16,10 @@ namespace {
 using nlohmann::json;
 
 // Tracks the key path during parsing so that a key repeated within one object is an
-// error naming its path. nlohmann's parser callback reports containers and keys, not
-// positions, so this message has a key path instead of a line.
+// error naming its path, and refuses nesting deeper than limits::kMaxJsonDepth before
+// the deeper levels exist (a tree 100 000 levels deep overflows the stack when copied).
+// nlohmann's parser callback reports containers and keys, not positions, so these
+// messages have a key path instead of a line.
 class DuplicateKeyCheck {
  public:
   explicit DuplicateKeyCheck(const std::string& name) : name_(name) {}
@@ -24,8 +27,11 @@ class DuplicateKeyCheck {
   bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
     using E = json::parse_event_t;
     switch (event) {
-      case E::object_start: stack_.push_back(Level{false, 0, {}, {}}); break;
-      case E::array_start: stack_.push_back(Level{true, 0, {}, {}}); break;
+      case E::object_start:
+      case E::array_start:
+        stack_.push_back(Level{event == E::array_start, 0, {}, {}});
+        if (stack_.size() > static_cast<std::size_t>(limits::kMaxJsonDepth)) tooDeep();
+        break;
       case E::key: onKey(parsed.get<std::string>()); break;  // `parsed` is the key
       case E::object_end:
       case E::array_end:
@@ -51,6 +57,12 @@ class DuplicateKeyCheck {
     if (!top.seen.insert(top.key).second) {
       throw InputError(name_ + ": " + path() + ": key appears twice in one object");
     }
+  }
+  [[noreturn]] void tooDeep() const {
+    std::string at = path();
+    if (at.size() > 60) at = at.substr(0, 60) + "...";
+    throw InputError(name_ + ": objects and arrays nested more than " +
+                     std::to_string(limits::kMaxJsonDepth) + " levels deep (the limit), at " + at);
   }
   void elementDone() {
     if (!stack_.empty() && stack_.back().is_array) ++stack_.back().index;
@@ -156,6 +168,7 @@ json parseJsonText(const std::string& text, const std::string& name) {
 
 json parseJsonFile(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw InputError(path.string() + ": cannot open: no such file");
+  limits::checkFileSize(path, limits::kMaxTextFileBytes);
   return parseJsonText(readFile(path), path.string());
 }
 

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <optional>
@@ -30,7 +31,8 @@ namespace fslab {
 // Parses a whole file as JSON; InputError "<path>: not valid JSON: <what> at line L,
 // column C" for truncated or malformed text (and for a key repeated within one object,
 // which nlohmann would otherwise resolve silently to the last value), "<path>: cannot
-// open" for a missing file.
+// open" for a missing file. A file larger than limits::kMaxTextFileBytes and nesting
+// deeper than limits::kMaxJsonDepth are refused before they are read or built.
 nlohmann::json parseJsonFile(const std::filesystem::path& path);
 
 // Same for text in memory; `name` stands for the file in messages.

@@ -40,6 +40,29 @@ TEST(ParseJson, RepeatedKeyNamesItsPath) {
   EXPECT_NO_THROW((void)parseJsonText(R"({"a": [{"k": 1}, {"k": 2}], "b": {"k": 3}})", "ok.json"));
 }
 
+// {"a":{"a":...}} `levels` deep, as `extra` in the bad-input campaign.
+std::string nested(int levels) {
+  std::string text;
+  for (int i = 0; i < levels; ++i) text += "{\"a\":";
+  text += "1";
+  for (int i = 0; i < levels; ++i) text += "}";
+  return text;
+}
+
+TEST(ParseJson, NestingBeyondTheLimitIsRefusedWhileParsing) {
+  // 160 000 levels (320 KB) overflowed the stack (exit 139) when the tree was copied.
+  const std::string msg = errorOf([] { (void)parseJsonText(nested(160000), "deep.json"); });
+  std::string path;  // the key path, cut at 60 characters
+  for (int i = 0; i < 30; ++i) path += "a.";
+  EXPECT_EQ(msg, "deep.json: objects and arrays nested more than 256 levels deep (the limit), at " + path + "...");
+  EXPECT_THAT(errorOf([] { (void)parseJsonText(nested(257), "d.json"); }), HasSubstr("more than 256 levels"));
+  EXPECT_THAT(errorOf([] { (void)parseJsonText(std::string(300, '[') + std::string(300, ']'), "arr.json"); }),
+              HasSubstr("arr.json: objects and arrays nested more than 256 levels deep (the limit), at [0][0]"));
+  const json ok = parseJsonText(nested(256), "ok.json");
+  const json copy = ok;  // as deep as allowed: copied without trouble
+  EXPECT_EQ(copy, ok);
+}
+
 TEST(ParseJson, MissingFile) {
   EXPECT_THAT(errorOf([] { (void)parseJsonFile("/nonexistent/rig.json"); }),
               HasSubstr("/nonexistent/rig.json: cannot open"));

@@ -178,6 +178,12 @@ TEST_F(SessionTest, BadFilesNameTheProblem) {
   rig = parseJsonFile(kIoData / "rig_example.json");  // mask path now resolves beside bad.json
   EXPECT_THAT(error(R"({"format": "fslab.session.v1", )" + builtin + R"(, "rig": )" + rig.dump() + "}"),
               HasSubstr("mask file"));
+  // `extra` nested 160 000 levels deep: a stack overflow (exit 139) in the CLI and the app.
+  std::string deep;
+  for (int i = 0; i < 160000; ++i) deep += R"({"a":)";
+  deep += "1" + std::string(160000, '}');
+  EXPECT_THAT(error(R"({"format": "fslab.session.v1", )" + builtin + R"(, "extra": )" + deep + "}"),
+              HasSubstr("bad.json: objects and arrays nested more than 256 levels deep (the limit), at extra.a.a"));
 }
 
 TEST_F(SessionTest, SavingIntoAMissingFolderNamesIt) {
