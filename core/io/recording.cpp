@@ -7,6 +7,7 @@
 #include "core/io/json_reader.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace fslab {
 namespace {
@@ -31,6 +32,33 @@ T parseInt(const std::string& s, const std::string& where, const char* field) {
   return value;
 }
 
+// An image path of frames.csv: relative to the folder and inside it (spec, "Recording
+// folder"), so that a hand-edited row cannot name /etc/passwd or ../../elsewhere.
+std::filesystem::path imagePath(const std::filesystem::path& dir, const std::string& field,
+                                const std::string& where, const char* column) {
+  const std::filesystem::path rel(field);
+  if (field.empty()) throw InputError(where + ": " + column + ": empty image path");
+  if (rel.has_root_path()) {
+    throw InputError(where + ": " + column + ": '" + field + "' is absolute; image paths are relative to the folder");
+  }
+  for (const auto& part : rel) {
+    if (part == "..") {
+      throw InputError(where + ": " + column + ": '" + field + "' leaves the recording folder ('..')");
+    }
+  }
+  return dir / rel;
+}
+
+// Timestamps are nanoseconds since the Unix epoch and never go back within a column.
+void checkTime(std::int64_t t, std::int64_t* last, const std::string& where, const char* column) {
+  if (t < 0) throw InputError(where + ": " + column + ": " + std::to_string(t) + " is negative (ns since the Unix epoch)");
+  if (t < *last) {
+    throw InputError(where + ": " + column + ": " + std::to_string(t) + " is before the previous frame's " +
+                     std::to_string(*last) + " (a recording's time never goes back)");
+  }
+  *last = t;
+}
+
 }  // namespace
 
 Recording readRecording(const std::filesystem::path& dir) {
@@ -41,6 +69,7 @@ Recording readRecording(const std::filesystem::path& dir) {
   const fs::path session = dir / "session.json";
   if (fs::exists(session)) rec.session = parseJsonFile(session);
   const fs::path csv_path = dir / "frames.csv";
+  limits::checkFileSize(csv_path, limits::kMaxCsvFileBytes);
   const std::string text = readFile(csv_path);
   std::vector<std::string> lines;
   {
@@ -58,25 +87,42 @@ Recording readRecording(const std::filesystem::path& dir) {
   else
     throw InputError(csv_path.string() + ": line 1: expected header 'index,t_left_ns,t_right_ns,left,right' or "
                      "'index,t_ns,mixed', got '" + h + "'");
+  std::int64_t last_left = 0, last_right = 0;
+  std::size_t last_line = 0;
   for (size_t i = 1; i < lines.size(); ++i) {
     if (lines[i].empty()) continue;
     const std::string where = csv_path.string() + ": line " + std::to_string(i + 1);
     const auto f = splitCsv(lines[i]);
+    const std::size_t fields = rec.mixed ? 3 : 5;
+    if (f.size() != fields) {
+      throw InputError(where + ": expected " + std::to_string(fields) + " fields, got " + std::to_string(f.size()));
+    }
     RecordingFrame frame;
+    frame.index = parseInt<long>(f[0], where, "index");
+    if (frame.index < 0 || frame.index > limits::kMaxFrameIndex) {
+      throw InputError(where + ": index: " + f[0] + " is not in 0.." + std::to_string(limits::kMaxFrameIndex));
+    }
+    if (!rec.frames.empty() && frame.index <= rec.frames.back().index) {
+      const std::string previous = "line " + std::to_string(last_line + 1);
+      throw InputError(where + ": index: " + f[0] +
+                       (frame.index == rec.frames.back().index ? " appears twice (also " + previous + ")"
+                                                               : " after " + std::to_string(rec.frames.back().index) +
+                                                                     " on " + previous + " (indices increase)"));
+    }
     if (!rec.mixed) {
-      if (f.size() != 5) throw InputError(where + ": expected 5 fields, got " + std::to_string(f.size()));
-      frame.index = parseInt<long>(f[0], where, "index");
       frame.t_left_ns = parseInt<std::int64_t>(f[1], where, "t_left_ns");
       frame.t_right_ns = parseInt<std::int64_t>(f[2], where, "t_right_ns");
-      frame.left = dir / f[3];
-      frame.right = dir / f[4];
+      checkTime(frame.t_left_ns, &last_left, where, "t_left_ns");
+      checkTime(frame.t_right_ns, &last_right, where, "t_right_ns");
+      frame.left = imagePath(dir, f[3], where, "left");
+      frame.right = imagePath(dir, f[4], where, "right");
     } else {
-      if (f.size() != 3) throw InputError(where + ": expected 3 fields, got " + std::to_string(f.size()));
-      frame.index = parseInt<long>(f[0], where, "index");
       frame.t_ns = parseInt<std::int64_t>(f[1], where, "t_ns");
-      frame.mixed = dir / f[2];
+      checkTime(frame.t_ns, &last_left, where, "t_ns");
+      frame.mixed = imagePath(dir, f[2], where, "mixed");
     }
     rec.frames.push_back(std::move(frame));
+    last_line = i;
   }
   return rec;
 }

@@ -28,6 +28,10 @@ struct Recording {
 };
 
 // Throws InputError naming the file and line: "rec/frames.csv: line 7: expected 5 fields".
+// Refused besides malformed rows: an index outside 0..limits::kMaxFrameIndex or not above
+// the previous row's (a repeated index), a negative timestamp or one before the previous
+// row's in its column (a recording's time never goes back), an image path that is empty,
+// absolute or holds '..', and a frames.csv larger than limits::kMaxCsvFileBytes.
 Recording readRecording(const std::filesystem::path& dir);
 
 // Whether a mixed recording's frames hold the left camera in the odd rows: the source's

@@ -11,12 +11,13 @@
 #include <limits>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/io/image_io.h"
 #include "core/io/json_reader.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace fslab {
 namespace fs = std::filesystem;
@@ -71,18 +72,34 @@ ordered_json poseToJson(const Pose& pose) {
                       {"orientation", {q.w(), q.x(), q.y(), q.z()}}};
 }
 
+// The mask's size is checked from its header, before it is decoded.
 cv::Mat loadMask(const JsonReader& r, const fs::path& base_dir, int width, int height) {
   const std::string rel = r.asString();
   if (rel.empty()) r.fail("must be a file name, got an empty string");
   const fs::path file = fs::path(rel).is_absolute() ? fs::path(rel) : base_dir / rel;
   if (!fs::exists(file)) r.fail("mask file '" + file.string() + "' does not exist");
-  cv::Mat mask = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
-  if (mask.empty()) r.fail("mask file '" + file.string() + "' cannot be read as an image");
-  if (mask.cols != width || mask.rows != height) {
-    r.fail("mask file '" + file.string() + "' is " + std::to_string(mask.cols) + "x" +
-           std::to_string(mask.rows) + " px, image_size is " + std::to_string(width) + "x" +
+  const std::string unreadable = "mask file '" + file.string() + "' cannot be read as an image";
+  ImageHeader header;
+  try {
+    header = readImageFileHeader(file);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    // A size beyond the limits says so; anything else is "cannot be read".
+    if (what.find("more than the limit") != std::string::npos) r.fail("mask file " + what);
+    r.fail(unreadable);
+  }
+  if (header.width != width || header.height != height) {
+    r.fail("mask file '" + file.string() + "' is " + std::to_string(header.width) + "x" +
+           std::to_string(header.height) + " px, image_size is " + std::to_string(width) + "x" +
            std::to_string(height));
   }
+  cv::Mat mask;
+  try {
+    mask = readGreyImage(file);
+  } catch (const InputError&) {
+    r.fail(unreadable);
+  }
+  if (mask.channels() != 1) r.fail(unreadable);
   cv::threshold(mask, mask, 127, 255, cv::THRESH_BINARY);
   return mask;
 }
@@ -101,6 +118,7 @@ RigCamera readCamera(const JsonReader& r, const fs::path& base_dir, bool load_ma
   if (cam.width <= 0 || cam.height <= 0) {
     size.fail("must be [width, height] > 0, got " + size.value().dump());
   }
+  limits::checkImageSize(cam.width, cam.height, size.path());
 
   const JsonReader model = r.member("model");
   cam.model = cameraModelFromJson(model.value(), model.path());
@@ -307,6 +325,15 @@ const RigCamera& stereoCamera(const Rig& rig, const std::string& name) {
 }
 
 }  // namespace
+
+void checkStereoRig(const Rig& rig, const fs::path& path) {
+  try {
+    stereoCamera(rig, "left");
+    stereoCamera(rig, "right");
+  } catch (const InputError& e) {
+    rethrowWithPrefix(e, path.string() + ": ");
+  }
+}
 
 const RigCamera& Rig::left() const { return stereoCamera(*this, "left"); }
 const RigCamera& Rig::right() const { return stereoCamera(*this, "right"); }

@@ -58,5 +58,8 @@ Rig readRig(const std::filesystem::path& path);
 // rig can be written elsewhere (a session) and still name its masks.
 void resolveMaskPaths(Rig& rig, const std::filesystem::path& base_dir);
 void writeRig(const std::filesystem::path& path, const Rig& rig);
+// For the work that needs a stereo pair: InputError "<path>: cameras: no camera named
+// 'right' (...)" unless `rig` (read from `path`) has the cameras 'left' and 'right'.
+void checkStereoRig(const Rig& rig, const std::filesystem::path& path);
 
 }  // namespace fslab

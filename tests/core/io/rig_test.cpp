@@ -1,13 +1,16 @@
 #include "core/io/rig.h"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "tests/support/input_error.h"
 
@@ -382,6 +385,64 @@ TEST(CameraModelJson, EveryTypeHasExactlyItsKeys) {
   }
   EXPECT_EQ(cameraModelToJson(exampleModel(ModelType::kOcam)).size(), 11u);
   EXPECT_EQ(cameraModelToJson(exampleModel(ModelType::kMei)).size(), 8u);
+}
+
+// A rig whose `extra` is nested 160 000 levels deep crashed every reader (stack overflow,
+// exit 139) when the tree was copied; it is refused naming the file, before it is built.
+TEST(RigFile, DeeplyNestedExtraIsRefusedNamingTheFile) {
+  const fs::path dir = fs::path(FSLAB_BINARY_DIR) / "io_rig_test_deep";
+  fs::create_directories(dir);
+  json rig = parseJsonFile(kData / "rig_example.json");
+  rig["cameras"][0].erase("mask");
+  rig.erase("extra");
+  std::string text = rig.dump();
+  std::string deep;
+  for (int i = 0; i < 160000; ++i) deep += "{\"a\":";
+  deep += "1" + std::string(160000, '}');
+  text = text.substr(0, text.size() - 1) + ",\"extra\":" + deep + "}";
+  writeFileAtomic(dir / "deep.json", text);
+  EXPECT_THAT(errorOf([&] { readRig(dir / "deep.json"); }),
+              ::testing::StartsWith((dir / "deep.json").string() +
+                                    ": objects and arrays nested more than 256 levels deep (the limit), at extra.a.a"));
+}
+
+// image_size is held to the image limits (core/util/limits.h) like every image.
+TEST(RigFile, ImageSizesBeyondTheLimitsAreRefused) {
+  json rig = parseJsonFile(kData / "rig_example.json");
+  rig["cameras"][1]["image_size"] = {100000, 100000};
+  EXPECT_EQ(errorOf([&] { rigFromJson(rig, kData, false); }),
+            "cameras[1].image_size: 100000x100000 px: more than the limit of 32768 px a side");
+  rig["cameras"][1]["image_size"] = {20000, 20000};
+  EXPECT_EQ(errorOf([&] { rigFromJson(rig, kData, false); }),
+            "cameras[1].image_size: 20000x20000 px = 400000000 pixels, more than the limit of 100000000");
+}
+
+// A mask's size is read from its header: a small file that would decode to 0.9 GB is
+// refused by its size before it is decoded.
+TEST(RigFile, AMaskDecompressionBombIsRefusedBeforeDecoding) {
+  const fs::path dir = fs::path(FSLAB_BINARY_DIR) / "io_rig_test_bomb";
+  fs::create_directories(dir);
+  cv::Mat small(48, 64, CV_8UC1, cv::Scalar(255));
+  std::vector<uchar> png;
+  cv::imencode(".png", small, png);
+  std::string bytes(png.begin(), png.end());
+  // Rewrite IHDR's size to 30000 x 30000 (and its CRC): the data stays 64 x 48.
+  auto be32 = [](std::uint32_t v) {
+    return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+  };
+  bytes.replace(16, 8, be32(30000) + be32(30000));
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 12; i < 29; ++i) {
+    c ^= static_cast<unsigned char>(bytes[i]);
+    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+  }
+  bytes.replace(29, 4, be32(c ^ 0xFFFFFFFFu));
+  writeFileAtomic(dir / "bomb.png", bytes);
+  json rig = parseJsonFile(kData / "rig_example.json");
+  rig["cameras"][0]["mask"] = "bomb.png";
+  EXPECT_EQ(errorOf([&] { rigFromJson(rig, dir, true); }),
+            "cameras[0].mask: mask file " + (dir / "bomb.png").string() +
+                ": 30000x30000 px = 900000000 pixels, more than the limit of 100000000");
 }
 
 }  // namespace

@@ -1,0 +1,95 @@
+// readRecording on hand-edited frames.csv files: each row that breaks the recording
+// folder's rules (spec, "Recording folder") is refused with the file, the line and the
+// problem; the rows a writer produces are read as written.
+#include "core/io/recording.h"
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/input_error.h"
+
+namespace fslab {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::errorOf;
+
+class RecordingReader : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(FSLAB_BINARY_DIR) / "io_recording_test" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  // frames.csv with the stereo header and `rows`.
+  std::string readWith(const std::string& rows, const char* header = "index,t_left_ns,t_right_ns,left,right") {
+    std::ofstream(dir_ / "frames.csv") << header << "\n" << rows;
+    return errorOf([&] { readRecording(dir_); });
+  }
+  std::string csv() const { return (dir_ / "frames.csv").string(); }
+  fs::path dir_;
+};
+
+const char* kGood =
+    "0,1000,1001,left/000000.png,right/000000.png\n"
+    "1,2000,2002,left/000001.png,right/000001.png\n"
+    "5,2000,3000,left/000005.png,right/000005.png\n";  // a gap; equal times are kept
+
+TEST_F(RecordingReader, ReadsTheRowsAWriterWrites) {
+  ASSERT_EQ(readWith(kGood), "");
+  const Recording rec = readRecording(dir_);
+  ASSERT_EQ(rec.frames.size(), 3u);
+  EXPECT_EQ(rec.frames[2].index, 5);
+  EXPECT_EQ(rec.frames[2].t_left_ns, 2000);
+  EXPECT_EQ(rec.frames[2].t_right_ns, 3000);
+  EXPECT_EQ(rec.frames[1].left, dir_ / "left/000001.png");
+  EXPECT_EQ(rec.frames[1].right, dir_ / "right/000001.png");
+}
+
+TEST_F(RecordingReader, RefusesRepeatedAndDecreasingIndices) {
+  EXPECT_EQ(readWith(std::string(kGood) + "5,4000,4000,left/a.png,right/a.png\n"),
+            csv() + ": line 5: index: 5 appears twice (also line 4)");
+  EXPECT_EQ(readWith("3,1,1,l.png,r.png\n2,2,2,l.png,r.png\n"),
+            csv() + ": line 3: index: 2 after 3 on line 2 (indices increase)");
+}
+
+TEST_F(RecordingReader, RefusesIndicesOutOfRange) {
+  EXPECT_EQ(readWith("-1,1,1,l.png,r.png\n"), csv() + ": line 2: index: -1 is not in 0..999999999999999");
+  EXPECT_EQ(readWith("9200000000000000000,1,1,l.png,r.png\n"),
+            csv() + ": line 2: index: 9200000000000000000 is not in 0..999999999999999");
+  EXPECT_EQ(readWith("99999999999999999999,1,1,l.png,r.png\n"),
+            csv() + ": line 2: index: not an integer: '99999999999999999999'");
+  EXPECT_EQ(readWith("999999999999999,1,1,l.png,r.png\n"), "");
+}
+
+TEST_F(RecordingReader, RefusesTimeThatGoesBackOrIsNegative) {
+  EXPECT_EQ(readWith("0,2000,2000,l.png,r.png\n1,1999,2001,l.png,r.png\n"),
+            csv() + ": line 3: t_left_ns: 1999 is before the previous frame's 2000 (a recording's time never "
+                    "goes back)");
+  EXPECT_EQ(readWith("0,2000,2000,l.png,r.png\n1,2001,1000,l.png,r.png\n"),
+            csv() + ": line 3: t_right_ns: 1000 is before the previous frame's 2000 (a recording's time never "
+                    "goes back)");
+  EXPECT_EQ(readWith("0,-5,1,l.png,r.png\n"),
+            csv() + ": line 2: t_left_ns: -5 is negative (ns since the Unix epoch)");
+  EXPECT_EQ(readWith("0,10,m.png\n1,9,m.png\n", "index,t_ns,mixed"),
+            csv() + ": line 3: t_ns: 9 is before the previous frame's 10 (a recording's time never goes back)");
+}
+
+TEST_F(RecordingReader, RefusesImagePathsOutsideTheFolder) {
+  EXPECT_EQ(readWith("0,1,1,/etc/passwd,r.png\n"),
+            csv() + ": line 2: left: '/etc/passwd' is absolute; image paths are relative to the folder");
+  EXPECT_EQ(readWith("0,1,1,l.png,../../etc/passwd\n"),
+            csv() + ": line 2: right: '../../etc/passwd' leaves the recording folder ('..')");
+  EXPECT_EQ(readWith("0,1,left/../../x.png\n", "index,t_ns,mixed"),
+            csv() + ": line 2: mixed: 'left/../../x.png' leaves the recording folder ('..')");
+  EXPECT_EQ(readWith("0,1,1,,r.png\n"), csv() + ": line 2: left: empty image path");
+  // A name that merely starts with dots is inside the folder.
+  EXPECT_EQ(readWith("0,1,1,left/..hidden.png,r.png\n"), "");
+}
+
+}  // namespace
+}  // namespace fslab
