@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace fslab {
 namespace {
@@ -73,11 +75,22 @@ FloorRectification::FloorRectification(const Eigen::Vector3d& left_center,
   const int half = params_.patch_size / 2;
   const double width_px = xmax - xmin + 2.0 * half;
   const double height_px = ymax - ymin + 2.0 * half;
-  constexpr double kMaxSide = 20000.0;
-  if (!(width_px < kMaxSide && height_px < kMaxSide))
-    throw InputError("the rectified image would be " + std::to_string(width_px) + " x " +
-                     std::to_string(height_px) +
-                     " px: height_resolution is too small for this target area");
+  // patch_size is held below the limit by FloorParams::check; the target area and the
+  // pixel size (fixed by height_resolution) decide the rest.
+  constexpr double kMaxSide = limits::kMaxRectifiedSide;
+  if (!(width_px < kMaxSide && height_px < kMaxSide)) {
+    const auto num = [](double v) {
+      std::ostringstream s;
+      s << v;
+      return s.str();
+    };
+    throw InputError("target_area: its rectified image would be " + num(std::ceil(width_px)) + " x " +
+                     num(std::ceil(height_px)) + " px, more than the limit of " + num(kMaxSide) +
+                     " px a side: target_area.width " + num(params_.target_area.width) + " m and length " +
+                     num(params_.target_area.length) + " m at a pixel size of " + num(psize_m_) +
+                     " m (from height_resolution " + num(params_.height_resolution) +
+                     " m); make the target area smaller or height_resolution larger");
+  }
   x0_ = xmin - half;
   y0_ = ymin - half;
   width_ = static_cast<int>(std::ceil(width_px - 1e-9));

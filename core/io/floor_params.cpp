@@ -7,6 +7,7 @@
 #include "core/io/json_reader.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace fslab {
 namespace fs = std::filesystem;
@@ -30,9 +31,14 @@ std::string str(double v) {
   throw InputError(key + ": " + problem);
 }
 
-void requirePositive(const std::string& key, double v) {
+// A length in metres: > 0 and at most limits::kMaxDistanceM.
+void requireLength(const std::string& key, double v) {
   if (!std::isfinite(v) || v <= 0) fail(key, "must be > 0 and finite, got " + str(v));
+  if (v > limits::kMaxDistanceM) fail(key, "must be <= " + str(limits::kMaxDistanceM) + " m, got " + str(v));
 }
+
+// The largest mean squared difference of 8-bit grey values.
+constexpr double kMaxMeanSquaredDifference = 255.0 * 255.0;
 
 }  // namespace
 
@@ -57,26 +63,58 @@ void FloorParams::check() const {
     fail("target_area.center", "Y must be 0 (the target area lies on the base plane), got " +
                                    str(a.center.y()));
   }
-  requirePositive("target_area.width", a.width);
-  requirePositive("target_area.length", a.length);
-  if (!std::isfinite(a.direction_deg)) fail("target_area.direction_deg", "must be finite");
-  requirePositive("height_resolution", height_resolution);
+  if (a.center.cwiseAbs().maxCoeff() > limits::kMaxDistanceM) {
+    fail("target_area.center", "X and Z must be within +-" + str(limits::kMaxDistanceM) + " m");
+  }
+  requireLength("target_area.width", a.width);
+  requireLength("target_area.length", a.length);
+  if (!(std::abs(a.direction_deg) <= limits::kMaxAngleDeg)) {
+    fail("target_area.direction_deg", "must be in [-" + str(limits::kMaxAngleDeg) + ", " +
+                                          str(limits::kMaxAngleDeg) + "], got " + str(a.direction_deg));
+  }
+  requireLength("height_resolution", height_resolution);
   if (!std::isfinite(max_height) || max_height < height_resolution) {
     fail("max_height", "must be >= height_resolution (" + str(height_resolution) + ") and finite, got " +
                            str(max_height));
   }
+  requireLength("max_height", max_height);
+  if (max_height / height_resolution > limits::kMaxRectifiedSide) {
+    fail("max_height", "searches +-" + str(std::round(max_height / height_resolution)) +
+                           " px of disparity (max_height / height_resolution), more than the limit of " +
+                           std::to_string(limits::kMaxRectifiedSide));
+  }
   if (patch_size < 3 || patch_size % 2 == 0) {
     fail("patch_size", "must be odd and >= 3, got " + std::to_string(patch_size));
+  }
+  if (patch_size > limits::kMaxPatchSize) {
+    fail("patch_size", "must be <= " + std::to_string(limits::kMaxPatchSize) + " (the limit), got " +
+                           std::to_string(patch_size));
   }
   if (cost == MatchCost::kZncc) {
     if (!(corr_thresh > 0 && corr_thresh <= 1)) {
       fail("corr_thresh", "for cost zncc must be a correlation in (0, 1], got " + str(corr_thresh));
     }
   } else {
-    requirePositive("corr_thresh", corr_thresh);
+    if (!std::isfinite(corr_thresh) || corr_thresh <= 0) {
+      fail("corr_thresh", "must be > 0 and finite, got " + str(corr_thresh));
+    }
+    if (corr_thresh > kMaxMeanSquaredDifference) {
+      fail("corr_thresh", "for cost " + std::string(matchCostName(cost)) + " must be <= " +
+                              str(kMaxMeanSquaredDifference) + " (255^2, 8-bit grey), got " + str(corr_thresh));
+    }
   }
   if (sample < 1) fail("sample", "must be >= 1, got " + std::to_string(sample));
-  requirePositive("grid_cell", grid_cell);
+  if (sample > limits::kMaxRectifiedSide) {
+    fail("sample", "must be <= " + std::to_string(limits::kMaxRectifiedSide) + " px, got " + std::to_string(sample));
+  }
+  requireLength("grid_cell", grid_cell);
+  const double cols = std::ceil(a.width / grid_cell - 1e-9), rows = std::ceil(a.length / grid_cell - 1e-9);
+  if (cols * rows > static_cast<double>(limits::kMaxGridCells)) {
+    fail("grid_cell", str(grid_cell) + " m makes " + limits::countText(cols) + " x " + limits::countText(rows) +
+                          " = " + limits::countText(cols * rows) +
+                          " cells over the target area, more than the limit of " +
+                          limits::countText(static_cast<double>(limits::kMaxGridCells)));
+  }
 }
 
 FloorParams floorParamsFromJson(const json& j) {

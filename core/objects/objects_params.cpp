@@ -7,6 +7,7 @@
 #include "core/io/json_reader.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace fslab {
 namespace fs = std::filesystem;
@@ -27,12 +28,21 @@ std::string str(double v) {
   throw InputError(key + ": " + problem);
 }
 
+// A length in metres: > 0 (or >= 0) and at most limits::kMaxDistanceM.
 void positive(const char* key, double v) {
   if (!std::isfinite(v) || v <= 0) fail(key, "must be > 0 and finite, got " + str(v));
+  if (v > limits::kMaxDistanceM) fail(key, "must be <= " + str(limits::kMaxDistanceM) + " m, got " + str(v));
+}
+void nonNegative(const char* key, double v) {
+  if (!std::isfinite(v) || v < 0) fail(key, "must be >= 0 and finite, got " + str(v));
+  if (v > limits::kMaxDistanceM) fail(key, "must be <= " + str(limits::kMaxDistanceM) + " m, got " + str(v));
 }
 
 void atLeast(const char* key, int v, int least) {
   if (v < least) fail(key, "must be >= " + std::to_string(least) + ", got " + std::to_string(v));
+}
+void atMost(const char* key, int v, int most) {
+  if (v > most) fail(key, "must be <= " + std::to_string(most) + " (the limit), got " + std::to_string(v));
 }
 
 }  // namespace
@@ -46,24 +56,37 @@ void ObjectsParams::check() const {
   if (patch_size < 3 || patch_size % 2 == 0) {
     fail("patch_size", "must be odd and >= 3, got " + std::to_string(patch_size));
   }
+  atMost("patch_size", patch_size, limits::kMaxPatchSize);
   atLeast("max_disparity", max_disparity, 1);
+  atMost("max_disparity", max_disparity, limits::kMaxRectifiedSide);
   if (cost == MatchCost::kZncc) {
     if (!(corr_thresh > -1 && corr_thresh <= 1)) {
       fail("corr_thresh", "for cost zncc must be a correlation in (-1, 1], got " + str(corr_thresh));
     }
   } else {
-    positive("corr_thresh", corr_thresh);
+    if (!std::isfinite(corr_thresh) || corr_thresh <= 0) {
+      fail("corr_thresh", "must be > 0 and finite, got " + str(corr_thresh));
+    }
+    if (corr_thresh > 255.0 * 255.0) {
+      fail("corr_thresh", "for cost " + std::string(matchCostName(cost)) +
+                              " must be <= 65025 (255^2, 8-bit grey), got " + str(corr_thresh));
+    }
   }
   if (!std::isfinite(lr_tolerance) || lr_tolerance < 0) {
     fail("lr_tolerance", "must be >= 0 and finite, got " + str(lr_tolerance));
   }
+  if (lr_tolerance > limits::kMaxRectifiedSide) {
+    fail("lr_tolerance", "must be <= " + std::to_string(limits::kMaxRectifiedSide) + " px, got " + str(lr_tolerance));
+  }
   atLeast("sample", sample, 1);
-  if (!std::isfinite(min_range) || min_range < 0) fail("min_range", "must be >= 0 and finite, got " + str(min_range));
+  atMost("sample", sample, limits::kMaxRectifiedSide);
+  nonNegative("min_range", min_range);
   positive("background_cell", background_cell);
   positive("min_height", min_height);
   if (!std::isfinite(max_height) || max_height <= min_height) {
     fail("max_height", "must be > min_height (" + str(min_height) + ") and finite, got " + str(max_height));
   }
+  positive("max_height", max_height);
   positive("max_range", max_range);
   positive("support_radius", support_radius);
   atLeast("min_support", min_support, 0);
@@ -74,13 +97,17 @@ void ObjectsParams::check() const {
   if (!std::isfinite(footprint_close) || footprint_close < 0 || footprint_close > 50 * footprint_cell) {
     fail("footprint_close", "must be in 0 .. 50 footprint cells, got " + str(footprint_close));
   }
-  if (!std::isfinite(top_band) || top_band < 0) fail("top_band", "must be >= 0 and finite, got " + str(top_band));
+  nonNegative("top_band", top_band);
   if (!(height_percentile > 0 && height_percentile <= 100)) {
     fail("height_percentile", "must be in (0, 100], got " + str(height_percentile));
   }
-  const double cells = 2 * max_range / std::min(background_cell, footprint_cell);
-  if (cells > 20000) {
-    fail("max_range", "too large for the grid cells (" + str(cells) + " cells across, at most 20000)");
+  // The background grid spans 2 max_range a side; an object's footprint at most as much.
+  const double across = std::ceil(2 * max_range / std::min(background_cell, footprint_cell) - 1e-9);
+  if (across * across > static_cast<double>(limits::kMaxGridCells)) {
+    fail("max_range", "too large for the grid cells (" + limits::countText(across) + " x " +
+                          limits::countText(across) + " cells of " +
+                          str(std::min(background_cell, footprint_cell)) + " m, more than the limit of " +
+                          limits::countText(static_cast<double>(limits::kMaxGridCells)) + ")");
   }
 }
 

@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <tuple>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
 #include "core/synth/scene.h"
 #include "core/util/error.h"
+#include "tests/support/input_error.h"
 
 namespace fslab {
 namespace {
@@ -118,6 +120,20 @@ TEST(FloorRectification, RejectsDegenerateGeometry) {
   p = paperParams();
   p.height_resolution = 1e-6;  // absurd image size
   EXPECT_THROW(FloorRectification(kTable2[0].left, kTable2[0].right, p), InputError);
+}
+
+// The message names the keys that make the image too large and the limit (it blamed
+// height_resolution alone, also for a huge width or patch_size).
+TEST(FloorRectification, ATooLargeImageNamesTheTargetAreaAndTheLimit) {
+  FloorParams p = paperParams();
+  p.target_area.width = 100.0;  // about 38 600 px at Table 2's 2.59 mm
+  const std::string e =
+      testing::errorOf([&] { FloorRectification(kTable2[0].left, kTable2[0].right, p); });
+  EXPECT_THAT(e, ::testing::StartsWith("target_area: its rectified image would be "));
+  EXPECT_THAT(e, ::testing::HasSubstr(" px, more than the limit of 20000 px a side: target_area.width 100 m and "
+                                      "length 2 m at a pixel size of 0.0025"));
+  EXPECT_THAT(e, ::testing::EndsWith("m (from height_resolution 0.02 m); make the target area smaller or "
+                                     "height_resolution larger"));
 }
 
 }  // namespace

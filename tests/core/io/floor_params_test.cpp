@@ -145,6 +145,31 @@ INSTANTIATE_TEST_SUITE_P(
         BadDoc{"subpixel as a string", [](json& j) { j["subpixel"] = "yes"; },
                "subpixel: must be true or false, got string"},
         BadDoc{"zero grid_cell", [](json& j) { j["grid_cell"] = 0; }, "grid_cell: must be > 0 and finite, got 0"},
+        // Limits (core/util/limits.h), each naming its own key, refused before memory is spent.
+        BadDoc{"grid_cell too fine for the cell limit", [](json& j) { j["grid_cell"] = 2.5e-4; },
+               "grid_cell: 0.00025 m makes 6400 x 8000 = 51200000 cells over the target area, more than "
+               "the limit of 16777216"},
+        BadDoc{"grid_cell within the cell limit", [](json& j) { j["grid_cell"] = 5.0e-4; }, ""},
+        BadDoc{"direction_deg 1e308", [](json& j) { j["target_area"]["direction_deg"] = 1e308; },
+               "target_area.direction_deg: must be in [-360, 360], got 1e+308"},
+        BadDoc{"direction_deg -361", [](json& j) { j["target_area"]["direction_deg"] = -361; },
+               "target_area.direction_deg: must be in [-360, 360], got -361"},
+        BadDoc{"direction_deg -360", [](json& j) { j["target_area"]["direction_deg"] = -360; }, ""},
+        BadDoc{"patch_size 100001", [](json& j) { j["patch_size"] = 100001; },
+               "patch_size: must be <= 255 (the limit), got 100001"},
+        BadDoc{"patch_size 255", [](json& j) { j["patch_size"] = 255; }, ""},
+        BadDoc{"width 1e6", [](json& j) { j["target_area"]["width"] = 1e6; },
+               "target_area.width: must be <= 10000 m, got 1e+06"},
+        BadDoc{"center far away", [](json& j) { j["target_area"]["center"][0] = -2e4; },
+               "target_area.center: X and Z must be within +-10000 m"},
+        BadDoc{"max_height searching too far", [](json& j) { j["height_resolution"] = 1e-6; },
+               "max_height: searches +-200000 px of disparity (max_height / height_resolution), more than "
+               "the limit of 20000"},
+        BadDoc{"max_height 1e5", [](json& j) { j["max_height"] = 1e5; }, "max_height: must be <= 10000 m, got 100000"},
+        BadDoc{"ssd threshold above 255^2", [](json& j) { j["corr_thresh"] = 70000; },
+               "corr_thresh: for cost ssd must be <= 65025 (255^2, 8-bit grey), got 70000"},
+        BadDoc{"sample beyond a rectified image", [](json& j) { j["sample"] = 20001; },
+               "sample: must be <= 20000 px, got 20001"},
         BadDoc{"unknown key", [](json& j) { j["patchsize"] = 31; },
                "top level: unknown key 'patchsize' (allowed: format, target_area, height_resolution, "
                "max_height, patch_size, corr_thresh, sample, subpixel, cost, grid_cell, extra)"}));
