@@ -183,6 +183,14 @@ Landmarks landmarksFromJson(const json& j) {
     if (!ids.insert(lm.id).second) {
       list[i].member("id").fail("duplicate landmark id '" + lm.id + "'");
     }
+    // A detected marker must say which landmark it is.
+    for (const Landmark& other : out.landmarks) {
+      if (lm.marker && other.marker && other.marker->dictionary == lm.marker->dictionary &&
+          other.marker->id == lm.marker->id) {
+        list[i].member("marker").fail("landmarks '" + other.id + "' and '" + lm.id + "' both have marker id " +
+                                      std::to_string(lm.marker->id) + " of " + lm.marker->dictionary);
+      }
+    }
     out.landmarks.push_back(std::move(lm));
   }
   out.extra = r.extra();

@@ -84,6 +84,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadDoc{"missing landmarks", [](json& j) { j.erase("landmarks"); }, "landmarks: missing"},
         BadDoc{"duplicate id", [](json& j) { j["landmarks"][2]["id"] = "L1"; },
                "landmarks[2].id: duplicate landmark id 'L1'"},
+        BadDoc{"one marker for two landmarks",
+               [](json& j) { j["landmarks"][2]["marker"] = j["landmarks"][0]["marker"]; },
+               "landmarks[2].marker: landmarks 'L1' and 'L3' both have marker id 3 of DICT_4X4_50"},
         BadDoc{"numeric id", [](json& j) { j["landmarks"][1]["id"] = 2; },
                "landmarks[1].id: must be a string, got number"},
         BadDoc{"empty id", [](json& j) { j["landmarks"][1]["id"] = ""; }, "landmarks[1].id: must not be empty"},
@@ -144,6 +147,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadDoc{"unknown key", [](json& j) { j["frame"] = json::object(); }, "top level: unknown key 'frame'"},
         BadDoc{"wrong format", [](json& j) { j["format"] = "fslab.observation.v1"; },
                "format: expected 'fslab.observations.v1', got 'fslab.observation.v1'"}));
+
+TEST(Landmarks, OneMarkerIdInTwoDictionariesIsTwoMarkers) {
+  json j = parseJsonFile(kData / "landmarks_example.json");
+  j["landmarks"][2]["marker"]["id"] = 3;  // DICT_APRILTAG_36h11 id 3 beside DICT_4X4_50 id 3
+  EXPECT_EQ(landmarksFromJson(j).landmarks[2].marker->id, 3);
+}
 
 TEST(LandmarksFile, BadFilesNameTheFileAndKeyPath) {
   const fs::path bad = kData / "bad";
