@@ -9,6 +9,7 @@
 #include "core/camera/ocam_import.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace fslab::calib {
 namespace fs = std::filesystem;
@@ -96,6 +97,7 @@ std::string indentSequences(const std::string& text) {
 
 cv::FileStorage openStorage(const fs::path& path, bool kalibr) {
   if (!fs::exists(path)) throw InputError(path.string() + ": no such file");
+  limits::checkFileSize(path, limits::kMaxTextFileBytes);
   cv::FileStorage f;
   try {
     if (kalibr) {
@@ -126,13 +128,19 @@ void finish(RigCamera* cam, const std::string& where) {
 Rig readOpenCv(const fs::path& path) {
   const std::string where = path.string() + ": ";
   cv::FileStorage f = openStorage(path, false);
+  // Sizes are checked as read (doubles), before they are narrowed to int.
   Eigen::Vector2i size(0, 0);
   if (!f["image_width"].empty()) {
-    size = Eigen::Vector2i(static_cast<int>(f["image_width"]), static_cast<int>(f["image_height"]));
+    if (f["image_height"].empty()) throw InputError(where + "image_height: missing (a rig needs the image size)");
+    const double w = numbers(f["image_width"], where, "image_width", 1)[0];
+    const double h = numbers(f["image_height"], where, "image_height", 1)[0];
+    limits::checkImageSize(w, h, where + "image_width, image_height");
+    size = Eigen::Vector2i(static_cast<int>(w), static_cast<int>(h));
   } else {
     for (const char* key : {"image_size", "imageSize"}) {
       if (f[key].empty()) continue;
       const auto v = numbers(f[key], where, key, 2);
+      limits::checkImageSize(v[0], v[1], where + key);
       size = Eigen::Vector2i(static_cast<int>(v[0]), static_cast<int>(v[1]));
     }
   }
@@ -245,6 +253,7 @@ Rig readKalibr(const fs::path& path) {
     RigCamera cam;
     cam.name = cameraName(i, nodes.size());
     const auto res = numbers(n["resolution"], where, "resolution", 2);
+    limits::checkImageSize(res[0], res[1], where + "resolution");
     cam.width = static_cast<int>(res[0]), cam.height = static_cast<int>(res[1]);
     CameraModel& m = cam.model;
     auto setK = [&](const std::vector<double>& v, size_t at) {

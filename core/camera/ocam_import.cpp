@@ -7,11 +7,13 @@
 #include <vector>
 
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace fslab {
 
 CameraModel readOcamCalibTxt(const std::filesystem::path& path, Eigen::Vector2i* image_size) {
   const std::string where = path.string() + ": ";
+  limits::checkFileSize(path, limits::kMaxTextFileBytes);
   std::ifstream in(path);
   if (!in) throw InputError(where + "cannot open");
   // Every number outside comment lines, in order.
@@ -61,6 +63,7 @@ CameraModel readOcamCalibTxt(const std::filesystem::path& path, Eigen::Vector2i*
   if (!(width >= 1 && height >= 1 && width == std::floor(width) && height == std::floor(height))) {
     throw InputError(where + "image size: must be positive integers");
   }
+  limits::checkImageSize(width, height, where + "image size");
   m.max_fov_deg = 359.999;  // open, so that only the domain and the image decide
   try {
     m.validate();

@@ -13,6 +13,7 @@
 #include "core/camera/ocam_import.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "tests/support/input_error.h"
 
 namespace fslab::calib {
 namespace {
@@ -187,6 +188,38 @@ TEST(Interop, ReadsKalibrCamchain) {
   EXPECT_DOUBLE_EQ(rig.cameras[1].model.beta, 1.1);
   EXPECT_NEAR(rig.cameras[1].pose->position.x(), 0.11, 2e-3);
   EXPECT_GT(rig.cameras[0].model.max_fov_deg, 150.0);
+}
+
+// Image sizes are checked as read, before they become ints: a negative or huge Kalibr
+// resolution was std::bad_alloc, an OpenCV image_width of 1e20 a negative image_size.
+TEST(Interop, ImageSizesBeyondTheLimitsAreRefused) {
+  auto kalibr = [](const std::string& resolution) {
+    const fs::path p = tmpDir() / "size-camchain.yaml";
+    writeFileAtomic(p,
+                    "cam0:\n"
+                    "  camera_model: pinhole\n"
+                    "  distortion_coeffs: [0.01, 0.0, 0.0, 0.0]\n"
+                    "  distortion_model: equidistant\n"
+                    "  intrinsics: [350.0, 350.0, 640.0, 480.0]\n"
+                    "  resolution: " + resolution + "\n");
+    return std::make_pair(p, fslab::testing::errorOf([&] { readCalibrationFile(p, CalibFileFormat::kKalibr); }));
+  };
+  auto [p, e] = kalibr("[-1280, 960]");
+  EXPECT_EQ(e, p.string() + ": cam0.resolution: -1280x960 px: width and height must be >= 1");
+  std::tie(p, e) = kalibr("[3e9, 960]");
+  EXPECT_EQ(e, p.string() + ": cam0.resolution: 3000000000x960 px: more than the limit of 32768 px a side");
+  std::tie(p, e) = kalibr("[1280.5, 960]");
+  EXPECT_EQ(e, p.string() + ": cam0.resolution: 1280.5x960 px: width and height must be whole numbers");
+  std::tie(p, e) = kalibr("[1280, 960]");
+  EXPECT_EQ(e, "");
+
+  const fs::path cv_file = tmpDir() / "size-opencv.yml";
+  writeFileAtomic(cv_file, "%YAML:1.0\n---\nimage_width: 1.0e+20\nimage_height: 800\n");
+  EXPECT_EQ(fslab::testing::errorOf([&] { readCalibrationFile(cv_file, CalibFileFormat::kOpenCv); }),
+            cv_file.string() + ": image_width, image_height: 1e+20x800 px: more than the limit of 32768 px a side");
+  writeFileAtomic(cv_file, "%YAML:1.0\n---\nimage_size: [20000, 20000]\n");
+  EXPECT_EQ(fslab::testing::errorOf([&] { readCalibrationFile(cv_file, CalibFileFormat::kOpenCv); }),
+            cv_file.string() + ": image_size: 20000x20000 px = 400000000 pixels, more than the limit of 100000000");
 }
 
 TEST(Interop, ModelsWithoutAFormAreRejected) {

@@ -70,6 +70,12 @@ TEST(OcamImport, RejectsBadFiles) {
   expectBadFile("2 -551 0\n2 1 2\n381 505\n1 0 0\n768 1024 7\n", "unexpected text");
   expectBadFile("2 551 0\n2 1 2\n381 505\n1 0 0\n768 1024\n", "pol[0]: must be < 0");
   expectBadFile("2 -551 0\n2 1 2\n381 505\n1 0 0\n0 1024\n", "image size");
+  // Sizes beyond the limits (core/util/limits.h): before, 1e20 gave a rig whose
+  // image_size was -2147483648.
+  expectBadFile("2 -551 0\n2 1 2\n381 505\n1 0 0\n1e20 1024\n",
+                "image size: 1024x1e+20 px: more than the limit of 32768 px a side");
+  expectBadFile("2 -551 0\n2 1 2\n381 505\n1 0 0\n30000 30000\n",
+                "image size: 30000x30000 px = 900000000 pixels, more than the limit of 100000000");
   try {
     readOcamCalibTxt("/nonexistent/calib.txt");
     ADD_FAILURE();
