@@ -6,6 +6,7 @@
 
 #include "core/synth/raycast.h"
 #include "core/util/error.h"
+#include "core/util/limits.h"
 
 namespace fslab::synth {
 namespace {
@@ -133,6 +134,7 @@ void Scene::validate() const {
     const RigCamera& c = rig.cameras[i];
     const std::string key = "rig.cameras[" + std::to_string(i) + "]";
     require(c.width > 0 && c.height > 0, key + ".image_size", "must be > 0");
+    limits::checkImageSize(c.width, c.height, key + ".image_size");
     require(c.pose.has_value(), key + ".pose", "missing: a synthetic scene needs true poses");
     try {
       c.model.validate();

@@ -217,5 +217,22 @@ TEST(SceneJson, StrictErrorsNameTheKey) {
   EXPECT_NE(errorOf(j).find("shadows[0].factor: must be in [0, 1]"), std::string::npos) << errorOf(j);
 }
 
+// Image sizes beyond the limits (core/util/limits.h) are refused by their key, for a
+// scene read from a file and for one built in code.
+TEST(SceneJson, HugeImagesAreRefusedByTheirKey) {
+  nlohmann::json j = sceneToJson(builtinScene("floor"));
+  j["rig"]["cameras"][1]["image_size"] = {12000, 12000};
+  EXPECT_EQ(errorOf(j), "rig.cameras[1].image_size: 12000x12000 px = 144000000 pixels, more than the limit of "
+                        "100000000");
+  Scene s = builtinScene("floor");
+  s.rig.cameras[0].width = 40000;
+  try {
+    s.validate();
+    ADD_FAILURE() << "accepted a 40000 px wide image";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "rig.cameras[0].image_size: 40000x1536 px: more than the limit of 32768 px a side");
+  }
+}
+
 }  // namespace
 }  // namespace fslab::synth

@@ -122,6 +122,17 @@ TEST_F(SynthCli, UnknownSceneOrBadFileExitsWith2) {
   EXPECT_NE(run.err.find("bad.json: ramps[0]: unknown key 'slope'"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(dir_ / "y"));
 
+  // A huge image: refused by its key before any memory is spent (was exit 1
+  // "Insufficient memory" naming nothing).
+  j = sceneToJson(builtinScene("floor"));
+  j["rig"]["cameras"][0]["image_size"] = {100000, 100000};
+  std::ofstream(dir_ / "huge.json") << j.dump(2);
+  run = runCli("synth --scene " + (dir_ / "huge.json").string() + " --out " + (dir_ / "h").string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.err, "error: " + (dir_ / "huge.json").string() +
+                         ": rig.cameras[0].image_size: 100000x100000 px: more than the limit of 32768 px a side\n");
+  EXPECT_FALSE(fs::exists(dir_ / "h"));
+
   std::ofstream(dir_ / "broken.json") << "{\"format\": ";
   run = runCli("synth --scene " + (dir_ / "broken.json").string() + " --out " + (dir_ / "z").string());
   EXPECT_EQ(run.exit_code, 2);
