@@ -11,6 +11,7 @@
 #include "core/floor/floor_pipeline.h"
 #include "core/io/floor_params.h"
 #include "core/io/image_io.h"
+#include "core/io/json_reader.h"
 #include "core/io/landmarks.h"
 #include "core/io/mixed_frame.h"
 #include "core/io/recording.h"
@@ -54,8 +55,7 @@ int runFloor(const FloorArgs& a) {
   Report report("floor");
   Rig rig = readRig(a.rig);
   report.addInput("rig", a.rig);
-  rig.left();  // throws unless the rig is a stereo rig
-  rig.right();
+  checkStereoRig(rig, a.rig);
   FloorParams params;
   if (!a.params.empty()) {
     params = readFloorParams(a.params);
@@ -114,14 +114,14 @@ int runFloor(const FloorArgs& a) {
     cv::Mat left_image, right_image;
     const bool fields = !f.mixed.empty();
     if (fields) {
-      const cv::Mat mixed = toGrey8(readImage(f.mixed), rig.left(), f.mixed.string());
+      const cv::Mat mixed = toGrey8(readImage(f.mixed, rig.left()), rig.left(), f.mixed.string());
       checkMixedFrame(mixed, f.mixed.string());
       Fields split = splitMixedFrame(mixed, mixed_swap);
       left_image = std::move(split.left);
       right_image = std::move(split.right);
     } else {
-      left_image = toGrey8(readImage(f.left), rig.left(), f.left.string());
-      right_image = toGrey8(readImage(f.right), rig.right(), f.right.string());
+      left_image = toGrey8(readImage(f.left, rig.left()), rig.left(), f.left.string());
+      right_image = toGrey8(readImage(f.right, rig.right()), rig.right(), f.right.string());
     }
     nlohmann::json frame_report;
     if (f.index) frame_report["frame"] = *f.index;
@@ -152,7 +152,12 @@ int runFloor(const FloorArgs& a) {
       rig = tracker->rig();
       pose_ms += msSince(t0);
     }
-    pipeline.configure(rig.left(), rig.right(), params);
+    try {
+      pipeline.configure(rig.left(), rig.right(), params);
+    } catch (const InputError& e) {  // the parameters and the rig together: name both
+      rethrowWithPrefix(e, (a.params.empty() ? std::string("the default parameters") : a.params) + " with " +
+                               a.rig + ": ");
+    }
     result = fields ? pipeline.processFields(left_image, right_image, mixed_swap, run)
                     : pipeline.process(left_image, right_image, run);
     appendFloorCsvRows(&csv, result.samples, f.index);

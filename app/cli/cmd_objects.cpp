@@ -9,6 +9,7 @@
 #include "app/cli/command.h"
 #include "core/io/report.h"
 #include "core/io/image_io.h"
+#include "core/io/json_reader.h"
 #include "core/io/recording.h"
 #include "core/io/rig.h"
 #include "core/objects/objects_output.h"
@@ -25,15 +26,17 @@ struct ObjectsArgs {
   bool swap_fields = false;
 };
 
-FrameImages readPair(const std::string& left, const std::string& right, Report* report, const std::string& role) {
-  FrameImages f = FrameImages::pair(readImage(left), readImage(right), left + " / " + right);
+// Images are checked against the rig's image sizes before they are decoded.
+FrameImages readPair(const Rig& rig, const std::string& left, const std::string& right, Report* report,
+                     const std::string& role) {
+  FrameImages f = FrameImages::pair(readImage(left, rig.left()), readImage(right, rig.right()), left + " / " + right);
   report->addInput(role + "_left", left);
   report->addInput(role + "_right", right);
   return f;
 }
 
-FrameImages readMixed(const std::string& path, Report* report, const std::string& role) {
-  FrameImages f = FrameImages::mixedFrame(readImage(path), path);
+FrameImages readMixed(const Rig& rig, const std::string& path, Report* report, const std::string& role) {
+  FrameImages f = FrameImages::mixedFrame(readImage(path, rig.left()), path);
   report->addInput(role + "_mixed", path);
   return f;
 }
@@ -84,15 +87,23 @@ int runObjects(const ObjectsArgs& a) {
   std::optional<Recording> rec;
   if (!a.recording.empty()) rec = readRecording(a.recording);
   const bool swap_fields = a.swap_fields || (rec && rec->mixed && recordingSwapFields(*rec));
-  ObjectsPipeline pipeline(rig, params, swap_fields);
+  checkStereoRig(rig, a.rig);
+  std::optional<ObjectsPipeline> made;
+  try {
+    made.emplace(rig, params, swap_fields);
+  } catch (const InputError& e) {  // the parameters and the rig together: name both
+    rethrowWithPrefix(e, (a.params.empty() ? std::string("the default parameters") : a.params) + " with " +
+                             a.rig + ": ");
+  }
+  ObjectsPipeline& pipeline = *made;
 
   std::vector<FrameImages> background;
   for (std::size_t i = 0; i < a.background_left.size(); ++i) {
-    background.push_back(readPair(a.background_left[i], a.background_right[i], &report,
+    background.push_back(readPair(rig, a.background_left[i], a.background_right[i], &report,
                                   "background[" + std::to_string(i) + "]"));
   }
   for (std::size_t i = 0; i < a.background_mixed.size(); ++i) {
-    background.push_back(readMixed(a.background_mixed[i], &report,
+    background.push_back(readMixed(rig, a.background_mixed[i], &report,
                                    "background[" + std::to_string(a.background_left.size() + i) + "]"));
   }
   pipeline.setBackground(background);
@@ -108,8 +119,8 @@ int runObjects(const ObjectsArgs& a) {
     if (rec->frames.empty()) throw InputError(a.recording + ": the recording holds no frames");
     csv = objectsCsvHeader(true);
     for (const RecordingFrame& rf : rec->frames) {
-      const FrameImages f = rec->mixed ? FrameImages::mixedFrame(readImage(rf.mixed), rf.mixed.string())
-                                      : FrameImages::pair(readImage(rf.left), readImage(rf.right),
+      const FrameImages f = rec->mixed ? FrameImages::mixedFrame(readImage(rf.mixed, rig.left()), rf.mixed.string())
+                                      : FrameImages::pair(readImage(rf.left, rig.left()), readImage(rf.right, rig.right()),
                                                           rf.left.string() + " / " + rf.right.string());
       ObjectsResult r = pipeline.process(f);
       appendObjectsCsvRows(&csv, r.objects, rf.index);
@@ -121,8 +132,8 @@ int runObjects(const ObjectsArgs& a) {
       ++frames;
     }
   } else {
-    const FrameImages f = !a.mixed.empty() ? readMixed(a.mixed, &report, "frame")
-                                           : readPair(a.left, a.right, &report, "frame");
+    const FrameImages f = !a.mixed.empty() ? readMixed(rig, a.mixed, &report, "frame")
+                                           : readPair(rig, a.left, a.right, &report, "frame");
     last = std::make_unique<ObjectsResult>(pipeline.process(f));
     csv = objectsCsv(last->objects);
     frames = 1;

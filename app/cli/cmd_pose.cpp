@@ -89,8 +89,7 @@ int runPose(const PoseArgs& a) {
     report.addTiming("refine", msSince(t0));
     report.setParameters(poseOptionsToJson(options.pose));
   } else {
-    rig.left();  // marker detection here is for a stereo pair: throws unless stereo
-    rig.right();
+    checkStereoRig(rig, a.rig);  // marker detection here is for a stereo pair
     CameraImages images;
     images["left"] = readGreyImage(a.left);
     images["right"] = readGreyImage(a.right);

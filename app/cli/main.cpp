@@ -37,9 +37,17 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", fslab::versionText("fslab-cli"));
   std::map<CLI::App*, RunFn> runs;
+  std::string names;
   for (auto& [name, entry] : registry()) {
     CLI::App* sub = app.add_subcommand(name, entry.help);
     runs[sub] = entry.setup(*sub);
+    names += (names.empty() ? "" : ", ") + name;
+  }
+  // CLI11 would say "A subcommand is required" for a misspelt one.
+  if (argc > 1 && argv[1][0] != '-' && !registry().count(argv[1])) {
+    std::cerr << "error: unknown subcommand '" << argv[1] << "'; the subcommands are " << names
+              << " (fslab-cli --help)\n";
+    return 2;
   }
   try {
     app.parse(argc, argv);

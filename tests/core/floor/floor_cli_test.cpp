@@ -2,6 +2,7 @@
 // and exit code 2 with nothing written for bad input.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <map>
@@ -155,6 +156,66 @@ TEST_F(FloorCli, BadImagesExitTwo) {
     EXPECT_FALSE(fs::exists(out));
     EXPECT_NE(slurp("/tmp/fslab-floor-cli-stderr.txt").find(left), std::string::npos) << left;
   }
+}
+
+// The bad-input campaign's rows (issue 13), each refused with exit 2 and a message naming
+// the file, where before they crashed, spent gigabytes, or named no file.
+TEST_F(FloorCli, HostileInputsExitTwoNamingTheFile) {
+  const fs::path params = writeParams("params.json", kParams);
+  const fs::path s = dir_ / "scene", out = dir_ / "hostile.csv";
+  const std::string err_file = "/tmp/fslab-floor-cli-stderr.txt";
+  // A rig whose extra is nested 160 000 levels deep: exit 139 (stack overflow) before.
+  nlohmann::json plain = nlohmann::json::parse(slurp(s / "rig.json"));
+  plain.erase("extra");
+  std::string rig = plain.dump(), deep;
+  for (int i = 0; i < 160000; ++i) deep += R"({"a":)";
+  rig = rig.substr(0, rig.rfind('}')) + R"(, "extra": )" + deep + "1" + std::string(160000, '}') + "}";
+  std::ofstream(s / "deep-rig.json") << rig;
+  EXPECT_EQ(run("floor --rig " + (s / "deep-rig.json").string() + " --left " + (s / "left.png").string() +
+                " --right " + (s / "right.png").string() + " --out " + out.string()),
+            2);
+  EXPECT_NE(slurp(err_file).find((s / "deep-rig.json").string() + ": objects and arrays nested more than 256"),
+            std::string::npos)
+      << slurp(err_file);
+  // A 20000 x 20000 16-bit PNG as --left: its size is refused from the header (before:
+  // 3.1 GB and 38 s of decoding). The rig's camera is 1536 x 1536.
+  std::string png = slurp(s / "left.png");
+  for (int i = 0; i < 2; ++i) png.replace(16 + 4 * i, 4, std::string{char(0), char(0), char(0x4E), char(0x20)});
+  std::uint32_t c = 0xFFFFFFFFu;  // IHDR's CRC again
+  for (std::size_t i = 12; i < 29; ++i) {
+    c ^= static_cast<unsigned char>(png[i]);
+    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+  }
+  c ^= 0xFFFFFFFFu;
+  png.replace(29, 4, std::string{char(c >> 24), char(c >> 16), char(c >> 8), char(c)});
+  std::ofstream(dir_ / "bomb.png", std::ios::binary) << png;
+  EXPECT_EQ(run("floor --rig " + (s / "rig.json").string() + " --left " + (dir_ / "bomb.png").string() +
+                " --right " + (s / "right.png").string() + " --params " + params.string() + " --out " + out.string()),
+            2);
+  EXPECT_EQ(slurp(err_file), "error: " + (dir_ / "bomb.png").string() +
+                                 ": 20000x20000 px = 400000000 pixels, more than the limit of 100000000\n");
+  // A rig without a right camera: the message names the rig file.
+  nlohmann::json mono = nlohmann::json::parse(slurp(s / "rig.json"));
+  mono["cameras"].erase(1);
+  mono["cameras"][0].erase("mask");
+  std::ofstream(s / "mono-rig.json") << mono.dump();
+  EXPECT_EQ(run("floor --rig " + (s / "mono-rig.json").string() + " --left " + (s / "left.png").string() +
+                " --right " + (s / "right.png").string() + " --out " + out.string()),
+            2);
+  EXPECT_EQ(slurp(err_file).rfind("error: " + (s / "mono-rig.json").string() + ": cameras: no camera named 'right'", 0),
+            0u)
+      << slurp(err_file);
+  // A target area neither camera sees: the message names the parameters and the rig.
+  const fs::path unseen = writeParams(
+      "unseen.json",
+      R"({"format": "fslab.floor.v1", "target_area": {"center": [-0.4, 0.0, -40.0], "width": 1.0, "length": 1.0}})");
+  EXPECT_EQ(run("floor " + inputs() + " --params " + unseen.string() + " --out " + out.string()), 2);
+  EXPECT_EQ(slurp(err_file).rfind("error: " + unseen.string() + " with " + (s / "rig.json").string() +
+                                      ": target_area: no part of it is seen by both cameras",
+                                  0),
+            0u)
+      << slurp(err_file);
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // Reads a heights CSV into (u, v) -> Y of its valid rows, for the rows of frame `frame`
