@@ -1,4 +1,4 @@
-# fslab_util: errors, atomic file writes, SHA-256 — what every other core library uses.
+# fslab_util: errors, file checks, atomic writes and output sets, SHA-256 — what every other core library uses.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-fslab_add_library(util SOURCES atomic_file.cpp sha256.cpp DEPS Eigen3::Eigen
+fslab_add_library(util SOURCES atomic_file.cpp file_checks.cpp output_set.cpp sha256.cpp DEPS Eigen3::Eigen
   PRIVATE_DEPS OpenSSL::Crypto)

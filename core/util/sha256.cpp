@@ -1,12 +1,12 @@
 #include "core/util/sha256.h"
 
 #include <array>
-#include <fstream>
 #include <memory>
 
 #include <openssl/evp.h>
 
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 
 namespace fslab {
 namespace {
@@ -49,15 +49,8 @@ std::string sha256Hex(std::string_view data) {
 }
 
 std::string sha256File(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open");
   MdCtx ctx = newSha256();
-  std::array<char, 1 << 16> buffer{};
-  while (in) {
-    in.read(buffer.data(), buffer.size());
-    if (in.gcount() > 0) EVP_DigestUpdate(ctx.get(), buffer.data(), static_cast<size_t>(in.gcount()));
-  }
-  if (in.bad()) throw InputError(path.string() + ": read error");
+  readRegularFile(path, [&](std::string_view chunk) { EVP_DigestUpdate(ctx.get(), chunk.data(), chunk.size()); });
   return finishHex(ctx.get());
 }
 

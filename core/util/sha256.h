@@ -11,8 +11,8 @@ namespace fslab {
 // Digest of a byte string, 64 lower-case hex digits.
 std::string sha256Hex(std::string_view data);
 
-// Digest of a file's contents, read in chunks. Throws InputError naming the path if the
-// file cannot be read.
+// Digest of a file's contents, read in chunks. Throws InputError naming the path if it
+// is not a regular file (core/util/file_checks.h) or cannot be read.
 std::string sha256File(const std::filesystem::path& path);
 
 }  // namespace fslab
