@@ -9,6 +9,7 @@
 #include "core/camera/ocam_import.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 
 namespace fslab::calib {
 namespace fs = std::filesystem;
@@ -95,7 +96,7 @@ std::string indentSequences(const std::string& text) {
 }
 
 cv::FileStorage openStorage(const fs::path& path, bool kalibr) {
-  if (!fs::exists(path)) throw InputError(path.string() + ": no such file");
+  requireRegularFile(path);
   cv::FileStorage f;
   try {
     if (kalibr) {

@@ -6,6 +6,7 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 
 namespace fslab::calib {
 namespace {
@@ -28,7 +29,7 @@ void flatten(const cv::FileNode& node, std::vector<double>* out) {
 
 template <int D>
 std::vector<std::vector<Eigen::Matrix<double, D, 1>>> readPoints(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path.string() + ": no such file");
+  requireRegularFile(path);
   cv::FileStorage fs;
   try {
     fs.open(path.string(), cv::FileStorage::READ);

@@ -7,11 +7,13 @@
 #include <vector>
 
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 
 namespace fslab {
 
 CameraModel readOcamCalibTxt(const std::filesystem::path& path, Eigen::Vector2i* image_size) {
   const std::string where = path.string() + ": ";
+  requireRegularFile(path);
   std::ifstream in(path);
   if (!in) throw InputError(where + "cannot open");
   // Every number outside comment lines, in order.

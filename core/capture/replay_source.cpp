@@ -7,6 +7,7 @@
 #include "core/io/mixed_frame.h"
 #include "core/io/recording.h"
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 
 namespace fslab::capture {
 namespace {
@@ -14,6 +15,7 @@ namespace {
 using SteadyClock = std::chrono::steady_clock;
 
 cv::Mat readExact(const std::filesystem::path& p) {
+  requireRegularFile(p);
   cv::Mat m = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
   if (m.empty()) throw InputError(p.string() + ": missing or not a readable image");
   return m;

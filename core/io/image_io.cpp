@@ -5,13 +5,12 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 
 namespace fslab {
 
 cv::Mat readImage(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path.string() + ": no such file");
+  requireRegularFile(path);  // a FIFO or a device never reaches the decoder
   // Decode from memory: imdecode reports failure the same way for every format, and a
   // file that shrinks while being read is caught by readFile.
   const std::string bytes = readFile(path);

@@ -10,7 +10,8 @@
 namespace fslab {
 
 // Reads an image as stored (8- or 16-bit, grey or colour). Throws InputError:
-// "<path>: no such file", "<path>: not a readable image (corrupt, truncated or not an
+// "<path>: cannot open: no such file", "<path>: is a FIFO, not a regular file" (any
+// input that is not a regular file, core/util/file_checks.h), "<path>: not a readable image (corrupt, truncated or not an
 // image format OpenCV reads)".
 cv::Mat readImage(const std::filesystem::path& path);
 

@@ -17,6 +17,7 @@
 #include "core/io/json_reader.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 
 namespace fslab {
 namespace fs = std::filesystem;
@@ -76,6 +77,7 @@ cv::Mat loadMask(const JsonReader& r, const fs::path& base_dir, int width, int h
   if (rel.empty()) r.fail("must be a file name, got an empty string");
   const fs::path file = fs::path(rel).is_absolute() ? fs::path(rel) : base_dir / rel;
   if (!fs::exists(file)) r.fail("mask file '" + file.string() + "' does not exist");
+  if (!fs::is_regular_file(file)) r.fail("mask file '" + file.string() + "' is " + fileKindName(fs::status(file)) + ", not a regular file");
   cv::Mat mask = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
   if (mask.empty()) r.fail("mask file '" + file.string() + "' cannot be read as an image");
   if (mask.cols != width || mask.rows != height) {
