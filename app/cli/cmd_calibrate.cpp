@@ -13,6 +13,7 @@
 #include "core/calib/views.h"
 #include "core/io/rig.h"
 #include "core/util/error.h"
+#include "core/util/output_set.h"
 
 namespace fslab::cli {
 namespace {
@@ -43,6 +44,10 @@ int runCalibrate(const CalibrateArgs& a) {
   opt.polynomial_terms = a.polynomial_terms;
   opt.drop_outliers = !a.keep_outliers;
   opt.check();
+  // Every output is checked before anything is read, and all are written together at the end.
+  std::vector<std::filesystem::path> inputs{a.points_left, a.points_right, a.object_points};
+  for (const auto* list : {&a.images_left, &a.images_right}) inputs.insert(inputs.end(), list->begin(), list->end());
+  OutputSet outputs({{"--out", a.out}, {"--report", a.report}}, inputs);
   Report report("calibrate");
 
   auto t0 = std::chrono::steady_clock::now();
@@ -98,12 +103,13 @@ int runCalibrate(const CalibrateArgs& a) {
 
   t0 = std::chrono::steady_clock::now();
   const Rig rig = result.toRig();
-  writeRig(a.out, rig);
+  outputs.write("--out", [&](const std::filesystem::path& tmp) { writeRig(tmp, rig); });
   report.setPoses(rig);
   report.results() = calib::calibResultsJson(data, result, rig, from_images ? &detection : nullptr);
   report.addTiming("write", msSince(t0));
   report.addTiming("total", msSince(t_start));
-  report.write(a.report);
+  report.write(outputs, "--report");
+  outputs.commit();
 
   std::cerr << std::fixed << std::setprecision(4);
   for (size_t c = 0; c < result.cameras.size(); ++c) {
@@ -124,8 +130,8 @@ const bool registered = registerCommand(
       auto a = std::make_shared<CalibrateArgs>();
       sub.add_option("--model", a->model, "camera model: equidistant, equisolid, stereographic, "
                      "orthographic, polynomial, kannala_brandt, double_sphere, eucm, mei")->required();
-      sub.add_option("--out", a->out, "rig file to write (fslab.rig.v1)")->required();
-      sub.add_option("--report", a->report, "report JSON");
+      sub.add_option("--out", a->out, "rig file to write (fslab.rig.v1)")->check(outputPath())->required();
+      sub.add_option("--report", a->report, "report JSON")->check(outputPath());
       sub.add_option("--images-left", a->images_left, "left (or only) camera images: files or globs");
       sub.add_option("--images-right", a->images_right, "right camera images: files or globs");
       sub.add_option("--board", a->board, "checkerboard:COLSxROWS:SQUARE_M or "

@@ -7,6 +7,7 @@
 #include "app/cli/command.h"
 #include "core/calib/interop.h"
 #include "core/util/error.h"
+#include "core/util/output_set.h"
 
 namespace fslab::cli {
 namespace {
@@ -22,10 +23,12 @@ calib::CalibFileFormat pick(const std::string& name, const char* option) {
 }
 
 int runConvert(const ConvertArgs& a) {
+  OutputSet outputs({{"--out", a.out}}, {a.in});  // checked before the input is read
   const auto in_format = a.in_format.empty() ? calib::detectInputFormat(a.in) : pick(a.in_format, "--in-format");
   const auto out_format = a.out_format.empty() ? calib::outputFormatFor(a.out) : pick(a.out_format, "--out-format");
   const Rig rig = calib::readCalibrationFile(a.in, in_format);
-  calib::writeCalibrationFile(a.out, rig, out_format);
+  outputs.write("--out", [&](const std::filesystem::path& tmp) { calib::writeCalibrationFile(tmp, rig, out_format); });
+  outputs.commit();
   std::cerr << "convert: " << calib::formatName(in_format) << " -> " << calib::formatName(out_format) << ", "
             << rig.cameras.size() << " camera(s):";
   for (const RigCamera& c : rig.cameras) std::cerr << " " << c.name << " (" << modelTypeName(c.model.type) << ")";
@@ -38,7 +41,7 @@ const bool registered = registerCommand(
     [](CLI::App& sub) -> RunFn {
       auto a = std::make_shared<ConvertArgs>();
       sub.add_option("--in", a->in, "input file")->required();
-      sub.add_option("--out", a->out, "output file")->required();
+      sub.add_option("--out", a->out, "output file")->check(outputPath())->required();
       sub.add_option("--in-format", a->in_format, "rig, opencv, kalibr or ocam (default: from the name)");
       sub.add_option("--out-format", a->out_format, "rig, opencv or kalibr (default: from the name)");
       return [a] { return runConvert(*a); };

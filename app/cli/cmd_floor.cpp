@@ -17,8 +17,8 @@
 #include "core/pose/detect_and_refine.h"
 #include "core/io/rig.h"
 #include "core/pose/pose_estimator.h"
-#include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/output_set.h"
 
 namespace fslab::cli {
 namespace {
@@ -48,8 +48,16 @@ int runFloor(const FloorArgs& a) {
     throw InputError("give --left and --right (or --recording)");
   if (!a.observations.empty() && a.landmarks.empty())
     throw InputError("--observations needs --landmarks");
-  if (from_recording && (!a.rectified_left.empty() || !a.rectified_right.empty() || !a.disparity.empty()))
-    throw InputError("--rectified-left/--rectified-right/--disparity are for a single pair, not --recording");
+  if (from_recording && (!a.rectified_left.empty() || !a.rectified_right.empty() || !a.disparity.empty() ||
+                         !a.grid_out.empty()))
+    throw InputError("--grid-out/--rectified-left/--rectified-right/--disparity are for a single pair, not --recording");
+  // Every output is checked before anything is read, and all are written together at the end.
+  std::vector<std::filesystem::path> inputs{a.rig, a.left, a.right, a.params, a.landmarks, a.observations};
+  for (const auto& p : recordingInputs(a.recording)) inputs.push_back(p);
+  OutputSet outputs({{"--out", a.out}, {"--grid-out", a.grid_out}, {"--rectified-left", a.rectified_left},
+                     {"--rectified-right", a.rectified_right}, {"--disparity", a.disparity},
+                     {"--rig-out", a.rig_out}, {"--report", a.report}},
+                    inputs);
 
   Report report("floor");
   Rig rig = readRig(a.rig);
@@ -171,13 +179,15 @@ int runFloor(const FloorArgs& a) {
   }
   const FloorRectification& rect = *result.rect;
 
-  // Everything is computed: now write, each file atomically.
-  writeFileAtomic(a.out, csv);
-  if (result.grid) writeFileAtomic(a.grid_out, heightGridCsv(*result.grid));
-  if (!a.rectified_left.empty()) writePngAtomic(a.rectified_left, result.rect_left);
-  if (!a.rectified_right.empty()) writePngAtomic(a.rectified_right, result.rect_right);
-  if (!a.disparity.empty()) writePngAtomic(a.disparity, disparityImage(result.disparity, params.searchRangePx()));
-  if (!a.rig_out.empty()) writeRig(a.rig_out, rig);
+  // Everything is computed: now stage each output (renamed together by commit below).
+  using Tmp = const std::filesystem::path&;
+  outputs.write("--out", csv);
+  if (result.grid) outputs.write("--grid-out", heightGridCsv(*result.grid));
+  outputs.write("--rectified-left", [&](Tmp tmp) { writePngAtomic(tmp, result.rect_left); });
+  outputs.write("--rectified-right", [&](Tmp tmp) { writePngAtomic(tmp, result.rect_right); });
+  outputs.write("--disparity",
+                [&](Tmp tmp) { writePngAtomic(tmp, disparityImage(result.disparity, params.searchRangePx())); });
+  outputs.write("--rig-out", [&](Tmp tmp) { writeRig(tmp, rig); });
 
   const double valid_fraction = samples ? double(valid) / samples : 0.0;
   std::cerr << "floor: psize " << rect.psize() * 1000.0 << " mm, rectified " << rect.width() << "x"
@@ -201,7 +211,8 @@ int runFloor(const FloorArgs& a) {
   r["valid_samples"] = valid;
   r["frames"] = frames.size();
   if (from_recording) r["per_frame"] = per_frame;
-  report.write(a.report);
+  report.write(outputs, "--report");
+  outputs.commit();
   return 0;
 }
 
@@ -217,13 +228,13 @@ const bool registered = registerCommand(
       sub.add_option("--landmarks", a->landmarks, "landmarks: refine the rig's poses first");
       sub.add_option("--observations", a->observations, "landmark observations (else detected)");
       sub.add_flag("--joint", a->joint, "keep the rig's left-right relation fixed while refining");
-      sub.add_option("--rig-out", a->rig_out, "write the rig with the poses used");
-      sub.add_option("--out", a->out, "heights CSV")->required();
-      sub.add_option("--grid-out", a->grid_out, "world-grid height map CSV");
-      sub.add_option("--report", a->report, "report JSON");
-      sub.add_option("--rectified-left", a->rectified_left, "left rectified image PNG");
-      sub.add_option("--rectified-right", a->rectified_right, "right rectified image PNG");
-      sub.add_option("--disparity", a->disparity, "disparity image PNG (seed 000 Fig. 8(c))");
+      sub.add_option("--rig-out", a->rig_out, "write the rig with the poses used")->check(outputPath());
+      sub.add_option("--out", a->out, "heights CSV")->check(outputPath())->required();
+      sub.add_option("--grid-out", a->grid_out, "world-grid height map CSV")->check(outputPath());
+      sub.add_option("--report", a->report, "report JSON")->check(outputPath());
+      sub.add_option("--rectified-left", a->rectified_left, "left rectified image PNG")->check(outputPath());
+      sub.add_option("--rectified-right", a->rectified_right, "right rectified image PNG")->check(outputPath());
+      sub.add_option("--disparity", a->disparity, "disparity image PNG (seed 000 Fig. 8(c))")->check(outputPath());
       return [a] { return runFloor(*a); };
     });
 

@@ -13,8 +13,8 @@
 #include "core/io/rig.h"
 #include "core/objects/objects_output.h"
 #include "core/objects/objects_pipeline.h"
-#include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/output_set.h"
 
 namespace fslab::cli {
 namespace {
@@ -70,6 +70,13 @@ int runObjects(const ObjectsArgs& a) {
     throw InputError("no background: give --background-left/--background-right or --background-mixed "
                      "(one or more frames of the empty scene)");
   }
+
+  // Every output is checked before anything is read, and all are written together at the end.
+  std::vector<std::filesystem::path> inputs{a.rig, a.left, a.right, a.mixed, a.params};
+  for (const auto* list : {&a.background_left, &a.background_right, &a.background_mixed})
+    inputs.insert(inputs.end(), list->begin(), list->end());
+  for (const auto& p : recordingInputs(a.recording)) inputs.push_back(p);
+  OutputSet outputs({{"--out", a.out}, {"--points-out", a.points_out}, {"--report", a.report}}, inputs);
 
   Report report("objects");
   const Rig rig = readRig(a.rig);
@@ -128,8 +135,10 @@ int runObjects(const ObjectsArgs& a) {
     frames = 1;
   }
 
-  writeFileAtomic(a.out, csv);
-  if (!a.points_out.empty()) writeLabelledCloudPly(a.points_out, last->measurement.cloud, last->labels);
+  outputs.write("--out", csv);
+  outputs.write("--points-out", [&](const std::filesystem::path& tmp) {
+    writeLabelledCloudPly(tmp, last->measurement.cloud, last->labels);
+  });
 
   const ObjectsResult& r = *last;
   std::cerr << "objects: " << r.objects.size() << " objects";
@@ -151,7 +160,8 @@ int runObjects(const ObjectsArgs& a) {
   res["points"] = r.measurement.cloud.size();
   res["objects"] = objectsJson(r.objects);
   if (!per_frame.empty()) res["per_frame"] = per_frame;
-  report.write(a.report);
+  report.write(outputs, "--report");
+  outputs.commit();
   return 0;
 }
 
@@ -169,9 +179,9 @@ const bool registered = registerCommand(
       sub.add_option("--background-mixed", a->background_mixed, "empty-scene mixed frame (repeatable)");
       sub.add_flag("--swap-fields", a->swap_fields, "mixed frames: left camera in the odd rows");
       sub.add_option("--params", a->params, "objects parameters (fslab.objects.v1)");
-      sub.add_option("--out", a->out, "objects CSV")->required();
-      sub.add_option("--points-out", a->points_out, "labelled point cloud PLY");
-      sub.add_option("--report", a->report, "report JSON");
+      sub.add_option("--out", a->out, "objects CSV")->check(outputPath())->required();
+      sub.add_option("--points-out", a->points_out, "labelled point cloud PLY")->check(outputPath());
+      sub.add_option("--report", a->report, "report JSON")->check(outputPath());
       return [a] { return runObjects(*a); };
     });
 

@@ -14,6 +14,7 @@
 #include "core/pose/detect_and_refine.h"
 #include "core/pose/pose_json.h"
 #include "core/util/error.h"
+#include "core/util/output_set.h"
 
 namespace fslab::cli {
 namespace {
@@ -62,6 +63,8 @@ int runPose(const PoseArgs& a) {
   if (have_images && (a.left.empty() || a.right.empty())) {
     throw InputError("--left and --right go together");
   }
+  // Every output is checked before anything is read, and all are written together at the end.
+  OutputSet outputs({{"--out", a.out}, {"--report", a.report}}, {a.rig, a.landmarks, a.observations, a.left, a.right});
   const auto t_start = std::chrono::steady_clock::now();
   Report report("pose");
 
@@ -113,14 +116,15 @@ int runPose(const PoseArgs& a) {
 
   // Everything is computed: now write.
   t0 = std::chrono::steady_clock::now();
-  writeRig(a.out, result.rig);
+  outputs.write("--out", [&](const std::filesystem::path& tmp) { writeRig(tmp, result.rig); });
   report.setPoses(result.rig);
   report.results() = poseResultToJson(result);
   report.results()["start_poses"] = posesOf(rig);
   if (!detection.is_null()) report.results()["detection"] = detection;
   report.addTiming("write", msSince(t0));
   report.addTiming("total", msSince(t_start));
-  report.write(a.report);
+  report.write(outputs, "--report");
+  outputs.commit();
   printSummary(result.rig, result);
   std::cerr << "pose: rms " << std::setprecision(3) << result.rms_px << " px"
             << (result.converged ? "" : " (solver did not converge)") << "\n";
@@ -137,8 +141,8 @@ const bool registered = registerCommand(
       sub.add_option("--left", a->left, "left fisheye image: detect the markers");
       sub.add_option("--right", a->right, "right fisheye image");
       sub.add_flag("--joint", a->joint, "keep the rig's left-right relation fixed");
-      sub.add_option("--out", a->out, "rig file with the refined poses")->required();
-      sub.add_option("--report", a->report, "report JSON");
+      sub.add_option("--out", a->out, "rig file with the refined poses")->check(outputPath())->required();
+      sub.add_option("--report", a->report, "report JSON")->check(outputPath());
       return [a] { return runPose(*a); };
     });
 

@@ -13,6 +13,7 @@
 #include "core/capture/source_spec.h"
 #include "core/io/rig.h"
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 #include "core/io/report.h"
 
 namespace fslab::cli {
@@ -34,6 +35,13 @@ struct RecordArgs {
 
 int runRecord(const RecordArgs& a) {
   if ((a.frames > 0) == (a.seconds > 0)) throw InputError("give one of --frames N or --seconds S (> 0)");
+  // The folder is written as the frames arrive, not staged: it is checked before the
+  // source opens, and what was recorded stays should the run fail later.
+  if (const std::string problem = outputFolderProblem(a.out); !problem.empty())
+    throw InputError("--out " + a.out + ": " + problem);
+  std::error_code ec;
+  if (std::filesystem::is_directory(a.out, ec) && !std::filesystem::is_empty(a.out, ec))
+    throw InputError("--out " + a.out + ": exists and is not empty (a recording needs a new folder)");
   const capture::SourceSpec spec = a.capture.check();
   nlohmann::json session = {{"software_version", softwareVersion()}};
   if (!a.rig.empty()) {
@@ -114,7 +122,7 @@ const bool registered = registerCommand("record", "Record a stereo source into a
   auto* frames = sub.add_option("--frames", a->frames, "Number of pairs to record");
   auto* seconds = sub.add_option("--seconds", a->seconds, "Seconds to record");
   frames->excludes(seconds);
-  sub.add_option("--out", a->out, "Recording folder (new or empty)")->required();
+  sub.add_option("--out", a->out, "Recording folder (new or empty)")->check(outputPath())->required();
   sub.add_option("--image-format", a->image_format, "png (default) or pgm (where PNG cannot keep up)");
   sub.add_option("--width", a->capture.width, "Image or region width (cameras)");
   sub.add_option("--height", a->capture.height, "Image or region height (cameras)");

@@ -10,16 +10,21 @@
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
 #include "core/util/error.h"
+#include "core/util/output_set.h"
 
 namespace fslab::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
+bool isBuiltinScene(const std::string& arg) {
+  for (const std::string& name : synth::builtinSceneNames())
+    if (arg == name) return true;
+  return false;
+}
+
 synth::Scene loadScene(const std::string& arg) {
-  for (const std::string& name : synth::builtinSceneNames()) {
-    if (arg == name) return synth::builtinScene(name);
-  }
+  if (isBuiltinScene(arg)) return synth::builtinScene(arg);
   if (!fs::exists(arg)) {
     std::string names;
     for (const std::string& name : synth::builtinSceneNames()) names += (names.empty() ? "" : ", ") + name;
@@ -42,10 +47,15 @@ RunFn setup(CLI::App& sub) {
   };
   auto opt = std::make_shared<Options>();
   sub.add_option("--scene", opt->scene, "floor | road | road-background | SCENE.json")->required();
-  sub.add_option("--out", opt->out, "output folder (created if needed)")->required();
+  sub.add_option("--out", opt->out, "output folder (created if needed, in an existing folder)")
+      ->check(outputPath())
+      ->required();
   sub.add_option("--supersample", opt->supersample,
                  "override the scene's anti-aliasing samples per pixel per axis (1..8)");
   return [opt]() {
+    // The folder's files are staged beside it and moved in once all are written.
+    OutputSet outputs({{"--out", opt->out, /*folder=*/true}},
+                      {isBuiltinScene(opt->scene) ? fs::path() : fs::path(opt->scene)});
     synth::Scene scene = loadScene(opt->scene);
     if (opt->supersample != 0) {
       scene.supersample = opt->supersample;
@@ -63,7 +73,8 @@ RunFn setup(CLI::App& sub) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cerr << "\rrendered " << scene.name << " in " << seconds << " s\n";
-    synth::writeRenderedScene(opt->out, scene, rendered);
+    outputs.write("--out", [&](const fs::path& tmp) { synth::writeRenderedScene(tmp, scene, rendered); });
+    outputs.commit();
     std::size_t seen = 0;
     for (const auto& [cam, obs] : rendered.observations.cameras) seen += obs.size();
     std::cerr << "wrote " << opt->out << " (" << rendered.rig.cameras.size() << " cameras, "

@@ -3,8 +3,10 @@
 // Exit codes (spec): 0 success, 2 bad arguments or bad input (InputError), 1 otherwise.
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -15,5 +17,13 @@ using SetupFn = std::function<RunFn(CLI::App& sub)>;
 
 // Called from a static initialiser in each command's file.
 bool registerCommand(const std::string& name, const std::string& help, SetupFn setup);
+
+// For every option that names an output: `--out ""` is refused while the arguments are
+// parsed (exit 2), since an empty path would otherwise mean "not asked for".
+const CLI::Validator& outputPath();
+
+// The files of a recording folder a run reads (none for an empty path): inputs that no
+// output may replace (fslab::OutputSet).
+std::vector<std::filesystem::path> recordingInputs(const std::string& dir);
 
 }  // namespace fslab::cli

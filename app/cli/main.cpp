@@ -29,6 +29,18 @@ bool registerCommand(const std::string& name, const std::string& help, SetupFn s
   return true;
 }
 
+const CLI::Validator& outputPath() {
+  static const CLI::Validator v(
+      [](const std::string& path) { return path.empty() ? std::string("an output path may not be empty") : std::string(); },
+      "");
+  return v;
+}
+
+std::vector<std::filesystem::path> recordingInputs(const std::string& dir) {
+  if (dir.empty()) return {};
+  return {std::filesystem::path(dir) / "frames.csv", std::filesystem::path(dir) / "session.json"};
+}
+
 }  // namespace fslab::cli
 
 int main(int argc, char** argv) {

@@ -51,4 +51,8 @@ void Report::write(const std::filesystem::path& path) const {
   writeFileAtomic(path, doc_.dump(2) + "\n");
 }
 
+void Report::write(OutputSet& outputs, const std::string& option) const {
+  outputs.write(option, doc_.dump(2) + "\n");
+}
+
 }  // namespace fslab

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/rig.h"
+#include "core/util/output_set.h"
 
 namespace fslab {
 
@@ -34,6 +35,8 @@ class Report {
   nlohmann::json& doc() { return doc_; }
   // Atomic write; no-op for an empty path.
   void write(const std::filesystem::path& path) const;
+  // Stages the report as `option`'s output of a run (no-op if it was not asked for).
+  void write(OutputSet& outputs, const std::string& option) const;
 
  private:
   nlohmann::json doc_;
