@@ -20,8 +20,8 @@
 #include "core/io/rig.h"
 #include "core/pose/pose_estimator.h"
 #include "core/pose/pose_json.h"
-#include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/output_set.h"
 
 namespace fslab::cli {
 namespace {
@@ -77,9 +77,17 @@ int runFloor(const FloorArgs& a) {
     throw InputError("give --left and --right (or --recording)");
   if (!a.observations.empty() && a.landmarks.empty())
     throw InputError("--observations needs --landmarks");
-  if (from_recording && (!a.rectified_left.empty() || !a.rectified_right.empty() || !a.disparity.empty()))
-    throw InputError("--rectified-left/--rectified-right/--disparity are for a single pair, not --recording");
+  if (from_recording && (!a.rectified_left.empty() || !a.rectified_right.empty() || !a.disparity.empty() ||
+                         !a.grid_out.empty()))
+    throw InputError("--grid-out/--rectified-left/--rectified-right/--disparity are for a single pair, not --recording");
+  // Every output is checked before anything is read, and all are written together at the end.
+  std::vector<std::filesystem::path> inputs{a.rig, a.left, a.right, a.params, a.landmarks, a.observations};
+  for (const auto& p : recordingInputs(a.recording)) inputs.push_back(p);
   if (!from_recording && !a.frames_out.empty()) throw InputError("--frames-out is for --recording");
+  OutputSet outputs({{"--out", a.out}, {"--grid-out", a.grid_out}, {"--frames-out", a.frames_out}, {"--rectified-left", a.rectified_left},
+                     {"--rectified-right", a.rectified_right}, {"--disparity", a.disparity},
+                     {"--rig-out", a.rig_out}, {"--report", a.report}},
+                    inputs);
 
   Report report("floor");
   Rig rig = readRig(a.rig);
@@ -219,14 +227,16 @@ int runFloor(const FloorArgs& a) {
   }
   const FloorRectification& rect = *result.rect;
 
-  // Everything is computed: now write, each file atomically.
-  writeFileAtomic(a.out, csv);
-  if (result.grid) writeFileAtomic(a.grid_out, heightGridCsv(*result.grid));
-  if (!a.rectified_left.empty()) writePngAtomic(a.rectified_left, result.rect_left);
-  if (!a.rectified_right.empty()) writePngAtomic(a.rectified_right, result.rect_right);
-  if (!a.disparity.empty()) writePngAtomic(a.disparity, disparityImage(result.disparity, params.searchRangePx()));
-  if (!a.rig_out.empty()) writeRig(a.rig_out, rig);
-  if (!a.frames_out.empty()) writeFileAtomic(a.frames_out, frames_csv);
+  // Everything is computed: now stage each output (renamed together by commit below).
+  using Tmp = const std::filesystem::path&;
+  outputs.write("--out", csv);
+  if (result.grid) outputs.write("--grid-out", heightGridCsv(*result.grid));
+  outputs.write("--rectified-left", [&](Tmp tmp) { writePngAtomic(tmp, result.rect_left); });
+  outputs.write("--rectified-right", [&](Tmp tmp) { writePngAtomic(tmp, result.rect_right); });
+  outputs.write("--disparity",
+                [&](Tmp tmp) { writePngAtomic(tmp, disparityImage(result.disparity, params.searchRangePx())); });
+  outputs.write("--rig-out", [&](Tmp tmp) { writeRig(tmp, rig); });
+  outputs.write("--frames-out", frames_csv);
 
   const double valid_fraction = samples ? double(valid) / samples : 0.0;
   std::cerr << "floor: psize " << rect.psize() * 1000.0 << " mm, rectified " << rect.width() << "x"
@@ -251,7 +261,8 @@ int runFloor(const FloorArgs& a) {
   r["valid_samples"] = valid;
   r["frames"] = frames.size();
   if (from_recording) r["per_frame"] = per_frame;
-  report.write(a.report);
+  report.write(outputs, "--report");
+  outputs.commit();
   return 0;
 }
 
@@ -270,14 +281,15 @@ const bool registered = registerCommand(
       sub.add_flag("--independent", a->independent, "refine each camera's pose on its own")->excludes(joint);
       sub.add_option("--max-rms-px", a->max_rms_px, "reject a pose whose rms over a camera's observations exceeds this (px)")
           ->capture_default_str();
-      sub.add_option("--rig-out", a->rig_out, "write the rig with the poses used");
-      sub.add_option("--out", a->out, "heights CSV")->required();
-      sub.add_option("--grid-out", a->grid_out, "world-grid height map CSV");
-      sub.add_option("--report", a->report, "report JSON");
-      sub.add_option("--frames-out", a->frames_out, "per-frame CSV of a recording (matched, pose rms, warnings)");
-      sub.add_option("--rectified-left", a->rectified_left, "left rectified image PNG");
-      sub.add_option("--rectified-right", a->rectified_right, "right rectified image PNG");
-      sub.add_option("--disparity", a->disparity, "disparity image PNG (seed 000 Fig. 8(c))");
+      sub.add_option("--rig-out", a->rig_out, "write the rig with the poses used")->check(outputPath());
+      sub.add_option("--out", a->out, "heights CSV")->check(outputPath())->required();
+      sub.add_option("--grid-out", a->grid_out, "world-grid height map CSV")->check(outputPath());
+      sub.add_option("--report", a->report, "report JSON")->check(outputPath());
+      sub.add_option("--frames-out", a->frames_out, "per-frame CSV of a recording (matched, pose rms, warnings)")
+          ->check(outputPath());
+      sub.add_option("--rectified-left", a->rectified_left, "left rectified image PNG")->check(outputPath());
+      sub.add_option("--rectified-right", a->rectified_right, "right rectified image PNG")->check(outputPath());
+      sub.add_option("--disparity", a->disparity, "disparity image PNG (seed 000 Fig. 8(c))")->check(outputPath());
       return [a] { return runFloor(*a); };
     });
 

@@ -15,6 +15,7 @@
 #include "core/pose/detect_and_refine.h"
 #include "core/pose/pose_json.h"
 #include "core/util/error.h"
+#include "core/util/output_set.h"
 
 namespace fslab::cli {
 namespace {
@@ -62,6 +63,8 @@ int runPose(const PoseArgs& a) {
   if (have_images && (a.left.empty() || a.right.empty())) {
     throw InputError("--left and --right go together");
   }
+  // Every output is checked before anything is read, and all are written together at the end.
+  OutputSet outputs({{"--out", a.out}, {"--report", a.report}}, {a.rig, a.landmarks, a.observations, a.left, a.right});
   const auto t_start = std::chrono::steady_clock::now();
   Report report("pose");
 
@@ -124,7 +127,7 @@ int runPose(const PoseArgs& a) {
 
   // Everything is computed: now write.
   t0 = std::chrono::steady_clock::now();
-  writeRig(a.out, result.rig);
+  outputs.write("--out", [&](const std::filesystem::path& tmp) { writeRig(tmp, result.rig); });
   report.setPoses(result.rig);
   report.results() = poseResultToJson(result);
   report.results()["start_poses"] = posesOf(rig);
@@ -132,7 +135,8 @@ int runPose(const PoseArgs& a) {
   if (!detection.is_null()) report.results()["detection"] = detection;
   report.addTiming("write", msSince(t0));
   report.addTiming("total", msSince(t_start));
-  report.write(a.report);
+  report.write(outputs, "--report");
+  outputs.commit();
   printSummary(result);
   std::cerr << "pose: " << (options.pose.joint ? "joint" : "independent") << ", rms " << std::setprecision(3)
             << result.rms_px << " px over inliers, " << result.rms_all_px << " px over all"
@@ -154,8 +158,8 @@ const bool registered = registerCommand(
       sub.add_option("--max-rms-px", a->max_rms_px,
                      "reject the solve when a camera's rms over all its observations exceeds this (px)")
           ->capture_default_str();
-      sub.add_option("--out", a->out, "rig file with the refined poses")->required();
-      sub.add_option("--report", a->report, "report JSON");
+      sub.add_option("--out", a->out, "rig file with the refined poses")->check(outputPath())->required();
+      sub.add_option("--report", a->report, "report JSON")->check(outputPath());
       return [a] { return runPose(*a); };
     });
 

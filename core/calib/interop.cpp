@@ -9,6 +9,7 @@
 #include "core/camera/ocam_import.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 #include "core/util/limits.h"
 
 namespace fslab::calib {
@@ -96,7 +97,7 @@ std::string indentSequences(const std::string& text) {
 }
 
 cv::FileStorage openStorage(const fs::path& path, bool kalibr) {
-  if (!fs::exists(path)) throw InputError(path.string() + ": no such file");
+  requireRegularFile(path);
   limits::checkFileSize(path, limits::kMaxTextFileBytes);
   cv::FileStorage f;
   try {

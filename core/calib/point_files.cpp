@@ -6,6 +6,7 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 #include "core/util/limits.h"
 
 namespace fslab::calib {
@@ -29,7 +30,7 @@ void flatten(const cv::FileNode& node, std::vector<double>* out) {
 
 template <int D>
 std::vector<std::vector<Eigen::Matrix<double, D, 1>>> readPoints(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw InputError(path.string() + ": no such file");
+  requireRegularFile(path);
   limits::checkFileSize(path, limits::kMaxTextFileBytes);
   cv::FileStorage fs;
   try {

@@ -7,12 +7,14 @@
 #include <vector>
 
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 #include "core/util/limits.h"
 
 namespace fslab {
 
 CameraModel readOcamCalibTxt(const std::filesystem::path& path, Eigen::Vector2i* image_size) {
   const std::string where = path.string() + ": ";
+  requireRegularFile(path);
   limits::checkFileSize(path, limits::kMaxTextFileBytes);
   std::ifstream in(path);
   if (!in) throw InputError(where + "cannot open");

@@ -14,6 +14,7 @@
 #include "core/io/rig.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/file_checks.h"
 #include "core/util/limits.h"
 
 namespace fslab {
@@ -207,9 +208,7 @@ ImageHeader webpHeader(const Bytes& b) {
 }
 
 std::string readImageBytes(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(path.string() + ": no such file");
+  requireRegularFile(path);  // a FIFO or a device never reaches the decoder
   limits::checkFileSize(path, limits::kMaxImageFileBytes);
   return readFile(path);
 }

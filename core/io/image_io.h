@@ -35,8 +35,9 @@ ImageHeader checkedImageHeader(std::string_view bytes, const std::string& what);
 ImageHeader readImageFileHeader(const std::filesystem::path& path);
 
 // Reads an image as stored (8- or 16-bit, grey or colour). Throws InputError:
-// "<path>: no such file", "<path>: not a readable image (...)", "<path>: 20000x20000 px
-// = ... pixels, more than the limit of ...".
+// "<path>: cannot open: no such file", "<path>: is a FIFO, not a regular file" (any
+// input that is not a regular file, core/util/file_checks.h), "<path>: not a readable
+// image (...)", "<path>: 20000x20000 px = ... pixels, more than the limit of ...".
 cv::Mat readImage(const std::filesystem::path& path);
 // The same, and refused before decoding unless it is `camera`'s image_size (a mixed
 // frame: the full frame, which is what the rig describes).
