@@ -1,6 +1,7 @@
 # Soak (docs/performance.md, "Soak"): 10 000 live pairs through fslab-cli record, fslab-cli
 # floor --recording and the app's live view with recording on, each process's RSS, open
-# file descriptors and threads watched from outside (soak.py). Minutes long: label soak.
+# file descriptors and threads watched from outside (soak.py). Minutes long (7 on an idle
+# machine, 25 on a loaded one), so the default run skips it: FSLAB_SOAK=1 ctest -L soak.
 if(NOT TARGET fslab-cli)
   return()
 endif()
@@ -14,5 +15,5 @@ if(TARGET fslab_ui)
   list(APPEND FSLAB_SOAK_ARGS --live $<TARGET_FILE:fslab-soak-live>)
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-add_test(NAME soak COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/soak.py ${FSLAB_SOAK_ARGS})
-set_tests_properties(soak PROPERTIES LABELS soak TIMEOUT 3600 RUN_SERIAL TRUE)
+add_test(NAME soak COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/soak.py ${FSLAB_SOAK_ARGS} --unless-asked)
+set_tests_properties(soak PROPERTIES LABELS soak TIMEOUT 3600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)

@@ -25,7 +25,8 @@ until every frame is measured (outputs are written only when the whole run succe
 its allowance is --rss-mb plus what it holds: the CSV's size and the report's per_frame
 entries (measured from the files it writes).
 
-Exit 0 when every figure holds, 1 when one does not or a process failed, 2 bad arguments.
+Exit 0 when every figure holds, 1 when one does not or a process failed, 2 bad arguments,
+77 with --unless-asked and FSLAB_SOAK not 1 (how ctest's default run leaves it out).
 """
 import argparse
 import json
@@ -162,7 +163,12 @@ def main():
     ap.add_argument("--rss-mb", type=float, default=5.0, help="allowed RSS growth after warm-up")
     ap.add_argument("--parts", default="record,floor,live", help="which of record, floor, live to run")
     ap.add_argument("--keep", action="store_true", help="keep the recordings")
+    ap.add_argument("--unless-asked", action="store_true",
+                    help="exit 77 (ctest: skipped) unless FSLAB_SOAK=1 is set: the default ctest run skips it")
     a = ap.parse_args()
+    if a.unless_asked and os.environ.get("FSLAB_SOAK") != "1":
+        print("soak: skipped (minutes long): FSLAB_SOAK=1 ctest -L soak runs it")
+        return 77
     if a.pairs <= a.warmup:
         ap.error("--pairs must be larger than --warmup")
 
