@@ -46,6 +46,12 @@ int run(const QString& session, const QString& record_dir, long pairs) {
   w.resize(1280, 800);
   w.show();
   if (!QTest::qWaitForWindowExposed(&w)) return fail("the window was not shown");
+  QObject::connect(w.sessions(), &fslab::ui::SessionManager::error, [](const QString& m) {
+    std::fprintf(stderr, "fslab-soak-live: %s\n", qPrintable(m));
+  });
+  QObject::connect(w.live(), &LiveSource::failed, [](const QString& m) {
+    std::fprintf(stderr, "fslab-soak-live: live source: %s\n", qPrintable(m));
+  });
   w.sessions()->openSession(session);
   if (!QTest::qWaitFor([&] { return w.live()->running(); }, 60000)) return fail("the live source did not open");
   if (!w.startRecording(record_dir)) return fail("the recording did not start");

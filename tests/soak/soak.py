@@ -219,10 +219,14 @@ def main():
 
     # 3. The app's live view with recording on.
     if "live" in parts and a.live:
+        live_rig = json.load(open(rig))  # its mask paths are relative to its own folder
+        for cam in live_rig["cameras"]:
+            if "mask" in cam:
+                cam["mask"] = os.path.join(w("small"), cam["mask"])
         session = {"format": "fslab.session.v1",
                    "source": {"kind": "live", "spec": "synthetic:" + w("small.json"),
                               "capture": {"fps": a.fps}},
-                   "rig": json.load(open(rig)),
+                   "rig": live_rig,
                    "floor": params}
         json.dump(session, open(w("live.fslab.json"), "w"), indent=1)
         code, samples, out = run_sampled(
