@@ -1,5 +1,7 @@
 #include "ui/live_source.h"
 
+#include <algorithm>
+
 #include <QTimer>
 
 #include "core/capture/background.h"
@@ -14,13 +16,27 @@ LiveSource::LiveSource(QObject* parent) : QObject(parent), timer_(new QTimer(thi
 
 LiveSource::~LiveSource() { stop(); }
 
+namespace {
+
+QStringList toQStringList(const std::vector<std::string>& lines) {
+  QStringList out;
+  for (const std::string& l : lines) out << QString::fromStdString(l);
+  return out;
+}
+
+}  // namespace
+
 void LiveSource::open(const capture::CaptureRequest& request, int interval_ms) {
+  openWith([request] { return capture::openSource(request.check(), request.options()); }, request, interval_ms);
+}
+
+void LiveSource::openWith(SourceMaker make, const capture::CaptureRequest& request, int interval_ms) {
   stop();
   request_ = request;
   shown_ = 0;
   shared_ = std::make_shared<Shared>();
   stop_ = false;
-  thread_ = std::thread(&LiveSource::run, this, request);
+  thread_ = std::thread(&LiveSource::run, this, std::move(make));
   timer_->start(interval_ms);
 }
 
@@ -56,11 +72,13 @@ LiveStats LiveSource::stats() const {
   s.recording = shared_->recording;
   s.recorded = shared_->recorded;
   s.record_dropped = shared_->record_dropped;
+  s.faults = shared_->record_faults;
+  s.camera_lost = shared_->record_camera_lost;
   s.shown = shown_;
   return s;
 }
 
-void LiveSource::run(capture::CaptureRequest request) {
+void LiveSource::run(SourceMaker make) {
   const std::shared_ptr<Shared> shared = shared_;
   auto finish = [&](const QString& error) {
     std::lock_guard lock(shared->mutex);
@@ -69,7 +87,7 @@ void LiveSource::run(capture::CaptureRequest request) {
   };
   std::unique_ptr<capture::FrameSource> source;
   try {
-    source = capture::openSource(request.check(), request.options());
+    source = make();
     source->start();
   } catch (const std::exception& e) {
     finish(QString::fromStdString(e.what()));
@@ -79,10 +97,13 @@ void LiveSource::run(capture::CaptureRequest request) {
   std::shared_ptr<capture::RecordingWriter> writer;
   QString writer_dir;
   nlohmann::json events = nlohmann::json::array();
+  std::optional<capture::LossLog> losses;  // the recording's
+  std::vector<capture::SourceEvent> away;  // cameras lost now: a recording started later begins without them
   auto recordingStats = [&](const std::string& ended_because) {
     nlohmann::json stats = source->stats().toJson();
     stats["events"] = events;
     stats["ended_because"] = ended_because;
+    if (losses) stats.update(losses->toJson(capture::epochNowNs()));
     return stats;
   };
   // Finishes the recording here (its queue written, session.json completed) and reports it.
@@ -90,12 +111,18 @@ void LiveSource::run(capture::CaptureRequest request) {
     if (!writer) return;
     writer->finish(recordingStats(because));
     const QString e = !writer->error().empty() ? QString::fromStdString(writer->error()) : error;
+    const QStringList faults = toQStringList(losses->describe(capture::epochNowNs(), true));
+    const bool camera_lost = losses->outcome() == capture::RecordingOutcome::CameraLost;
     std::lock_guard lock(shared->mutex);
     shared->recording = false;
     shared->recorded = writer->written();
     shared->record_dropped = writer->dropped();
-    shared->record_finished = Shared::RecordEnd{writer_dir, e, writer->written(), writer->dropped()};
+    shared->record_faults = faults;
+    shared->record_camera_lost = camera_lost;
+    shared->record_finished =
+        Shared::RecordEnd{writer_dir, e, writer->written(), writer->dropped(), faults, camera_lost};
     writer.reset();
+    losses.reset();
   };
   QString error;
   try {
@@ -115,9 +142,13 @@ void LiveSource::run(capture::CaptureRequest request) {
                                                               start->options);
           writer_dir = QString::fromStdString(start->dir.string());
           events = nlohmann::json::array();
+          losses.emplace(writer->startNs(), source->settings().frame_rate);
+          for (const capture::SourceEvent& e : away) losses->event(e);
           std::lock_guard lock(shared->mutex);
           shared->recording = true;
           shared->recorded = shared->record_dropped = 0;
+          shared->record_faults.clear();
+          shared->record_camera_lost = false;
           shared->record_started = writer_dir;
         } catch (const std::exception& e) {
           std::lock_guard lock(shared->mutex);
@@ -126,10 +157,23 @@ void LiveSource::run(capture::CaptureRequest request) {
       }
       capture::PopResult r = source->pop(std::chrono::milliseconds(100));
       std::vector<capture::SourceEvent> events_now = source->takeEvents();
-      if (writer) {
-        for (const capture::SourceEvent& e : events_now) events.push_back(capture::toJson(e));
-        if (r.status == capture::PopStatus::Frame) writer->push(r.frame);
+      for (const capture::SourceEvent& e : events_now) {
+        if (e.kind != capture::SourceEvent::Kind::CameraLost && e.kind != capture::SourceEvent::Kind::CameraBack)
+          continue;
+        away.erase(std::remove_if(away.begin(), away.end(), [&](const auto& a) { return a.role == e.role; }),
+                   away.end());
+        if (e.kind == capture::SourceEvent::Kind::CameraLost) away.push_back(e);
       }
+      if (writer) {
+        for (const capture::SourceEvent& e : events_now) {
+          events.push_back(capture::toJson(e));
+          losses->event(e);
+        }
+        if (r.status == capture::PopStatus::Frame && writer->push(r.frame)) losses->pair(r.frame);
+      }
+      const QStringList faults =
+          losses && !losses->gaps().empty() ? toQStringList(losses->describe(capture::epochNowNs(), false))
+                                            : QStringList();
       const capture::CaptureStats st = source->stats();
       {
         std::lock_guard lock(shared->mutex);
@@ -141,6 +185,8 @@ void LiveSource::run(capture::CaptureRequest request) {
         if (writer) {
           shared->recorded = writer->written();
           shared->record_dropped = writer->dropped();
+          shared->record_faults = faults;
+          shared->record_camera_lost = losses->outcome() == capture::RecordingOutcome::CameraLost;
         }
         if (r.status == capture::PopStatus::End) break;
         if (r.status == capture::PopStatus::Frame) {
@@ -211,7 +257,7 @@ void LiveSource::poll() {
   }
   if (record_finished) {
     emit recordingFinished(record_finished->dir, record_finished->pairs, record_finished->dropped,
-                           record_finished->error);
+                           record_finished->error, record_finished->faults, record_finished->camera_lost);
   }
   if (finished) {
     timer_->stop();

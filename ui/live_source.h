@@ -10,11 +10,14 @@
 // hands every pair it pops — not only the ones the window shows — to a RecordingWriter,
 // from startRecording() until stopRecording(), the source's end or its failure; the
 // writer is finished on the capture thread, never the GUI's, and every frame taken
-// before a fault stays readable.
+// before a fault stays readable. A camera lost while recording is logged as
+// `fslab-cli record` logs it (core/capture/loss_log.h): stats().faults says it while the
+// recording runs, recordingFinished() in its summary, session.json in its capture_stats.
 #pragma once
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -28,6 +31,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "core/capture/loss_log.h"
 #include "core/capture/recording_writer.h"
 #include "core/capture/source_spec.h"
 
@@ -43,6 +47,8 @@ struct LiveStats {
   bool recording = false;  // a recording is being written
   long recorded = 0;       // pairs written to it
   long record_dropped = 0; // pairs its writer dropped (disk behind)
+  QStringList faults;      // the recording's camera losses and gaps so far (LossLog::describe)
+  bool camera_lost = false;  // a camera of the recording is lost and not back
 };
 
 class LiveSource : public QObject {
@@ -56,6 +62,11 @@ class LiveSource : public QObject {
   // `fslab-cli record` takes them) on the capture thread; a bad request or a camera that
   // cannot be opened gives failed(message).
   void open(const capture::CaptureRequest& request, int interval_ms = 33);
+  // As open(), with the source made by `make` on the capture thread instead of from a
+  // SOURCE string (tests: in-memory cameras whose faults they script); request() gives
+  // back `request`.
+  using SourceMaker = std::function<std::unique_ptr<capture::FrameSource>()>;
+  void openWith(SourceMaker make, const capture::CaptureRequest& request = {}, int interval_ms = 33);
   void stop();  // finishes a recording first
 
   // Records every pair from the next one on into `dir` (new or empty) with `session`
@@ -76,13 +87,16 @@ class LiveSource : public QObject {
   void failed(const QString& message);
   void ended();
   void recordingStarted(const QString& dir);
-  // error: "" or why the recording stopped early (a write error, the source failing).
-  void recordingFinished(const QString& dir, long pairs, long dropped, const QString& error);
+  // error: "" or why the recording stopped early (a write error, the source failing);
+  // faults: its camera losses and gaps (LossLog::describe); camera_lost: a camera was lost
+  // and did not come back (capture_stats.outcome "camera_lost": the recording is incomplete).
+  void recordingFinished(const QString& dir, long pairs, long dropped, const QString& error,
+                         const QStringList& faults, bool camera_lost);
   void recordingFailed(const QString& message);  // could not start
 
  private:
   void poll();
-  void run(capture::CaptureRequest request);
+  void run(SourceMaker make);
 
   struct Shared {
     std::mutex mutex;
@@ -103,10 +117,14 @@ class LiveSource : public QObject {
     bool record_stop = false;
     bool recording = false;
     long recorded = 0, record_dropped = 0;
+    QStringList record_faults;
+    bool record_camera_lost = false;
     std::optional<QString> record_started, record_failed;
     struct RecordEnd {
       QString dir, error;
       long pairs = 0, dropped = 0;
+      QStringList faults;
+      bool camera_lost = false;
     };
     std::optional<RecordEnd> record_finished;
   };

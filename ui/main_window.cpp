@@ -294,6 +294,7 @@ void MainWindow::createStatusBar() {
   cancel_button_ = new QToolButton;
   cancel_button_->setText(tr("Cancel"));
   record_label_ = new QLabel;
+  record_label_->setObjectName("recordingState");
   record_label_->setStyleSheet("color: #c62828; font-weight: bold");
   record_label_->hide();
   statusBar()->addPermanentWidget(record_label_);
@@ -580,8 +581,14 @@ void MainWindow::showRecordingState() {
   if (record_action_) record_action_->setChecked(st.recording || (record_timer_->isActive() && live_->running()));
   record_label_->setVisible(st.recording);
   if (st.recording) {
+    // A lost camera as LossLog says it (and as fslab-cli record prints it); gaps counted.
+    QString faults;
+    if (st.camera_lost) faults = tr(" — ") + st.faults.back();
+    else if (!st.faults.isEmpty()) faults = st.faults.size() == 1 ? tr(" — 1 gap") : tr(" — %1 gaps").arg(st.faults.size());
     record_label_->setText(tr("● REC %1 pairs").arg(st.recorded) +
-                           (st.record_dropped ? tr(" (%1 dropped: disk behind)").arg(st.record_dropped) : QString()));
+                           (st.record_dropped ? tr(" (%1 dropped: disk behind)").arg(st.record_dropped) : QString()) +
+                           faults);
+    record_label_->setToolTip(st.faults.join("\n"));
   }
   if (!st.recording && !live_->running()) record_timer_->stop();
 }
@@ -614,7 +621,8 @@ void MainWindow::createFrameToolBar() {
     if (interactive_) QMessageBox::warning(this, tr("Record live frames"), m);
   });
   connect(live_, &LiveSource::recordingFinished, this,
-          [this](const QString& dir, long pairs, long dropped, const QString& error) {
+          [this](const QString& dir, long pairs, long dropped, const QString& error, const QStringList& faults,
+                 bool camera_lost) {
             record_timer_->stop();
             showRecordingState();
             if (pairs > 0) {
@@ -624,8 +632,10 @@ void MainWindow::createFrameToolBar() {
             QString text = tr("Recorded %1 pairs into %2").arg(pairs).arg(dir);
             if (dropped) text += tr(" (%1 dropped: the disk fell behind)").arg(dropped);
             if (!error.isEmpty()) text += tr("; stopped early: %1").arg(error);
+            if (camera_lost) text += tr("; incomplete");
+            if (!faults.isEmpty()) text += "; " + faults.join("; ");
             statusBar()->showMessage(text, 15000);
-            if (!error.isEmpty() && interactive_) QMessageBox::warning(this, tr("Recording"), text);
+            if ((!error.isEmpty() || camera_lost) && interactive_) QMessageBox::warning(this, tr("Recording"), text);
           });
 }
 

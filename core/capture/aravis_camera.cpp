@@ -1,4 +1,5 @@
 #include "core/capture/aravis_camera.h"
+#include "core/capture/frame_source.h"
 
 #include <arv.h>
 
@@ -27,11 +28,6 @@ void check(GError* err, const std::string& id, const std::string& what) {
   std::string msg = "aravis camera '" + id + "': " + what + ": " + err->message;
   g_clear_error(&err);
   throw InputError(msg);
-}
-
-std::int64_t epochNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 class AravisStream : public CameraStream {

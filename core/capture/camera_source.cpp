@@ -17,11 +17,6 @@ namespace {
 using SteadyClock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-std::int64_t epochNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 // What the workers and the source object share; it outlives whichever goes last.
 struct Output {
   explicit Output(PairingOptions pairing) : pairer(pairing) {}
@@ -45,9 +40,10 @@ struct Output {
     }
     ready.notify_all();
   }
-  void event(SourceEvent::Kind kind, const std::string& camera, const std::string& message) {
+  void event(SourceEvent::Kind kind, const std::string& role, const std::string& camera,
+             const std::string& message) {
     std::lock_guard lock(mutex);
-    events.push_back(SourceEvent{kind, camera, message, epochNowNs()});
+    events.push_back(SourceEvent{kind, camera, message, epochNowNs(), role});
   }
 };
 
@@ -102,7 +98,7 @@ void runWorker(std::shared_ptr<Link> link) {
       ++link->back;
       have_id = false;
       last_activity = SteadyClock::now();
-      out.event(SourceEvent::Kind::CameraBack, link->label, link->label + " is back; capture continues");
+      out.event(SourceEvent::Kind::CameraBack, link->role, link->label, link->label + " is back; capture continues");
       continue;
     }
     StreamPop p = s->pop(milliseconds(100));
@@ -133,7 +129,7 @@ void runWorker(std::shared_ptr<Link> link) {
       const double seconds = std::chrono::duration<double>(now - last_activity).count();
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.1f", seconds);
-      out.event(SourceEvent::Kind::CameraLost, link->label,
+      out.event(SourceEvent::Kind::CameraLost, link->role, link->label,
                 link->label + " lost: " +
                     (p.status == StreamPop::Status::Lost ? std::string("the device reported an error")
                                                          : "no frames for " + std::string(buf) + " s") +
@@ -314,6 +310,7 @@ class CameraSource : public FrameSource {
       if (link->device_clock == 0) device = false;
     }
     s.timestamps = device ? "device" : "host_arrival";
+    s.frame_rate = links_[0]->fps;
     if (!mixed_) s.settings["pairing_tolerance_ns"] = tolerance_ns_;
     s.settings["trigger"] = options_.software_trigger_fps > 0 ? "software" : "free_run";
     if (options_.software_trigger_fps > 0) s.settings["trigger_fps"] = options_.software_trigger_fps;

@@ -12,6 +12,11 @@ nlohmann::json CaptureStats::toJson() const {
           {"skew_max_ns", skew_max_ns},         {"skew_mean_ns", skew_mean_ns}};
 }
 
+std::int64_t epochNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 std::string toString(SourceEvent::Kind kind) {
   switch (kind) {
     case SourceEvent::Kind::CameraLost: return "camera_lost";

@@ -52,9 +52,10 @@ struct CaptureStats {
 struct SourceEvent {
   enum class Kind { CameraLost, CameraBack, Warning };
   Kind kind = Kind::Warning;
-  std::string camera;   // "left (Aravis-Fake-GV01)"
+  std::string camera;   // "left camera (Aravis-Fake-GV01)"
   std::string message;  // a sentence for the user
   std::int64_t t_ns = 0;  // host time when it was noticed
+  std::string role;     // "left", "right" or "mixed" ("" for a warning about the source)
 };
 
 enum class PopStatus {
@@ -75,6 +76,7 @@ struct CaptureSettings {
   bool swap_fields = false;
   std::string timestamps;    // "device" or "host_arrival" (or "recording", "synthetic")
   nlohmann::json settings;   // backend settings after defaults (size, fps, format, ...)
+  double frame_rate = 0;     // pairs per second the source is set to deliver; 0 = unknown
 };
 
 class FrameSource {
@@ -92,5 +94,8 @@ class FrameSource {
 };
 
 std::string toString(SourceEvent::Kind kind);
+
+// The host's time, nanoseconds since the Unix epoch (the clock of events and start times).
+std::int64_t epochNowNs();
 
 }  // namespace fslab::capture

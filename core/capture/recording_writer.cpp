@@ -18,11 +18,6 @@ namespace fslab::capture {
 namespace fs = std::filesystem;
 namespace {
 
-std::int64_t epochNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 std::string frameName(long index, const std::string& ext) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%06ld.%s", index, ext.c_str());
@@ -81,6 +76,7 @@ RecordingWriter::RecordingWriter(const fs::path& dir, const CaptureSettings& sou
   }
   if (session.is_null()) session = nlohmann::json::object();
   const std::int64_t now = epochNowNs();
+  start_ns_ = now;
   session["source"] = source.source;
   session["source_settings"] = source.settings;
   session["mixed"] = source.mixed;

@@ -48,6 +48,7 @@ class RecordingWriter {
   // time, `stats` and the writer's counts. Idempotent.
   void finish(const nlohmann::json& stats = nullptr);
 
+  std::int64_t startNs() const { return start_ns_; }  // session.json's start_time_ns
   long written() const { return written_; }
   long dropped() const { return dropped_; }
   // The first write error ("" if none); after one the writer takes no more frames.
@@ -62,6 +63,7 @@ class RecordingWriter {
   RecordingOptions options_;
   nlohmann::json session_;
   bool mixed_ = false;
+  std::int64_t start_ns_ = 0;
   std::FILE* csv_ = nullptr;
   std::mutex mutex_;
   std::condition_variable cv_;

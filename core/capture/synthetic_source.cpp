@@ -17,11 +17,6 @@ namespace {
 
 using SteadyClock = std::chrono::steady_clock;
 
-std::int64_t epochNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 synth::Scene loadScene(const std::string& name) {
   for (const auto& b : synth::builtinSceneNames())
     if (b == name) return synth::builtinScene(name);
@@ -162,6 +157,7 @@ class SyntheticSource : public FrameSource {
     CaptureSettings s;
     s.source = "synthetic:" + name_;
     s.timestamps = "synthetic";
+    s.frame_rate = options_.realtime ? options_.fps : 0;
     s.settings = {{"scene", name_},
                   {"fps", options_.fps},
                   {"motion_steps", options_.motion_steps},

@@ -7,6 +7,8 @@
 #include <random>
 
 #include <QComboBox>
+#include <QLabel>
+#include <QStatusBar>
 #include <QPushButton>
 #include <QDialogButtonBox>
 #include <QSignalSpy>
@@ -18,9 +20,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/capture/background.h"
+#include "core/capture/camera_source.h"
 #include "core/io/image_io.h"
 #include "core/io/recording.h"
 #include "core/io/rig.h"
+#include "tests/core/capture/fake_camera.h"
 #include "tests/ui/gui_window.h"
 #include "ui/live_source.h"
 #include "ui/live_source_dialog.h"
@@ -213,6 +217,85 @@ TEST(RecordLiveFrames, StoppedByTheUserKeepsEveryFrameAndTheRig) {
                               kTimeoutMs));
   EXPECT_EQ(w->workspace().recording_frames, pairs);
   EXPECT_EQ(w->workspace().rig.left().model.fx, rigFromJson(rec.session["rig"]).left().model.fx);
+}
+
+// A camera lost while recording (in-memory cameras whose faults the test scripts, 50 fps):
+// the status bar names it while it is away, and the summary at the end says the
+// recording is incomplete with the same words as session.json's capture_stats. A
+// recording started while the camera is still away begins with it lost; when it comes
+// back, the gap is in the summary and the recording goes on.
+TEST(RecordLiveFrames, ALostCameraIsNamedInTheStatusBarAndTheSummary) {
+  using capture::testing::fakeCamera;
+  QTemporaryDir tmp;
+  const fs::path out1 = fs::path(tmp.path().toStdString()) / "lost", out2 = fs::path(tmp.path().toStdString()) / "gap";
+  auto l = std::make_shared<capture::testing::Script>(), r = std::make_shared<capture::testing::Script>();
+  capture::CameraSourceOptions opt;
+  opt.lost_after = std::chrono::milliseconds(300);
+  opt.reconnect_every = std::chrono::milliseconds(100);
+  auto w = newWindow();
+  w->live()->openWith([=] { return capture::makeStereoCameraSource(fakeCamera("fake-L", l), fakeCamera("fake-R", r), opt); });
+  auto* label = w->findChild<QLabel*>("recordingState");
+  ASSERT_TRUE(label);
+  QSignalSpy finished(w->live(), &LiveSource::recordingFinished);
+
+  ASSERT_TRUE(w->startRecording(QString::fromStdString(out1.string())));
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return w->live()->stats().recorded >= 10; }, kTimeoutMs));
+  r->present = false;
+  r->sending = false;
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return label->text().contains("not back yet"); }, kTimeoutMs))
+      << label->text().toStdString();
+  const QString live_text = label->text();
+  EXPECT_TRUE(w->live()->stats().camera_lost);
+  EXPECT_TRUE(w->grab().save("record_camera_lost.png"));  // for a person to look at
+  w->stopRecording();
+  ASSERT_TRUE(finished.wait(kTimeoutMs));
+  EXPECT_TRUE(finished.at(0).at(5).toBool()) << "camera_lost";
+  const QStringList faults = finished.at(0).at(4).toStringList();
+  ASSERT_EQ(faults.size(), 1);
+  const QString summary = w->statusBar()->currentMessage();
+  EXPECT_TRUE(summary.contains("incomplete")) << summary.toStdString();
+  EXPECT_TRUE(summary.contains("did not come back")) << summary.toStdString();
+
+  const Recording rec1 = readRecording(out1);
+  const auto& gap1 = rec1.session["capture_stats"]["gaps"][0];
+  EXPECT_EQ(rec1.session["capture_stats"]["outcome"], "camera_lost");
+  EXPECT_EQ(gap1["role"], "right");
+  EXPECT_EQ(gap1["pairs_before"].get<long>(), long(rec1.frames.size()));
+  EXPECT_GE(rec1.frames.size(), 10u);
+  // The label while it was away, the summary and session.json name the same loss.
+  const QString named = QString("right camera (fake-R) lost at %1 s (%2)")
+                            .arg(gap1["lost_after_s"].get<double>(), 0, 'f', 2)
+                            .arg(QString::fromStdString(gap1["lost_at"].get<std::string>()));
+  EXPECT_TRUE(live_text.contains(named)) << live_text.toStdString() << " / " << named.toStdString();
+  EXPECT_TRUE(summary.contains(named)) << summary.toStdString();
+  EXPECT_TRUE(faults[0].contains(named));
+  EXPECT_TRUE(summary.contains(QString("%1 pairs before it").arg(rec1.frames.size()))) << summary.toStdString();
+
+  // Recording again while the camera is away; it comes back.
+  ASSERT_TRUE(w->startRecording(QString::fromStdString(out2.string())));
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return label->text().contains("not back yet"); }, kTimeoutMs))
+      << label->text().toStdString();
+  r->present = true;
+  r->sending = true;
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return w->live()->stats().recorded >= 10; }, kTimeoutMs));
+  EXPECT_TRUE(label->text().contains("1 gap")) << label->text().toStdString();
+  EXPECT_FALSE(w->live()->stats().camera_lost);
+  w->stopRecording();
+  ASSERT_TRUE(finished.wait(kTimeoutMs));
+  EXPECT_FALSE(finished.at(1).at(5).toBool());
+  const QString summary2 = w->statusBar()->currentMessage();
+  EXPECT_FALSE(summary2.contains("incomplete")) << summary2.toStdString();
+  EXPECT_TRUE(summary2.contains("a gap of")) << summary2.toStdString();
+  const Recording rec2 = readRecording(out2);
+  EXPECT_EQ(rec2.session["capture_stats"]["outcome"], "gaps");
+  const auto& gap2 = rec2.session["capture_stats"]["gaps"][0];
+  EXPECT_EQ(gap2["role"], "right");
+  EXPECT_EQ(gap2["pairs_before"], 0);
+  EXPECT_LT(gap2["lost_after_s"].get<double>(), 0.0) << "lost before this recording started";
+  ASSERT_FALSE(gap2["to"].is_null());
+  EXPECT_NEAR(gap2["to_s"].get<double>(),
+              (rec2.frames.front().t_left_ns - rec2.session["start_time_ns"].get<std::int64_t>()) / 1e9, 1e-6);
+  w->stopLiveSource();
 }
 
 // The live source closed while recording (File → Stop live cameras, or the window

@@ -2,7 +2,7 @@
 # decoding, the camera sources' fault handling, SOURCE strings, the synthetic source,
 # and fslab-cli cameras / record.
 fslab_add_test(capture_unit_test
-  SOURCES pairing_test.cpp mixed_test.cpp recording_test.cpp v4l2_decode_test.cpp
+  SOURCES pairing_test.cpp mixed_test.cpp recording_test.cpp v4l2_decode_test.cpp loss_log_test.cpp
           camera_source_test.cpp source_spec_test.cpp synthetic_source_test.cpp cli_test.cpp
   DEPS fslab_capture)
 

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -17,6 +18,7 @@
 #include "core/capture/recording_writer.h"
 #include "core/capture/source_spec.h"
 #include "core/io/recording.h"
+#include "core/util/atomic_file.h"
 #include "peer_support.h"
 
 namespace fslab::capture {
@@ -245,6 +247,114 @@ TEST_F(AravisPeer, AKilledCameraIsReportedAndReconnects) {
   checkRecording(dir, kHalfPeriod30);
   fs::remove_all(dir);
 }
+
+#ifdef FSLAB_CLI
+// `fslab-cli record` as a script runs it, with the right camera killed mid-recording.
+// 320x240 at 20 fps: small enough for a loaded machine.
+testing::PeerProcess startRecord(const fs::path& dir, double seconds) {
+  return testing::PeerProcess({FSLAB_CLI, "record", "--source", "aravis:" + kLeftId + "," + kRightId, "--width",
+                               "320", "--height", "240", "--fps", "20", "--pixel-format", "Mono8",
+                               "--packet-size", "8192", "--seconds", std::to_string(seconds), "--out",
+                               dir.string()},
+                              dir.string() + ".log");
+}
+
+long csvRows(const fs::path& dir) {
+  std::ifstream in(dir / "frames.csv");
+  long rows = -1;  // the header
+  for (std::string line; std::getline(in, line);) ++rows;
+  return std::max(0L, rows);
+}
+
+// Polls until `done` or `limit` passes.
+template <typename Done>
+bool waitUntil(std::chrono::seconds limit, Done done) {
+  const auto until = SteadyClock::now() + limit;
+  while (SteadyClock::now() < until) {
+    if (done()) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return done();
+}
+
+constexpr std::int64_t kHalfPeriod20 = 25'000'000;
+
+TEST_F(AravisPeer, TheCliExitsWith1NamingALostCameraAndKeepsThePairsBefore) {
+  auto left = startCamera("127.0.0.1", "GV01");
+  auto right = startCamera("127.0.0.2", "GV02");
+  const fs::path dir = freshDir("cli_lost"), log = dir.string() + ".log";
+  testing::PeerProcess rec = startRecord(dir, 6);
+  ASSERT_TRUE(waitUntil(20s, [&] { return csvRows(dir) >= 20; })) << readFile(log);
+  right.stop(SIGKILL);
+  EXPECT_EQ(rec.wait(), 1) << readFile(log);
+  const std::string err = readFile(log);
+  std::printf("%s", err.c_str());
+  EXPECT_NE(err.find("error: right camera (" + kRightId + ") lost at "), std::string::npos) << err;
+  EXPECT_NE(err.find("did not come back"), std::string::npos) << err;
+
+  const Recording rec_read = readRecording(dir);
+  const long rows = checkRecording(dir, kHalfPeriod20);  // every pair before the loss is intact
+  EXPECT_GE(rows, 20);
+  const auto& stats = rec_read.session["capture_stats"];
+  EXPECT_EQ(stats["outcome"], "camera_lost");
+  ASSERT_EQ(stats["gaps"].size(), 1u);
+  const auto& gap = stats["gaps"][0];
+  EXPECT_EQ(gap["role"], "right");
+  EXPECT_EQ(gap["camera"], "right camera (" + kRightId + ")");
+  EXPECT_EQ(gap["pairs_before"], rows);  // every row was taken before the loss
+  EXPECT_TRUE(gap["back_at"].is_null());
+  // From the last row; the loss noticed within 2 s of it (issue 5), and not before it.
+  const std::int64_t start_ns = rec_read.session["start_time_ns"];
+  EXPECT_NEAR(gap["from_s"].get<double>(), (rec_read.frames.back().t_left_ns - start_ns) / 1e9, 1e-6);
+  EXPECT_GT(gap["lost_after_s"].get<double>(), gap["from_s"].get<double>());
+  EXPECT_LT(gap["lost_after_s"].get<double>(), gap["from_s"].get<double>() + 2.0);
+  EXPECT_EQ(err.find(gap["lost_at"].get<std::string>()) != std::string::npos, true) << "wall time on stderr";
+  fs::remove_all(dir);
+  fs::remove(log);
+}
+
+TEST_F(AravisPeer, TheCliListsTheGapOfACameraThatCameBackAndContinues) {
+  auto left = startCamera("127.0.0.1", "GV01");
+  auto right = startCamera("127.0.0.2", "GV02");
+  const fs::path dir = freshDir("cli_gap"), log = dir.string() + ".log";
+  testing::PeerProcess rec = startRecord(dir, 12);
+  ASSERT_TRUE(waitUntil(20s, [&] { return csvRows(dir) >= 20; })) << readFile(log);
+  right.stop(SIGKILL);
+  ASSERT_TRUE(waitUntil(10s, [&] { return readFile(log).find(" lost: ") != std::string::npos; })) << readFile(log);
+  right = startCamera("127.0.0.2", "GV02");
+  EXPECT_EQ(rec.wait(), 0) << readFile(log);
+  const std::string err = readFile(log);
+  std::printf("%s", err.c_str());
+  EXPECT_NE(err.find("warning: right camera (" + kRightId + ") lost at "), std::string::npos) << err;
+  EXPECT_NE(err.find("a gap of"), std::string::npos) << err;
+
+  const Recording r = readRecording(dir);
+  checkRecording(dir, kHalfPeriod20);
+  const auto& stats = r.session["capture_stats"];
+  EXPECT_EQ(stats["outcome"], "gaps");
+  ASSERT_EQ(stats["gaps"].size(), 1u);
+  const auto& gap = stats["gaps"][0];
+  EXPECT_EQ(gap["role"], "right");
+  ASSERT_FALSE(gap["to"].is_null()) << "no pair after the camera came back";
+  // The gap is between two consecutive rows of frames.csv, and the recording goes on.
+  const std::int64_t start_ns = r.session["start_time_ns"];
+  const long before = gap["pairs_before"];
+  ASSERT_GT(before, 0);
+  ASSERT_LT(before, static_cast<long>(r.frames.size()));
+  const auto& last = r.frames[before - 1];
+  const auto& next = r.frames[before];
+  EXPECT_NEAR(gap["from_s"].get<double>(), (last.t_left_ns - start_ns) / 1e9, 1e-6);
+  EXPECT_NEAR(gap["to_s"].get<double>(), (next.t_left_ns - start_ns) / 1e9, 1e-6);
+  EXPECT_NEAR(gap["duration_s"].get<double>(), (next.t_left_ns - last.t_left_ns) / 1e9, 1e-6);
+  EXPECT_GT(gap["duration_s"].get<double>(), 1.0);
+  EXPECT_EQ(gap["pairs_missed"], std::lround((next.t_left_ns - last.t_left_ns) * 20 / 1e9) - 1);
+  EXPECT_GE(static_cast<long>(r.frames.size()) - before, 20) << "the recording did not continue";
+  std::printf("gap %.2f s, %ld pairs missed, %ld rows before, %ld after\n", gap["duration_s"].get<double>(),
+              gap["pairs_missed"].get<long>(), before, static_cast<long>(r.frames.size()) - before);
+  fs::remove_all(dir);
+  fs::remove(log);
+}
+#endif
 
 TEST_F(AravisPeer, SoftwareTriggerFiresBothCamerasTogether) {
   auto left = startCamera("127.0.0.1", "GV01");

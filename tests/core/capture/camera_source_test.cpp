@@ -9,74 +9,19 @@
 
 #include "core/capture/background.h"
 #include "core/capture/camera_source.h"
+#include "core/capture/loss_log.h"
 #include "core/util/error.h"
+#include "tests/core/capture/fake_camera.h"
 
 namespace fslab::capture {
 namespace {
 
 using namespace std::chrono_literals;
 
-std::int64_t nowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-// What the test changes while a stream runs.
-struct Script {
-  std::atomic<bool> present{true};   // the factory finds the camera
-  std::atomic<bool> sending{true};   // the open stream delivers frames
-  std::atomic<int> incomplete_every{0};
-  std::atomic<int> opened{0}, stopped{0};
-};
-
-constexpr std::int64_t kPeriodNs = 20'000'000;  // 50 fps
-
-// Frames at wall-clock multiples of the period (as Aravis's fake cameras send them), so
-// two streams fire together. Pixel value: the frame id; incomplete frames hold 255.
-class FakeStream : public CameraStream {
- public:
-  FakeStream(std::string id, std::shared_ptr<Script> s) : id_(std::move(id)), s_(std::move(s)) {}
-  std::string id() const override { return id_; }
-  void start() override { next_ = (nowNs() / kPeriodNs + 1) * kPeriodNs; }
-  StreamPop pop(std::chrono::milliseconds timeout) override {
-    StreamPop p;
-    const std::int64_t deadline = nowNs() + timeout.count() * 1'000'000;
-    if (!s_->sending || next_ > deadline) {
-      std::this_thread::sleep_for(timeout);
-      if (!s_->sending) return p;
-      return p;
-    }
-    std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<std::int64_t>(0, next_ - nowNs())));
-    p.status = StreamPop::Status::Frame;
-    p.frame.frame_id = ++id_counter_;
-    p.frame.device_t_ns = p.frame.host_t_ns = next_;
-    const int every = s_->incomplete_every;
-    p.frame.complete = !(every > 0 && id_counter_ % every == 0);
-    p.frame.image = cv::Mat(4, 4, CV_8UC1, cv::Scalar(p.frame.complete ? id_counter_ % 200 : 255));
-    next_ += kPeriodNs;
-    return p;
-  }
-  void stop() override {
-    if (!s_->sending) std::this_thread::sleep_for(1500ms);  // teardown against a dead camera
-    ++s_->stopped;
-  }
-  nlohmann::json settings() const override { return {{"id", id_}}; }
-  double frameRate() const override { return 1e9 / kPeriodNs; }
-
- private:
-  std::string id_;
-  std::shared_ptr<Script> s_;
-  std::int64_t next_ = 0;
-  std::uint64_t id_counter_ = 0;
-};
-
-StreamFactory fakeCamera(const std::string& id, std::shared_ptr<Script> s) {
-  return [id, s]() -> std::unique_ptr<CameraStream> {
-    if (!s->present) throw InputError("fake camera '" + id + "': not found");
-    ++s->opened;
-    return std::make_unique<FakeStream>(id, s);
-  };
-}
+using testing::fakeCamera;
+using testing::kPeriodNs;
+using testing::nowNs;
+using testing::Script;
 
 TEST(CameraSource, IncompleteFramesAreCountedAndNeverHandedOn) {
   auto l = std::make_shared<Script>(), r = std::make_shared<Script>();
@@ -146,6 +91,58 @@ TEST(CameraSource, ALostCameraIsReportedByNameAndReconnects) {
   EXPECT_TRUE(waitForBackgroundJobs(10s));
   EXPECT_EQ(r->stopped, 2);
   EXPECT_EQ(l->stopped, 1);
+}
+
+// What a recording makes of the same fault (the loop of `fslab-cli record` and the app:
+// events and recorded pairs into a LossLog): the lost camera named by its role, the pairs
+// before it, and once it is back the gap between two pairs, in whole frame periods (the
+// fake cameras fire on exact multiples of the period).
+TEST(CameraSource, ALossAndItsGapAreLoggedAsTheRecordingSawThem) {
+  auto l = std::make_shared<Script>(), r = std::make_shared<Script>();
+  CameraSourceOptions opt;
+  opt.lost_after = 300ms;
+  opt.reconnect_every = 100ms;
+  auto src = makeStereoCameraSource(fakeCamera("fake-L", l), fakeCamera("fake-R", r), opt);
+  src->start();
+  EXPECT_DOUBLE_EQ(src->settings().frame_rate, 1e9 / kPeriodNs);
+  LossLog log(nowNs(), src->settings().frame_rate);
+  std::vector<std::int64_t> times;
+  auto take = [&](auto until, int max_polls) {
+    for (int i = 0; i < max_polls && !until(); ++i) {
+      PopResult p = src->pop(50ms);
+      for (const SourceEvent& e : src->takeEvents()) log.event(e);
+      if (p.status == PopStatus::Frame) {
+        log.pair(p.frame);
+        times.push_back(p.frame.t_left_ns);
+      }
+    }
+  };
+  take([&] { return times.size() >= 10; }, 100);
+  r->present = false;
+  r->sending = false;
+  take([&] { return !log.gaps().empty(); }, 40);
+  ASSERT_EQ(log.gaps().size(), 1u);
+  EXPECT_EQ(log.outcome(), RecordingOutcome::CameraLost);
+  const long before = static_cast<long>(times.size());
+  EXPECT_EQ(log.gaps()[0].role, "right");
+  EXPECT_EQ(log.gaps()[0].camera, "right camera (fake-R)");
+  EXPECT_EQ(log.gaps()[0].pairs_before, before);
+  EXPECT_EQ(log.gaps()[0].from_ns, times.back());
+  EXPECT_EQ(log.toJson(nowNs())["outcome"], "camera_lost");
+
+  r->present = true;
+  r->sending = true;
+  take([&] { return static_cast<long>(times.size()) >= before + 5; }, 100);
+  ASSERT_GE(static_cast<long>(times.size()), before + 5);
+  EXPECT_EQ(log.outcome(), RecordingOutcome::Gaps);
+  const CameraGap& g = log.gaps()[0];
+  EXPECT_EQ(g.pairs_before, before);
+  EXPECT_EQ(g.to_ns, times[before]);
+  EXPECT_GT(g.to_ns - g.from_ns, opt.lost_after.count() * 1'000'000);
+  EXPECT_EQ((g.to_ns - g.from_ns) % kPeriodNs, 0);
+  EXPECT_EQ(log.pairsMissed(g, nowNs()), (g.to_ns - g.from_ns) / kPeriodNs - 1);
+  src->stop();
+  EXPECT_TRUE(waitForBackgroundJobs(10s));
 }
 
 TEST(CameraSource, MixedSourceSplitsFields) {

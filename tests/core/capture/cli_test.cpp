@@ -54,26 +54,29 @@ TEST(CliRecord, ACameraThatIsNotThereExitsWith2NamingIt) {
   fs::remove(log);
 }
 
+// A recording of `n` random 40x30 pairs, 40 ms apart.
+void writeSmallRecording(const fs::path& dir, long n) {
+  cv::RNG rng(11);
+  CaptureSettings s;
+  s.source = "synthetic:test";
+  s.timestamps = "device";
+  RecordingWriter w(dir, s, nullptr);
+  for (long i = 0; i < n; ++i) {
+    StereoFrame f;
+    f.index = i;
+    f.left.create(30, 40, CV_8UC1);
+    f.right.create(30, 40, CV_8UC1);
+    rng.fill(f.left, cv::RNG::UNIFORM, 0, 256);
+    rng.fill(f.right, cv::RNG::UNIFORM, 0, 256);
+    f.t_left_ns = 1'700'000'000'000'000'000 + i * 40'000'001;
+    f.t_right_ns = f.t_left_ns + 1234;
+    w.push(f);
+  }
+}
+
 TEST(CliRecord, RecordingAReplayCopiesItExactly) {
   const fs::path src = tmp("src"), out = tmp("out");
-  cv::RNG rng(11);
-  {
-    CaptureSettings s;
-    s.source = "synthetic:test";
-    s.timestamps = "device";
-    RecordingWriter w(src, s, nullptr);
-    for (long i = 0; i < 6; ++i) {
-      StereoFrame f;
-      f.index = i;
-      f.left.create(30, 40, CV_8UC1);
-      f.right.create(30, 40, CV_8UC1);
-      rng.fill(f.left, cv::RNG::UNIFORM, 0, 256);
-      rng.fill(f.right, cv::RNG::UNIFORM, 0, 256);
-      f.t_left_ns = 1'700'000'000'000'000'000 + i * 40'000'001;
-      f.t_right_ns = f.t_left_ns + 1234;
-      w.push(f);
-    }
-  }
+  writeSmallRecording(src, 6);
   ASSERT_EQ(cli("record --source recording:" + src.string() + " --frames 4 --out " + out.string()), 0);
   const Recording a = readRecording(src), b = readRecording(out);
   ASSERT_EQ(b.frames.size(), 4u);
@@ -91,6 +94,50 @@ TEST(CliRecord, RecordingAReplayCopiesItExactly) {
   EXPECT_EQ(cli("record --source recording:" + src.string() + " --frames 1 --out " + out.string()), 2);
   fs::remove_all(src);
   fs::remove_all(out);
+}
+
+// Issue 13, row 13: `--frames 99999999999999999999` recorded without end (CLI11 took
+// the overflow as the largest long). Every numeric option of record refuses a number out
+// of its range, one that overflows, and inf/nan, with exit 2 naming the option, before
+// anything is opened or written.
+TEST(CliRecord, NumbersOutOfRangeAreRefusedNamingTheOption) {
+  const fs::path out = tmp("range"), log = tmp("range.log");
+  const std::string base = "record --source synthetic:floor --out " + out.string() + " ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--frames 99999999999999999999", "--frames"},  {"--frames -3", "--frames"},
+      {"--frames 0", "--frames"},                      {"--frames 1.5", "--frames"},
+      {"--frames 1000000001", "--frames"},             {"--seconds inf", "--seconds"},
+      {"--seconds nan", "--seconds"},                  {"--seconds -1", "--seconds"},
+      {"--seconds 1e400", "--seconds"},                {"--seconds 0", "--seconds"},
+      {"--frames 2 --width 4294967297", "--width"},    {"--frames 2 --height -1", "--height"},
+      {"--frames 2 --offset-x 99999999999999999999", "--offset-x"},
+      {"--frames 2 --offset-y 65536", "--offset-y"},   {"--frames 2 --fps inf", "--fps"},
+      {"--frames 2 --fps -5", "--fps"},                {"--frames 2 --exposure-us nan", "--exposure-us"},
+      {"--frames 2 --gain inf", "--gain"},             {"--frames 2 --packet-size 99999999999999999999", "--packet-size"},
+      {"--frames 2 --tolerance-ms -0.5", "--tolerance-ms"},
+      {"--frames 2 --queue 0", "--queue"},             {"--frames 2 --queue 18446744073709551617", "--queue"},
+      {"--frames 2 --lost-timeout inf", "--lost-timeout"}, {"--frames 2 --lost-timeout -1", "--lost-timeout"}};
+  for (const auto& [args, option] : cases) {
+    EXPECT_EQ(cli(base + args, log), 2) << args;
+    const std::string msg = readFile(log);
+    EXPECT_NE(msg.find(option + ": "), std::string::npos) << args << ": " << msg;
+    EXPECT_TRUE(msg.find("out of range") != std::string::npos || msg.find("is not a") != std::string::npos)
+        << args << ": " << msg;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  // The edges of the ranges are taken.
+  const fs::path src = tmp("range_src");
+  writeSmallRecording(src, 3);
+  EXPECT_EQ(cli("record --source recording:" + src.string() + " --out " + out.string() +
+                    " --frames 2 --queue 1 --lost-timeout 0 --gain -1 --width 65535 --fps 0 --tolerance-ms 0",
+                log),
+            0)
+      << readFile(log);
+  EXPECT_EQ(readRecording(out).frames.size(), 2u);
+  EXPECT_EQ(readRecording(out).session["capture_stats"]["outcome"], "complete");
+  fs::remove_all(src);
+  fs::remove_all(out);
+  fs::remove(log);
 }
 
 TEST(CliCameras, ListsAsJson) {

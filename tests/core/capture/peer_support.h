@@ -30,6 +30,8 @@ class PeerProcess {
   pid_t pid() const { return pid_; }
   // Sends `sig` and waits for the process to end.
   void stop(int sig);
+  // Waits for the process to end by itself; its exit status (-1 if killed by a signal).
+  int wait();
 
  private:
   pid_t pid_ = -1;
