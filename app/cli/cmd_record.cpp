@@ -72,7 +72,8 @@ CLI::Validator realIn(double lo, double hi, bool lo_open = false) {
         const auto [end, ec] = std::from_chars(b, e, v);
         if (ec == std::errc::result_out_of_range) return "'" + text + "' is out of range (" + range + ")";
         if (ec != std::errc() || end != e) return "'" + text + "' is not a number";
-        if (!std::isfinite(v) || v < lo || v > hi || (lo_open && v == lo))
+        if (!std::isfinite(v)) return "'" + text + "' is not a finite number";
+        if (v < lo || v > hi || (lo_open && v == lo))
           return text + " is out of range (" + range + ")";
         return {};
       },
