@@ -230,7 +230,7 @@ TEST(RecordLiveFrames, ALostCameraIsNamedInTheStatusBarAndTheSummary) {
   const fs::path out1 = fs::path(tmp.path().toStdString()) / "lost", out2 = fs::path(tmp.path().toStdString()) / "gap";
   auto l = std::make_shared<capture::testing::Script>(), r = std::make_shared<capture::testing::Script>();
   capture::CameraSourceOptions opt;
-  opt.lost_after = std::chrono::milliseconds(300);
+  opt.lost_after = std::chrono::milliseconds(600);  // a loaded machine may stall a stream for 300 ms
   opt.reconnect_every = std::chrono::milliseconds(100);
   auto w = newWindow();
   w->live()->openWith([=] { return capture::makeStereoCameraSource(fakeCamera("fake-L", l), fakeCamera("fake-R", r), opt); });
@@ -273,12 +273,14 @@ TEST(RecordLiveFrames, ALostCameraIsNamedInTheStatusBarAndTheSummary) {
 
   // Recording again while the camera is away; it comes back.
   ASSERT_TRUE(w->startRecording(QString::fromStdString(out2.string())));
-  ASSERT_TRUE(QTest::qWaitFor([&]() { return label->text().contains("not back yet"); }, kTimeoutMs))
+  ASSERT_TRUE(QTest::qWaitFor(
+      [&]() { return w->isRecording() && label->text().contains("not back yet: 0 pairs before it"); }, kTimeoutMs))
       << label->text().toStdString();
   r->present = true;
   r->sending = true;
   ASSERT_TRUE(QTest::qWaitFor([&]() { return w->live()->stats().recorded >= 10; }, kTimeoutMs));
-  EXPECT_TRUE(label->text().contains("1 gap")) << label->text().toStdString();
+  // The label is refreshed twice a second.
+  EXPECT_TRUE(QTest::qWaitFor([&]() { return label->text().contains("1 gap"); }, 5000)) << label->text().toStdString();
   EXPECT_FALSE(w->live()->stats().camera_lost);
   w->stopRecording();
   ASSERT_TRUE(finished.wait(kTimeoutMs));
