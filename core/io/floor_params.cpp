@@ -118,7 +118,8 @@ void FloorParams::check() const {
   const FloorWarningLimits& w = warnings;
   if (!(w.min_valid_fraction >= 0 && w.min_valid_fraction <= 1))
     fail("warnings.min_valid_fraction", "must be in [0, 1], got " + str(w.min_valid_fraction));
-  requirePositive("warnings.max_pose_rms_px", w.max_pose_rms_px);
+  if (!std::isfinite(w.max_pose_rms_px) || w.max_pose_rms_px <= 0)
+    fail("warnings.max_pose_rms_px", "must be > 0 and finite, got " + str(w.max_pose_rms_px));
   if (!(w.max_at_range_fraction >= 0 && w.max_at_range_fraction <= 1))
     fail("warnings.max_at_range_fraction", "must be in [0, 1], got " + str(w.max_at_range_fraction));
 }
