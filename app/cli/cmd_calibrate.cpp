@@ -28,13 +28,22 @@ double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int runCalibrate(const CalibrateArgs& a) {
+int runCalibrate(const CalibrateArgs& args) {
   const auto t_start = std::chrono::steady_clock::now();
+  // One camera given by its right-hand option alone is the right camera, and named so.
+  CalibrateArgs a = args;
+  const bool right_only = (a.images_left.empty() && !a.images_right.empty()) ||
+                          (a.points_left.empty() && !a.points_right.empty());
+  if (right_only) {
+    std::swap(a.images_left, a.images_right);
+    std::swap(a.points_left, a.points_right);
+  }
+  const char* only_name = right_only ? "right" : "left";
   const bool from_images = !a.images_left.empty();
   const bool from_points = !a.points_left.empty();
   if (from_images == from_points) {
     throw InputError("give either --images-left (with --board) or --points-left (with --object-points "
-                     "and --image-size)");
+                     "and --image-size); --images-right or --points-right alone calibrate the right camera");
   }
   calib::CalibOptions opt;
   const auto type = modelTypeFromName(a.model);
@@ -50,13 +59,13 @@ int runCalibrate(const CalibrateArgs& a) {
   calib::DetectionReport detection;
   nlohmann::json params;
   if (from_images) {
-    if (a.board.empty()) throw InputError("--board is required with --images-left");
+    if (a.board.empty()) throw InputError("--board is required with --images-left or --images-right");
     const calib::BoardSpec board = calib::BoardSpec::parse(a.board);
     params = calib::calibParametersJson(opt, &board);
     const auto left = calib::expandImageArgs(a.images_left);
     const auto right = a.images_right.empty() ? std::vector<std::filesystem::path>{}
                                               : calib::expandImageArgs(a.images_right);
-    for (const auto& p : left) report.addInput("left", p);
+    for (const auto& p : left) report.addInput(only_name, p);
     for (const auto& p : right) report.addInput("right", p);
     data = calib::detectCalibData(left, right, board, {}, &detection, [](int done, int total) {
       std::cerr << "\rcalibrate: detecting " << done << "/" << total << std::flush;
@@ -65,7 +74,7 @@ int runCalibrate(const CalibrateArgs& a) {
     for (int c = 0; c < data.num_cameras; ++c) {
       int found = 0;
       for (const auto& im : detection.cameras[c]) found += im.found;
-      std::cerr << "calibrate: " << (c == 0 ? "left" : "right") << ": board found in " << found << "/"
+      std::cerr << "calibrate: " << (c == 0 ? only_name : "right") << ": board found in " << found << "/"
                 << detection.cameras[c].size() << " images\n";
     }
     report.addTiming("detect", msSince(t0));
@@ -77,11 +86,12 @@ int runCalibrate(const CalibrateArgs& a) {
     params = calib::calibParametersJson(opt, nullptr);
     params["image_size"] = {size.x(), size.y()};
     data = calib::loadPointFiles(a.points_left, a.points_right, a.object_points, size);
-    report.addInput("points_left", a.points_left);
+    report.addInput(right_only ? "points_right" : "points_left", a.points_left);
     report.addInput("points_right", a.points_right);
     report.addInput("object_points", a.object_points);
     report.addTiming("read", msSince(t0));
   }
+  if (data.num_cameras == 1) data.camera_names[0] = only_name;
   report.setParameters(params);
 
   t0 = std::chrono::steady_clock::now();
@@ -107,14 +117,36 @@ int runCalibrate(const CalibrateArgs& a) {
 
   std::cerr << std::fixed << std::setprecision(4);
   for (size_t c = 0; c < result.cameras.size(); ++c) {
-    const CameraModel& m = result.cameras[c].model;
+    const calib::CameraCalibration& cc = result.cameras[c];
+    const CameraModel& m = cc.model;
     std::cerr << "calibrate: " << rig.cameras[c].name << " " << modelTypeName(m.type) << " fx " << m.fx
-              << " fy " << m.fy << " cx " << m.cx << " cy " << m.cy << ", rms " << result.cameras[c].rms_px
-              << " px over " << result.cameras[c].views_used << " views\n";
+              << " fy " << m.fy << " cx " << m.cx << " cy " << m.cy << ", rms " << cc.rms_px << " px over "
+              << cc.views_used << " views";
+    if (result.R) std::cerr << " (single-camera fit: rms " << cc.single_rms_px << " px)";
+    std::cerr << "\n";
+    if (cc.uncertainty) {
+      std::cerr << "calibrate: " << rig.cameras[c].name << " projection sigma (noise " << cc.uncertainty->noise_px
+                << " px):";
+      for (const auto& at : cc.uncertainty->at_angles) {
+        std::cerr << " " << std::setprecision(0) << at.theta_deg << " deg " << std::setprecision(3) << at.sigma_px
+                  << " px";
+      }
+      std::cerr << std::setprecision(4) << "\n";
+    }
+    if (cc.cross_validation) {
+      std::cerr << "calibrate: " << rig.cameras[c].name << " cross-validation: held-out rms "
+                << cc.cross_validation->even_on_odd_rms_px << " px (even views' model on the odd), "
+                << cc.cross_validation->odd_on_even_rms_px << " px (odd on even)\n";
+    }
   }
   if (result.R) std::cerr << "calibrate: stereo rms " << result.stereo_rms_px << " px, baseline "
                           << result.T->norm() << " m\n";
   for (const auto& d : result.dropped_views) std::cerr << "calibrate: dropped outlier view " << d << "\n";
+  for (const auto& w : result.warnings) std::cerr << "calibrate: warning: " << w << "\n";
+  for (const auto& d : result.stereo_outliers) {
+    std::cerr << "calibrate: stereo outlier pair " << d << " (not exposed at the same instant?): not used for the "
+              << "stereo relation\n";
+  }
   return 0;
 }
 
@@ -127,7 +159,8 @@ const bool registered = registerCommand(
       sub.add_option("--out", a->out, "rig file to write (fslab.rig.v1)")->required();
       sub.add_option("--report", a->report, "report JSON");
       sub.add_option("--images-left", a->images_left, "left (or only) camera images: files or globs");
-      sub.add_option("--images-right", a->images_right, "right camera images: files or globs");
+      sub.add_option("--images-right", a->images_right, "right camera images: files or globs (alone: the right "
+                     "camera only)");
       sub.add_option("--board", a->board, "checkerboard:COLSxROWS:SQUARE_M or "
                      "charuco:COLSxROWS:SQUARE_M:MARKER_M:DICTIONARY");
       sub.add_option("--points-left", a->points_left, "left image points, OpenCV FileStorage image_0..N");
@@ -136,7 +169,7 @@ const bool registered = registerCommand(
       sub.add_option("--image-size", a->image_size, "image size WxH for point files");
       sub.add_option("--polynomial-terms", a->polynomial_terms, "terms of the polynomial model (1..9)")
           ->capture_default_str();
-      sub.add_flag("--keep-outliers", a->keep_outliers, "do not drop outlier views");
+      sub.add_flag("--keep-outliers", a->keep_outliers, "do not drop outlier views nor stereo outlier pairs");
       return [a] { return runCalibrate(*a); };
     });
 

@@ -2,5 +2,5 @@
 # and image-circle detection, and import/export of other tools' calibration files.
 fslab_add_library(calib
   SOURCES model_params.cpp bundle.cpp init.cpp calibrate.cpp point_files.cpp board.cpp
-          detect.cpp views.cpp interop.cpp report.cpp
+          detect.cpp views.cpp interop.cpp report.cpp uncertainty.cpp
   DEPS fslab_io Ceres::ceres ${OpenCV_LIBS})

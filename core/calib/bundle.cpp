@@ -1,11 +1,13 @@
 #include "core/calib/bundle.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
+#include <Eigen/Dense>
 
 #include "core/calib/model_params.h"
 #include "core/util/error.h"
@@ -146,6 +148,95 @@ double run(ceres::Problem* problem, const SolveSettings& s, int num_points) {
   return std::sqrt(2.0 * summary.final_cost / num_points);
 }
 
+// The residual blocks of solveMono's problem; returns the number of corners.
+int addMono(ceres::Problem* problem, ModelType type, std::vector<double>* intr, std::vector<PoseVec>* poses,
+            const std::vector<const BoardObservation*>& obs) {
+  const int n = static_cast<int>(intr->size());
+  int num_points = 0;
+  for (size_t v = 0; v < obs.size(); ++v) {
+    for (size_t k = 0; k < obs[v]->pixels.size(); ++k, ++num_points) {
+      problem->AddResidualBlock(makeMonoCost(n, type, obs[v]->board_points[k], obs[v]->pixels[k]), nullptr,
+                                intr->data(), (*poses)[v].data());
+    }
+  }
+  return num_points;
+}
+
+// The residual blocks of solveStereo's problem; returns the number of corners.
+int addStereo(ceres::Problem* problem, ModelType type, std::array<std::vector<double>, 2>* intr,
+              std::vector<PoseVec>* poses, PoseVec* stereo, const std::vector<const BoardObservation*>& obs_left,
+              const std::vector<const BoardObservation*>& obs_right) {
+  const int n = static_cast<int>((*intr)[0].size());
+  int num_points = 0;
+  for (size_t v = 0; v < poses->size(); ++v) {
+    if (const BoardObservation* o = obs_left[v]) {
+      for (size_t k = 0; k < o->pixels.size(); ++k, ++num_points) {
+        problem->AddResidualBlock(makeMonoCost(n, type, o->board_points[k], o->pixels[k]), nullptr,
+                                  (*intr)[0].data(), (*poses)[v].data());
+      }
+    }
+    if (const BoardObservation* o = obs_right[v]) {
+      for (size_t k = 0; k < o->pixels.size(); ++k, ++num_points) {
+        problem->AddResidualBlock(makeStereoCost(n, type, o->board_points[k], o->pixels[k]), nullptr,
+                                  (*intr)[1].data(), (*poses)[v].data(), stereo->data());
+      }
+    }
+  }
+  return num_points;
+}
+
+// noise^2 (J^T J)^-1 of the problem's free parameters, restricted to `intr` (each block's
+// ambient layout; constant entries get zero rows and columns). J^T J is formed densely: a
+// calibration has a few hundred parameters.
+IntrinsicsCovariance covariance(ceres::Problem* problem, ModelType type, const std::vector<double*>& intr,
+                                int intr_size) {
+  ceres::Problem::EvaluateOptions eo;
+  std::vector<double*> blocks;
+  problem->GetParameterBlocks(&blocks);
+  eo.parameter_blocks = intr;
+  for (double* b : blocks) {
+    if (std::find(intr.begin(), intr.end(), b) == intr.end()) eo.parameter_blocks.push_back(b);
+  }
+  double cost = 0.0;
+  std::vector<double> res;
+  ceres::CRSMatrix J;
+  problem->Evaluate(eo, &cost, &res, nullptr, &J);
+  const int P = J.num_cols;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(P, P);
+  for (int r = 0; r < J.num_rows; ++r) {
+    for (int a = J.rows[r]; a < J.rows[r + 1]; ++a) {
+      for (int b = J.rows[r]; b < J.rows[r + 1]; ++b) H(J.cols[a], J.cols[b]) += J.values[a] * J.values[b];
+    }
+  }
+  IntrinsicsCovariance out;
+  out.redundancy = J.num_rows - P;
+  if (out.redundancy <= 0) throw InputError("calibration: too few corners for an uncertainty estimate");
+  out.noise_px = std::sqrt(2.0 * cost / out.redundancy);
+  // The intrinsics' tangent columns come first (their order in eo.parameter_blocks).
+  const std::vector<int> constant = constantParams(type);
+  std::vector<int> free_params;
+  for (int i = 0; i < intr_size; ++i) {
+    if (std::find(constant.begin(), constant.end(), i) == constant.end()) free_params.push_back(i);
+  }
+  const int m = static_cast<int>(free_params.size());
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(H);
+  const Eigen::MatrixXd X = ldlt.solve(Eigen::MatrixXd::Identity(P, m * static_cast<int>(intr.size())));
+  if (ldlt.info() != Eigen::Success || !X.allFinite() || ldlt.vectorD().minCoeff() <= 0.0) {
+    throw InputError("calibration: the views do not determine every parameter (J^T J is singular); "
+                     "tilt the board more and cover more of the image");
+  }
+  for (size_t c = 0; c < intr.size(); ++c) {
+    Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(intr_size, intr_size);
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < m; ++j) {
+        cov(free_params[i], free_params[j]) = out.noise_px * out.noise_px * X(c * m + i, c * m + j);
+      }
+    }
+    out.cameras.push_back(cov);
+  }
+  return out;
+}
+
 }  // namespace
 
 double solveMono(ModelType type, std::vector<double>* intr, std::vector<PoseVec>* poses,
@@ -153,16 +244,7 @@ double solveMono(ModelType type, std::vector<double>* intr, std::vector<PoseVec>
                  bool fix_intrinsics) {
   ceres::Problem problem;
   setIntrinsicsBlock(&problem, type, intr, fix_intrinsics);
-  const int n = static_cast<int>(intr->size());
-  int num_points = 0;
-  for (size_t v = 0; v < obs.size(); ++v) {
-    for (size_t k = 0; k < obs[v]->pixels.size(); ++k) {
-      problem.AddResidualBlock(
-          makeMonoCost(n, type, obs[v]->board_points[k], obs[v]->pixels[k]), nullptr,
-          intr->data(), (*poses)[v].data());
-      ++num_points;
-    }
-  }
+  const int num_points = addMono(&problem, type, intr, poses, obs);
   return run(&problem, settings, num_points);
 }
 
@@ -173,23 +255,33 @@ double solveStereo(ModelType type, std::array<std::vector<double>, 2>* intr,
                    const SolveSettings& settings, bool fix_intrinsics) {
   ceres::Problem problem;
   for (auto& in : *intr) setIntrinsicsBlock(&problem, type, &in, fix_intrinsics);
-  const int n = static_cast<int>((*intr)[0].size());
-  int num_points = 0;
-  for (size_t v = 0; v < poses->size(); ++v) {
-    if (const BoardObservation* o = obs_left[v]) {
-      for (size_t k = 0; k < o->pixels.size(); ++k, ++num_points) {
-        problem.AddResidualBlock(makeMonoCost(n, type, o->board_points[k], o->pixels[k]),
-                                 nullptr, (*intr)[0].data(), (*poses)[v].data());
-      }
-    }
-    if (const BoardObservation* o = obs_right[v]) {
-      for (size_t k = 0; k < o->pixels.size(); ++k, ++num_points) {
-        problem.AddResidualBlock(makeStereoCost(n, type, o->board_points[k], o->pixels[k]),
-                                 nullptr, (*intr)[1].data(), (*poses)[v].data(), stereo->data());
-      }
-    }
-  }
+  const int num_points = addStereo(&problem, type, intr, poses, stereo, obs_left, obs_right);
   return run(&problem, settings, num_points);
+}
+
+IntrinsicsCovariance monoCovariance(ModelType type, const std::vector<double>& intrinsics,
+                                    const std::vector<PoseVec>& poses,
+                                    const std::vector<const BoardObservation*>& obs) {
+  std::vector<double> intr = intrinsics;
+  std::vector<PoseVec> p = poses;
+  ceres::Problem problem;
+  setIntrinsicsBlock(&problem, type, &intr, false);
+  addMono(&problem, type, &intr, &p, obs);
+  return covariance(&problem, type, {intr.data()}, static_cast<int>(intr.size()));
+}
+
+IntrinsicsCovariance stereoCovariance(ModelType type, const std::array<std::vector<double>, 2>& intrinsics,
+                                      const std::vector<PoseVec>& left_from_board,
+                                      const PoseVec& right_from_left,
+                                      const std::vector<const BoardObservation*>& obs_left,
+                                      const std::vector<const BoardObservation*>& obs_right) {
+  std::array<std::vector<double>, 2> intr = intrinsics;
+  std::vector<PoseVec> p = left_from_board;
+  PoseVec stereo = right_from_left;
+  ceres::Problem problem;
+  for (auto& in : intr) setIntrinsicsBlock(&problem, type, &in, false);
+  addStereo(&problem, type, &intr, &p, &stereo, obs_left, obs_right);
+  return covariance(&problem, type, {intr[0].data(), intr[1].data()}, static_cast<int>(intr[0].size()));
 }
 
 std::vector<Eigen::Vector2d> residuals(ModelType type, const std::vector<double>& intr,

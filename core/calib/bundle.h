@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "core/calib/calibrate.h"
 
 namespace fslab::calib {
@@ -37,6 +39,28 @@ double solveStereo(ModelType type, std::array<std::vector<double>, 2>* intrinsic
                    const std::vector<const BoardObservation*>& obs_left,
                    const std::vector<const BoardObservation*>& obs_right,
                    const SolveSettings& settings, bool fix_intrinsics = false);
+
+// The covariance of the intrinsics at a solution, every other parameter (board poses,
+// right_from_left, the other camera) marginalised: noise_px^2 (J^T J)^-1 restricted to
+// the camera's intrinsics, with J the Jacobian of the residuals over all free
+// parameters, noise_px^2 = sum of squared residuals / (residuals - free parameters).
+struct IntrinsicsCovariance {
+  std::vector<Eigen::MatrixXd> cameras;  // per camera; parameter layout of model_params.h,
+                                         // zero rows/columns for constant parameters
+  double noise_px = 0.0;                 // sigma of one pixel coordinate
+  int redundancy = 0;                    // residuals - free parameters
+};
+
+// The covariance at the given solution of solveMono's / solveStereo's problem (with the
+// intrinsics free). InputError when J^T J is singular (a degenerate set of views).
+IntrinsicsCovariance monoCovariance(ModelType type, const std::vector<double>& intrinsics,
+                                    const std::vector<PoseVec>& poses,
+                                    const std::vector<const BoardObservation*>& obs);
+IntrinsicsCovariance stereoCovariance(ModelType type, const std::array<std::vector<double>, 2>& intrinsics,
+                                      const std::vector<PoseVec>& left_from_board,
+                                      const PoseVec& right_from_left,
+                                      const std::vector<const BoardObservation*>& obs_left,
+                                      const std::vector<const BoardObservation*>& obs_right);
 
 // Per-corner residuals (projected - observed) of one observation; NaN where a corner does
 // not project.

@@ -10,12 +10,11 @@
 #include "core/calib/bundle.h"
 #include "core/calib/init.h"
 #include "core/calib/model_params.h"
+#include "core/calib/uncertainty.h"
 #include "core/util/error.h"
 
 namespace fslab::calib {
 namespace {
-
-const char* kCameraNames[2] = {"left", "right"};
 
 double median(std::vector<double> v) {
   const size_t mid = v.size() / 2;
@@ -108,6 +107,25 @@ double maxObservedTheta(const std::vector<PoseVec>& poses, const std::vector<con
   return best;
 }
 
+// The board pose of one observation with the intrinsics fixed, started from the pose the
+// back-projected rays give.
+PoseVec poseWithModelFixed(ModelType type, const std::vector<double>& intr, const BoardObservation& o) {
+  CameraModel model = modelFromParams(type, intr);
+  model.max_fov_deg = 359.0;  // the model's own domain
+  std::vector<PoseVec> p(1, PoseVec{0, 0, 0, 0, 0, 1});
+  std::vector<Eigen::Vector3d> rays(o.pixels.size());
+  bool all_rays = true;
+  for (size_t k = 0; k < o.pixels.size(); ++k) all_rays &= model.unproject(o.pixels[k], &rays[k]);
+  if (all_rays) {
+    if (auto start = poseFromRays(o.board_points, rays)) p[0] = *start;
+  }
+  std::vector<double> in = intr;
+  SolveSettings s;
+  s.max_iterations = 50;
+  solveMono(type, &in, &p, {&o}, s, /*fix_intrinsics=*/true);
+  return p[0];
+}
+
 struct CameraFit {
   std::vector<double> intr;
   std::vector<PoseVec> poses;               // per entry of `used`
@@ -121,7 +139,7 @@ class Calibrator {
   Calibrator(const CalibData& d, const CalibOptions& o) : data_(d), opt_(o) {}
 
   CameraFit fitCamera(int cam) {
-    const std::string name = kCameraNames[cam];
+    const std::string& name = data_.camera_names[cam];
     CameraFit fit;
     for (int v = 0; v < static_cast<int>(data_.views.size()); ++v) {
       const BoardObservation& o = data_.views[v].cameras[cam];
@@ -167,58 +185,150 @@ class Calibrator {
     return fit;
   }
 
-  // Joint solve of both cameras and right_from_left; fills `result`.
+  // Joint solve of both cameras and right_from_left from the single-camera fits; fills
+  // `result` (stereo rms, R, T, stereo outliers) and updates `fits` (the joint intrinsics,
+  // each camera's board poses). Pairs that fit the relation much worse than each camera
+  // fits them alone are split into two single-camera views and the solve repeated.
   void fitStereo(std::array<CameraFit, 2>& fits, CalibResult* result) {
-    std::vector<int> views;  // used by at least one camera
-    std::array<std::vector<int>, 2> slot;  // view -> index into fits[c].used, or -1
+    const std::array<CameraFit, 2> single = fits;
     for (int c = 0; c < 2; ++c) {
-      slot[c].assign(data_.views.size(), -1);
-      for (size_t i = 0; i < fits[c].used.size(); ++i) slot[c][fits[c].used[i]] = static_cast<int>(i);
+      slot_[c].assign(data_.views.size(), -1);
+      for (size_t i = 0; i < fits[c].used.size(); ++i) slot_[c][fits[c].used[i]] = static_cast<int>(i);
+      tied_rms_[c].assign(data_.views.size(), 0.0);
     }
-    std::vector<double> om[3], tr[3];
-    for (int v = 0; v < static_cast<int>(data_.views.size()); ++v) {
-      if (slot[0][v] < 0 && slot[1][v] < 0) continue;
-      views.push_back(v);
-      if (slot[0][v] < 0 || slot[1][v] < 0) continue;
-      // right_from_left = right_from_board * board_from_left (OpenCV's per-view R_ref, T_ref)
-      const PoseVec rel = compose(fits[1].poses[slot[1][v]], inverse(fits[0].poses[slot[0][v]]));
-      for (int k = 0; k < 3; ++k) om[k].push_back(rel[k]), tr[k].push_back(rel[3 + k]);
-    }
-    if (om[0].empty()) {
-      throw InputError("stereo calibration: no view shows the board in both cameras");
-    }
-    PoseVec stereo;
-    for (int k = 0; k < 3; ++k) stereo[k] = median(om[k]), stereo[3 + k] = median(tr[k]);
-
-    std::vector<PoseVec> poses;
-    std::vector<const BoardObservation*> obs_l, obs_r;
-    for (int v : views) {
-      obs_l.push_back(slot[0][v] >= 0 ? &data_.views[v].cameras[0] : nullptr);
-      obs_r.push_back(slot[1][v] >= 0 ? &data_.views[v].cameras[1] : nullptr);
-      poses.push_back(slot[0][v] >= 0 ? fits[0].poses[slot[0][v]]
-                                      : compose(inverse(stereo), fits[1].poses[slot[1][v]]));
-    }
-    std::array<std::vector<double>, 2> intr = {fits[0].intr, fits[1].intr};
-    result->stereo_rms_px = solveStereo(opt_.model, &intr, &poses, &stereo, obs_l, obs_r,
-                                        settings("stereo"), opt_.stereo_fix_intrinsics);
-    for (int c = 0; c < 2; ++c) {
-      fits[c].intr = intr[c];
-      for (size_t i = 0; i < views.size(); ++i) {
-        const int s = slot[c][views[i]];
-        if (s >= 0) fits[c].poses[s] = c == 0 ? poses[i] : compose(stereo, poses[i]);
+    split_.assign(data_.views.size(), false);
+    for (int round = 0;; ++round) {
+      fits = single;
+      solvePairs(fits);
+      if (!opt_.drop_outliers || round >= opt_.max_drop_rounds) break;
+      bool more = false;
+      for (size_t v = 0; v < data_.views.size(); ++v) {
+        if (split_[v] || slot_[0][v] < 0 || slot_[1][v] < 0) continue;
+        double stereo_ss[2], single_ss = 0.0;
+        int n = 0;
+        for (int c = 0; c < 2; ++c) {
+          const BoardObservation& o = data_.views[v].cameras[c];
+          const int s = slot_[c][v];
+          stereo_ss[c] = sumOfSquares(residuals(opt_.model, fits[c].intr, fits[c].poses[s], o));
+          single_ss += sumOfSquares(residuals(opt_.model, single[c].intr, single[c].poses[s], o));
+          n += static_cast<int>(o.pixels.size());
+        }
+        const double stereo_rms = std::sqrt((stereo_ss[0] + stereo_ss[1]) / n);
+        const double single_rms = std::sqrt(single_ss / n);
+        if (stereo_rms > opt_.stereo_outlier_factor * single_rms && stereo_rms > opt_.stereo_outlier_min_px) {
+          split_[v] = true;
+          more = true;
+          for (int c = 0; c < 2; ++c) {
+            tied_rms_[c][v] = std::sqrt(stereo_ss[c] / data_.views[v].cameras[c].pixels.size());
+          }
+          result->stereo_outliers.push_back(data_.views[v].name);
+        }
       }
+      if (!more) break;
     }
+    result->stereo_rms_px = stereo_.rms;
     double R[9];
-    ceres::AngleAxisToRotationMatrix(stereo.data(), R);
+    ceres::AngleAxisToRotationMatrix(stereo_.right_from_left.data(), R);
     result->R = Eigen::Map<const Eigen::Matrix3d>(R);
-    result->T = Eigen::Vector3d(stereo[3], stereo[4], stereo[5]);
+    result->T = Eigen::Vector3d(stereo_.right_from_left[3], stereo_.right_from_left[4], stereo_.right_from_left[5]);
   }
 
- private:
+  bool stereoOutlier(int view) const { return view < static_cast<int>(split_.size()) && split_[view]; }
+  double tiedRms(int camera, int view) const { return tied_rms_[camera][view]; }
+
+  // The covariance of each camera's intrinsics in the final solution.
+  IntrinsicsCovariance covariance(int cam, const std::array<CameraFit, 2>& fits) const {
+    if (data_.num_cameras == 2 && !opt_.stereo_fix_intrinsics) {
+      IntrinsicsCovariance c = stereoCovariance(opt_.model, stereo_.intr, stereo_.left_from_board,
+                                                stereo_.right_from_left, stereo_.obs_left, stereo_.obs_right);
+      c.cameras = {c.cameras[cam]};
+      return c;
+    }
+    return monoCovariance(opt_.model, fits[cam].intr, fits[cam].poses, observations(cam, fits[cam].used));
+  }
+
   std::vector<const BoardObservation*> observations(int cam, const std::vector<int>& views) const {
     std::vector<const BoardObservation*> obs;
     for (int v : views) obs.push_back(&data_.views[v].cameras[cam]);
     return obs;
+  }
+
+  SolveSettings settings(const std::string& stage) const {
+    SolveSettings s;
+    s.stage = stage;
+    s.max_iterations = opt_.max_iterations;
+    s.function_tolerance = opt_.function_tolerance;
+    s.progress = opt_.progress;
+    s.cancel = opt_.cancel;
+    return s;
+  }
+
+ private:
+  // The stereo problem as last solved: one entry per view, or two (left only, right only)
+  // for a stereo outlier pair.
+  struct StereoSolution {
+    std::array<std::vector<double>, 2> intr;
+    std::vector<PoseVec> left_from_board;
+    PoseVec right_from_left{};
+    std::vector<const BoardObservation*> obs_left, obs_right;
+    double rms = 0.0;
+  };
+
+  static double sumOfSquares(const std::vector<Eigen::Vector2d>& res) {
+    double ss = 0.0;
+    for (const auto& r : res) ss += r.allFinite() ? r.squaredNorm() : HUGE_VAL;
+    return ss;
+  }
+
+  void solvePairs(std::array<CameraFit, 2>& fits) {
+    struct Entry {
+      int view;
+      std::array<int, 2> slot;  // index into fits[c].used, or -1
+    };
+    std::vector<Entry> entries;
+    std::vector<double> om[3], tr[3];
+    for (int v = 0; v < static_cast<int>(data_.views.size()); ++v) {
+      const int s0 = slot_[0][v], s1 = slot_[1][v];
+      if (s0 < 0 && s1 < 0) continue;
+      if (split_[v] && s0 >= 0 && s1 >= 0) {
+        entries.push_back({v, {s0, -1}});
+        entries.push_back({v, {-1, s1}});
+        continue;
+      }
+      entries.push_back({v, {s0, s1}});
+      if (s0 < 0 || s1 < 0) continue;
+      // right_from_left = right_from_board * board_from_left (OpenCV's per-view R_ref, T_ref)
+      const PoseVec rel = compose(fits[1].poses[s1], inverse(fits[0].poses[s0]));
+      for (int k = 0; k < 3; ++k) om[k].push_back(rel[k]), tr[k].push_back(rel[3 + k]);
+    }
+    if (om[0].empty()) {
+      throw InputError(std::count(split_.begin(), split_.end(), true) > 0
+                           ? "stereo calibration: every view seen by both cameras fits the stereo relation far "
+                             "worse than each camera alone (the cameras were not exposed at the same instant); "
+                             "take the views with the board still"
+                           : "stereo calibration: no view shows the board in both cameras");
+    }
+    StereoSolution& sol = stereo_;
+    for (int k = 0; k < 3; ++k) sol.right_from_left[k] = median(om[k]), sol.right_from_left[3 + k] = median(tr[k]);
+    sol.left_from_board.clear(), sol.obs_left.clear(), sol.obs_right.clear();
+    for (const Entry& e : entries) {
+      sol.obs_left.push_back(e.slot[0] >= 0 ? &data_.views[e.view].cameras[0] : nullptr);
+      sol.obs_right.push_back(e.slot[1] >= 0 ? &data_.views[e.view].cameras[1] : nullptr);
+      sol.left_from_board.push_back(e.slot[0] >= 0 ? fits[0].poses[e.slot[0]]
+                                                   : compose(inverse(sol.right_from_left), fits[1].poses[e.slot[1]]));
+    }
+    sol.intr = {fits[0].intr, fits[1].intr};
+    sol.rms = solveStereo(opt_.model, &sol.intr, &sol.left_from_board, &sol.right_from_left, sol.obs_left,
+                          sol.obs_right, settings("stereo"), opt_.stereo_fix_intrinsics);
+    for (int c = 0; c < 2; ++c) {
+      fits[c].intr = sol.intr[c];
+      for (size_t i = 0; i < entries.size(); ++i) {
+        const int s = entries[i].slot[c];
+        if (s >= 0) {
+          fits[c].poses[s] = c == 0 ? sol.left_from_board[i] : compose(sol.right_from_left, sol.left_from_board[i]);
+        }
+      }
+    }
   }
 
   void checkViewCount(const std::string& name, int n) const {
@@ -268,18 +378,12 @@ class Calibrator {
     fit->rms = solveMono(opt_.model, &fit->intr, &fit->poses, obs, settings(stage));
   }
 
-  SolveSettings settings(const std::string& stage) const {
-    SolveSettings s;
-    s.stage = stage;
-    s.max_iterations = opt_.max_iterations;
-    s.function_tolerance = opt_.function_tolerance;
-    s.progress = opt_.progress;
-    s.cancel = opt_.cancel;
-    return s;
-  }
-
   const CalibData& data_;
   const CalibOptions& opt_;
+  std::array<std::vector<int>, 2> slot_;        // view -> index into the fit's used views, or -1
+  std::vector<bool> split_;                     // stereo outlier pairs
+  std::array<std::vector<double>, 2> tied_rms_; // their rms when found, per camera
+  StereoSolution stereo_;
 };
 
 CameraModel finishModel(ModelType type, const std::vector<double>& intr, const Eigen::Vector2i& size) {
@@ -303,6 +407,8 @@ void CalibOptions::check() const {
   if (min_views < 2) throw InputError("min_views: must be >= 2");
   if (min_points_per_view < 4) throw InputError("min_points_per_view: must be >= 4");
   if (!(outlier_factor > 1.0)) throw InputError("outlier_factor: must be > 1");
+  if (!(stereo_outlier_factor > 1.0)) throw InputError("stereo_outlier_factor: must be > 1");
+  if (!(stereo_outlier_min_px >= 0.0)) throw InputError("stereo_outlier_min_px: must be >= 0");
   if (max_iterations < 1) throw InputError("max_iterations: must be >= 1");
 }
 
@@ -337,7 +443,7 @@ CalibResult calibrate(const CalibData& data, const CalibOptions& opt) {
   }
   for (int c = 0; c < data.num_cameras; ++c) {
     if (data.image_size[c].minCoeff() <= 0) {
-      throw InputError(std::string("calibration: image size of the ") + kCameraNames[c] +
+      throw InputError("calibration: image size of the " + data.camera_names[c] +
                        " camera is not set");
     }
   }
@@ -345,54 +451,67 @@ CalibResult calibrate(const CalibData& data, const CalibOptions& opt) {
   Calibrator cal(data, opt);
   std::array<CameraFit, 2> fits;
   CalibResult result;
+  result.camera_names = data.camera_names;
   for (int c = 0; c < data.num_cameras; ++c) fits[c] = cal.fitCamera(c);
-  result.cameras.resize(data.num_cameras);
-  for (int c = 0; c < data.num_cameras; ++c) {
-    result.cameras[c].rms_px = fits[c].rms;
-    result.cameras[c].views_used = static_cast<int>(fits[c].used.size());
-  }
+  const std::array<CameraFit, 2> single = fits;
   if (data.num_cameras == 2) cal.fitStereo(fits, &result);
 
+  result.cameras.resize(data.num_cameras);
   for (int c = 0; c < data.num_cameras; ++c) {
     CameraCalibration& cc = result.cameras[c];
     cc.image_size = data.image_size[c];
     cc.model = finishModel(opt.model, fits[c].intr, cc.image_size);
+    cc.single_model = finishModel(opt.model, single[c].intr, cc.image_size);
+    cc.single_rms_px = single[c].rms;
+    cc.views_used = static_cast<int>(fits[c].used.size());
     cc.board_poses = fits[c].poses;
     // Residuals of every observation: fitted views with their pose, dropped views with a
-    // pose fitted to the final intrinsics alone.
+    // pose fitted to the intrinsics alone.
     std::vector<std::pair<int, bool>> all;  // view, dropped
     for (int v : fits[c].used) all.push_back({v, false});
     for (int v : fits[c].dropped) all.push_back({v, true});
+    double ss = 0.0;
+    int corners = 0;
     for (size_t i = 0; i < all.size(); ++i) {
       const auto [v, dropped] = all[i];
       const BoardObservation& o = data.views[v].cameras[c];
-      PoseVec pose;
-      if (!dropped) {
-        pose = fits[c].poses[i];
-      } else {
-        std::vector<double> intr = fits[c].intr;
-        std::vector<PoseVec> p = {fits[c].poses.front()};
-        std::vector<Eigen::Vector3d> rays(o.pixels.size());
-        bool all_rays = true;
-        for (size_t k = 0; k < o.pixels.size(); ++k) all_rays &= cc.model.unproject(o.pixels[k], &rays[k]);
-        if (all_rays) {
-          if (auto start = poseFromRays(o.board_points, rays)) p[0] = *start;
-        }
-        SolveSettings s;
-        s.max_iterations = 50;
-        solveMono(opt.model, &intr, &p, {&o}, s, /*fix_intrinsics=*/true);
-        pose = p[0];
-        result.dropped_views.push_back(data.views[v].name + " (" + kCameraNames[c] + ")");
-      }
       ViewResidual vr;
       vr.view = data.views[v].name;
       vr.camera = c;
       vr.dropped = dropped;
-      vr.residuals = residuals(opt.model, fits[c].intr, pose, o);
+      vr.residuals = residuals(opt.model, fits[c].intr,
+                               dropped ? poseWithModelFixed(opt.model, fits[c].intr, o) : fits[c].poses[i], o);
+      vr.single_rms_px = stats(residuals(opt.model, single[c].intr,
+                                         dropped ? poseWithModelFixed(opt.model, single[c].intr, o) : single[c].poses[i],
+                                         o)).rms;
+      vr.stereo_outlier = cal.stereoOutlier(v);
+      if (vr.stereo_outlier) vr.tied_rms_px = cal.tiedRms(c, v);
       vr.corner_ids = o.corner_ids;
-      const ViewStats s = stats(vr.residuals);
-      vr.rms_px = s.rms, vr.max_px = s.max;
+      const ViewStats st = stats(vr.residuals);
+      vr.rms_px = st.rms, vr.max_px = st.max;
+      if (dropped) {
+        result.dropped_views.push_back(data.views[v].name + " (" + data.camera_names[c] + ")");
+      } else {
+        for (const auto& r : vr.residuals) ss += r.allFinite() ? r.squaredNorm() : HUGE_VAL;
+        corners += static_cast<int>(o.pixels.size());
+      }
       result.views.push_back(std::move(vr));
+    }
+    cc.rms_px = std::sqrt(ss / std::max(1, corners));
+
+    const std::vector<const BoardObservation*> obs = cal.observations(c, fits[c].used);
+    if (opt.uncertainty) {
+      try {
+        const IntrinsicsCovariance cov = cal.covariance(c, fits);
+        cc.uncertainty = projectionUncertainty(cc.model, cc.image_size, cov.cameras[0], cov.noise_px,
+                                               maxObservedTheta(fits[c].poses, obs));
+      } catch (const InputError& e) {
+        result.warnings.push_back(data.camera_names[c] + ": no projection uncertainty: " + e.what());
+      }
+    }
+    if (opt.cross_validate) {
+      cc.cross_validation = crossValidate(opt.model, single[c].intr, single[c].poses, obs,
+                                          cal.settings("cross-validation " + data.camera_names[c]));
     }
   }
   return result;
@@ -402,7 +521,7 @@ Rig CalibResult::toRig() const {
   Rig rig;
   for (size_t c = 0; c < cameras.size(); ++c) {
     RigCamera cam;
-    cam.name = kCameraNames[c];
+    cam.name = camera_names[c];
     cam.width = cameras[c].image_size.x();
     cam.height = cameras[c].image_size.y();
     cam.model = cameras[c].model;

@@ -48,6 +48,9 @@ struct CalibView {
 
 struct CalibData {
   int num_cameras = 1;                      // 1 or 2
+  // The cameras' names in the rig and the report: a single camera calibrated from right
+  // images is "right".
+  std::array<std::string, 2> camera_names{"left", "right"};
   std::array<Eigen::Vector2i, 2> image_size{Eigen::Vector2i(0, 0), Eigen::Vector2i(0, 0)};
   // Image circle centres where known (start for cx, cy); else the image centre is used.
   std::array<std::optional<Eigen::Vector2d>, 2> centre_guess;
@@ -74,6 +77,17 @@ struct CalibOptions {
   double outlier_factor = 3.0;
   double outlier_min_px = 1.0;
   int max_drop_rounds = 3;
+  // Stereo outlier pairs (also dropped only with drop_outliers): a pair whose rms in the
+  // stereo solve exceeds stereo_outlier_factor x the rms the two cameras' own fits give it,
+  // and stereo_outlier_min_px, was not exposed at the same instant while the board moved
+  // (at twice its own fits' rms, the relation's error is larger than the corners' noise).
+  // It is not used for the stereo relation: its two views take part as single-camera views
+  // with poses of their own, and the stereo solve is repeated (at most max_drop_rounds).
+  double stereo_outlier_factor = 2.0;
+  double stereo_outlier_min_px = 0.5;
+  // Projection uncertainty and cross-validation (uncertainty.h) of the result.
+  bool uncertainty = true;
+  bool cross_validate = true;
   // Stereo: solve both cameras' intrinsics with the relation (as stereoCalibrate without
   // CALIB_FIX_INTRINSIC), or keep the single-camera results fixed.
   bool stereo_fix_intrinsics = false;
@@ -91,19 +105,60 @@ struct CalibOptions {
 struct ViewResidual {
   std::string view;
   int camera = 0;            // 0 left, 1 right
-  double rms_px = 0.0;
+  double rms_px = 0.0;       // against the final model (for two cameras the stereo one)
   double max_px = 0.0;
+  double single_rms_px = 0.0;  // against the camera's single-camera fit
   bool dropped = false;      // outlier view, not used in the final fit
+  // Stereo outlier pair: not used for the stereo relation (its views have poses of their
+  // own); tied_rms_px is this camera's rms in the stereo solve that found it.
+  bool stereo_outlier = false;
+  double tied_rms_px = 0.0;
   std::vector<Eigen::Vector2d> residuals;  // projected - observed, per corner (px)
   std::vector<int> corner_ids;
+};
+
+// Projection uncertainty of a solved camera (uncertainty.h): the corners' noise, estimated
+// from the residuals, propagated through the solve to the projection of a direction.
+struct ProjectionUncertainty {
+  double noise_px = 0.0;               // sigma of one corner coordinate
+  Eigen::MatrixXd covariance;          // of the intrinsics (model_params.h layout)
+  double max_theta_seen_deg = 0.0;     // largest incidence angle of a corner used
+  struct AtAngle {
+    double theta_deg = 0.0;
+    double sigma_px = 0.0;             // worst direction of the worst azimuth
+  };
+  std::vector<AtAngle> at_angles;      // 0, 30, 60, 90 deg (where projected) and max seen
+  // sigma_px over the image: cell (i, j) covers the pixels [step_px j, step_px (j + 1)) x
+  // [step_px i, step_px (i + 1)), its value at the pixel (step_px j + (step_px - 1) / 2, the
+  // same for i); NaN where the pixel's ray is outside the model's field of view.
+  int step_px = 0, cols = 0, rows = 0;
+  std::vector<float> grid;             // rows x cols, row-major
+};
+
+// Cross-validation of one camera: its model solved on the even views (0, 2, ...) and on the
+// odd views of those used, each evaluated on the other half with the board poses solved
+// and the model fixed. A held-out rms far above the fit's rms means the model fits noise
+// (too many parameters for the views) or the views disagree.
+struct CrossValidation {
+  int even_views = 0, odd_views = 0;
+  double even_fit_rms_px = 0.0, odd_fit_rms_px = 0.0;  // each half's own fit
+  double even_on_odd_rms_px = 0.0;                     // even model, odd views
+  double odd_on_even_rms_px = 0.0;                     // odd model, even views
 };
 
 struct CameraCalibration {
   CameraModel model;          // max_fov_deg: what the image shows (maxThetaInImage)
   Eigen::Vector2i image_size{0, 0};
-  double rms_px = 0.0;        // single-camera fit, as cv::fisheye::calibrate returns it
+  // This model's rms over its views (for two cameras the stereo-refined model with the
+  // stereo solve's poses); single_rms_px and single_model are the camera's own fit, as
+  // cv::fisheye::calibrate returns it (equal to rms_px and model for one camera).
+  double rms_px = 0.0;
+  double single_rms_px = 0.0;
+  CameraModel single_model;
   int views_used = 0;
   std::vector<std::array<double, 6>> board_poses;  // per used view: angle-axis, t
+  std::optional<ProjectionUncertainty> uncertainty;   // with CalibOptions::uncertainty
+  std::optional<CrossValidation> cross_validation;    // with CalibOptions::cross_validate
 };
 
 struct CalibResult {
@@ -114,8 +169,11 @@ struct CalibResult {
   double stereo_rms_px = 0.0;
   std::vector<ViewResidual> views;          // every (view, camera) observation
   std::vector<std::string> dropped_views;   // names of outlier views
+  std::vector<std::string> stereo_outliers; // names of stereo outlier pairs
+  std::vector<std::string> warnings;        // e.g. a camera without an uncertainty estimate
+  std::array<std::string, 2> camera_names{"left", "right"};  // CalibData's
 
-  // Cameras "left" (pose = identity) and "right" (pose from R, T).
+  // Cameras camera_names[0] (pose = identity) and [1] (pose from R, T).
   Rig toRig() const;
 };
 

@@ -1,5 +1,6 @@
 #include "core/calib/report.h"
 
+#include <cmath>
 #include <string>
 
 namespace fslab::calib {
@@ -17,10 +18,9 @@ nlohmann::json residualsJson(const ViewResidual& v) {
   return r;
 }
 
-nlohmann::json detectionJson(const DetectionReport& d, int num_cameras) {
+nlohmann::json detectionJson(const DetectionReport& d, const CalibData& data) {
   nlohmann::json j = nlohmann::json::object();
-  const char* names[2] = {"left", "right"};
-  for (int c = 0; c < num_cameras; ++c) {
+  for (int c = 0; c < data.num_cameras; ++c) {
     nlohmann::json failed = nlohmann::json::array();
     int found = 0;
     for (const auto& im : d.cameras[c]) {
@@ -39,10 +39,45 @@ nlohmann::json detectionJson(const DetectionReport& d, int num_cameras) {
     } else {
       cam["image_circle"] = nullptr;
     }
-    j[names[c]] = cam;
+    j[data.camera_names[c]] = cam;
   }
   j["right_grids_reversed"] = d.right_reordered;
   return j;
+}
+
+nlohmann::json uncertaintyJson(const ProjectionUncertainty& u) {
+  nlohmann::json at = nlohmann::json::array();
+  for (const auto& a : u.at_angles) at.push_back({{"theta_deg", a.theta_deg}, {"sigma_px", a.sigma_px}});
+  nlohmann::json grid = nlohmann::json::array();
+  for (int i = 0; i < u.rows; ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < u.cols; ++j) {
+      const float v = u.grid[static_cast<size_t>(i) * u.cols + j];
+      if (std::isfinite(v)) {
+        row.push_back(std::round(v * 1e4) / 1e4);
+      } else {
+        row.push_back(nullptr);
+      }
+    }
+    grid.push_back(row);
+  }
+  return {{"noise_px", u.noise_px},
+          {"max_theta_seen_deg", u.max_theta_seen_deg},
+          {"at_angles", at},
+          {"grid", {{"step_px", u.step_px}, {"sigma_px", grid}}},
+          {"definition", "1-sigma of the projection of a camera-frame direction, worst direction in the image "
+                         "(sqrt of the largest eigenvalue of J C J^T, C the intrinsics' covariance with the board "
+                         "poses marginalised, noise_px from the residuals); at_angles: worst over azimuths"}};
+}
+
+nlohmann::json crossValidationJson(const std::optional<CrossValidation>& cv) {
+  if (!cv) return nullptr;
+  return {{"even_views", cv->even_views},
+          {"odd_views", cv->odd_views},
+          {"even_fit_rms_px", cv->even_fit_rms_px},
+          {"odd_fit_rms_px", cv->odd_fit_rms_px},
+          {"even_on_odd_rms_px", cv->even_on_odd_rms_px},
+          {"odd_on_even_rms_px", cv->odd_on_even_rms_px}};
 }
 
 }  // namespace
@@ -55,7 +90,9 @@ nlohmann::json calibParametersJson(const CalibOptions& opt, const BoardSpec* boa
                            {"min_tilt_spread_deg", opt.min_tilt_spread_deg},
                            {"drop_outliers", opt.drop_outliers},
                            {"outlier_factor", opt.outlier_factor},
-                           {"outlier_min_px", opt.outlier_min_px}};
+                           {"outlier_min_px", opt.outlier_min_px},
+                           {"stereo_outlier_factor", opt.stereo_outlier_factor},
+                           {"stereo_outlier_min_px", opt.stereo_outlier_min_px}};
   if (opt.stereo_fix_intrinsics) params["stereo_fix_intrinsics"] = true;
   if (board) params["board"] = board->toString();
   return params;
@@ -69,10 +106,15 @@ nlohmann::json calibResultsJson(const CalibData& data, const CalibResult& result
                           std::string(data.num_cameras == 2 ? "stereoCalibrate" : "calibrate") + " returns it";
   nlohmann::json cams = nlohmann::json::array();
   for (size_t c = 0; c < result.cameras.size(); ++c) {
-    cams.push_back({{"name", rig.cameras[c].name},
-                    {"rms_px", result.cameras[c].rms_px},
-                    {"views_used", result.cameras[c].views_used},
-                    {"model", cameraModelToJson(result.cameras[c].model)}});
+    const CameraCalibration& cc = result.cameras[c];
+    nlohmann::json cam = {{"name", rig.cameras[c].name},
+                          {"rms_px", cc.rms_px},
+                          {"views_used", cc.views_used},
+                          {"model", cameraModelToJson(cc.model)},
+                          {"single_camera", {{"rms_px", cc.single_rms_px}, {"model", cameraModelToJson(cc.single_model)}}},
+                          {"cross_validation", crossValidationJson(cc.cross_validation)}};
+    cam["uncertainty"] = cc.uncertainty ? uncertaintyJson(*cc.uncertainty) : nlohmann::json(nullptr);
+    cams.push_back(cam);
   }
   res["cameras"] = cams;
   if (result.R) {
@@ -81,21 +123,29 @@ nlohmann::json calibResultsJson(const CalibData& data, const CalibResult& result
     res["stereo"] = {{"rms_px", result.stereo_rms_px},
                      {"R", R},
                      {"T", {result.T->x(), result.T->y(), result.T->z()}},
+                     {"baseline_m", result.T->norm()},
+                     {"outlier_pairs", result.stereo_outliers},
                      {"convention", "X_right = R X_left + T (cv::fisheye::stereoCalibrate)"}};
   }
   nlohmann::json views = nlohmann::json::array();
   for (const auto& v : result.views) {
-    views.push_back({{"view", v.view},
-                     {"camera", v.camera == 0 ? "left" : "right"},
-                     {"rms_px", v.rms_px},
-                     {"max_px", v.max_px},
-                     {"dropped", v.dropped},
-                     {"corner_ids", v.corner_ids},
-                     {"residuals_px", residualsJson(v)}});
+    nlohmann::json view = {{"view", v.view},
+                           {"camera", result.camera_names[v.camera]},
+                           {"rms_px", v.rms_px},
+                           {"max_px", v.max_px},
+                           {"single_rms_px", v.single_rms_px},
+                           {"dropped", v.dropped},
+                           {"stereo_outlier", v.stereo_outlier},
+                           {"corner_ids", v.corner_ids},
+                           {"residuals_px", residualsJson(v)}};
+    if (v.stereo_outlier) view["tied_rms_px"] = v.tied_rms_px;
+    views.push_back(view);
   }
   res["views"] = views;
   res["dropped_views"] = result.dropped_views;
-  if (detection) res["detection"] = detectionJson(*detection, data.num_cameras);
+  res["stereo_outliers"] = result.stereo_outliers;
+  res["warnings"] = result.warnings;
+  if (detection) res["detection"] = detectionJson(*detection, data);
   return res;
 }
 

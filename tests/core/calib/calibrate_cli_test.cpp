@@ -46,7 +46,17 @@ TEST(CalibrateCli, StereoFromPointFiles) {
   EXPECT_EQ(rep["subcommand"], "calibrate");
   EXPECT_EQ(rep["inputs"].size(), 3u);
   EXPECT_NEAR(rep["results"]["rms_px"].get<double>(), 0.3271361330321668, 1e-6);  // OpenCV 4.6's return
-  EXPECT_NEAR(rep["results"]["cameras"][0]["rms_px"].get<double>(), 0.263782587133546, 1e-7);
+  // Each camera's rms is its stereo-refined model's; its own fit's is labelled so.
+  const nlohmann::json& left = rep["results"]["cameras"][0];
+  EXPECT_NEAR(left["single_camera"]["rms_px"].get<double>(), 0.263782587133546, 1e-7);
+  EXPECT_GT(left["rms_px"].get<double>(), left["single_camera"]["rms_px"].get<double>());
+  EXPECT_NEAR(left["single_camera"]["model"]["fx"].get<double>(), 558.478087865323, 1e-3);  // calibrate's K
+  EXPECT_NEAR(left["model"]["fx"].get<double>(), 561.195925927249, 1e-3);                   // stereoCalibrate's K1
+  EXPECT_EQ(left["uncertainty"]["at_angles"][0]["theta_deg"], 0.0);
+  EXPECT_GT(left["uncertainty"]["at_angles"][0]["sigma_px"].get<double>(), 0.0);
+  EXPECT_EQ(left["uncertainty"]["grid"]["sigma_px"].size(), 40u);  // 800 rows / 20 px
+  EXPECT_GT(left["cross_validation"]["even_on_odd_rms_px"].get<double>(), 0.2);
+  EXPECT_TRUE(rep["results"]["stereo"]["outlier_pairs"].empty());  // OpenCV's test views are synchronised
   EXPECT_EQ(rep["results"]["views"].size(), 68u);
   EXPECT_EQ(rep["results"]["views"][0]["residuals_px"].size(), 48u);
   EXPECT_TRUE(rep["results"]["dropped_views"].empty());
@@ -66,6 +76,34 @@ TEST(CalibrateCli, MonoFromImages) {
   const nlohmann::json rep = nlohmann::json::parse(readFile(report_path));
   EXPECT_GE(rep["results"]["detection"]["left"]["found"].get<int>(), 12);
   EXPECT_GT(rep["results"]["rms_px"].get<double>(), 0.1);
+}
+
+// One camera given as the right one: the rig's camera, the report's camera and its inputs
+// are "right", not "left".
+TEST(CalibrateCli, RightCameraAloneIsNamedRight) {
+  const fs::path rig_path = tmpDir() / "jy_right_rig.json", report_path = tmpDir() / "jy_right_report.json";
+  ASSERT_EQ(run("calibrate --model kannala_brandt --points-right " + kJy + "/right.xml --object-points " + kJy +
+                "/object.xml --image-size 1280x800 --out " + rig_path.string() + " --report " + report_path.string()),
+            0);
+  const Rig rig = readRig(rig_path);
+  ASSERT_EQ(rig.cameras.size(), 1u);
+  EXPECT_EQ(rig.cameras[0].name, "right");
+  EXPECT_NEAR(rig.cameras[0].model.cx, 678.97, 3.0);  // the right camera's (stereoCalibrate's K2: 678.97)
+  const nlohmann::json rep = nlohmann::json::parse(readFile(report_path));
+  EXPECT_EQ(rep["results"]["cameras"][0]["name"], "right");
+  EXPECT_EQ(rep["results"]["views"][0]["camera"], "right");
+  EXPECT_EQ(rep["inputs"][0]["role"], "points_right");
+  EXPECT_TRUE(rep["poses"].contains("right"));
+
+  const std::string ros = (kData / "ros_image_pipeline_pr439_fisheye_stereo").string();
+  ASSERT_EQ(run("calibrate --model equidistant --images-right '" + ros + "/right-00[0-2]*.png' --board "
+                "checkerboard:8x6:0.039 --out " + rig_path.string() + " --report " + report_path.string()),
+            0);
+  EXPECT_EQ(readRig(rig_path).cameras[0].name, "right");
+  const nlohmann::json rep_images = nlohmann::json::parse(readFile(report_path));
+  EXPECT_TRUE(rep_images["results"]["detection"].contains("right"));
+  EXPECT_FALSE(rep_images["results"]["detection"].contains("left"));
+  EXPECT_EQ(rep_images["inputs"][0]["role"], "right");
 }
 
 TEST(CalibrateCli, BadInputExits2AndWritesNothing) {
