@@ -16,6 +16,7 @@
 #include "core/util/error.h"
 #include "ui/calibration_settings.h"
 #include "ui/calibration_views.h"
+#include "ui/colormap.h"
 #include "ui/image_view.h"
 #include "ui/job_controller.h"
 #include "ui/overlays.h"
@@ -30,6 +31,48 @@ std::vector<fs::path> toPaths(const QStringList& files) {
   std::vector<fs::path> paths;
   for (const QString& f : files) paths.emplace_back(f.toStdString());
   return paths;
+}
+
+// Each camera's model, its rms beside the single-camera fit's, the projection uncertainty
+// and the cross-validation; the stereo rms and baseline; dropped views and stereo outliers.
+QStringList summaryLines(const calib::CalibResult& result, const Rig& rig) {
+  QStringList lines;
+  const bool stereo = result.T.has_value();
+  for (size_t c = 0; c < result.cameras.size(); ++c) {
+    const calib::CameraCalibration& cam = result.cameras[c];
+    const CameraModel& m = cam.model;
+    lines << QObject::tr("%1 %2\n  fx %3 fy %4\n  cx %5 cy %6\n  rms %7 px, %8 views")
+                 .arg(QString::fromStdString(rig.cameras[c].name))
+                 .arg(QString::fromUtf8(modelTypeName(m.type).data(), int(modelTypeName(m.type).size())))
+                 .arg(m.fx, 0, 'f', 2).arg(m.fy, 0, 'f', 2).arg(m.cx, 0, 'f', 2).arg(m.cy, 0, 'f', 2)
+                 .arg(cam.rms_px, 0, 'f', 3).arg(cam.views_used);
+    if (stereo) lines << QObject::tr("  single-camera fit: rms %1 px").arg(cam.single_rms_px, 0, 'f', 3);
+    if (cam.uncertainty) {
+      QStringList at;
+      for (const auto& a : cam.uncertainty->at_angles) {
+        at << QObject::tr("%1° %2").arg(a.theta_deg, 0, 'f', 0).arg(a.sigma_px, 0, 'f', 3);
+      }
+      lines << QObject::tr("  σ px: %1").arg(at.join(QStringLiteral(", ")));
+    }
+    if (cam.cross_validation) {
+      lines << QObject::tr("  held-out rms %1 / %2 px")
+                   .arg(cam.cross_validation->even_on_odd_rms_px, 0, 'f', 3)
+                   .arg(cam.cross_validation->odd_on_even_rms_px, 0, 'f', 3);
+    }
+  }
+  if (stereo) {
+    lines << QObject::tr("stereo rms %1 px\n  baseline %2 m").arg(result.stereo_rms_px, 0, 'f', 3).arg(result.T->norm(), 0, 'f', 4);
+  }
+  auto names = [](const std::vector<std::string>& list) {
+    QStringList out;
+    for (const auto& n : list) out << QString::fromStdString(n);
+    return out.join(QStringLiteral(", "));
+  };
+  if (!result.dropped_views.empty()) lines << QObject::tr("dropped outliers: %1").arg(names(result.dropped_views));
+  if (!result.stereo_outliers.empty()) {
+    lines << QObject::tr("stereo outliers (not used for R, T): %1").arg(names(result.stereo_outliers));
+  }
+  return lines;
 }
 
 QString foundText(const calib::DetectionReport& report, int camera) {
@@ -53,13 +96,15 @@ CalibrationPage::CalibrationPage(QWidget* parent)
       status_(new QLabel),
       message_(new QLabel),
       summary_(new QLabel),
+      legend_(new QLabel),
       progress_(new QProgressBar),
       detect_button_(new QPushButton(tr("Detect board"))),
       calibrate_button_(new QPushButton(tr("Calibrate"))),
       cancel_button_(new QPushButton(tr("Cancel"))),
       save_button_(new QPushButton(tr("Save rig…"))),
       coverage_(new QCheckBox(tr("Coverage: every view's board"))),
-      residuals_(new QCheckBox(tr("Residuals ×%1").arg(kResidualScale))) {
+      residuals_(new QCheckBox(tr("Residuals ×%1").arg(kResidualScale))),
+      uncertainty_(new QCheckBox(tr("Projection uncertainty σ"))) {
   qRegisterMetaType<fslab::Rig>();
   detect_button_->setObjectName(QStringLiteral("detect"));
   calibrate_button_->setObjectName(QStringLiteral("calibrate"));
@@ -108,6 +153,8 @@ CalibrationPage::CalibrationPage(QWidget* parent)
   pair->addWidget(right_view_);
   auto* toggles = new QHBoxLayout;
   toggles->addWidget(coverage_);
+  toggles->addWidget(uncertainty_);
+  toggles->addWidget(legend_);
   toggles->addWidget(residuals_);
   toggles->addStretch(1);
   views_layout->addLayout(pair, 1);
@@ -126,6 +173,11 @@ CalibrationPage::CalibrationPage(QWidget* parent)
 
   coverage_->setChecked(true);
   residuals_->setChecked(true);
+  uncertainty_->setChecked(true);
+  uncertainty_->setToolTip(tr("The image tinted by the 1σ (px) of projecting each pixel's direction with the "
+                              "calibrated model, from the corners' noise: dark where the views pinned the model "
+                              "down, saturated where no board was seen"));
+  connect(uncertainty_, &QCheckBox::toggled, this, [this] { showView(current_view_); });
   connect(coverage_, &QCheckBox::toggled, this, &CalibrationPage::updateOverlays);
   connect(residuals_, &QCheckBox::toggled, this, &CalibrationPage::updateOverlays);
   connect(detect_button_, &QPushButton::clicked, this, &CalibrationPage::detect);
@@ -258,27 +310,8 @@ bool CalibrationPage::calibrate() {
       [this](CalibrationSolve& s) {
         solve_ = std::move(s);
         table_->setResult(solve_->result);
-        QStringList lines;
-        for (size_t c = 0; c < solve_->result.cameras.size(); ++c) {
-          const calib::CameraCalibration& cam = solve_->result.cameras[c];
-          const CameraModel& m = cam.model;
-          lines << tr("%1 %2\n  fx %3 fy %4\n  cx %5 cy %6\n  rms %7 px, %8 views")
-                       .arg(QString::fromStdString(solve_->rig.cameras[c].name))
-                       .arg(QString::fromUtf8(modelTypeName(m.type).data(), int(modelTypeName(m.type).size())))
-                       .arg(m.fx, 0, 'f', 2).arg(m.fy, 0, 'f', 2).arg(m.cx, 0, 'f', 2).arg(m.cy, 0, 'f', 2)
-                       .arg(cam.rms_px, 0, 'f', 3).arg(cam.views_used);
-        }
-        if (solve_->result.T) {
-          lines << tr("stereo rms %1 px\n  baseline %2 m")
-                       .arg(solve_->result.stereo_rms_px, 0, 'f', 3)
-                       .arg(solve_->result.T->norm(), 0, 'f', 4);
-        }
-        if (!solve_->result.dropped_views.empty()) {
-          QStringList names;
-          for (const auto& n : solve_->result.dropped_views) names << QString::fromStdString(n);
-          lines << tr("dropped outliers: %1").arg(names.join(QStringLiteral(", ")));
-        }
-        summary_->setText(lines.join(QLatin1Char('\n')));
+        summary_->setText(summaryLines(solve_->result, solve_->rig).join(QLatin1Char('\n')));
+        showView(current_view_);
         status_->setText(tr("Calibrated"));
         updateOverlays();
         emit calibrated(solve_->rig);
@@ -330,7 +363,9 @@ void CalibrationPage::showView(int index) {
   for (int c = 0; c < detection_->data.num_cameras; ++c) {
     const auto& files = c ? detection_->right : detection_->left;
     try {
-      imageView(c)->setImage(readGreyImage(files[index]));
+      const QImage grey = qimageFromMat(readGreyImage(files[index]));
+      const calib::ProjectionUncertainty* u = shownUncertainty(c);
+      imageView(c)->setImage(u ? uncertaintyImage(grey, *u, uncertaintyScalePx(*u)) : grey);
     } catch (const std::exception& e) {
       imageView(c)->clearImage();
       showError(QString::fromStdString(e.what()));
@@ -339,7 +374,37 @@ void CalibrationPage::showView(int index) {
   updateOverlays();
 }
 
+const calib::ProjectionUncertainty* CalibrationPage::shownUncertainty(int camera) const {
+  if (!uncertainty_->isChecked() || !solve_ || camera >= int(solve_->result.cameras.size())) return nullptr;
+  const auto& u = solve_->result.cameras[camera].uncertainty;
+  return u ? &*u : nullptr;
+}
+
+void CalibrationPage::setUncertaintyShown(bool shown) { uncertainty_->setChecked(shown); }
+
+QString CalibrationPage::uncertaintyLegend() const { return legend_->isHidden() ? QString() : legend_->toolTip(); }
+
+void CalibrationPage::updateLegend() {
+  QStringList scales;
+  for (int c = 0; c < 2; ++c) {
+    if (const calib::ProjectionUncertainty* u = shownUncertainty(c)) {
+      scales << tr("%1 %2 px").arg(QString::fromStdString(solve_->rig.cameras[c].name)).arg(uncertaintyScalePx(*u), 0, 'f', 2);
+    }
+  }
+  legend_->setVisible(!scales.isEmpty());
+  if (scales.isEmpty()) return;
+  // A colour bar from 0 to the scale's top (each camera's own).
+  QImage bar(120, 12, QImage::Format_RGB32);
+  for (int x = 0; x < bar.width(); ++x) {
+    const QRgb c = colorFor(double(x) / (bar.width() - 1)).rgb();
+    for (int y = 0; y < bar.height(); ++y) bar.setPixel(x, y, c);
+  }
+  legend_->setPixmap(QPixmap::fromImage(bar));
+  legend_->setToolTip(tr("σ from 0 (dark) to %1 (bright) and more").arg(scales.join(QStringLiteral(", "))));
+}
+
 void CalibrationPage::updateOverlays() {
+  updateLegend();
   for (int c = 0; c < 2; ++c) {
     ImageView* view = imageView(c);
     const bool have = detection_ && c < detection_->data.num_cameras;

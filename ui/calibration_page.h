@@ -1,8 +1,11 @@
 // The calibration page (issue 7, "In the app"): choose the left and right image sets, the
 // board and the model; detect the board in every image and see each view's corners, the
 // coverage of the image circle (every view's board outline) and, after the solve, the
-// per-view rms in the table (outlier views dropped and flagged) and the residuals; follow
-// the solve's stages with Cancel; save the rig and the report `fslab-cli calibrate` writes.
+// per-view rms in the table (outlier views dropped and flagged, stereo outlier pairs
+// flagged), the residuals, each camera's rms beside its single-camera fit's, the projection
+// uncertainty (figures in the summary, the image tinted by sigma beside the coverage) and
+// the cross-validation; follow the solve's stages with Cancel; save the rig and the report
+// `fslab-cli calibrate` writes.
 //
 // Detection and the solve run on a JobController worker (ui/calibration_jobs.h), so the
 // window never blocks. Errors (an unreadable image, no board anywhere, degenerate views)
@@ -73,6 +76,9 @@ class CalibrationPage : public QWidget {
   QString statusText() const;   // the job's stage and progress
   QString messageText() const;  // the last error, empty when the last action succeeded
   QString summaryText() const;  // the result: each camera's model and rms
+  QString uncertaintyLegend() const;  // the sigma colour scale shown, empty when none
+  // Shows the view images tinted by the projection uncertainty (after a solve).
+  void setUncertaintyShown(bool shown);
 
  public slots:
   void chooseLeftImages();   // file dialogs
@@ -89,6 +95,9 @@ class CalibrationPage : public QWidget {
   void showError(const QString& text);
   void updateControls();
   void updateOverlays();
+  void updateLegend();
+  // The uncertainty to tint camera `camera`'s view with; nullptr when not shown.
+  const calib::ProjectionUncertainty* shownUncertainty(int camera) const;
 
   QStringList left_, right_;
   std::shared_ptr<const CalibrationDetection> detection_;
@@ -106,6 +115,7 @@ class CalibrationPage : public QWidget {
   QLabel* status_;
   QLabel* message_;
   QLabel* summary_;
+  QLabel* legend_;
   QProgressBar* progress_;
   QPushButton* detect_button_;
   QPushButton* calibrate_button_;
@@ -113,6 +123,7 @@ class CalibrationPage : public QWidget {
   QPushButton* save_button_;
   QCheckBox* coverage_;
   QCheckBox* residuals_;
+  QCheckBox* uncertainty_;
 };
 
 }  // namespace fslab::ui

@@ -38,7 +38,7 @@ CalibrationSettings::CalibrationSettings(QWidget* parent)
       dictionary_(new QComboBox),
       model_(new QComboBox),
       terms_(new QSpinBox),
-      drop_outliers_(new QCheckBox(tr("Drop outlier views"))),
+      drop_outliers_(new QCheckBox(tr("Drop outlier views and stereo outlier pairs"))),
       fix_intrinsics_(new QCheckBox(tr("Stereo keeps each camera's intrinsics"))) {
   kind_->addItem(tr("Checkerboard"), int(calib::BoardSpec::Kind::kCheckerboard));
   kind_->addItem(tr("ChArUco"), int(calib::BoardSpec::Kind::kCharuco));

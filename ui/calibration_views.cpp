@@ -6,6 +6,8 @@
 #include <QHeaderView>
 #include <opencv2/imgproc.hpp>
 
+#include "ui/colormap.h"
+
 namespace fslab::ui {
 namespace {
 
@@ -65,6 +67,20 @@ void CalibrationViewTable::setResult(const calib::CalibResult& result) {
       if (v.dropped) {
         item(row, kStatus)->setText(tr("dropped: outlier (rms %1 px)").arg(v.rms_px, 0, 'f', 2));
         for (int c = 0; c < kColumns; ++c) item(row, c)->setBackground(QColor(255, 205, 205));
+      } else if (v.stereo_outlier) {
+        // Both cameras' entries carry the flag; the text names both rms once the second comes.
+        QString text = item(row, kStatus)->text();
+        const QString part = tr("%1 %2 px tied, %3 px alone")
+                                 .arg(v.camera ? tr("right") : tr("left"))
+                                 .arg(v.tied_rms_px, 0, 'f', 2)
+                                 .arg(v.single_rms_px, 0, 'f', 2);
+        text = text.startsWith(tr("stereo outlier")) ? text + QStringLiteral("; ") + part
+                                                      : tr("stereo outlier, not used for R, T: ") + part;
+        item(row, kStatus)->setText(text);
+        item(row, kStatus)->setToolTip(tr("The pair fits the stereo relation far worse than each camera fits it "
+                                          "alone: the cameras were not exposed at the same instant while the board "
+                                          "moved. Its views are used as single-camera views."));
+        for (int c = 0; c < kColumns; ++c) item(row, c)->setBackground(QColor(255, 228, 170));
       } else if (item(row, kStatus)->text() == tr("found")) {
         item(row, kStatus)->setText(tr("used"));
       }
@@ -122,6 +138,33 @@ std::vector<ImageOutline> residualOutlines(const calib::CalibData& data, const c
     }
   }
   return outlines;
+}
+
+QImage uncertaintyImage(const QImage& grey, const calib::ProjectionUncertainty& u, double sigma_max_px) {
+  QImage out = grey.convertToFormat(QImage::Format_RGB32);
+  if (u.step_px <= 0 || u.grid.empty()) return out;
+  for (int y = 0; y < out.height(); ++y) {
+    auto* line = reinterpret_cast<QRgb*>(out.scanLine(y));
+    const int i = std::min(u.rows - 1, y / u.step_px);
+    for (int x = 0; x < out.width(); ++x) {
+      const int j = std::min(u.cols - 1, x / u.step_px);
+      const float sigma = u.grid[size_t(i) * u.cols + j];
+      if (!std::isfinite(sigma)) continue;
+      const QColor c = colorFor(sigma / sigma_max_px);
+      const int g = qGray(line[x]);
+      // 70 % colour, 30 % image: the scene stays recognisable under the map.
+      line[x] = qRgb((7 * c.red() + 3 * g) / 10, (7 * c.green() + 3 * g) / 10, (7 * c.blue() + 3 * g) / 10);
+    }
+  }
+  return out;
+}
+
+double uncertaintyScalePx(const calib::ProjectionUncertainty& u) {
+  double hi = 0.0;
+  for (const auto& a : u.at_angles) {
+    if (a.theta_deg <= u.max_theta_seen_deg + 1e-9) hi = std::max(hi, a.sigma_px);
+  }
+  return hi > 0.0 ? hi : 1.0;
 }
 
 QPolygonF circlePolygon(const calib::ImageCircle& circle, int samples) {

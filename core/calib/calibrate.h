@@ -13,7 +13,9 @@
 // homography between the board and the back-projected rays), an equidistant fit, the
 // requested model (polynomial through a kannala_brandt fit), dropping outlier views, and
 // for two cameras a joint solve of both cameras' intrinsics, every board pose and the
-// stereo relation, started from the median of the per-view relative poses.
+// stereo relation, started from the median of the per-view relative poses, with stereo
+// outlier pairs split off. Then each camera's projection uncertainty and cross-validation
+// (uncertainty.h).
 #pragma once
 
 #include <array>

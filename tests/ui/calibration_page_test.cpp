@@ -2,10 +2,13 @@
 // (tests/data/calib/ros_image_pipeline_pr439_fisheye_stereo, PROVENANCE.md there): the
 // board is detected on the worker, a solve cancelled from its Cancel button leaves no
 // result and a usable page, the next solve agrees with the ROS calibrator's K as the
-// core test (calibrate_ros_test) compares it, the table has one row per view, and the
+// core test (calibrate_ros_test) compares it, the table has one row per view with the
+// stereo outlier pair flagged, the summary has both rms figures, the uncertainty and the
+// cross-validation, the views are tinted by the uncertainty beside the coverage, and the
 // saved report is the one `fslab-cli calibrate` writes. Bad input (a corrupt image, no
 // board anywhere, too few views) is a message naming the file or the problem.
 // A screenshot of the page goes to the build folder (calibration_page.png).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -66,11 +69,12 @@ void waitIdle(const CalibrationPage& page) {
 
 void setRosBoardAndModel(CalibrationPage* page) {
   page->settings()->setBoard(calib::BoardSpec::parse("checkerboard:8x6:0.039"));
-  // Like with like (calibrate_ros_test): every view used, each camera's own intrinsics kept
-  // in the stereo step, as the ROS calibrator did.
+  // Like with like (calibrate_ros_test): each camera's own intrinsics kept in the stereo
+  // step, as the ROS calibrator did; outliers dropped (none of these 12 views is one in a
+  // camera's own fit, one pair is a stereo outlier).
   calib::CalibOptions opt;
   opt.model = ModelType::kKannalaBrandt;
-  opt.drop_outliers = false;
+  opt.drop_outliers = true;
   opt.stereo_fix_intrinsics = true;
   page->settings()->setOptions(opt);
 }
@@ -180,10 +184,57 @@ TEST(CalibrationPage, RealStereoPairsCalibrateLikeTheCoreAndCancelLeavesNoResult
   EXPECT_EQ(report["results"], calib::calibResultsJson(page.detection()->data, r, page.solve()->rig,
                                                        &page.detection()->report));
 
-  // No view of these 12 is an outlier (each camera's fit, which decides, is even; left-
-  // 0035.png's 4.5 px is the stereo step's: the hand-held board moved between the two
-  // exposures). The flagging is checked on the table with one view marked dropped.
+  // No view of these 12 is an outlier in a camera's own fit; left-0035.png fits the stereo
+  // relation at several px (the hand-held board moved between the two exposures): a stereo
+  // outlier pair (with at most two milder ones, as calibrate_ros_test finds in the 15),
+  // named in the table (amber, both cameras' rms tied and alone) and the summary.
   EXPECT_TRUE(r.dropped_views.empty());
+  const auto& outliers = r.stereo_outliers;
+  ASSERT_NE(std::find(outliers.begin(), outliers.end(), "left-0035.png"), outliers.end());
+  EXPECT_LE(outliers.size(), 3u);
+  for (int i = 0; i < kViews; ++i) {
+    const QString status = page.viewTable()->item(i, CalibrationViewTable::kStatus)->text();
+    const std::string name = page.viewTable()->item(i, 0)->text().toStdString();
+    const bool outlier = std::find(outliers.begin(), outliers.end(), name) != outliers.end();
+    EXPECT_EQ(status.startsWith("stereo outlier"), outlier) << status.toStdString();
+    if (outlier) {
+      EXPECT_TRUE(status.contains("left") && status.contains("right") && status.contains("px tied"))
+          << status.toStdString();
+    }
+  }
+  // Both rms figures, labelled; the uncertainty at the angles; the cross-validation.
+  const QString summary = page.summaryText();
+  std::printf("summary:\n%s\n", summary.toStdString().c_str());
+  EXPECT_EQ(summary.count("single-camera fit: rms"), 2) << summary.toStdString();
+  EXPECT_TRUE(summary.contains(QString("rms %1 px, %2 views").arg(r.cameras[0].rms_px, 0, 'f', 3).arg(kViews)))
+      << summary.toStdString();
+  EXPECT_TRUE(summary.contains(QString("single-camera fit: rms %1 px").arg(r.cameras[1].single_rms_px, 0, 'f', 3)));
+  EXPECT_EQ(summary.count("σ px: 0° "), 2) << summary.toStdString();
+  EXPECT_EQ(summary.count("held-out rms"), 2) << summary.toStdString();
+  EXPECT_TRUE(summary.contains("stereo outliers (not used for R, T): ")) << summary.toStdString();
+  EXPECT_TRUE(summary.contains("left-0035.png")) << summary.toStdString();
+  // The uncertainty beside the coverage: the view images tinted by sigma, the coverage
+  // outlines still drawn over them, a colour scale; grey again when switched off.
+  auto coloured = [](const QImage& im) {
+    int n = 0;
+    for (int y = 0; y < im.height(); y += 7) {
+      for (int x = 0; x < im.width(); x += 7) {
+        const QRgb p = im.pixel(x, y);
+        n += qRed(p) != qGreen(p) || qGreen(p) != qBlue(p);
+      }
+    }
+    return n;
+  };
+  for (int c = 0; c < 2; ++c) {
+    EXPECT_GT(coloured(page.imageView(c)->image()), 1000) << c;
+    EXPECT_GE(page.imageView(c)->outlines("coverage").size(), size_t(kViews * 8 / 10));
+  }
+  EXPECT_TRUE(page.uncertaintyLegend().contains("left")) << page.uncertaintyLegend().toStdString();
+  page.setUncertaintyShown(false);
+  EXPECT_EQ(coloured(page.imageView(0)->image()), 0);
+  EXPECT_TRUE(page.uncertaintyLegend().isEmpty());
+  page.setUncertaintyShown(true);
+  EXPECT_GT(coloured(page.imageView(0)->image()), 1000);
   calib::CalibResult marked = r;
   for (calib::ViewResidual& v : marked.views) v.dropped = v.view == "left-0035.png";
   CalibrationViewTable table;
