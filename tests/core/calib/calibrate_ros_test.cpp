@@ -375,11 +375,11 @@ TEST(CalibrateRos, FieldsOfMixedFramesCalibrateLikeFullImages) {
     EXPECT_NEAR(m.cy, f.cy, 0.6);
     EXPECT_NEAR(m.fx, kRos[c].fx, 3.0);
     EXPECT_NEAR(m.cy, kRos[c].cy, 3.0);
-    EXPECT_LT(r.cameras[c].rms_px, 1.5);
+    EXPECT_LT(r.cameras[c].single_rms_px, 1.5);  // each camera's own fit
     std::printf("%s from fields: fx %.3f fy %.3f cx %.3f cy %.3f rms %.4f px; full images: fx %.3f fy %.3f cx %.3f "
                 "cy %.3f rms %.4f px\n",
-                c ? "right" : "left", m.fx, m.fy, m.cx, m.cy, r.cameras[c].rms_px, f.fx, f.fy, f.cx, f.cy,
-                full.cameras[c].rms_px);
+                c ? "right" : "left", m.fx, m.fy, m.cx, m.cy, r.cameras[c].single_rms_px, f.fx, f.fy, f.cx, f.cy,
+                full.cameras[c].single_rms_px);
   }
   fs::remove_all(out);
 }
