@@ -14,9 +14,21 @@ option(FSLAB_BUILD_GUI "Build the Qt/VTK application" ON)
 option(FSLAB_BUILD_TESTS "Build the tests" ON)
 option(FSLAB_BUILD_BENCH "Build fslab-bench (Google Benchmark)" ON)
 option(FSLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FSLAB_FUZZ "Build only the libFuzzer harnesses of tests/fuzz (clang; docs/fuzzing.md)" OFF)
 
 if(FSLAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(FSLAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FSLAB_FUZZ needs clang: -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # The core instrumented for coverage and checked by ASan/UBSan; the harnesses link
+  # libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -42,6 +54,12 @@ if(FSLAB_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 
+if(FSLAB_FUZZ)
+  # Core only: the libraries the harnesses link, nothing else.
+  add_subdirectory(core EXCLUDE_FROM_ALL)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(core)
 if(FSLAB_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ui/CMakeLists.txt)
   add_subdirectory(ui)

@@ -18,6 +18,8 @@ packages=(
   qtbase5-dev libqt5opengl5-dev libqt5svg5-dev libvtk9-dev libvtk9-qt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth libgl1-mesa-dri
+  # fuzzing (tests/fuzz, ctest label fuzz): clang with libFuzzer and the sanitizer runtimes
+  clang libclang-rt-14-dev
   # packaging checks (tests/installer), and rsvg-convert for the icon's PNGs
   # (resources/icons/render.sh)
   dpkg-dev file appstream desktop-file-utils librsvg2-bin

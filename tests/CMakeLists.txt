@@ -1,5 +1,6 @@
 # Tests mirror the code: core/x/y.cpp is tested in tests/core/x/y_test.cpp.
-# Labels: gui (needs Xvfb), peer (needs a camera peer), vm (needs qemu), slow.
+# Labels: gui (needs Xvfb), peer (needs a camera peer), vm (needs qemu), slow,
+# fuzz (builds tests/fuzz with clang and runs each harness briefly).
 file(GLOB_RECURSE FSLAB_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${FSLAB_TEST_DIRS})

@@ -1,0 +1,8 @@
+// Landmark files (fslab.landmarks.v1, core/io/landmarks.h): read, write, read back, compare.
+#include "core/io/landmarks.h"
+#include "tests/fuzz/fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return fslab::fuzz::roundTripJsonFile(data, size, "landmarks.json", fslab::readLandmarks,
+                                        fslab::writeLandmarks, fslab::landmarksToJson);
+}
