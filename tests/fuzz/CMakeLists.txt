@@ -12,7 +12,9 @@
 # the inputs of past findings, each run on every check.
 
 set(FSLAB_FUZZ_SECONDS 20 CACHE STRING "Seconds each harness fuzzes in its ctest (label fuzz)")
-set(fuzz_dir ${PROJECT_BINARY_DIR}/fuzz)
+set(FSLAB_FUZZ_BUILD_DIR ${PROJECT_BINARY_DIR}/fuzz CACHE PATH
+    "The clang build folder the fuzz label builds and runs (another fuzz.sh build folder may be named)")
+set(fuzz_dir ${FSLAB_FUZZ_BUILD_DIR})
 
 if(FSLAB_FUZZ)
   # fslab_fuzz_readers: the readers outside fslab_io, compiled from the core's own
