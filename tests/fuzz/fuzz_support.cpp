@@ -38,6 +38,11 @@ fs::path writeInput(const std::uint8_t* data, std::size_t size, const std::strin
   return path;
 }
 
+int rejected(const InputError& e) {
+  if (std::getenv("FSLAB_FUZZ_VERBOSE")) std::fprintf(stderr, "InputError: %s\n", e.what());
+  return 0;
+}
+
 void fail(const std::string& what, const std::string& first, const std::string& second) {
   std::fprintf(stderr, "\n==== fslab fuzz finding: %s\n---- first:\n%s\n---- second:\n%s\n", what.c_str(),
                first.c_str(), second.c_str());

@@ -27,6 +27,10 @@ const std::filesystem::path& workDir();
 // Writes the input to workDir() / name and returns the path.
 std::filesystem::path writeInput(const std::uint8_t* data, std::size_t size, const std::string& name);
 
+// A reader's InputError: expected, so 0 (libFuzzer's "carry on"). With FSLAB_FUZZ_VERBOSE
+// set it prints the message, to see why a seed is refused.
+int rejected(const InputError& e);
+
 // Prints the finding with both sides and aborts.
 [[noreturn]] void fail(const std::string& what, const std::string& first, const std::string& second);
 
@@ -47,8 +51,8 @@ int roundTripJsonFile(const std::uint8_t* data, std::size_t size, const std::str
   decltype(read(in)) first;
   try {
     first = read(in);
-  } catch (const InputError&) {
-    return 0;
+  } catch (const InputError& e) {
+    return rejected(e);
   }
   const std::filesystem::path out = workDir() / ("written-" + name);
   write(out, first);

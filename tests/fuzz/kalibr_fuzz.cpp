@@ -9,8 +9,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fslab::Rig rig;
   try {
     rig = fslab::calib::readCalibrationFile(in, CalibFileFormat::kKalibr);
-  } catch (const fslab::InputError&) {
-    return 0;
+  } catch (const fslab::InputError& e) {
+    return fslab::fuzz::rejected(e);
   }
   const std::filesystem::path out = fslab::fuzz::workDir() / "written-camchain.yaml";
   fslab::calib::writeCalibrationFile(out, rig, CalibFileFormat::kKalibr);

@@ -24,13 +24,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::filesystem::path in = fslab::fuzz::writeInput(data, size, std::string("points") + ext);
   try {
     fslab::calib::readObjectPointFile(in);
-  } catch (const fslab::InputError&) {
+  } catch (const fslab::InputError& e) {
+    fslab::fuzz::rejected(e);
   }
   std::vector<std::vector<Eigen::Vector2d>> views;
   try {
     views = fslab::calib::readImagePointFile(in);
-  } catch (const fslab::InputError&) {
-    return 0;
+  } catch (const fslab::InputError& e) {
+    return fslab::fuzz::rejected(e);
   }
   const std::filesystem::path out = fslab::fuzz::workDir() / (std::string("written") + ext);
   fslab::calib::writeImagePointFile(out, views);

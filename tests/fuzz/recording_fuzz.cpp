@@ -23,7 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const fslab::Recording rec = fslab::readRecording(dir);
     fslab::recordingSwapFields(rec);
     if (rec.session.is_object() && rec.session.contains("rig")) fslab::rigFromJson(rec.session["rig"], dir);
-  } catch (const fslab::InputError&) {
+  } catch (const fslab::InputError& e) {
+    fslab::fuzz::rejected(e);
   }
   return 0;
 }
