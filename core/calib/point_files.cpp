@@ -39,7 +39,12 @@ std::vector<std::vector<Eigen::Matrix<double, D, 1>>> readPoints(const std::file
   std::vector<std::vector<Eigen::Matrix<double, D, 1>>> views;
   for (int i = 0;; ++i) {
     const std::string key = "image_" + std::to_string(i);
-    const cv::FileNode node = fs[key];
+    cv::FileNode node;
+    try {
+      node = fs[key];
+    } catch (const cv::Exception&) {  // FileStorage asserts that the top level is a map
+      throw InputError(path.string() + ": the top level is not a map of image_0, image_1, ...");
+    }
     if (node.empty() || node.isNone()) break;
     std::vector<double> v;
     try {
