@@ -11,12 +11,12 @@
 
 namespace {
 
-struct Run {
+struct CliRun {
   int code;
   std::string err;
 };
 
-Run run(const std::string& args) {
+CliRun run(const std::string& args) {
   const std::string err = ::testing::TempDir() + "cli_main_test_" + std::to_string(::getpid()) + ".txt";
   const int status = std::system((std::string(FSLAB_CLI) + " " + args + " >/dev/null 2>" + err).c_str());
   std::ifstream in(err);
@@ -26,7 +26,7 @@ Run run(const std::string& args) {
 }
 
 TEST(CliMain, AnUnknownSubcommandIsNamedWithTheSubcommands) {
-  const Run r = run("flor --rig r.json");
+  const CliRun r = run("flor --rig r.json");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err,
             "error: unknown subcommand 'flor'; the subcommands are calibrate, cameras, convert, floor, objects, "
@@ -36,7 +36,7 @@ TEST(CliMain, AnUnknownSubcommandIsNamedWithTheSubcommands) {
 TEST(CliMain, KnownSubcommandsAndOptionsStillParse) {
   EXPECT_EQ(run("--version").code, 0);
   EXPECT_EQ(run("--help").code, 0);
-  const Run missing = run("floor");  // a known subcommand without its required options
+  const CliRun missing = run("floor");  // a known subcommand without its required options
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.err.find("--rig is required"), std::string::npos) << missing.err;
 }
