@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/calib/file_storage.h"
 #include "core/camera/ocam_import.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -39,17 +40,15 @@ Pose poseFromWorldFromCam(const Eigen::Isometry3d& w) {
   return p;
 }
 
-std::vector<double> flatNumbers(const cv::FileNode& n) {
+// The numbers of a node: a number, a sequence (nested), or an opencv-matrix. `what` names
+// the file and key for messages.
+std::vector<double> flatNumbers(const cv::FileNode& n, const std::string& what) {
   std::vector<double> v;
   if (n.isMap()) {
-    cv::Mat m;
-    n >> m;
-    m.convertTo(m, CV_64F);
-    m = m.reshape(1, 1).clone();
-    v.assign(m.begin<double>(), m.end<double>());
+    v = matrixValues(n, what);
   } else if (n.isSeq()) {
     for (cv::FileNodeIterator it = n.begin(); it != n.end(); ++it) {
-      const std::vector<double> sub = flatNumbers(*it);
+      const std::vector<double> sub = flatNumbers(*it, what);
       v.insert(v.end(), sub.begin(), sub.end());
     }
   } else if (n.isReal() || n.isInt()) {
@@ -61,7 +60,7 @@ std::vector<double> flatNumbers(const cv::FileNode& n) {
 std::vector<double> numbers(const cv::FileNode& n, const std::string& where, const std::string& key,
                             size_t count) {
   if (n.empty() || n.isNone()) throw InputError(where + key + ": missing");
-  std::vector<double> v = flatNumbers(n);
+  std::vector<double> v = flatNumbers(n, where + key);
   if (v.size() != count) {
     throw InputError(where + key + ": needs " + std::to_string(count) + " numbers, got " +
                      std::to_string(v.size()));
@@ -96,23 +95,8 @@ std::string indentSequences(const std::string& text) {
   return out;
 }
 
-cv::FileStorage openStorage(const fs::path& path, bool kalibr) {
-  requireRegularFile(path);
-  limits::checkFileSize(path, limits::kMaxTextFileBytes);
-  cv::FileStorage f;
-  try {
-    if (kalibr) {
-      // Kalibr writes plain YAML; OpenCV's reader wants its header line.
-      f.open("%YAML:1.0\n" + indentSequences(readFile(path)), cv::FileStorage::READ | cv::FileStorage::MEMORY);
-    } else {
-      f.open(path.string(), cv::FileStorage::READ);
-    }
-  } catch (const cv::Exception& e) {
-    throw InputError(path.string() + ": cannot be parsed: " + e.msg);
-  }
-  if (!f.isOpened()) throw InputError(path.string() + ": cannot be parsed");
-  return f;
-}
+// Kalibr writes plain YAML; OpenCV's reader wants its header line.
+std::string kalibrAsOpenCvYaml(const std::string& text) { return "%YAML:1.0\n" + indentSequences(text); }
 
 void finish(RigCamera* cam, const std::string& where) {
   try {
@@ -128,7 +112,7 @@ void finish(RigCamera* cam, const std::string& where) {
 
 Rig readOpenCv(const fs::path& path) {
   const std::string where = path.string() + ": ";
-  cv::FileStorage f = openStorage(path, false);
+  cv::FileStorage f = openStorage(path);
   // Sizes are checked as read (doubles), before they are narrowed to int.
   Eigen::Vector2i size(0, 0);
   if (!f["image_width"].empty()) {
@@ -240,7 +224,7 @@ void writeOpenCv(const fs::path& path, const Rig& rig) {
 // ---- Kalibr camchain ----------------------------------------------------------------
 
 Rig readKalibr(const fs::path& path) {
-  cv::FileStorage f = openStorage(path, true);
+  cv::FileStorage f = openStorage(path, kalibrAsOpenCvYaml);
   Rig rig;
   std::vector<cv::FileNode> nodes;
   for (int i = 0; !f["cam" + std::to_string(i)].empty(); ++i) nodes.push_back(f["cam" + std::to_string(i)]);
@@ -279,7 +263,7 @@ Rig readKalibr(const fs::path& path) {
         m.alpha = v[0], m.beta = v[1];
       }
       setK(v, 2);
-      if (!n["distortion_coeffs"].empty() && !flatNumbers(n["distortion_coeffs"]).empty()) {
+      if (!n["distortion_coeffs"].empty() && !flatNumbers(n["distortion_coeffs"], where + "distortion_coeffs").empty()) {
         throw InputError(where + "distortion_coeffs: must be empty for " + cm + "-none");
       }
     } else {
@@ -423,9 +407,9 @@ Rig readCalibrationFile(const fs::path& path, CalibFileFormat format) {
     case CalibFileFormat::kRig:
       return readRig(path);
     case CalibFileFormat::kOpenCv:
-      return readOpenCv(path);
+      return readStorage(path, [&] { return readOpenCv(path); });
     case CalibFileFormat::kKalibr:
-      return readKalibr(path);
+      return readStorage(path, [&] { return readKalibr(path); });
     case CalibFileFormat::kOcam: {
       Eigen::Vector2i size;
       RigCamera cam;

@@ -4,41 +4,30 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/calib/file_storage.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
-#include "core/util/file_checks.h"
-#include "core/util/limits.h"
 
 namespace fslab::calib {
 namespace {
 
-void flatten(const cv::FileNode& node, std::vector<double>* out) {
+// `what` names the file and node for messages.
+void flatten(const cv::FileNode& node, const std::string& what, std::vector<double>* out) {
   if (node.isSeq()) {
-    for (cv::FileNodeIterator it = node.begin(); it != node.end(); ++it) flatten(*it, out);
+    for (cv::FileNodeIterator it = node.begin(); it != node.end(); ++it) flatten(*it, what, out);
   } else if (node.isReal() || node.isInt()) {
     out->push_back(static_cast<double>(node));
   } else if (node.isMap()) {  // opencv-matrix
-    cv::Mat m;
-    node >> m;
-    m.convertTo(m, CV_64F);
-    m = m.reshape(1, 1).clone();
-    out->insert(out->end(), m.begin<double>(), m.end<double>());
+    const std::vector<double> values = matrixValues(node, what);
+    out->insert(out->end(), values.begin(), values.end());
   } else {
-    throw InputError("not a number or a sequence");
+    throw InputError(what + ": not a number or a sequence");
   }
 }
 
 template <int D>
 std::vector<std::vector<Eigen::Matrix<double, D, 1>>> readPoints(const std::filesystem::path& path) {
-  requireRegularFile(path);
-  limits::checkFileSize(path, limits::kMaxTextFileBytes);
-  cv::FileStorage fs;
-  try {
-    fs.open(path.string(), cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw InputError(path.string() + ": not an OpenCV FileStorage file: " + e.msg);
-  }
-  if (!fs.isOpened()) throw InputError(path.string() + ": not an OpenCV FileStorage file");
+  cv::FileStorage fs = openStorage(path);
   std::vector<std::vector<Eigen::Matrix<double, D, 1>>> views;
   for (int i = 0;; ++i) {
     const std::string key = "image_" + std::to_string(i);
@@ -50,11 +39,7 @@ std::vector<std::vector<Eigen::Matrix<double, D, 1>>> readPoints(const std::file
     }
     if (node.empty() || node.isNone()) break;
     std::vector<double> v;
-    try {
-      flatten(node, &v);
-    } catch (const std::exception& e) {
-      throw InputError(path.string() + ": " + key + ": " + e.what());
-    }
+    flatten(node, path.string() + ": " + key, &v);
     if (v.empty() || v.size() % D != 0) {
       throw InputError(path.string() + ": " + key + ": " + std::to_string(v.size()) +
                        " numbers, not a multiple of " + std::to_string(D));
@@ -75,11 +60,11 @@ std::vector<std::vector<Eigen::Matrix<double, D, 1>>> readPoints(const std::file
 }  // namespace
 
 std::vector<std::vector<Eigen::Vector2d>> readImagePointFile(const std::filesystem::path& path) {
-  return readPoints<2>(path);
+  return readStorage(path, [&] { return readPoints<2>(path); });
 }
 
 std::vector<std::vector<Eigen::Vector3d>> readObjectPointFile(const std::filesystem::path& path) {
-  return readPoints<3>(path);
+  return readStorage(path, [&] { return readPoints<3>(path); });
 }
 
 void writeImagePointFile(const std::filesystem::path& path,

@@ -31,6 +31,10 @@ inline constexpr int kMaxPatchSize = 255;
 // --- grids on the base plane: the floor's height map, the objects' background and footprint
 inline constexpr std::int64_t kMaxGridCells = 16'777'216;  // 4096 x 4096
 
+// --- an opencv-matrix in a FileStorage file (calibrations, corner files): rows x cols x
+// channels, checked before OpenCV allocates it
+inline constexpr std::int64_t kMaxMatrixValues = 16'777'216;
+
 // --- numbers in parameter files
 inline constexpr double kMaxAngleDeg = 360.0;      // |angle| of a heading or a rotation
 inline constexpr double kMaxDistanceM = 10000.0;   // |coordinate| or length in metres

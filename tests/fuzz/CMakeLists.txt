@@ -26,7 +26,7 @@ if(FSLAB_FUZZ)
   set(core ${PROJECT_SOURCE_DIR}/core)
   add_library(fslab_fuzz_readers STATIC
     ${core}/objects/objects_params.cpp ${core}/session/session.cpp
-    ${core}/calib/interop.cpp ${core}/calib/point_files.cpp
+    ${core}/calib/interop.cpp ${core}/calib/point_files.cpp ${core}/calib/file_storage.cpp
     ${core}/synth/scene_json.cpp ${core}/synth/scene.cpp ${core}/synth/raycast.cpp)
   target_link_libraries(fslab_fuzz_readers PUBLIC fslab_io)
   add_custom_target(fuzz)

@@ -222,6 +222,59 @@ TEST(Interop, ImageSizesBeyondTheLimitsAreRefused) {
             cv_file.string() + ": image_size: 20000x20000 px = 400000000 pixels, more than the limit of 100000000");
 }
 
+// What OpenCV's FileStorage throws or crashes on is an InputError naming the file
+// (docs/fuzzing.md, "Findings"): a top level that is not a map (operator[] asserts),
+// std::length_error from inside FileStorage::open, an opencv-matrix whose rows x cols
+// cv::read would allocate unchecked or whose data do not fill it, and NUL bytes, on which
+// OpenCV 4.6's XML parser dereferences NULL.
+TEST(Interop, FileStorageFailuresNameTheFile) {
+  auto errorReading = [](const std::string& name, const std::string& text, CalibFileFormat format) {
+    const fs::path p = tmpDir() / name;
+    writeFileAtomic(p, text);
+    return std::make_pair(p.string(), fslab::testing::errorOf([&] { readCalibrationFile(p, format); }));
+  };
+  auto [p, e] = errorReading("seq-camchain.yaml", "- [1, 2]\n- 3\n", CalibFileFormat::kKalibr);
+  EXPECT_EQ(e.rfind(p + ": cannot be parsed: ", 0), 0u) << e;
+  std::tie(p, e) = errorReading("seq.yaml", "%YAML:1.0\n---\n- [1, 2]\n", CalibFileFormat::kOpenCv);
+  EXPECT_EQ(e.rfind(p + ": cannot be parsed: ", 0), 0u) << e;
+  // The fuzzer's input of row 8: std::length_error (basic_string::_M_create) inside open.
+  std::tie(p, e) = errorReading("mangled-camchain.yaml",
+                                "cam0:\n  cam_overlaps: [1, 2]\n  camera_model: pinhole\n  \n  T_cn_cnm1:\n"
+                                "    - [1.0, 0.0, 0.0, -0.12]\n    - [0.0, 1.0, 0.0, 0.0]\n"
+                                "    - [0.0, 0.0, 1.0, 0.0]\n    - [0.0, 0.0, 0.0, 1.0]\n"
+                                "  cam_overlaps: [0]\n  camera_model: omni\n"
+                                "  distortion_coeffs: [-0.1, 0.02, 0.001, -0.0005]\n  distortion_model: radtan\n"
+                                "  indrinsics: [1.2, 700.0, 700.0, 320.0, 240.0]\n  : pinhole\n"
+                                "  distortion_coef300, 300, 320, 240]\n  resolution: [640, 480]\n",
+                                CalibFileFormat::kKalibr);
+  EXPECT_EQ(e.rfind(p + ": ", 0), 0u) << e;
+
+  const std::string head = "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n";
+  auto matrix = [&](const std::string& rows, const std::string& dt, const std::string& data) {
+    return head + "K: !!opencv-matrix\n   rows: " + rows + "\n   cols: 3\n   dt: " + dt + "\n   data: " + data +
+           "\nD: [0.01, 0.0, 0.0, 0.0]\n";
+  };
+  const std::string k = "[700., 0., 320., 0., 700., 240., 0., 0., 1.]";
+  std::tie(p, e) = errorReading("huge.yaml", matrix("2000000000", "d", k), CalibFileFormat::kOpenCv);
+  EXPECT_EQ(e, p + ": K: opencv-matrix of 2000000000 x 3 x 1 = 6000000000 values, more than the limit of 16777216");
+  std::tie(p, e) = errorReading("short.yaml", matrix("3", "d", "[700., 0., 320.]"), CalibFileFormat::kOpenCv);
+  EXPECT_EQ(e, p + ": K: opencv-matrix of 3 x 3 x 1 needs 9 data, has 3");
+  std::tie(p, e) = errorReading("two-channels.yaml", matrix("3", "\"2d\"", k), CalibFileFormat::kOpenCv);
+  EXPECT_EQ(e, p + ": K: opencv-matrix of 3 x 3 x 2 needs 18 data, has 9");
+  std::tie(p, e) = errorReading("not-numbers.yaml", matrix("3", "d", "[a, b, c, d, e, f, g, h, i]"),
+                                CalibFileFormat::kOpenCv);
+  EXPECT_EQ(e.rfind(p + ": K: ", 0), 0u) << e;
+  std::tie(p, e) = errorReading("no-rows.yaml", head + "K: !!opencv-matrix\n   dt: d\n   data: " + k + "\n",
+                                CalibFileFormat::kOpenCv);
+  EXPECT_EQ(e, p + ": K: an opencv-matrix needs rows and cols, whole numbers");
+  std::tie(p, e) = errorReading("good.yaml", matrix("3", "d", k), CalibFileFormat::kOpenCv);
+  EXPECT_EQ(e, "");  // the same file, well formed, reads
+
+  std::tie(p, e) = errorReading("nul.xml", "<?xml version=" + std::string(3, '\0') + "\"1.0\"?>\n<opencv_storage>\n",
+                                CalibFileFormat::kOpenCv);
+  EXPECT_EQ(e, p + ": holds a NUL byte (byte 14): not a YAML, XML or JSON text file");
+}
+
 TEST(Interop, ModelsWithoutAFormAreRejected) {
   Rig rig = stereoRig(ModelType::kKannalaBrandt);
   rig.cameras[0].model.type = ModelType::kPolynomial;
