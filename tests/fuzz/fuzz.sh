@@ -70,6 +70,13 @@ case "$cmd" in
       "$bin" "${flags[@]}" -timeout=10 -artifact_prefix="$work/artifacts/" "${regressions[@]}"
     fi
     echo "== $name: fuzzing for $seconds s from $(ls "$here/corpus/$name" | wc -l) seeds"
+    # A harness with an open upstream hang (tests/fuzz/open/NAME: OpenCV 4.6's YAML parser,
+    # docs/fuzzing.md) fuzzes in fork mode that counts timeouts without failing on them;
+    # crashes, leaks and mismatches still fail the check.
+    if [ -d "$here/open/$name" ]; then
+      echo "== $name: timeouts ignored while tests/fuzz/open/$name holds an open hang"
+      flags+=(-fork=1 -ignore_timeouts=1)
+    fi
     "$bin" "${flags[@]}" -timeout=10 -max_total_time="$seconds" -print_final_stats=1 \
            -artifact_prefix="$work/artifacts/" "$work/corpus" "$here/corpus/$name"
     ;;
