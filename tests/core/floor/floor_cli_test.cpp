@@ -313,7 +313,7 @@ TEST_F(FloorCli, AnObjectAboveTheSearchRangeWarns) {
   for (const bool short_range : {true, false}) {
     const fs::path params = writeParams("box-a.json", std::string(R"({"format": "fslab.floor.v1", )") + area +
                                                           (short_range ? R"(, "max_height": 0.06})" : "}"));
-    const fs::path out = dir_ / "box-a.csv", report = dir_ / "box-a.json";
+    const fs::path out = dir_ / "box-a.csv", report = dir_ / "box-a-report.json";
     ASSERT_EQ(run("floor " + inputs() + " --params " + params.string() + " --out " + out.string() + " --report " +
                   report.string()),
               0);

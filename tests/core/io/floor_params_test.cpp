@@ -172,7 +172,7 @@ INSTANTIATE_TEST_SUITE_P(
                "sample: must be <= 20000 px, got 20001"},
         BadDoc{"unknown key", [](json& j) { j["patchsize"] = 31; },
                "top level: unknown key 'patchsize' (allowed: format, target_area, height_resolution, "
-               "max_height, patch_size, corr_thresh, sample, subpixel, cost, grid_cell, extra)"}));
+               "max_height, patch_size, corr_thresh, sample, subpixel, cost, grid_cell, warnings, extra)"}));
 
 TEST(FloorParamsFile, BadFilesNameTheFileAndKey) {
   const fs::path bad = kData / "bad";
@@ -204,11 +204,13 @@ TEST(FloorParamsFile, RoundTrip) {
   expectSame(readFloorParams(dir / "floor.json"), p);
   // Every key is written, defaults included, so a report shows the parameters used.
   const json j = floorParamsToJson(readFloorParams(kData / "floor_minimal.json"));
-  EXPECT_EQ(j.size(), 10u);
+  EXPECT_EQ(j.size(), 11u);  // with the warnings' limits
   EXPECT_EQ(j["cost"], "ssd");
   // The spec's example survives a rewrite unchanged.
   const json example = parseJsonFile(kData / "floor_example.json");
-  EXPECT_EQ(floorParamsToJson(floorParamsFromJson(example)), example);
+  json rewritten = floorParamsToJson(floorParamsFromJson(example));
+  rewritten.erase("warnings");  // the example leaves the warnings' limits at their defaults
+  EXPECT_EQ(rewritten, example);
   // Parameters that fail check() are never written.
   p.patch_size = 4;
   EXPECT_EQ(errorOf([&] { writeFloorParams(dir / "floor.json", p); }), "patch_size: must be odd and >= 3, got 4");

@@ -117,10 +117,16 @@ TEST(ObjectsCli, MixedFramesAndRecording) {
   // A third frame whose right image is flat grey matches nowhere: a warning, not silence.
   const cv::Mat right = cv::imread(path("road/right.png"), cv::IMREAD_GRAYSCALE);
   cv::imwrite(path("flat.png"), cv::Mat(right.size(), CV_8U, cv::Scalar(128)));
+  // Image paths stay inside the recording's folder (docs/formats.md): the images are copied in.
+  for (const char* f : {"road/left.png", "road/right.png", "bg/left.png", "bg/right.png", "flat.png"}) {
+    const fs::path to = rec / fs::path(f).relative_path();
+    fs::create_directories(to.parent_path());
+    fs::copy_file(path(f), to, fs::copy_options::overwrite_existing);
+  }
   std::ofstream(rec / "frames.csv") << "index,t_left_ns,t_right_ns,left,right\n"
-                                    << "0,0,0,../road/left.png,../road/right.png\n"
-                                    << "1,1,1,../bg/left.png,../bg/right.png\n"
-                                    << "2,2,2,../road/left.png,../flat.png\n";
+                                    << "0,0,0,road/left.png,road/right.png\n"
+                                    << "1,1,1,bg/left.png,bg/right.png\n"
+                                    << "2,2,2,road/left.png,flat.png\n";
   const CliRun r = cli("--rig " + path("road/rig.json") + " --recording " + rec.string() + " --background-left " +
                     path("bg/left.png") + " --background-right " + path("bg/right.png") + " --out " + path("r.csv") +
                     " --frames-out " + path("r-frames.csv") + " --report " + path("r.json"));
@@ -166,10 +172,10 @@ TEST(ObjectsCli, BadInputExitsTwoAndWritesNothing) {
   };
   const std::vector<Bad> cases = {
       {rig + " --left " + path("road/left.png") + " --right " + path("road/right.png"), "no background"},
-      {rig + " --mixed " + path("road/odd.png") + " --background-mixed " + path("bg/mixed.png"), "even number of rows"},
-      {rig + " --mixed " + path("road/mixed.png") + " --background-mixed " + path("bg/odd.png"), "even number of rows"},
+      {rig + " --mixed " + path("road/odd.png") + " --background-mixed " + path("bg/mixed.png"), "image is 960x959"},
+      {rig + " --mixed " + path("road/mixed.png") + " --background-mixed " + path("bg/odd.png"), "image is 960x959"},
       {rig + " --left " + path("road/left.png") + " --right " + path("road/odd.png") + " --background-left " +
-           path("bg/left.png") + " --background-right " + path("bg/right.png"), "right image is"},
+           path("bg/left.png") + " --background-right " + path("bg/right.png"), "camera 'right' is 960x960"},
       {rig + " --left " + path("road/nope.png") + " --right " + path("road/right.png") + " --background-left " +
            path("bg/left.png") + " --background-right " + path("bg/right.png"), "nope.png"},
       {rig + " --left " + path("road/left.png") + " --right " + path("road/right.png") + " --background-left " +

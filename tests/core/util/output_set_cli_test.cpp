@@ -180,7 +180,7 @@ TEST_F(CliOutputs, SuccessfulRunWritesEveryOutputAndNoTemporaries) {
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* name : {"h.csv", "g.csv", "rig.json", "d.png", "r.json"})
     EXPECT_GT(fs::file_size(work_ / name), 0u) << name;
-  EXPECT_THAT(slurp(work_ / "h.csv"), ::testing::StartsWith("u,v,valid,disparity,X,Y,Z,height_approx\n"));
+  EXPECT_THAT(slurp(work_ / "h.csv"), ::testing::StartsWith("u,v,valid,disparity,X,Y,Z,height_approx,sigma\n"));
   EXPECT_THAT(temporariesIn(work_), ::testing::IsEmpty());
 }
 
