@@ -7,12 +7,6 @@
 namespace fslab {
 namespace {
 
-std::string percent(double fraction) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f %%", 100.0 * fraction);
-  return buf;
-}
-
 std::string fixed(double v, int decimals) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
@@ -37,7 +31,7 @@ std::vector<Warning> floorWarnings(const FloorResult& result, const FloorParams&
   if (valid == 0 || result.valid_fraction < limits.min_valid_fraction) {
     out.push_back({"low_match",
                    std::to_string(valid) + "/" + std::to_string(samples) + " samples matched (" +
-                       percent(result.valid_fraction) + ", below " + percent(limits.min_valid_fraction) +
+                       percentText(result.valid_fraction) + ", below " + percentText(limits.min_valid_fraction) +
                        "): check the poses (landmarks), the exposure of both cameras and corr_thresh",
                    frame});
   }
@@ -53,7 +47,7 @@ std::vector<Warning> floorWarnings(const FloorResult& result, const FloorParams&
   if (valid > 0 && double(at_range) / valid > limits.max_at_range_fraction) {
     out.push_back({"at_search_range",
                    std::to_string(at_range) + " of " + std::to_string(valid) + " matches (" +
-                       percent(double(at_range) / valid) + ") are at the search range's end (+-" +
+                       percentText(double(at_range) / valid) + ") are at the search range's end (+-" +
                        std::to_string(range) + " px = +-" + fixed(params.max_height, 3) +
                        " m): heights there may be cut off; raise max_height",
                    frame});

@@ -1,6 +1,7 @@
 #include "core/io/report.h"
 
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 
 #include "core/util/atomic_file.h"
@@ -55,6 +56,12 @@ nlohmann::json warningToJson(const Warning& w) {
 std::string warningLine(const Warning& w) {
   return (w.frame ? "frame " + std::to_string(*w.frame) + ": " : std::string()) + "warning " + w.code + ": " +
          w.message;
+}
+
+std::string percentText(double fraction) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f %%", 100.0 * fraction);
+  return buf;
 }
 
 std::string warningCodes(const std::vector<Warning>& warnings) {

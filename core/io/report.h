@@ -37,6 +37,8 @@ nlohmann::json warningToJson(const Warning& warning);
 std::string warningLine(const Warning& warning);
 // The codes joined by ';' ("" for none), as the per-frame CSVs hold them.
 std::string warningCodes(const std::vector<Warning>& warnings);
+// A fraction as warnings word it: 0.123 -> "12.3 %".
+std::string percentText(double fraction);
 
 class Report {
  public:

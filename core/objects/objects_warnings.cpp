@@ -4,15 +4,6 @@
 #include <string>
 
 namespace fslab {
-namespace {
-
-std::string percent(double fraction) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f %%", 100.0 * fraction);
-  return buf;
-}
-
-}  // namespace
 
 std::vector<Warning> objectsWarnings(const ObjectsResult& result, const ObjectsParams& params,
                                      std::optional<long> frame) {
@@ -20,8 +11,8 @@ std::vector<Warning> objectsWarnings(const ObjectsResult& result, const ObjectsP
   const double matched = result.measurement.matched_fraction;
   if (matched == 0 || matched < params.warnings.min_matched_fraction) {
     out.push_back({"low_match",
-                   percent(matched) + " of the seen pixels matched (below " +
-                       percent(params.warnings.min_matched_fraction) +
+                   percentText(matched) + " of the seen pixels matched (below " +
+                       percentText(params.warnings.min_matched_fraction) +
                        "): check the exposure of both cameras, the rig and corr_thresh",
                    frame});
   }
@@ -42,8 +33,8 @@ std::vector<Warning> objectsWarnings(const ObjectsResult& result, const ObjectsP
 std::vector<Warning> backgroundWarnings(const BackgroundSurface& background, const ObjectsParams& params) {
   if (background.filledFraction() >= params.warnings.min_background_filled) return {};
   return {{"sparse_background",
-           "only " + percent(background.filledFraction()) + " of the background grid's cells were measured (below " +
-               percent(params.warnings.min_background_filled) +
+           "only " + percentText(background.filledFraction()) + " of the background grid's cells were measured (below " +
+               percentText(params.warnings.min_background_filled) +
                "): heights above the background are interpolated over large gaps; add background frames",
            std::nullopt}};
 }
