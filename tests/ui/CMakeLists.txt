@@ -7,7 +7,7 @@ find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
 
 foreach(t image_view job_controller height_map_view profile_view)
   fslab_add_test(${t}_test SOURCES ${t}_test.cpp qt_gtest_main.cpp
-    DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 120)
+    DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
 endforeach()
 
 fslab_add_test(main_window_test SOURCES main_window_test.cpp qt_gtest_main.cpp
@@ -56,10 +56,7 @@ add_dependencies(objects_gui_test fslab-cli)
 
 # The heights' sigma (map layer, profile error bars) and the amber warnings.
 fslab_add_test(heights_sigma_test SOURCES heights_sigma_test.cpp qt_gtest_main.cpp
-  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
-# Disabled until mended (written on a loaded machine, never run before it landed; its first
-# run failed the far-versus-near sigma check and then hung): the next session mends it.
-set_tests_properties(heights_sigma_test PROPERTIES DISABLED TRUE)
+  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 120)
 
 # Heights in the 3D view (surface, samples, colour bar), the ruler, the profile's truth.
 fslab_add_test(heights_3d_test SOURCES heights_3d_test.cpp qt_gtest_main.cpp

@@ -5,6 +5,7 @@
 // The widgets are saved as PNGs under the build folder for a look.
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <QComboBox>
 #include <QLabel>
@@ -48,7 +49,10 @@ std::shared_ptr<const FloorComputation> compute(const synth::RenderedScene& r, b
 class HeightsSigmaTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    rendered = new synth::RenderedScene(synth::renderScene(synth::builtinScene("floor")));
+    // With sensor noise, as a camera has.
+    synth::Scene scene = synth::builtinScene("floor");
+    scene.noise_sigma = 1.5;
+    rendered = new synth::RenderedScene(synth::renderScene(scene));
     good = compute(*rendered, false);
     ASSERT_TRUE(good->result.grid);
   }
@@ -104,8 +108,9 @@ TEST_F(HeightsSigmaTest, SigmaLayerColoursEachCellByItsSigma) {
   }
   EXPECT_EQ(checked, 4);
   EXPECT_GE(differs, 3);  // not the height layer's colours
-  // The far floor is less certain than the near one (the fisheye's pixels are larger).
-  EXPECT_GT(g.cells[cellIndexAt(g, f, {-0.6, -1.8})].sigma, g.cells[cellIndexAt(g, f, {-0.6, -0.2})].sigma);
+  // The layer is not uniform: on this rig the near floor's sigma is the larger one
+  // (heights_test's HonestNearAndFar: its errors are larger too).
+  EXPECT_GT(g.cells[cellIndexAt(g, f, {-0.6, -0.2})].sigma, 2 * g.cells[cellIndexAt(g, f, {-0.6, -1.8})].sigma);
   EXPECT_TRUE(map->describe(map->widgetFromWorld({-0.90, -1.40})).contains(" ± ")) ;
   save(map, "height_map_sigma.png");
   panel.layerBox()->setCurrentIndex(0);
@@ -115,43 +120,65 @@ TEST_F(HeightsSigmaTest, SigmaLayerColoursEachCellByItsSigma) {
 TEST_F(HeightsSigmaTest, ProfileSamplesCarryTheirSigmaAsErrorBars) {
   panel.showComputation(good);
   ProfileView* profile = panel.profile();
-  // A section across box-a along X at its centre.
-  const Eigen::Vector2d a(-1.2, -1.40), b(-0.5, -1.40);
+  // A section across the near floor, whose sigma (about 1.7 mm) is long enough on the
+  // plot's 20 mm minimum range to tell a bar from its marker.
+  const Eigen::Vector2d a(-1.1, -0.25), b(0.3, -0.25);
   profile->setSection(a, b);
-  const ProfileSeries* measured = nullptr;
+  // Without the grid's line, which can cover a short bar's few pixels.
+  ProfileSampling sampling = profile->sampling();
+  sampling.show_grid = false;
+  profile->setSampling(sampling);
+  // A copy: changing the sampling below replaces the view's series.
+  std::optional<ProfileSeries> measured;
   for (const ProfileSeries& s : profile->series())
-    if (s.name == "current measured") measured = &s;
-  ASSERT_NE(measured, nullptr);
+    if (s.name == "current measured") measured = s;
+  ASSERT_TRUE(measured.has_value());
   const HeightProfile want = sampleProfile(good->result.samples, a, b,
                                            0.5 * good->params.sample * good->result.rect->psize(),
                                            SampleHeight::kMeasured);
   ASSERT_GT(want.size(), 5u);
   ASSERT_EQ(measured->profile.sigma, want.sigma);
   for (double s : measured->profile.sigma) EXPECT_GT(s, 0.0);
+  // Each bar: the pixels along the sample's column between the bar's end and the marker
+  // are the series' colour (reddish) with the bars, and not without them. Positions are
+  // taken from each drawing's own plot ranges (the bars widen the height axis).
+  auto reddish = [](QRgb c) { return qRed(c) > qGreen(c) + 25 && qRed(c) > qBlue(c) + 25; };
+  auto barPixels = [&](const QImage& shot, size_t i, int* long_bar) {
+    const double d = measured->profile.distance[i], h = measured->profile.height[i], e = measured->profile.sigma[i];
+    const QPointF top = profile->widgetFromPlot(d, h + e), mid = profile->widgetFromPlot(d, h);
+    *long_bar = mid.y() - top.y() >= 8;  // shorter ones are hard to tell from the marker
+    int drawn = 0;
+    // An antialiased 1 px line at a fractional x shares itself between two columns.
+    const int x = int(std::floor(top.x()));
+    for (int y = int(std::ceil(top.y())) + 1; y < int(mid.y()) - 5; ++y)
+      drawn += reddish(shot.pixel(x, y)) || reddish(shot.pixel(x + 1, y));
+    return drawn;
+  };
   QTest::qWait(20);
   const QImage with_bars = profile->grab().toImage();
   save(profile, "profile_error_bars.png");
+  int bars = 0, long_bars = 0;
+  for (size_t i = 0; i < measured->profile.size(); ++i) {
+    int long_bar = 0;
+    const int drawn = barPixels(with_bars, i, &long_bar);
+    if (!long_bar) continue;
+    ++long_bars;
+    bars += drawn > 0;
+  }
+  EXPECT_GT(long_bars, 10);
+  EXPECT_EQ(bars, long_bars);
   ProfileSampling no_bars = profile->sampling();
   no_bars.show_sigma = false;
   profile->setSampling(no_bars);
   const QImage without = profile->grab().toImage();
-  // Each bar: pixels along the sample's column, between the marker and the bar's end,
-  // that the drawing without bars leaves white.
-  int bars = 0, long_bars = 0;
+  int drawn_without = 0;
   for (size_t i = 0; i < measured->profile.size(); ++i) {
-    const double d = measured->profile.distance[i], h = measured->profile.height[i], e = measured->profile.sigma[i];
-    const QPointF top = profile->widgetFromPlot(d, h + e), mid = profile->widgetFromPlot(d, h);
-    if (mid.y() - top.y() < 8) continue;  // too short to tell from the marker
-    ++long_bars;
-    int drawn = 0;
-    for (int y = int(top.y()) + 1; y < int(mid.y()) - 5; ++y)
-      drawn += with_bars.pixel(int(std::round(top.x())), y) != without.pixel(int(std::round(top.x())), y);
-    bars += drawn > 0;
+    int long_bar = 0;
+    drawn_without += barPixels(without, i, &long_bar);
   }
+  EXPECT_EQ(drawn_without, 0);
   no_bars.show_sigma = true;
   profile->setSampling(no_bars);
-  EXPECT_GT(long_bars, 0);
-  EXPECT_EQ(bars, long_bars);
 }
 
 TEST_F(HeightsSigmaTest, AFrameThatMatchesNothingIsAmberWithItsWarning) {

@@ -133,6 +133,38 @@ TEST(HeightSigma, BoxesIntegerDisparitiesHoldTheRounding) {
   }
 }
 
+// The sigma follows the error along the area, not only on average: in each 0.5 m band of
+// distance the band holds 90-100 % of the samples and the rms sigma is within a factor
+// 1.5 of the rms error. (On this rig the near floor's errors are the larger ones: 1.7 mm
+// rms against 1.1 mm at 2 m; the sigma goes from 1.9 to 0.8 mm with them.)
+TEST(HeightSigma, HonestNearAndFar) {
+  synth::Scene scene = floorOnly();
+  scene.noise_sigma = 2.0;
+  scene.gain_right = 0.97;
+  const FloorResult result = run(scene, paperParams());
+  for (double z0 = 0; z0 > -2.0 + 1e-9; z0 -= 0.5) {
+    SCOPED_TRACE("Z from " + std::to_string(z0) + " m");
+    int n = 0, in = 0;
+    double err2 = 0, sigma2 = 0;
+    for (const FloorSample& s : result.samples) {
+      if (!s.valid || s.point.z() > z0 || s.point.z() <= z0 - 0.5) continue;
+      const double err = std::abs(s.point.y() - scene.heightAt(s.point.x(), s.point.z()));
+      ++n;
+      in += err <= 2 * s.sigma;
+      err2 += err * err;
+      sigma2 += s.sigma * s.sigma;
+    }
+    std::printf("Z %.1f..%.1f m: %d samples, within 2 sigma %.1f %%, rms error %.2f mm, rms sigma %.2f mm\n", z0,
+                z0 - 0.5, n, 100.0 * in / std::max(n, 1), 1000 * std::sqrt(err2 / std::max(n, 1)),
+                1000 * std::sqrt(sigma2 / std::max(n, 1)));
+    ASSERT_GT(n, 200);
+    EXPECT_GE(double(in) / n, 0.90);
+    const double ratio = std::sqrt(sigma2 / err2);
+    EXPECT_GT(ratio, 1 / 1.5);
+    EXPECT_LT(ratio, 1.5);
+  }
+}
+
 }  // namespace
 }  // namespace fslab
 
