@@ -49,7 +49,10 @@ class ReplaySource : public FrameSource {
     const std::int64_t t = rec_.mixed ? f.t_ns : f.t_left_ns;
     if (options_.realtime) {
       const auto now = SteadyClock::now();
-      if (!t0_) t0_ = std::make_pair(now, t);
+      // A clock step back (Recording::clock_steps) re-anchors the pacing at this frame:
+      // played at once, and the frames after it at their own spacing.
+      if (!t0_ || t < last_t_) t0_ = std::make_pair(now, t);
+      last_t_ = t;
       const auto due = t0_->first + std::chrono::nanoseconds(t - t0_->second);
       if (due > now + timeout) {
         std::this_thread::sleep_for(timeout);
@@ -108,6 +111,7 @@ class ReplaySource : public FrameSource {
   std::int64_t skew_max_ = 0;
   double skew_sum_ = 0;
   std::optional<std::pair<SteadyClock::time_point, std::int64_t>> t0_;
+  std::int64_t last_t_ = 0;  // the previous frame's time, to see a clock step back
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "core/io/recording.h"
 
 #include <charconv>
+#include <cstdio>
 #include <sstream>
 #include <string>
 
@@ -49,13 +50,12 @@ std::filesystem::path imagePath(const std::filesystem::path& dir, const std::str
   return dir / rel;
 }
 
-// Timestamps are nanoseconds since the Unix epoch and never go back within a column.
-void checkTime(std::int64_t t, std::int64_t* last, const std::string& where, const char* column) {
+// Timestamps are nanoseconds since the Unix epoch; one before the previous row's in its
+// column is a step of the clock (header).
+void checkTime(std::int64_t t, std::int64_t* last, bool first, long index, const std::string& where,
+               const char* column, std::vector<ClockStep>* steps) {
   if (t < 0) throw InputError(where + ": " + column + ": " + std::to_string(t) + " is negative (ns since the Unix epoch)");
-  if (t < *last) {
-    throw InputError(where + ": " + column + ": " + std::to_string(t) + " is before the previous frame's " +
-                     std::to_string(*last) + " (a recording's time never goes back)");
-  }
+  if (!first && t < *last) steps->push_back({index, column, *last, t});
   *last = t;
 }
 
@@ -112,19 +112,34 @@ Recording readRecording(const std::filesystem::path& dir) {
     if (!rec.mixed) {
       frame.t_left_ns = parseInt<std::int64_t>(f[1], where, "t_left_ns");
       frame.t_right_ns = parseInt<std::int64_t>(f[2], where, "t_right_ns");
-      checkTime(frame.t_left_ns, &last_left, where, "t_left_ns");
-      checkTime(frame.t_right_ns, &last_right, where, "t_right_ns");
+      checkTime(frame.t_left_ns, &last_left, rec.frames.empty(), frame.index, where, "t_left_ns", &rec.clock_steps);
+      checkTime(frame.t_right_ns, &last_right, rec.frames.empty(), frame.index, where, "t_right_ns",
+                &rec.clock_steps);
       frame.left = imagePath(dir, f[3], where, "left");
       frame.right = imagePath(dir, f[4], where, "right");
     } else {
       frame.t_ns = parseInt<std::int64_t>(f[1], where, "t_ns");
-      checkTime(frame.t_ns, &last_left, where, "t_ns");
+      checkTime(frame.t_ns, &last_left, rec.frames.empty(), frame.index, where, "t_ns", &rec.clock_steps);
       frame.mixed = imagePath(dir, f[2], where, "mixed");
     }
     rec.frames.push_back(std::move(frame));
     last_line = i;
   }
   return rec;
+}
+
+std::vector<Warning> recordingWarnings(const Recording& recording) {
+  std::vector<Warning> out;
+  for (const ClockStep& s : recording.clock_steps) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "%s went back %.3f s (from %lld to %lld ns): the clock was set back or a camera's clock "
+                  "restarted while recording; times across the step are not comparable (the frames stay in "
+                  "their recorded order)",
+                  s.column.c_str(), -s.seconds(), static_cast<long long>(s.from_ns), static_cast<long long>(s.to_ns));
+    out.push_back({"clock_step", text, s.index});
+  }
+  return out;
 }
 
 bool recordingSwapFields(const Recording& recording) {

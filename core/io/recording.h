@@ -7,9 +7,12 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "core/io/report.h"
 
 namespace fslab {
 
@@ -20,19 +23,36 @@ struct RecordingFrame {
   std::filesystem::path left, right, mixed;    // absolute paths
 };
 
+// A timestamp earlier than the previous row's in its column: the host's clock was set
+// back while recording (an NTP step, a clock set by hand) or a camera's own clock restarted
+// (a camera that was lost and came back). The frames stay in index order, as recorded.
+struct ClockStep {
+  long index = 0;               // the frame whose time went back
+  std::string column;           // "t_left_ns", "t_right_ns" or "t_ns"
+  std::int64_t from_ns = 0;     // the previous row's time in that column
+  std::int64_t to_ns = 0;       // this row's
+  double seconds() const { return 1e-9 * double(to_ns - from_ns); }  // negative
+};
+
 struct Recording {
   std::filesystem::path dir;
   bool mixed = false;
   nlohmann::json session;  // session.json (null if absent)
   std::vector<RecordingFrame> frames;
+  std::vector<ClockStep> clock_steps;  // in row order; empty for a steady clock
 };
 
 // Throws InputError naming the file and line: "rec/frames.csv: line 7: expected 5 fields".
 // Refused besides malformed rows: an index outside 0..limits::kMaxFrameIndex or not above
-// the previous row's (a repeated index), a negative timestamp or one before the previous
-// row's in its column (a recording's time never goes back), an image path that is empty,
-// absolute or holds '..', and a frames.csv larger than limits::kMaxCsvFileBytes.
+// the previous row's (a repeated index), a negative timestamp, an image path that is
+// empty, absolute or holds '..', and a frames.csv larger than limits::kMaxCsvFileBytes.
+// A timestamp before the previous row's is kept as a ClockStep, not refused: the frames
+// were taken in index order whatever the clock said, and refusing would lose them.
 Recording readRecording(const std::filesystem::path& dir);
+
+// The recording's clock steps as warnings (code "clock_step", the frame's index), for the
+// commands and the app to show: times near a step are not comparable across it.
+std::vector<Warning> recordingWarnings(const Recording& recording);
 
 // Whether a mixed recording's frames hold the left camera in the odd rows: the source's
 // `--swap-fields` at recording time, kept in session.json ("swap_fields"; false if absent).

@@ -154,6 +154,46 @@ TEST(Recording, ACutOffRecordingIsReadableUpToItsLastRow) {
   fs::remove_all(dir);
 }
 
+// The host's clock set back 5 s while recording (an NTP step): the recording stays
+// readable, the step is named, and a realtime replay neither fast-forwards the frames
+// after the step nor waits for the lost 5 s: it keeps their 60 ms spacing.
+TEST(Recording, ARealtimeReplayKeepsItsPaceAcrossAClockStepBack) {
+  const fs::path dir = freshDir("clock_step");
+  cv::RNG rng(5);
+  const std::int64_t t0 = 1'765'000'000'000'000'000LL, step = 60'000'000;
+  const std::int64_t times[] = {t0, t0 + step, t0 - 5'000'000'000LL, t0 - 5'000'000'000LL + step,
+                                t0 - 5'000'000'000LL + 2 * step};
+  {
+    RecordingWriter w(dir, stereoSettings(), nullptr);
+    for (long i = 0; i < 5; ++i) {
+      StereoFrame f = randomFrame(i, CV_8UC1, rng);
+      f.t_left_ns = f.t_right_ns = times[i];
+      w.push(f);
+    }
+  }
+  const Recording rec = readRecording(dir);
+  ASSERT_EQ(rec.frames.size(), 5u);
+  ASSERT_EQ(rec.clock_steps.size(), 2u);  // both columns, at frame 2
+  EXPECT_EQ(rec.clock_steps[0].index, 2);
+  EXPECT_NEAR(rec.clock_steps[0].seconds(), -5.06, 1e-9);
+  auto replay = makeReplaySource(dir, {.realtime = true});
+  replay->start();
+  std::vector<std::chrono::steady_clock::time_point> at;
+  for (int tries = 0; tries < 400 && at.size() < 5; ++tries) {
+    const PopResult r = replay->pop(std::chrono::milliseconds(20));
+    if (r.status == PopStatus::Frame) at.push_back(std::chrono::steady_clock::now());
+    if (r.status == PopStatus::End) break;
+  }
+  ASSERT_EQ(at.size(), 5u);
+  auto ms = [&](int a, int b) { return std::chrono::duration<double, std::milli>(at[b] - at[a]).count(); };
+  EXPECT_GE(ms(0, 1), 50);  // paced before the step,
+  EXPECT_LT(ms(1, 2), 50);  // the step's frame at once,
+  EXPECT_GE(ms(2, 3), 50);  // and paced after it again,
+  EXPECT_GE(ms(3, 4), 50);
+  EXPECT_LT(ms(0, 4), 2000);  // not 5 s late
+  fs::remove_all(dir);
+}
+
 TEST(Recording, AFullQueueDropsNewFramesAndCountsThem) {
   const fs::path dir = freshDir("full");
   cv::RNG rng(5);

@@ -66,17 +66,45 @@ TEST_F(RecordingReader, RefusesIndicesOutOfRange) {
   EXPECT_EQ(readWith("999999999999999,1,1,l.png,r.png\n"), "");
 }
 
-TEST_F(RecordingReader, RefusesTimeThatGoesBackOrIsNegative) {
-  EXPECT_EQ(readWith("0,2000,2000,l.png,r.png\n1,1999,2001,l.png,r.png\n"),
-            csv() + ": line 3: t_left_ns: 1999 is before the previous frame's 2000 (a recording's time never "
-                    "goes back)");
-  EXPECT_EQ(readWith("0,2000,2000,l.png,r.png\n1,2001,1000,l.png,r.png\n"),
-            csv() + ": line 3: t_right_ns: 1000 is before the previous frame's 2000 (a recording's time never "
-                    "goes back)");
+TEST_F(RecordingReader, RefusesNegativeTime) {
   EXPECT_EQ(readWith("0,-5,1,l.png,r.png\n"),
             csv() + ": line 2: t_left_ns: -5 is negative (ns since the Unix epoch)");
-  EXPECT_EQ(readWith("0,10,m.png\n1,9,m.png\n", "index,t_ns,mixed"),
-            csv() + ": line 3: t_ns: 9 is before the previous frame's 10 (a recording's time never goes back)");
+  EXPECT_EQ(readWith("0,10,m.png\n1,-9,m.png\n", "index,t_ns,mixed"),
+            csv() + ": line 3: t_ns: -9 is negative (ns since the Unix epoch)");
+}
+
+// A clock set back while recording (NTP) or a camera's clock that restarted after a loss:
+// the frames are kept in their recorded order and each step is named, as a warning.
+TEST_F(RecordingReader, KeepsFramesAcrossAClockStepAndNamesIt) {
+  ASSERT_EQ(readWith("0,2000,2000,l.png,r.png\n1,1999,2001,l.png,r.png\n2,3000,1000,l.png,r.png\n"
+                     "3,3001,1001,l.png,r.png\n"),
+            "");
+  const Recording rec = readRecording(dir_);
+  ASSERT_EQ(rec.frames.size(), 4u);
+  EXPECT_EQ(rec.frames[1].t_left_ns, 1999);
+  ASSERT_EQ(rec.clock_steps.size(), 2u);
+  EXPECT_EQ(rec.clock_steps[0].index, 1);
+  EXPECT_EQ(rec.clock_steps[0].column, "t_left_ns");
+  EXPECT_EQ(rec.clock_steps[0].from_ns, 2000);
+  EXPECT_EQ(rec.clock_steps[0].to_ns, 1999);
+  EXPECT_EQ(rec.clock_steps[1].index, 2);
+  EXPECT_EQ(rec.clock_steps[1].column, "t_right_ns");
+  EXPECT_DOUBLE_EQ(rec.clock_steps[1].seconds(), -1001e-9);
+  const std::vector<Warning> w = recordingWarnings(rec);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[1].code, "clock_step");
+  EXPECT_EQ(w[1].frame, 2);
+  EXPECT_EQ(warningLine(w[1]).rfind("frame 2: warning clock_step: t_right_ns went back 0.000 s (from 2001 to 1000 ns)", 0),
+            0u)
+      << warningLine(w[1]);
+
+  ASSERT_EQ(readWith("0,10,m.png\n1,9,m.png\n", "index,t_ns,mixed"), "");
+  const Recording mixed = readRecording(dir_);
+  ASSERT_EQ(mixed.clock_steps.size(), 1u);
+  EXPECT_EQ(mixed.clock_steps[0].column, "t_ns");
+  // A steady clock: no steps, no warnings.
+  ASSERT_EQ(readWith("0,10,10,l.png,r.png\n1,10,11,l.png,r.png\n"), "");
+  EXPECT_TRUE(readRecording(dir_).clock_steps.empty());
 }
 
 TEST_F(RecordingReader, RefusesImagePathsOutsideTheFolder) {
