@@ -21,25 +21,17 @@
 
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "tests/support/files.h"
+#include "tests/support/input_error.h"
 
 namespace fslab {
 namespace {
 
 namespace fs = std::filesystem;
+using fslab::testing::slurp;
+using fslab::testing::namesIn;
+using fslab::testing::errorOf;
 using ::testing::HasSubstr;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::set<std::string> namesIn(const fs::path& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
-}
 
 // A process id that was just used and is free again.
 pid_t deadPid() {
@@ -52,21 +44,10 @@ pid_t deadPid() {
 class AtomicFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fslab-atomic-file-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = fslab::testing::freshTempDir("fslab-atomic-file");
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  template <typename F>
-  static std::string inputError(F f) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  }
   // A temporary file as a writer with process `pid` names it, last touched `age` ago.
   fs::path leaveTemporary(const std::string& target, pid_t pid, std::chrono::seconds age, bool folder = false) {
     const fs::path p = dir_ / ("." + target + ".fslab-tmp." + std::to_string(pid) + ".0123456789abcdef.csv");
@@ -125,7 +106,7 @@ TEST_F(AtomicFile, FailedWriteLeavesTheOldFileAndNoTemporary) {
 TEST_F(AtomicFile, SymlinkTargetIsRefusedNotFollowedNorReplaced) {
   std::ofstream(dir_ / "precious.csv") << "keep";
   fs::create_symlink(dir_ / "precious.csv", dir_ / "link.csv");
-  EXPECT_THAT(inputError([&] { writeFileAtomic(dir_ / "link.csv", "new"); }),
+  EXPECT_THAT(errorOf([&] { writeFileAtomic(dir_ / "link.csv", "new"); }),
               HasSubstr((dir_ / "link.csv").string() + ": is a symlink"));
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
   EXPECT_EQ(slurp(dir_ / "precious.csv"), "keep");
@@ -134,10 +115,10 @@ TEST_F(AtomicFile, SymlinkTargetIsRefusedNotFollowedNorReplaced) {
 
 TEST_F(AtomicFile, FifoAndFolderTargetsAreRefusedAndKept) {
   ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0600), 0);
-  EXPECT_THAT(inputError([&] { writeFileAtomic(dir_ / "fifo", "new"); }), HasSubstr("is a FIFO"));
+  EXPECT_THAT(errorOf([&] { writeFileAtomic(dir_ / "fifo", "new"); }), HasSubstr("is a FIFO"));
   EXPECT_TRUE(fs::is_fifo(fs::symlink_status(dir_ / "fifo")));
   fs::create_directories(dir_ / "sub");
-  EXPECT_THAT(inputError([&] { writeFileAtomic(dir_ / "sub", "new"); }), HasSubstr("is a folder"));
+  EXPECT_THAT(errorOf([&] { writeFileAtomic(dir_ / "sub", "new"); }), HasSubstr("is a folder"));
   EXPECT_TRUE(fs::is_directory(dir_ / "sub"));
   EXPECT_EQ(namesIn(dir_), (std::set<std::string>{"fifo", "sub"}));
 }
@@ -146,7 +127,7 @@ TEST_F(AtomicFile, DeviceTargetIsRefusedAndKept) {
   // A device node of our own (as /dev/full: 1, 7): the real one is never a test's target.
   const fs::path dev = dir_ / "full";
   if (::mknod(dev.c_str(), S_IFCHR | 0600, makedev(1, 7)) != 0) GTEST_SKIP() << "mknod needs root";
-  EXPECT_THAT(inputError([&] { writeFileAtomic(dev, "new"); }), HasSubstr(dev.string() + ": is a device"));
+  EXPECT_THAT(errorOf([&] { writeFileAtomic(dev, "new"); }), HasSubstr(dev.string() + ": is a device"));
   EXPECT_TRUE(fs::is_character_file(fs::symlink_status(dev)));
 }
 
@@ -187,7 +168,7 @@ TEST_F(AtomicFile, NextWriteRemovesDeadWritersTemporariesAndKeepsLiveOnes) {
 }
 
 TEST_F(AtomicFile, MissingFolderIsNamed) {
-  EXPECT_EQ(inputError([&] { writeFileAtomic(dir_ / "nodir" / "g.csv", "x"); }),
+  EXPECT_EQ(errorOf([&] { writeFileAtomic(dir_ / "nodir" / "g.csv", "x"); }),
             (dir_ / "nodir" / "g.csv").string() + ": folder " + (dir_ / "nodir").string() + " does not exist");
 }
 

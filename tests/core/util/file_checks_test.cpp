@@ -16,35 +16,26 @@
 #include "core/util/error.h"
 #include "core/util/file_checks.h"
 #include "core/util/sha256.h"
+#include "tests/support/input_error.h"
+#include "tests/support/files.h"
 
 namespace fslab {
 namespace {
 
 namespace fs = std::filesystem;
+using fslab::testing::errorOf;
 using ::testing::HasSubstr;
 
 class FileChecks : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fslab-file-checks-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = fslab::testing::freshTempDir("fslab-file-checks");
     std::ofstream(dir_ / "file.txt") << "abc";
     fs::create_symlink(dir_ / "file.txt", dir_ / "link.txt");
     ASSERT_EQ(::mkfifo((dir_ / "fifo").c_str(), 0600), 0);
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // The message of the InputError `f` throws ("" if none).
-  template <typename F>
-  static std::string inputError(F f) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
-  }
   fs::path dir_;
 };
 
@@ -57,21 +48,21 @@ TEST_F(FileChecks, RegularFilesAndSymlinksToThemAreInputs) {
 
 TEST_F(FileChecks, FifoIsRefusedBeforeItIsOpened) {
   const std::string fifo = (dir_ / "fifo").string();
-  EXPECT_EQ(inputError([&] { requireRegularFile(fifo); }), fifo + ": is a FIFO, not a regular file");
-  EXPECT_EQ(inputError([&] { readFile(fifo); }), fifo + ": is a FIFO, not a regular file");
-  EXPECT_EQ(inputError([&] { sha256File(fifo); }), fifo + ": is a FIFO, not a regular file");
+  EXPECT_EQ(errorOf([&] { requireRegularFile(fifo); }), fifo + ": is a FIFO, not a regular file");
+  EXPECT_EQ(errorOf([&] { readFile(fifo); }), fifo + ": is a FIFO, not a regular file");
+  EXPECT_EQ(errorOf([&] { sha256File(fifo); }), fifo + ": is a FIFO, not a regular file");
   // A symlink to a FIFO is what it points to.
   fs::create_symlink(fifo, dir_ / "fifo-link");
-  EXPECT_THAT(inputError([&] { readFile(dir_ / "fifo-link"); }), HasSubstr("is a FIFO"));
+  EXPECT_THAT(errorOf([&] { readFile(dir_ / "fifo-link"); }), HasSubstr("is a FIFO"));
 }
 
 TEST_F(FileChecks, DevicesFoldersAndMissingFilesAreRefused) {
-  EXPECT_EQ(inputError([] { sha256File("/dev/zero"); }), "/dev/zero: is a device, not a regular file");
-  EXPECT_EQ(inputError([] { readFile("/dev/zero"); }), "/dev/zero: is a device, not a regular file");
-  EXPECT_EQ(inputError([&] { readFile(dir_); }), dir_.string() + ": is a folder, not a regular file");
-  EXPECT_EQ(inputError([&] { readFile(dir_ / "none"); }), (dir_ / "none").string() + ": cannot open: no such file");
+  EXPECT_EQ(errorOf([] { sha256File("/dev/zero"); }), "/dev/zero: is a device, not a regular file");
+  EXPECT_EQ(errorOf([] { readFile("/dev/zero"); }), "/dev/zero: is a device, not a regular file");
+  EXPECT_EQ(errorOf([&] { readFile(dir_); }), dir_.string() + ": is a folder, not a regular file");
+  EXPECT_EQ(errorOf([&] { readFile(dir_ / "none"); }), (dir_ / "none").string() + ": cannot open: no such file");
   fs::create_symlink(dir_ / "none", dir_ / "dangling");
-  EXPECT_THAT(inputError([&] { sha256File(dir_ / "dangling"); }), HasSubstr("no such file"));
+  EXPECT_THAT(errorOf([&] { sha256File(dir_ / "dangling"); }), HasSubstr("no such file"));
 }
 
 TEST_F(FileChecks, ReadsFilesLargerThanOneChunk) {

@@ -21,9 +21,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/support/files.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using fslab::testing::slurp;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
@@ -31,13 +34,6 @@ struct CliRun {
   int code;
   std::string err;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Entries of `dir` that are fslab temporaries.
 std::vector<std::string> temporariesIn(const fs::path& dir) {
@@ -50,9 +46,7 @@ std::vector<std::string> temporariesIn(const fs::path& dir) {
 class CliOutputs : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("fslab-cli-outputs-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = fslab::testing::freshTempDir("fslab-cli-outputs");
     const CliRun r = run("synth --scene floor --supersample 1 --out " + F().string());
     ASSERT_EQ(r.code, 0) << r.err;
   }

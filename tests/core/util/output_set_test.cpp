@@ -15,33 +15,21 @@
 
 #include "core/util/error.h"
 #include "core/util/output_set.h"
+#include "tests/support/files.h"
 
 namespace fslab {
 namespace {
 
 namespace fs = std::filesystem;
+using fslab::testing::slurp;
+using fslab::testing::namesIn;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::set<std::string> namesIn(const fs::path& dir) {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
-  return names;
-}
 
 class OutputSetTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fslab-output-set-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = fslab::testing::freshTempDir("fslab-output-set");
     std::ofstream(dir_ / "rig.json") << "input";
   }
   void TearDown() override { fs::remove_all(dir_); }
