@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./installers/install-deps.sh
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+# The app alone: no test stack needed (installers/test.sh turns the tests back on).
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DFSLAB_BUILD_TESTS=OFF -DFSLAB_BUILD_BENCH=OFF
 cmake --build build -j"$(nproc)" --target fslab
 exec ./build/app/gui/fslab --demo "$@"

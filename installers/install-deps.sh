@@ -1,8 +1,20 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that building, running and testing fslab need.
-# Idempotent: packages already present are skipped; `apt-get update` runs once, and only
-# when something is missing.
+# Installs the Debian 12 packages fslab needs. Idempotent: packages already present are
+# skipped; `apt-get update` runs once, and only when something is missing.
+#
+#   install-deps.sh          what building and running the app and fslab-cli need
+#                            (installers/demo.sh, a user's build)
+#   install-deps.sh --test   that and the test stack: GoogleTest, Google Benchmark, Xvfb,
+#                            the fake cameras' tools, qemu for the V4L2 VM, clang for the
+#                            fuzzers, the packaging checks (installers/test.sh, CI)
 set -euo pipefail
+
+with_tests=0
+case "${1:-}" in
+  "") ;;
+  --test) with_tests=1 ;;
+  *) echo "install-deps: unknown option '$1' (none, or --test)" >&2; exit 2 ;;
+esac
 
 packages=(
   # toolchain
@@ -11,11 +23,13 @@ packages=(
   libeigen3-dev libopencv-dev libceres-dev nlohmann-json3-dev libcli11-dev libssl-dev
   # capture
   libaravis-dev aravis-tools-cli libusb-1.0-0-dev libv4l-dev v4l-utils libjpeg-dev
+  # GUI
+  qtbase5-dev libqt5opengl5-dev libqt5svg5-dev libvtk9-dev libvtk9-qt-dev
+)
+test_packages=(
   # capture tests: fake GigE Vision camera processes in a network namespace, and the
   # V4L2 vivid driver in a qemu VM (tests/vm/; the kernel package is fetched by the harness)
   aravis-tools iproute2 qemu-system-x86 busybox-static time
-  # GUI
-  qtbase5-dev libqt5opengl5-dev libqt5svg5-dev libvtk9-dev libvtk9-qt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth libgl1-mesa-dri
   # fuzzing (tests/fuzz, ctest label fuzz): clang with libFuzzer and the sanitizer runtimes
@@ -24,6 +38,7 @@ packages=(
   # (resources/icons/render.sh)
   dpkg-dev file appstream desktop-file-utils librsvg2-bin
 )
+[ "$with_tests" -eq 1 ] && packages+=("${test_packages[@]}")
 
 missing=()
 for p in "${packages[@]}"; do
