@@ -8,7 +8,8 @@
 function(fslab_add_library name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(fslab_${name} STATIC ${A_SOURCES})
-  target_include_directories(fslab_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  # Installed, the headers are under include/fslab (core/CMakeLists.txt).
+  target_include_directories(fslab_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
   target_link_libraries(fslab_${name} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
   target_compile_options(fslab_${name} PRIVATE -Wall -Wextra -Wpedantic)
   set_target_properties(fslab_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)

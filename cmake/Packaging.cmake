@@ -62,4 +62,7 @@ A built-in demo scene with known ground truth runs without cameras.")
 # libqt5gui5, which that line names; the window icon is a PNG, so no image plugin is needed.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 
+# The app's package holds the default component only: the core's headers and static
+# libraries (component dev, cmake/InstallCore.cmake) stay out of it.
+set(CPACK_INSTALL_CMAKE_PROJECTS "${PROJECT_BINARY_DIR};fslab;Unspecified;/")
 include(CPack)

@@ -12,8 +12,11 @@ endforeach()
 
 # Everything the entry points need, as one target.
 add_library(fslab_core INTERFACE)
-foreach(lib util camera io synth pose floor objects capture calib session)
+set(FSLAB_CORE_LIBS util camera io synth pose floor objects capture calib session)
+foreach(lib ${FSLAB_CORE_LIBS})
   if(TARGET fslab_${lib})
     target_link_libraries(fslab_core INTERFACE fslab_${lib})
   endif()
 endforeach()
+
+include(${PROJECT_SOURCE_DIR}/cmake/InstallCore.cmake)  # the core for other programs

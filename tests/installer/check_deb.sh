@@ -36,6 +36,10 @@ echo "      $(du -h "$deb" | cut -f1) $(basename "$deb")"
 # Contents: `dpkg-deb -c` lists "mode owner size date time ./path".
 dpkg-deb -c "$deb" >"$tmp/contents"
 awk '{print $6}' "$tmp/contents" | sed 's|^\./|/|' >"$tmp/files"
+# The core's dev files (headers, static libraries, CMake and pkg-config files) are not
+# the app's: `cmake --install --component dev` (check_dev.sh).
+check "no core headers or static libraries in the app's package" \
+  bash -c "! grep -E '^/usr/include/|\\.a\$|/cmake/fslab/|/pkgconfig/fslab\\.pc\$' '$tmp/files'"
 for f in /usr/bin/fslab /usr/bin/fslab-cli; do
   check "$f is there and executable" grep -qE "^-rwxr-xr-x .* \.$f\$" "$tmp/contents"
 done
