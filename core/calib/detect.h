@@ -1,4 +1,4 @@
-// What calibration finds in a fisheye image: the image circle (seed 001, section 2.2 (3):
+// What calibration finds in a fisheye image: the image circle (Yamaguchi's chapter, section 2.2 (3):
 // the exposed region's centre and radius, the start for cx, cy and the field of view),
 // and the corners of a checkerboard or ChArUco board, also strongly distorted and near the
 // edge of a > 180 degree field, refined to sub-pixel and checked for consistency.

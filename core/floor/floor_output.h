@@ -1,5 +1,5 @@
 // Output files of the floor pipeline (spec, "Floor-height output"): the heights CSV, the
-// world-grid CSV and the disparity image of seed 000 Fig. 8(c). The CLI and the GUI's
+// world-grid CSV and the disparity image of the floor-plane rectification paper, Fig. 8(c). The CLI and the GUI's
 // export both write through these, so their files are identical for the same inputs.
 #pragma once
 

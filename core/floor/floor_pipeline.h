@@ -1,4 +1,4 @@
-// The floor-height pipeline of seed 000 for one stereo frame: floor-plane rectification
+// The floor-height pipeline of the floor-plane rectification paper for one stereo frame: floor-plane rectification
 // (III), bidirectional matching (IV.A), ray-intersection heights (IV.B). The CLI, the GUI
 // and the tests all call FloorPipeline::process with the same FloorParams.
 //

@@ -1,4 +1,4 @@
-// Floor heights from disparities (seed 000, section IV.B) and the world-grid height map.
+// Floor heights from disparities (the floor-plane rectification paper, section IV.B) and the world-grid height map.
 //
 // For left rectified pixel p = (u, v) with disparity d, the left camera's ray runs from
 // LCp toward the floor point of p, the right camera's from RCp toward the floor point of

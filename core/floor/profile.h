@@ -1,4 +1,4 @@
-// Height profiles along a section of the floor (seed 000, Figs. 11 and 12): the heights
+// Height profiles along a section of the floor (the floor-plane rectification paper, Figs. 11 and 12): the heights
 // met along a straight segment between two base-plane points, from the world-grid height
 // map, from the measured samples near the segment, or from a truth function.
 //

@@ -1,4 +1,4 @@
-// Floor-plane rectification (seed 000, section III).
+// Floor-plane rectification (the floor-plane rectification paper, section III).
 //
 // The rectified coordinate system lies on the base plane Y = 0 (section III.B, Fig. 2):
 //  - origin Op = the target area's centre;

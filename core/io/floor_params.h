@@ -51,7 +51,7 @@ struct FloorParams {
   int patch_size = 31;              // px, odd
   double corr_thresh = 50;          // see the top of this file
   int sample = 20;                  // px, step of the output grid
-  bool subpixel = true;             // false: integer disparities, as seed 000
+  bool subpixel = true;             // false: integer disparities, as the floor-plane rectification paper
   MatchCost cost = MatchCost::kSsd;
   double grid_cell = 0.02;          // m, cell of the world-grid height map
   FloorWarningLimits warnings;

@@ -1,4 +1,4 @@
-// The mixed frame of seed 001, section 2.2 (Fig. 3): one camera delivering both views in
+// The mixed frame of Yamaguchi's chapter, section 2.2 (Fig. 3): one camera delivering both views in
 // one image, the left camera's field in rows 0, 2, 4, ... and the right camera's in rows
 // 1, 3, 5, ... (0-based; spec, "Command line"); swap_fields exchanges them. A field keeps
 // every other full-frame row, so field row r is full-frame row 2r + offset: the rig

@@ -1,4 +1,4 @@
-# fslab_objects: seed 001's 3D measurement — correction images (perspective and
+# fslab_objects: Yamaguchi's 3D measurement — correction images (perspective and
 # latitude-longitude rectification, mixed-frame fields), row template matching,
 # triangulation, background subtraction, clustering and the ellipse / cylindroid models.
 fslab_add_library(objects

@@ -1,4 +1,4 @@
-// Background structure (seed 001, section 4.2): the 3D shape of the empty scene (the
+// Background structure (Yamaguchi's chapter, section 4.2): the 3D shape of the empty scene (the
 // road surface), measured beforehand from one or more stereo pairs, as a height map on
 // a ground grid: the median Y of all the pairs' points in each cell. Empty cells (no
 // points, e.g. hidden) take the mean of filled neighbours, grown a few cells; beyond

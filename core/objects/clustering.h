@@ -1,4 +1,4 @@
-// Clustering by 3D position (seed 001, section 4.1): two points whose distance is below
+// Clustering by 3D position (Yamaguchi's chapter, section 4.1): two points whose distance is below
 // `distance` belong to one cluster (single linkage, transitively). Points are sorted into
 // a grid of cells a little under distance / sqrt(3) wide, so that each cell is connected
 // by itself; union-find joins cells (not points) up to two cells apart when any pair of

@@ -1,4 +1,4 @@
-// Correction images (seed 001, section 3.1): images resampled through the inverse model
+// Correction images (Yamaguchi's chapter, section 3.1): images resampled through the inverse model
 // of each fisheye lens so that template matching can run along straight rows.
 //
 // (a) A perspective view: a virtual pinhole camera (focal f px, principal point at the

@@ -1,4 +1,4 @@
-// The object models of seed 001, section 4.2, Fig. 7: a cylindroid (footprint ellipse
+// The object models of Yamaguchi's chapter, section 4.2, Fig. 7: a cylindroid (footprint ellipse
 // and height) or, the same five numbers, an ellipse coded with its height.
 //
 // As the spec's "Object output" defines them: the footprint is the set of ground-grid

@@ -1,8 +1,8 @@
-// Parameters of the 3D measurement of objects (seed 001) — fslab.objects.v1 (JSON,
+// Parameters of the 3D measurement of objects (Yamaguchi's chapter) — fslab.objects.v1 (JSON,
 // documented key by key in docs/objects.md).
 //
 // Every key except `format` may be left out; the defaults below are tuned for the road
-// scene of seed 001, section 5.1 (170-degree equidistant pair, 0.5 m baseline, 4 m up,
+// scene of Yamaguchi's chapter, section 5.1 (170-degree equidistant pair, 0.5 m baseline, 4 m up,
 // 960 x 960 px) and scale with the lens: the rectified pixel is the left lens's angular
 // pixel at its centre times 1 / rect_scale.
 #pragma once
@@ -23,7 +23,7 @@ struct ObjectsWarningLimits {
 };
 
 struct ObjectsParams {
-  // --- correction image (seed 001, section 3.1): latitude-longitude about the baseline
+  // --- correction image (Yamaguchi's chapter, section 3.1): latitude-longitude about the baseline
   double rect_scale = 1.0;      // rectified px per lens px at the left lens's centre
   double rect_fov_deg = 0.0;    // full angular extent of rows and columns; 0 = the lenses'
                                 // field of view (columns capped at +-89 degrees)

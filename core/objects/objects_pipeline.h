@@ -1,4 +1,4 @@
-// The 3D measurement of seed 001 for one frame: correction images (latitude-longitude
+// The 3D measurement of Yamaguchi's chapter for one frame: correction images (latitude-longitude
 // rectification, section 3.1), template matching along rows (3.2), triangulation, the
 // background structure taken away (4.2), clustering by 3D distance (4.1) and the
 // cylindroid / ellipse models (4.2, Fig. 7). The CLI, the GUI and the tests call the

@@ -1,4 +1,4 @@
-// The dense point cloud of one stereo frame (seed 001, section 3): each matched left
+// The dense point cloud of one stereo frame (Yamaguchi's chapter, section 3): each matched left
 // rectified pixel on the sample grid becomes the midpoint of the closest points of its
 // two rays (from the left and the right optical centre, in world coordinates), with the
 // left camera's full-frame pixel it came from.

@@ -1,4 +1,4 @@
-// Template matching along the rows of a rectified pair (seed 001, section 3.2).
+// Template matching along the rows of a rectified pair (Yamaguchi's chapter, section 3.2).
 //
 // Disparity convention of the latitude-longitude rectification (correction.h): the right
 // pixel matching left pixel (u, v) is (u - d, v), d in [0, max_disparity].

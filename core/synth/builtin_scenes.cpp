@@ -1,9 +1,9 @@
 // The built-in scenes (docs/synthetic-scenes.md lists every object):
-//   floor            seed 000, section V.A: a forward-looking 214-degree fisheye pair at
+//   floor            the floor-plane rectification paper, section V.A: a forward-looking 214-degree fisheye pair at
 //                    about 1.2 m, Table 1 pose 1 positions, objects of 5..15 cm in the
 //                    target area (centre (-0.4, 0, -1.0), 1.6 m x 2.0 m), ArUco landmarks
 //                    around the room, the tripod in view.
-//   road             seed 001, section 5.1: a 170-degree equidistant pair with a 0.5 m
+//   road             Yamaguchi's chapter, section 5.1: a 170-degree equidistant pair with a 0.5 m
 //                    baseline, 4 m above the road, looking straight down, with a car,
 //                    a motorcycle, pedestrians, a bicycle and shadow patches.
 //   road-background  the same rig and road without objects and shadows.
@@ -62,7 +62,7 @@ Scene floorScene() {
   const Eigen::Quaterniond orientation =
       Eigen::Quaterniond(Eigen::AngleAxisd(deg(12.0), Eigen::Vector3d::UnitX())) *
       Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()));
-  // Seed 000, Table 1, pose 1 (positions only; the paper's quaternions use its own frame).
+  // The floor-plane rectification paper, Table 1, pose 1 (positions only; the paper's quaternions use its own frame).
   s.rig.cameras.push_back(
       equidistantCamera("left", 1536, 214.0, {-0.243, 1.205, -1.839}, orientation.normalized()));
   s.rig.cameras.push_back(
@@ -93,7 +93,7 @@ Scene floorScene() {
   s.texture_scale = 0.010;
   s.seed = 1;
   s.noise_sigma = 1.0;
-  s.rig_in_view = true;  // seed 000, V.A: "the tripod ... appear[s] in the captured images"
+  s.rig_in_view = true;  // the floor-plane rectification paper, section V.A: "the tripod ... appear[s] in the captured images"
   s.truth_area = {-0.4, -1.0, 1.6, 2.0, 0.02};
   return s;
 }
@@ -107,7 +107,7 @@ Scene roadScene(bool with_objects) {
   s.rig.cameras.push_back(equidistantCamera("left", 960, 170.0, {-0.25, 4.0, 0.0}, orientation));
   s.rig.cameras.push_back(equidistantCamera("right", 960, 170.0, {0.25, 4.0, 0.0}, orientation));
   if (with_objects) {
-    // Seed 001, section 5.2: a car (120 cm) and a motorcycle with rider (140 cm) abreast
+    // Yamaguchi's chapter, section 5.2: a car (120 cm) and a motorcycle with rider (140 cm) abreast
     // about 1 m apart; pedestrians (170, 167, 161 cm) and a bicycle.
     s.boxes = {
         {-2.20, 1.00, 1.70, 4.20, 0.75, 0.0, "car"},

@@ -145,7 +145,7 @@ RenderedScene renderScene(const Scene& scene, const std::function<void(double)>&
     }
 
     // True observations: the landmark's centre projects into the image, its marked face
-    // turns toward the camera, and nothing stands between (seed 000, section II's
+    // turns toward the camera, and nothing stands between (the floor-plane rectification paper, section II's
     // "known 3D position of landmarks").
     for (std::size_t m = 0; m < scene.markers.size(); ++m) {
       const MarkerBoard& board = scene.markers[m];

@@ -48,7 +48,7 @@ struct MarkerBoard {
 };
 
 // The rectangle of the base plane (axis-aligned in X, Z) over which truth.json samples
-// heights; the floor scene's is seed 000's target area.
+// heights; the floor scene's is the floor-plane rectification paper's target area.
 struct TruthArea {
   double x = 0, z = 0;               // centre
   double width = 2, length = 2;      // extent along X and along Z, m
@@ -83,7 +83,7 @@ struct Scene {
 // cameras' poses). Not part of heightAt() or truth.json's objects; rendered dark and masked.
 std::vector<Cylinder> rigParts(const Scene& scene);
 
-// Built-in scenes: "floor" (seed 000's setup), "road" (seed 001's setup), and
+// Built-in scenes: "floor" (the floor-plane rectification paper's setup), "road" (Yamaguchi's setup), and
 // "road-background" (the road without objects). Throws InputError for other names.
 Scene builtinScene(const std::string& name);
 std::vector<std::string> builtinSceneNames();

@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
     fslab::FloorParams params;
     if (!params_path.empty()) {
       params = fslab::readFloorParams(params_path);
-    } else {  // fslab-cli floor's default: seed 000's target area
+    } else {  // fslab-cli floor's default: the floor-plane rectification paper's target area
       params.target_area = fslab::TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
     }
     params.check();

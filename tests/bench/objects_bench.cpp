@@ -1,4 +1,4 @@
-// Objects pipeline speed (seed 001) beside OpenCV's omnidirectional stereo on the same
+// Objects pipeline speed (Yamaguchi's chapter) beside OpenCV's omnidirectional stereo on the same
 // 960^2 synthetic road pair (170-degree equidistant lenses, 0.5 m baseline, 4 m up):
 //   BM_ObjectsFrame          our whole per-frame pipeline: correction images (maps
 //                            cached), ZNCC row matching with the left-right check,
@@ -12,7 +12,7 @@
 // errors |Y - true height| of each method's points against the scene (median and 90th
 // percentile over points 0.1 m or more from any height edge, within 6 m of the rig),
 // and the share of such points on object tops within 5 cm.
-// Results: docs/performance.md, "Objects (seed 001)".
+// Results: docs/performance.md, "Objects (Yamaguchi's chapter)".
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

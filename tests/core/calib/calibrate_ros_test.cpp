@@ -6,7 +6,7 @@
 // folder holds a subset of the 46 pairs (every third one from 0002) to keep the test short.
 // Compared like with like: the ROS calibrator used every view (no outlier rejection) and
 // kept each camera's own intrinsics in its stereo step (CALIB_FIX_INTRINSIC).
-// The same pairs as one camera's mixed frames (seed 001, section 2.2): each camera's field
+// The same pairs as one camera's mixed frames (Yamaguchi's chapter, section 2.2): each camera's field
 // shown at the full frame's size calibrates as the full images do.
 // With the defaults, the pairs whose two exposures were not simultaneous are split off the
 // stereo relation (stereo rms <= 0.8 px, intrinsics within 0.5 px of the single-camera

@@ -1,4 +1,4 @@
-// Accuracy of the floor pipeline on the synthetic floor scene (seed 000's setup), with
+// Accuracy of the floor pipeline on the synthetic floor scene (the floor-plane rectification paper's setup), with
 // the figures issue 3 asks for. Errors are a sample's Y against the true height at its
 // own (X, Z); "matched" is the share of samples (CSV rows) with a match; object-top
 // figures leave out samples within 2 cm of an edge.
@@ -247,7 +247,7 @@ TEST(FloorPipeline, PosesRefinedFromLandmarks) {
     cam.pose->position = delta * (cam.pose->position - pivot) + pivot + Eigen::Vector3d(0.06, -0.05, 0.06);
     cam.pose->orientation = delta * cam.pose->orientation;
   }
-  // Joint mode: the calibrated left-right relation is kept (seed 000: "fisheye stereo is
+  // Joint mode: the calibrated left-right relation is kept (the floor-plane rectification paper: "fisheye stereo is
   // precisely calibrated in advance"). Heights hang on the relative pose — one pixel of
   // disparity is 20 mm of height but only 2.6 mm on the floor — and two independent
   // refinements leave ~0.02 degrees between the cameras, worth ~7 mm on object tops.
@@ -294,7 +294,7 @@ TEST(FloorPipeline, RejectsImagesThatDoNotMatchTheRig) {
   EXPECT_THROW(pipeline.process(cv::Mat(), r.right), InputError);
 }
 
-// One camera delivering both views (seed 001, section 2.2): the mixed frame a rig of two
+// One camera delivering both views (Yamaguchi's chapter, section 2.2): the mixed frame a rig of two
 // cameras on one channel would give, each field every other row of its camera's image.
 // Sampled through the floor maps with the rows converted, the heights are those of the
 // pair at half the vertical resolution: as accurate where matched, fewer matches.

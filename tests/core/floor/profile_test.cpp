@@ -1,4 +1,4 @@
-// Height profiles along a section (seed 000 Figs. 11, 12): exact values on a box of known
+// Height profiles along a section (the floor-plane rectification paper, Figs. 11, 12): exact values on a box of known
 // height (truth function, a grid filled from it, hand-made samples), and the measured
 // profile of the built-in floor scene against its truth within the accuracy that
 // floor_pipeline_test asserts for the pipeline (top median 2 mm, p90 5 mm; floor p90

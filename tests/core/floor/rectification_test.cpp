@@ -1,4 +1,4 @@
-// Floor-plane rectification geometry against seed 000's Table 2 and the conditions of
+// Floor-plane rectification geometry against the floor-plane rectification paper's Table 2 and the conditions of
 // section III.B.
 #include "core/floor/rectification.h"
 

@@ -1,4 +1,4 @@
-// Mixed frames (seed 001, section 2.2): splitting is the inverse of interleaving, the
+// Mixed frames (Yamaguchi's chapter, section 2.2): splitting is the inverse of interleaving, the
 // swap flag exchanges the fields, an odd height is an input error, and a field's maps
 // are the full image's with v_field = (v_full - offset) / 2.
 #include "core/io/mixed_frame.h"

@@ -1,4 +1,4 @@
-// Accuracy of the objects pipeline (seed 001) on the synthetic road scene: a 170-degree
+// Accuracy of the objects pipeline (Yamaguchi's chapter) on the synthetic road scene: a 170-degree
 // equidistant pair, 0.5 m baseline, 4 m above the road, 960 x 960 px, with a car, a
 // motorcycle, a bicycle, three pedestrians and darkened shadow patches. Truth: each
 // label's footprint (the union of its boxes / cylinders) sampled on a fine grid and its

@@ -64,7 +64,7 @@ TEST(SceneHeight, YawedBoxCorners) {
 
 TEST(SceneHeight, OverlappingPrimitivesTakeTheMaximum) {
   const Scene road = builtinScene("road");
-  // Car: body 0.75 m, cabin 1.2 m on top of it (seed 001, Table 1: 120 cm).
+  // Car: body 0.75 m, cabin 1.2 m on top of it (Yamaguchi's chapter, Table 1: 120 cm).
   EXPECT_DOUBLE_EQ(road.heightAt(-2.2, 0.8), 1.2);
   EXPECT_DOUBLE_EQ(road.heightAt(-2.2, 2.8), 0.75);
   EXPECT_DOUBLE_EQ(road.heightAt(2.2, 1.2), 1.70);
@@ -74,7 +74,7 @@ TEST(SceneHeight, OverlappingPrimitivesTakeTheMaximum) {
   EXPECT_TRUE(bg.shadows.empty());
 }
 
-TEST(SceneBuiltin, FloorSceneFollowsSeed000) {
+TEST(SceneBuiltin, FloorSceneFollowsTheFloorPaper) {
   const Scene s = builtinScene("floor");
   ASSERT_EQ(s.rig.cameras.size(), 2u);
   const RigCamera& l = s.rig.left();
@@ -90,7 +90,7 @@ TEST(SceneBuiltin, FloorSceneFollowsSeed000) {
   EXPECT_GT(axis.z(), 0.95);
   EXPECT_LT(axis.y(), -0.1);
   EXPECT_LT(l.pose->rayToWorld(Eigen::Vector3d::UnitX()).x(), -0.99);
-  // Every object lies inside seed 000's target area: X in [-1.2, 0.4], Z in [-2, 0].
+  // Every object lies inside the floor-plane rectification paper's target area: X in [-1.2, 0.4], Z in [-2, 0].
   for (const ObjectTruth& t : objectTruths(s)) {
     EXPECT_GT(t.x - t.major / 2, -1.2) << t.label;
     EXPECT_LT(t.x + t.major / 2, 0.4) << t.label;
