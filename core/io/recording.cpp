@@ -128,8 +128,50 @@ Recording readRecording(const std::filesystem::path& dir) {
   return rec;
 }
 
+namespace {
+
+// Seconds as the recording's warnings print them: "2.04 s".
+std::string secondsText(const nlohmann::json& v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f s", v.is_number() ? v.get<double>() : 0.0);
+  return text;
+}
+
+// What session.json's capture_stats says the recording lost (spec, "Recording folder"):
+// a camera lost and not back ("camera_lost"), or away and back ("camera_gap"). Keys of
+// the wrong type are passed over: the file is the writer's, and this is a warning only.
+void lossWarnings(const nlohmann::json& session, std::vector<Warning>* out) {
+  if (!session.is_object() || !session.contains("capture_stats") || !session["capture_stats"].is_object()) return;
+  const nlohmann::json& stats = session["capture_stats"];
+  if (!stats.contains("gaps") || !stats["gaps"].is_array()) return;
+  auto text = [](const nlohmann::json& g, const char* key) {
+    return g.contains(key) && g[key].is_string() ? g[key].get<std::string>() : std::string("?");
+  };
+  auto count = [](const nlohmann::json& g, const char* key) {
+    return g.contains(key) && g[key].is_number_integer() ? std::to_string(g[key].get<long>()) : std::string("?");
+  };
+  for (const nlohmann::json& g : stats["gaps"]) {
+    if (!g.is_object()) continue;
+    const bool back = g.contains("back_at") && g["back_at"].is_string();
+    std::string m = "the " + text(g, "camera") + " was lost " + secondsText(g.value("lost_after_s", nlohmann::json())) +
+                    " into the recording (" + text(g, "lost_at") + ")";
+    if (!back) {
+      m += " and did not come back: " + count(g, "pairs_before") +
+           " pairs before it, none after; the recording is incomplete";
+      out->push_back({"camera_lost", m, std::nullopt});
+    } else {
+      m += " and came back: no pairs for " + secondsText(g.value("duration_s", nlohmann::json())) + " (" +
+           count(g, "pairs_missed") + " pairs missed)";
+      out->push_back({"camera_gap", m, std::nullopt});
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<Warning> recordingWarnings(const Recording& recording) {
   std::vector<Warning> out;
+  lossWarnings(recording.session, &out);
   for (const ClockStep& s : recording.clock_steps) {
     char text[256];
     std::snprintf(text, sizeof text,

@@ -50,8 +50,10 @@ struct Recording {
 // were taken in index order whatever the clock said, and refusing would lose them.
 Recording readRecording(const std::filesystem::path& dir);
 
-// The recording's clock steps as warnings (code "clock_step", the frame's index), for the
-// commands and the app to show: times near a step are not comparable across it.
+// What the commands and the app say about a recording before measuring it: each camera
+// that session.json's capture_stats says was lost and did not come back ("camera_lost":
+// the recording is incomplete) or came back ("camera_gap": no pairs for a while), then
+// each clock step ("clock_step", the frame's index: times are not comparable across it).
 std::vector<Warning> recordingWarnings(const Recording& recording);
 
 // Whether a mixed recording's frames hold the left camera in the odd rows: the source's

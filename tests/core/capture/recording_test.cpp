@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/capture/loss_log.h"
 #include "core/capture/recording_writer.h"
 #include "core/capture/replay_source.h"
 #include "core/io/recording.h"
@@ -192,6 +193,49 @@ TEST(Recording, ARealtimeReplayKeepsItsPaceAcrossAClockStepBack) {
   EXPECT_GE(ms(3, 4), 50);
   EXPECT_LT(ms(0, 4), 2000);  // not 5 s late
   fs::remove_all(dir);
+}
+
+// What a recording lost, as its writer kept it in session.json, is what readers warn of
+// before measuring: the right camera away 0.5 s and back, then the left one lost for good.
+TEST(Recording, ItsLossesAreWarnedOfWhenRead) {
+  const fs::path dir = freshDir("losses");
+  cv::RNG rng(7);
+  {
+    RecordingWriter w(dir, stereoSettings(), nullptr);
+    LossLog log(w.startNs(), 10.0);
+    const std::int64_t t0 = w.startNs();
+    auto at = [&](double s) { return t0 + static_cast<std::int64_t>(s * 1e9); };
+    for (long i = 0; i < 12; ++i) {
+      StereoFrame f = randomFrame(i, CV_8UC1, rng);
+      f.t_left_ns = f.t_right_ns = at(0.1 * i + (i >= 5 ? 0.5 : 0.0));
+      if (i == 5) log.event({SourceEvent::Kind::CameraBack, "right camera (fake-2)", "back", at(0.85), "right"});
+      w.push(f);
+      log.pair(f);
+      if (i == 4) log.event({SourceEvent::Kind::CameraLost, "right camera (fake-2)", "gone", at(0.45), "right"});
+    }
+    log.event({SourceEvent::Kind::CameraLost, "left camera (fake-1)", "gone", at(1.7), "left"});
+    w.finish(log.toJson(at(2.0)));
+  }
+  const std::vector<Warning> w = recordingWarnings(readRecording(dir));
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0].code, "camera_gap");
+  EXPECT_EQ(w[0].message.rfind("the right camera (fake-2) was lost 0.45 s into the recording (", 0), 0u) << w[0].message;
+  EXPECT_NE(w[0].message.find("came back: no pairs for 0.60 s (5 pairs missed)"), std::string::npos) << w[0].message;
+  EXPECT_EQ(w[1].code, "camera_lost");
+  EXPECT_NE(w[1].message.find("did not come back: 12 pairs before it, none after; the recording is incomplete"),
+            std::string::npos)
+      << w[1].message;
+  // A recording that lost nothing says nothing.
+  const fs::path clean = freshDir("no_losses");
+  {
+    RecordingWriter writer(clean, stereoSettings(), nullptr);
+    LossLog log(writer.startNs(), 10.0);
+    for (long i = 0; i < 3; ++i) writer.push(randomFrame(i, CV_8UC1, rng));
+    writer.finish(log.toJson(writer.startNs()));
+  }
+  EXPECT_TRUE(recordingWarnings(readRecording(clean)).empty());
+  fs::remove_all(dir);
+  fs::remove_all(clean);
 }
 
 TEST(Recording, AFullQueueDropsNewFramesAndCountsThem) {
