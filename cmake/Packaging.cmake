@@ -34,6 +34,31 @@ install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE ${_r
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/fslab/docs
         FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
 
+# Man pages, written from the programs' own --help by help2man (resources/man/make_man.sh;
+# fslab-cli's page holds every subcommand's help), and fslab-cli's bash completion.
+find_program(FSLAB_HELP2MAN help2man)
+if(FSLAB_HELP2MAN AND TARGET fslab-cli)
+  set(_man_pages)
+  set(_man_fslab-cli "fisheye stereo floor heights and 3D measurement")
+  set(_man_fslab "the fisheye stereo lab, the desktop application")
+  foreach(prog fslab-cli fslab)
+    if(TARGET ${prog})
+      add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/man/${prog}.1.gz
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
+        COMMAND bash ${_res}/man/make_man.sh $<TARGET_FILE:${prog}> "${_man_${prog}}"
+                ${PROJECT_BINARY_DIR}/man/${prog}.1.gz
+        DEPENDS ${prog} ${_res}/man/make_man.sh
+        COMMENT "Man page of ${prog}")
+      list(APPEND _man_pages ${PROJECT_BINARY_DIR}/man/${prog}.1.gz)
+    endif()
+  endforeach()
+  add_custom_target(man ALL DEPENDS ${_man_pages})
+  install(FILES ${_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(STATUS "help2man not found: no man pages (installers/install-deps.sh --test installs it)")
+endif()
+install(FILES ${_res}/completion/fslab-cli DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME fslab)
 set(CPACK_PACKAGE_VENDOR fslab)

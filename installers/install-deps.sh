@@ -34,9 +34,9 @@ test_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth libgl1-mesa-dri
   # fuzzing (tests/fuzz, ctest label fuzz): clang with libFuzzer and the sanitizer runtimes
   clang libclang-rt-14-dev
-  # packaging checks (tests/installer), and rsvg-convert for the icon's PNGs
-  # (resources/icons/render.sh)
-  dpkg-dev file appstream desktop-file-utils librsvg2-bin
+  # packaging checks (tests/installer), help2man for the man pages, and rsvg-convert for
+  # the icon's PNGs (resources/icons/render.sh)
+  dpkg-dev file appstream desktop-file-utils help2man man-db librsvg2-bin
 )
 [ "$with_tests" -eq 1 ] && packages+=("${test_packages[@]}")
 

@@ -116,6 +116,17 @@ check "fslab-cli --help exits 0" "$x/usr/bin/fslab-cli" --help
 check "fslab --version prints $version (offscreen)" bash -c \
   "QT_QPA_PLATFORM=offscreen '$x/usr/bin/fslab' --version | grep -qF '$version'"
 
+for b in fslab fslab-cli; do
+  check "man page of $b" has_line /usr/share/man/man1/$b.1.gz "$tmp/files"
+done
+check "fslab-cli's man page holds every subcommand's help and the exit status" bash -c "
+  page=\$(man -l '$x/usr/share/man/man1/fslab-cli.1.gz' 2>/dev/null)
+  for sub in \$('$x/usr/bin/fslab-cli' --help | sed -n '/^Subcommands:/,\$p' | tail -n +2 | awk 'NF {print \$1}'); do
+    grep -q \"^   fslab-cli \$sub\\\$\" <<< \"\$page\" || { echo \"no \$sub\"; exit 1; }
+  done
+  grep -q '^EXIT STATUS' <<< \"\$page\""
+check "bash completion of fslab-cli" has_line /usr/share/bash-completion/completions/fslab-cli "$tmp/files"
+
 if [ "$failures" -ne 0 ]; then
   echo "$failures check(s) failed"; exit 1
 fi
