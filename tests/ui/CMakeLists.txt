@@ -62,6 +62,10 @@ fslab_add_test(heights_sigma_test SOURCES heights_sigma_test.cpp qt_gtest_main.c
 fslab_add_test(heights_3d_test SOURCES heights_3d_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 600)
 
+# The menus, docks and toolbars against a stored listing (tests/data/ui).
+fslab_add_test(menus_test SOURCES menus_test.cpp qt_gtest_main.cpp
+  DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
+
 # Screenshots of the real app against stored baselines (tests/data/screenshots).
 fslab_add_test(screenshot_test SOURCES screenshot_test.cpp
   DEPS Qt5::Core ${OpenCV_LIBS} XVFB LABELS gui TIMEOUT 900)
