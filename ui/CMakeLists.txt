@@ -8,38 +8,38 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 
 fslab_add_library(ui
   SOURCES
-    app_setup.cpp
-    calibration_jobs.cpp
-    calibration_page.cpp
-    calibration_settings.cpp
-    calibration_views.cpp
-    colormap.cpp
-    floor_controller.cpp
-    floor_export.cpp
-    floor_params_panel.cpp
-    floor_results_view.cpp
-    height_map_view.cpp
-    heights_panel.cpp
-    image_view.cpp
-    job_controller.cpp
-    landmark_panel.cpp
-    live_source.cpp
-    live_source_dialog.cpp
+    calibration/calibration_jobs.cpp
+    calibration/calibration_page.cpp
+    calibration/calibration_settings.cpp
+    calibration/calibration_views.cpp
+    capture/live_source.cpp
+    capture/live_source_dialog.cpp
+    common/app_setup.cpp
+    common/job_controller.cpp
+    common/param_fields.cpp
+    common/screenshot.cpp
+    common/warnings_label.cpp
+    floor/floor_controller.cpp
+    floor/floor_export.cpp
+    floor/floor_params_panel.cpp
+    floor/floor_results_view.cpp
+    floor/heights_panel.cpp
     main_window.cpp
-    objects_controller.cpp
-    objects_export.cpp
-    objects_panel.cpp
-    overlays.cpp
-    param_fields.cpp
-    pose_controller.cpp
-    profile_view.cpp
-    scene_view_3d.cpp
-    workspace.cpp
-    screenshot.cpp
-    session_manager.cpp
-    stereo_view.cpp
-    target_area_view.cpp
-    warnings_label.cpp
+    objects/objects_controller.cpp
+    objects/objects_export.cpp
+    objects/objects_panel.cpp
+    pose/landmark_panel.cpp
+    pose/pose_controller.cpp
+    session/session_manager.cpp
+    session/workspace.cpp
+    views/colormap.cpp
+    views/height_map_view.cpp
+    views/image_view.cpp
+    views/overlays.cpp
+    views/profile_view.cpp
+    views/scene_view_3d.cpp
+    views/stereo_view.cpp
+    views/target_area_view.cpp
   DEPS fslab_session fslab_objects fslab_capture fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
   PRIVATE_DEPS Qt5::OpenGL ${VTK_LIBRARIES})
 set_target_properties(fslab_ui PROPERTIES AUTOMOC ON)

@@ -14,7 +14,7 @@
 
 #include "core/capture/source_spec.h"
 #include "core/objects/objects_pipeline.h"
-#include "ui/workspace.h"
+#include "ui/session/workspace.h"
 
 class QAction;
 class QDockWidget;

@@ -30,12 +30,12 @@
 
 #include "core/capture/background.h"
 #include "core/io/report.h"
-#include "ui/app_setup.h"
-#include "ui/floor_controller.h"
-#include "ui/floor_export.h"
-#include "ui/job_controller.h"
+#include "ui/common/app_setup.h"
+#include "ui/floor/floor_controller.h"
+#include "ui/floor/floor_export.h"
+#include "ui/common/job_controller.h"
 #include "ui/main_window.h"
-#include "ui/session_manager.h"
+#include "ui/session/session_manager.h"
 
 namespace {
 

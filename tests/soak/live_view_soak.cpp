@@ -24,11 +24,11 @@
 
 #include "core/capture/background.h"
 #include "core/io/recording.h"
-#include "ui/app_setup.h"
-#include "ui/floor_controller.h"
-#include "ui/live_source.h"
+#include "ui/common/app_setup.h"
+#include "ui/floor/floor_controller.h"
+#include "ui/capture/live_source.h"
 #include "ui/main_window.h"
-#include "ui/session_manager.h"
+#include "ui/session/session_manager.h"
 
 namespace {
 

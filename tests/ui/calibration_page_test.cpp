@@ -21,11 +21,11 @@
 
 #include "core/calib/report.h"
 #include "core/io/rig.h"
-#include "ui/calibration_page.h"
-#include "ui/calibration_settings.h"
-#include "ui/calibration_views.h"
-#include "ui/image_view.h"
-#include "ui/job_controller.h"
+#include "ui/calibration/calibration_page.h"
+#include "ui/calibration/calibration_settings.h"
+#include "ui/calibration/calibration_views.h"
+#include "ui/views/image_view.h"
+#include "ui/common/job_controller.h"
 
 namespace fslab::ui {
 namespace {

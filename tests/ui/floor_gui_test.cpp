@@ -19,15 +19,15 @@
 #include "core/io/floor_params.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
-#include "ui/floor_controller.h"
-#include "ui/floor_export.h"
-#include "ui/floor_params_panel.h"
-#include "ui/image_view.h"
-#include "ui/job_controller.h"
+#include "ui/floor/floor_controller.h"
+#include "ui/floor/floor_export.h"
+#include "ui/floor/floor_params_panel.h"
+#include "ui/views/image_view.h"
+#include "ui/common/job_controller.h"
 #include "ui/main_window.h"
-#include "ui/overlays.h"
-#include "ui/stereo_view.h"
-#include "ui/target_area_view.h"
+#include "ui/views/overlays.h"
+#include "ui/views/stereo_view.h"
+#include "ui/views/target_area_view.h"
 
 namespace fslab::ui {
 namespace {

@@ -9,8 +9,8 @@
 #include <QTest>
 #include <gtest/gtest.h>
 
-#include "ui/floor_controller.h"
-#include "ui/job_controller.h"
+#include "ui/floor/floor_controller.h"
+#include "ui/common/job_controller.h"
 #include "ui/main_window.h"
 
 namespace fslab::ui::testing {

@@ -11,12 +11,12 @@
 
 #include "core/synth/scene.h"
 #include "tests/ui/gui_window.h"
-#include "ui/floor_controller.h"
-#include "ui/heights_panel.h"
-#include "ui/job_controller.h"
+#include "ui/floor/floor_controller.h"
+#include "ui/floor/heights_panel.h"
+#include "ui/common/job_controller.h"
 #include "ui/main_window.h"
-#include "ui/profile_view.h"
-#include "ui/scene_view_3d.h"
+#include "ui/views/profile_view.h"
+#include "ui/views/scene_view_3d.h"
 
 namespace fslab::ui {
 namespace {

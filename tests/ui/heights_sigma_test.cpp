@@ -17,12 +17,12 @@
 #include "core/floor/profile.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
-#include "ui/floor_controller.h"
-#include "ui/height_map_view.h"
-#include "ui/heights_panel.h"
-#include "ui/objects_controller.h"
-#include "ui/objects_panel.h"
-#include "ui/profile_view.h"
+#include "ui/floor/floor_controller.h"
+#include "ui/views/height_map_view.h"
+#include "ui/floor/heights_panel.h"
+#include "ui/objects/objects_controller.h"
+#include "ui/objects/objects_panel.h"
+#include "ui/views/profile_view.h"
 
 namespace fslab::ui {
 namespace {

@@ -16,12 +16,12 @@
 
 #include <Eigen/Geometry>
 
-#include "ui/image_view.h"
-#include "ui/landmark_panel.h"
+#include "ui/views/image_view.h"
+#include "ui/pose/landmark_panel.h"
 #include "ui/main_window.h"
-#include "ui/pose_controller.h"
-#include "ui/stereo_view.h"
-#include "ui/workspace.h"
+#include "ui/pose/pose_controller.h"
+#include "ui/views/stereo_view.h"
+#include "ui/session/workspace.h"
 
 namespace fslab::ui {
 namespace {

@@ -26,10 +26,10 @@
 #include "core/io/rig.h"
 #include "tests/core/capture/fake_camera.h"
 #include "tests/ui/gui_window.h"
-#include "ui/live_source.h"
-#include "ui/live_source_dialog.h"
+#include "ui/capture/live_source.h"
+#include "ui/capture/live_source_dialog.h"
 #include "ui/main_window.h"
-#include "ui/session_manager.h"
+#include "ui/session/session_manager.h"
 
 namespace fslab::ui {
 namespace {

@@ -26,8 +26,8 @@
 #include "tests/core/capture/peer_support.h"
 #include "tests/ui/gui_window.h"
 #include "tests/ui/qt_test_app.h"
-#include "ui/live_source.h"
-#include "ui/live_source_dialog.h"
+#include "ui/capture/live_source.h"
+#include "ui/capture/live_source_dialog.h"
 #include "ui/main_window.h"
 
 namespace fslab::ui {

@@ -14,10 +14,10 @@
 
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
-#include "ui/image_view.h"
-#include "ui/job_controller.h"
-#include "ui/scene_view_3d.h"
-#include "ui/stereo_view.h"
+#include "ui/views/image_view.h"
+#include "ui/common/job_controller.h"
+#include "ui/views/scene_view_3d.h"
+#include "ui/views/stereo_view.h"
 
 namespace fslab::ui {
 namespace {

@@ -24,10 +24,10 @@
 
 #include "core/io/rig.h"
 #include "core/objects/objects_output.h"
-#include "ui/job_controller.h"
-#include "ui/objects_controller.h"
-#include "ui/objects_export.h"
-#include "ui/objects_panel.h"
+#include "ui/common/job_controller.h"
+#include "ui/objects/objects_controller.h"
+#include "ui/objects/objects_export.h"
+#include "ui/objects/objects_panel.h"
 
 namespace fslab::ui {
 namespace {

@@ -8,7 +8,7 @@
 #include <QTemporaryDir>
 #include <gtest/gtest.h>
 
-#include "ui/app_setup.h"
+#include "ui/common/app_setup.h"
 
 namespace fslab::ui::testing {
 

@@ -1,0 +1,130 @@
+// ProfileView on hand-made data (the real pipeline's result is in height_map_view_test):
+// the series a source gives and their order, names, styles and colours; a replaced
+// source keeps its colour; plain series are drawn where widgetFromPlot() says; the axes
+// keep the floor (0 mm) in view.
+#include "ui/views/profile_view.h"
+
+#include <cmath>
+
+#include <QTest>
+#include <gtest/gtest.h>
+
+#include "core/floor/rectification.h"
+
+namespace fslab::ui {
+namespace {
+
+// A result with three samples on the section Z = 0, X from 0 to 1, and a 2 x 50 grid of
+// 2 cm cells over X in [0, 1]: 40 mm where X > 0.5.
+std::shared_ptr<const FloorResult> handMadeResult() {
+  FloorParams params;
+  params.target_area = TargetArea{Eigen::Vector3d(0.5, 0, 0), 0.04, 1.0, 90.0};  // length along +X
+  auto result = std::make_shared<FloorResult>();
+  result->rect = std::make_shared<FloorRectification>(Eigen::Vector3d(0.55, 1.2, -1.0),
+                                                      Eigen::Vector3d(0.45, 1.2, -1.0), params);
+  for (double x : {0.2, 0.6, 0.8}) {
+    FloorSample s;
+    s.valid = true;
+    s.point = Eigen::Vector3d(x, x > 0.5 ? 0.04 : 0.0, 0.001);
+    s.height_approx = s.point.y() + 0.002;
+    result->samples.push_back(s);
+  }
+  HeightGrid g;
+  g.cell = 0.02;
+  g.cols = 2;
+  g.rows = 50;
+  // buildHeightGrid's layout at direction 90: width axis (0, 1) in (X, Z), length axis (1, 0).
+  for (int j = 0; j < g.rows; ++j)
+    for (int i = 0; i < g.cols; ++i) {
+      HeightCell c;
+      c.center_xz = Eigen::Vector2d(0.01 + 0.02 * j, -0.01 + 0.02 * i);
+      c.count = 3;
+      c.mean = c.center_xz.x() > 0.5 ? 0.04 : 0.0;
+      g.cells.push_back(c);
+    }
+  result->grid = g;
+  return result;
+}
+
+TEST(ProfileView, ASourceGivesGridMeasuredAndApproxSeries) {
+  ProfileView view;
+  view.resize(600, 300);
+  const auto result = handMadeResult();
+  view.setTruth([](double x, double) { return x > 0.5 ? 0.04 : 0.0; });
+  view.addResult("pose 1", result);
+  EXPECT_TRUE(view.series().empty());  // no section yet
+  const Eigen::Vector2d a(0, 0), b(1, 0);
+  view.setSection(a, b);
+  const auto& s = view.series();
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(s[0].name, "truth");
+  EXPECT_EQ(s[0].style, ProfileSeries::Style::kLine);
+  EXPECT_EQ(s[0].profile.size(), 1001u);  // 1 mm steps
+  EXPECT_EQ(s[1].name, "pose 1 grid");
+  const HeightProfile grid = sampleProfile(*result->grid, a, b, 0.005);
+  ASSERT_EQ(s[1].profile.distance, grid.distance);
+  for (size_t i = 0; i < grid.size(); ++i)  // NaN past the grid's end (X = 1)
+    EXPECT_TRUE(s[1].profile.height[i] == grid.height[i] || (std::isnan(s[1].profile.height[i]) && std::isnan(grid.height[i])));
+  EXPECT_EQ(s[1].profile.height[10], 0.0);
+  EXPECT_EQ(s[1].profile.height[150], 0.04);
+  EXPECT_EQ(s[2].name, "pose 1 measured");
+  EXPECT_EQ(s[2].style, ProfileSeries::Style::kCrosses);
+  // Default strip: half the sample spacing on the floor, 0.5 * 20 * psize (~2.6 cm here
+  // would catch all three samples at Z = 1 mm).
+  const double hw = 0.5 * 20 * result->rect->psize();
+  ASSERT_GT(hw, 0.001);
+  EXPECT_EQ(s[2].profile.distance, (std::vector<double>{0.2, 0.6, 0.8}));
+  EXPECT_EQ(s[2].profile.height, (std::vector<double>{0.0, 0.04, 0.04}));
+  EXPECT_EQ(s[3].name, "pose 1 disparity × 20 mm");
+  EXPECT_EQ(s[3].style, ProfileSeries::Style::kDots);
+  EXPECT_DOUBLE_EQ(s[3].profile.height[1], 0.042);
+  EXPECT_EQ(s[2].color, QColor(214, 39, 40));  // the palette's first
+
+  // Replacing the source keeps its colour; a second one takes the next colour.
+  view.addResult("pose 1", result);
+  EXPECT_EQ(view.series()[2].color, QColor(214, 39, 40));
+  view.addResult("pose 2", result);
+  ASSERT_EQ(view.series().size(), 7u);
+  EXPECT_EQ(view.series()[5].name, "pose 2 measured");
+  EXPECT_NE(view.series()[5].color, view.series()[2].color);
+  view.removeResult("pose 1");
+  EXPECT_EQ(view.series().size(), 4u);
+  view.clearSection();
+  EXPECT_TRUE(view.series().empty());
+}
+
+TEST(ProfileView, PlainSeriesAreDrawnWhereTheMappingSays) {
+  ProfileView view;
+  view.resize(600, 300);
+  ProfileSeries line{"level", QColor(0, 0, 255), ProfileSeries::Style::kLine, {{0.0, 0.5, 1.0}, {0.03, 0.03, 0.03}}};
+  ProfileSeries gap{"gap", QColor(255, 0, 0), ProfileSeries::Style::kLine, {}};
+  for (int i = 0; i <= 10; ++i) {
+    gap.profile.distance.push_back(0.1 * i);
+    gap.profile.height.push_back(i == 5 ? NAN : 0.01);
+  }
+  view.setSeries({line, gap});
+  view.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+  // y: 0 .. 30 mm with headroom; x: 0 .. 1 m.
+  EXPECT_LT(view.heightRangeMm().first, 0.0);
+  EXPECT_GT(view.heightRangeMm().second, 30.0);
+  EXPECT_DOUBLE_EQ(view.distanceRange().second, 1.0);
+  const QRectF r = view.plotRect();
+  EXPECT_DOUBLE_EQ(view.widgetFromPlot(0.0, 0.0).x(), r.left());
+  EXPECT_DOUBLE_EQ(view.widgetFromPlot(1.0, 0.0).x(), r.right());
+  const QImage shot = view.grab().toImage();
+  const QPointF p = view.widgetFromPlot(0.3, 0.03);
+  const QColor c(shot.pixel(int(std::round(p.x())), int(std::round(p.y()))));
+  EXPECT_GT(c.blue(), 150);
+  EXPECT_LT(c.red(), 120);
+  // The NaN breaks the red line: nothing red at its middle.
+  const QPointF q = view.widgetFromPlot(0.5, 0.01);
+  const QColor d(shot.pixel(int(std::round(q.x())), int(std::round(q.y()))));
+  EXPECT_FALSE(d.red() > 150 && d.green() < 100) << d.name().toStdString();
+  const QPointF q2 = view.widgetFromPlot(0.25, 0.01);
+  const QColor d2(shot.pixel(int(std::round(q2.x())), int(std::round(q2.y()))));
+  EXPECT_TRUE(d2.red() > 150 && d2.green() < 120) << d2.name().toStdString();
+}
+
+}  // namespace
+}  // namespace fslab::ui

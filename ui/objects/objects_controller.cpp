@@ -1,0 +1,185 @@
+#include "ui/objects/objects_controller.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "core/objects/objects_warnings.h"
+#include "core/synth/renderer.h"
+#include "core/synth/scene.h"
+#include "ui/common/job_controller.h"
+
+namespace fslab::ui {
+
+// A pipeline with its background, for the parameters it was built from; setInput() drops
+// it, so it always belongs to the current rig and background.
+struct ObjectsPipelineCache {
+  nlohmann::json params;
+  std::unique_ptr<ObjectsPipeline> pipeline;
+};
+
+namespace {
+
+// What a job hands back: the computation, and the pipeline to keep for the next frame.
+struct ObjectsRun {
+  ObjectsComputation computation;
+  std::shared_ptr<ObjectsPipelineCache> cached;
+};
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+ObjectsController::ObjectsController(QObject* parent) : QObject(parent), jobs_(new JobController(this)) {
+  qRegisterMetaType<std::shared_ptr<const fslab::ui::ObjectsComputation>>();
+  qRegisterMetaType<fslab::ObjectsParams>();
+  connect(jobs_, &JobController::progress, this, &ObjectsController::progress);
+  connect(jobs_, &JobController::failed, this, [this](const QString&, const QString& message) {
+    ++completed_;
+    emit failed(message);
+  });
+  connect(jobs_, &JobController::cancelled, this, &ObjectsController::cancelled);
+  // finished() follows success, failure and cancellation alike: the next request runs then.
+  connect(jobs_, &JobController::finished, this, [this]() { startNext(); });
+}
+
+ObjectsController::~ObjectsController() = default;
+
+bool ObjectsController::busy() const { return jobs_->busy(); }
+
+void ObjectsController::setInput(ObjectsInput input) {
+  input_ = std::make_shared<const ObjectsInput>(std::move(input));
+  ++generation_;
+  if (pending_) ++dropped_;
+  pending_.reset();
+  latest_.reset();
+  cached_.reset();
+}
+
+void ObjectsController::setFrame(FrameImages frame) {
+  if (!input_) return;
+  auto input = std::make_shared<ObjectsInput>(*input_);
+  input->frame = std::move(frame);
+  input_ = std::move(input);
+}
+
+void ObjectsController::request(const ObjectsParams& params) {
+  if (!input_) return;
+  if (pending_) ++dropped_;
+  pending_ = params;
+  if (!jobs_->busy()) startNext();
+}
+
+void ObjectsController::cancel() {
+  if (pending_) ++dropped_;
+  pending_.reset();
+  jobs_->cancel();
+}
+
+void ObjectsController::startNext() {
+  if (!pending_ || !input_) {
+    if (!jobs_->busy()) emit idle();
+    return;
+  }
+  const ObjectsParams params = *pending_;
+  pending_.reset();
+  const std::shared_ptr<const ObjectsInput> input = input_;
+  const int generation = generation_;
+  std::shared_ptr<ObjectsPipelineCache> reuse = cached_;
+  emit computing(params);
+  jobs_->start<ObjectsRun>(
+      tr("Objects"),
+      [input, reuse, params](const JobContext& ctx) {
+        ObjectsRun run;
+        nlohmann::json key = objectsParamsToJson(params);
+        // The same parameters (and, as setInput() drops the cache, the same rig and
+        // background): the maps and the background are still right.
+        const bool same = reuse && reuse->params == key;
+        run.cached = same ? reuse : std::make_shared<ObjectsPipelineCache>();
+        ObjectsPipeline* pipeline = run.cached->pipeline.get();
+        if (!same) {
+          // As `fslab-cli objects`: the pipeline, then the background from the empty scene.
+          const auto t0 = std::chrono::steady_clock::now();
+          run.cached->params = std::move(key);
+          run.cached->pipeline = std::make_unique<ObjectsPipeline>(input->rig, params, input->swap_fields);
+          pipeline = run.cached->pipeline.get();
+          ctx.setProgress(0.05);
+          ctx.throwIfCancelled();
+          pipeline->setBackground(input->background);
+          run.computation.background_ms = msSince(t0);
+          ctx.setProgress(0.5);
+          ctx.throwIfCancelled();
+        }
+        ObjectsComputation& c = run.computation;
+        c.params = params;
+        c.result = pipeline->process(input->frame);
+        c.rectified_width = pipeline->rectification().width();
+        c.rectified_height = pipeline->rectification().height();
+        c.rect_step_deg = pipeline->rectification().stepRad() * 180.0 / M_PI;
+        c.background_filled_fraction = pipeline->background().filledFraction();
+        c.warnings = backgroundWarnings(pipeline->background(), params);
+        for (Warning& w : objectsWarnings(c.result, params, std::nullopt)) c.warnings.push_back(std::move(w));
+        ctx.setProgress(1.0);
+        return run;
+      },
+      [this, generation](ObjectsRun& run) {
+        ++completed_;
+        // Computed for an input since replaced: dropped. A newer frame of the same input
+        // does not drop it (live frames arrive faster than they are measured).
+        if (generation != generation_) return;
+        cached_ = run.cached;
+        latest_ = std::make_shared<const ObjectsComputation>(std::move(run.computation));
+        emit resultReady(latest_);
+      });
+}
+
+QString ObjectsController::statusLine(const ObjectsComputation& c) {
+  const ObjectsTimings& t = c.result.timings;
+  return tr("%1 objects · rectified %2x%3 px, %4°/px · %5 points · background covers %6 % · ms: "
+            "maps + background %7, rectify %8, match %9, triangulate %10, extract %11, total %12")
+      .arg(c.result.objects.size())
+      .arg(c.rectified_width)
+      .arg(c.rectified_height)
+      .arg(c.rect_step_deg, 0, 'f', 3)
+      .arg(c.result.measurement.cloud.size())
+      .arg(c.background_filled_fraction * 100.0, 0, 'f', 1)
+      .arg(c.background_ms, 0, 'f', 0)
+      .arg(t.rectify_ms, 0, 'f', 0)
+      .arg(t.match_ms, 0, 'f', 0)
+      .arg(t.triangulate_ms, 0, 'f', 0)
+      .arg(t.extract_ms, 0, 'f', 0)
+      .arg(t.total_ms + c.background_ms, 0, 'f', 0);
+}
+
+ObjectsDemo renderObjectsDemo(const std::function<void(double)>& progress) {
+  const synth::Scene road = synth::builtinScene("road");
+  const synth::Scene empty = synth::builtinScene("road-background");
+  // Each scene is half of the work.
+  auto half = [&progress](double offset) -> std::function<void(double)> {
+    if (!progress) return nullptr;
+    return [&progress, offset](double f) { progress(offset + 0.5 * f); };
+  };
+  const synth::RenderedScene bg = synth::renderScene(empty, half(0.0));
+  const synth::RenderedScene r = synth::renderScene(road, half(0.5));
+  ObjectsDemo demo;
+  demo.input.rig = r.rig;
+  demo.input.background = {FrameImages::pair(bg.left, bg.right, "road-background")};
+  demo.input.frame = FrameImages::pair(r.left, r.right, "road");
+  demo.truths = synth::objectTruths(road);
+  return demo;
+}
+
+bool loadObjectsDemo(JobController* jobs, ObjectsController* controller, const ObjectsParams& params,
+                     std::function<void(const ObjectsDemo&)> loaded) {
+  return jobs->start<ObjectsDemo>(
+      QObject::tr("Rendering the road scene"),
+      [](const JobContext& ctx) { return renderObjectsDemo(ctx.progressCallback()); },
+      [controller, params, loaded = std::move(loaded)](ObjectsDemo& demo) {
+        if (loaded) loaded(demo);
+        controller->setInput(demo.input);
+        controller->request(params);
+      });
+}
+
+}  // namespace fslab::ui
