@@ -2,7 +2,6 @@
 
 #include "core/floor/floor_warnings.h"
 
-#include "ui/common/job_controller.h"
 #include "ui/session/workspace.h"
 
 namespace fslab::ui {
@@ -11,23 +10,21 @@ struct FloorController::Input {
   cv::Mat left, right;
   bool fields = false, swap_fields = false;
   Rig rig;  // a stereo rig (checked by setInput); tracking starts from it
-  int generation = 0;  // setInput() count: results of an older rig are dropped
 };
 
 FloorController::FloorController(QObject* parent)
-    : QObject(parent), jobs_(new JobController(this)), pipeline_(std::make_shared<FloorPipeline>()) {
+    : QObject(parent),
+      pipeline_(std::make_shared<FloorPipeline>()),
+      runner_(tr("Floor heights"), [this](const FloorParams& params) { return prepare(params); },
+              [this]() { emit idle(); }) {
   qRegisterMetaType<std::shared_ptr<const fslab::ui::FloorComputation>>();
   qRegisterMetaType<fslab::FloorParams>();
-  connect(jobs_, &JobController::failed, this, [this](const QString&, const QString& message) {
+  connect(runner_.jobs(), &JobController::failed, this, [this](const QString&, const QString& message) {
     emit failed(message);
   });
-  // finished() follows success, failure and cancellation alike: the next request runs then.
-  connect(jobs_, &JobController::finished, this, [this]() { startNext(); });
 }
 
 FloorController::~FloorController() = default;
-
-bool FloorController::busy() const { return jobs_->busy(); }
 
 void FloorController::setInput(const cv::Mat& left, const cv::Mat& right, const Rig& rig, bool fields,
                                bool swap_fields) {
@@ -40,11 +37,10 @@ void FloorController::setInput(const cv::Mat& left, const cv::Mat& right, const 
   rig.left();
   rig.right();
   input->rig = rig;
-  input->generation = input_ ? input_->generation + 1 : 0;
   input_ = std::move(input);
   setTracking(tracking_landmarks_);
-  if (pending_) ++dropped_;
-  pending_.reset();
+  // Results of an older rig still being computed are dropped when they arrive.
+  runner_.reset();
   latest_.reset();
   // A running job keeps the old pipeline; the new input gets fresh maps.
   pipeline_ = std::make_shared<FloorPipeline>();
@@ -67,24 +63,15 @@ void FloorController::setImages(const cv::Mat& left, const cv::Mat& right) {
 
 void FloorController::request(const FloorParams& params) {
   if (!input_) return;
-  if (pending_) ++dropped_;
-  pending_ = params;
-  if (!jobs_->busy()) startNext();
+  runner_.request(params);
 }
 
-void FloorController::startNext() {
-  if (!pending_ || !input_) {
-    if (!jobs_->busy()) emit idle();
-    return;
-  }
-  const FloorParams params = *pending_;
-  pending_.reset();
+FloorController::Runner::Job FloorController::prepare(const FloorParams& params) {
   auto input = input_;
   auto pipeline = pipeline_;
   auto tracker = tracker_;
   emit computing(params);
-  jobs_->start<FloorComputation>(
-      tr("Floor heights"),
+  return {
       [input, pipeline, tracker, params](const JobContext&) {
         FloorComputation c;
         c.params = params;
@@ -114,14 +101,12 @@ void FloorController::startNext() {
                                    std::nullopt);
         return c;
       },
-      [this, input](FloorComputation& c) {
-        ++completed_;
-        // Computed for a rig since replaced: dropped. A newer frame of the same rig does
-        // not drop it (live frames arrive faster than they are measured).
-        if (!input_ || input->generation != input_->generation) return;
+      // Only for the current rig (runner_.reset() in setInput). A newer frame of the same
+      // rig does not drop it (live frames arrive faster than they are measured).
+      [this](FloorComputation& c) {
         latest_ = std::make_shared<const FloorComputation>(std::move(c));
         emit resultReady(latest_);
-      });
+      }};
 }
 
 QString FloorController::statusLine(const FloorComputation& c) {

@@ -1,8 +1,9 @@
 // Live floor heights for the GUI: every parameter change runs FloorPipeline on a worker
 // thread (its own JobController, so it never blocks the window or the scene loader),
-// dense, with the world grid, for the views. Requests are coalesced latest-wins: while a
-// computation runs only the newest request is remembered, and it runs when the current
-// one is done; the ones in between are dropped, never queued.
+// dense, with the world grid, for the views. Requests are coalesced latest-wins
+// (ui/common/latest_runner.h): while a computation runs only the newest request is
+// remembered, and it runs when the current one is done; the ones in between are dropped,
+// never queued.
 //
 // The pipeline keeps its sampling maps between runs and rebuilds them only when the
 // target area, height_resolution or patch_size change (floor_pipeline.h).
@@ -23,10 +24,9 @@
 #include "core/io/report.h"
 #include "core/io/rig.h"
 #include "core/pose/detect_and_refine.h"
+#include "ui/common/latest_runner.h"
 
 namespace fslab::ui {
-
-class JobController;
 
 // One finished computation: the parameters it ran with and what it produced.
 struct FloorComputation {
@@ -67,11 +67,11 @@ class FloorController : public QObject {
   void setTracking(const Landmarks& landmarks);
   bool tracking() const { return tracker_ != nullptr; }
 
-  bool busy() const;
-  bool hasPending() const { return pending_.has_value(); }
+  bool busy() const { return runner_.busy(); }
+  bool hasPending() const { return runner_.hasPending(); }
   // Runs completed so far, and requests dropped because a newer one replaced them.
-  int completedRuns() const { return completed_; }
-  int droppedRequests() const { return dropped_; }
+  int completedRuns() const { return runner_.succeededRuns(); }
+  int droppedRequests() const { return runner_.droppedRequests(); }
 
   // The latest successful computation, if any.
   const std::shared_ptr<const FloorComputation>& latest() const { return latest_; }
@@ -91,19 +91,18 @@ class FloorController : public QObject {
 
  private:
   struct Input;
-  void startNext();
+  using Runner = LatestRunner<FloorParams, FloorComputation>;
+  // The job for `params` over the input, tracker and pipeline as they are now.
+  Runner::Job prepare(const FloorParams& params);
 
-  JobController* jobs_;
   std::shared_ptr<const Input> input_;
   Landmarks tracking_landmarks_;
   // Used by one job at a time (jobs run one after another); replaced, never shared, when
   // the input or the landmarks change.
   std::shared_ptr<PoseTracker> tracker_;
   std::shared_ptr<FloorPipeline> pipeline_;
-  std::optional<FloorParams> pending_;
   std::shared_ptr<const FloorComputation> latest_;
-  int completed_ = 0;
-  int dropped_ = 0;
+  Runner runner_;  // last: destroyed (its worker waited for) first
 };
 
 }  // namespace fslab::ui

@@ -17,13 +17,13 @@ struct ObjectsPipelineCache {
   std::unique_ptr<ObjectsPipeline> pipeline;
 };
 
-namespace {
-
 // What a job hands back: the computation, and the pipeline to keep for the next frame.
 struct ObjectsRun {
   ObjectsComputation computation;
   std::shared_ptr<ObjectsPipelineCache> cached;
 };
+
+namespace {
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -31,28 +31,24 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-ObjectsController::ObjectsController(QObject* parent) : QObject(parent), jobs_(new JobController(this)) {
+ObjectsController::ObjectsController(QObject* parent)
+    : QObject(parent),
+      runner_(tr("Objects"), [this](const ObjectsParams& params) { return prepare(params); },
+              [this]() { emit idle(); }) {
   qRegisterMetaType<std::shared_ptr<const fslab::ui::ObjectsComputation>>();
   qRegisterMetaType<fslab::ObjectsParams>();
-  connect(jobs_, &JobController::progress, this, &ObjectsController::progress);
-  connect(jobs_, &JobController::failed, this, [this](const QString&, const QString& message) {
-    ++completed_;
-    emit failed(message);
-  });
-  connect(jobs_, &JobController::cancelled, this, &ObjectsController::cancelled);
-  // finished() follows success, failure and cancellation alike: the next request runs then.
-  connect(jobs_, &JobController::finished, this, [this]() { startNext(); });
+  JobController* jobs = runner_.jobs();
+  connect(jobs, &JobController::progress, this, &ObjectsController::progress);
+  connect(jobs, &JobController::failed, this, [this](const QString&, const QString& message) { emit failed(message); });
+  connect(jobs, &JobController::cancelled, this, &ObjectsController::cancelled);
 }
 
 ObjectsController::~ObjectsController() = default;
 
-bool ObjectsController::busy() const { return jobs_->busy(); }
-
 void ObjectsController::setInput(ObjectsInput input) {
   input_ = std::make_shared<const ObjectsInput>(std::move(input));
-  ++generation_;
-  if (pending_) ++dropped_;
-  pending_.reset();
+  // Results of an older input still being computed are dropped when they arrive.
+  runner_.reset();
   latest_.reset();
   cached_.reset();
 }
@@ -66,30 +62,16 @@ void ObjectsController::setFrame(FrameImages frame) {
 
 void ObjectsController::request(const ObjectsParams& params) {
   if (!input_) return;
-  if (pending_) ++dropped_;
-  pending_ = params;
-  if (!jobs_->busy()) startNext();
+  runner_.request(params);
 }
 
-void ObjectsController::cancel() {
-  if (pending_) ++dropped_;
-  pending_.reset();
-  jobs_->cancel();
-}
+void ObjectsController::cancel() { runner_.cancel(); }
 
-void ObjectsController::startNext() {
-  if (!pending_ || !input_) {
-    if (!jobs_->busy()) emit idle();
-    return;
-  }
-  const ObjectsParams params = *pending_;
-  pending_.reset();
+ObjectsController::Runner::Job ObjectsController::prepare(const ObjectsParams& params) {
   const std::shared_ptr<const ObjectsInput> input = input_;
-  const int generation = generation_;
   std::shared_ptr<ObjectsPipelineCache> reuse = cached_;
   emit computing(params);
-  jobs_->start<ObjectsRun>(
-      tr("Objects"),
+  return {
       [input, reuse, params](const JobContext& ctx) {
         ObjectsRun run;
         nlohmann::json key = objectsParamsToJson(params);
@@ -123,15 +105,13 @@ void ObjectsController::startNext() {
         ctx.setProgress(1.0);
         return run;
       },
-      [this, generation](ObjectsRun& run) {
-        ++completed_;
-        // Computed for an input since replaced: dropped. A newer frame of the same input
-        // does not drop it (live frames arrive faster than they are measured).
-        if (generation != generation_) return;
+      // Only for the current input (runner_.reset() in setInput). A newer frame of the
+      // same input does not drop it (live frames arrive faster than they are measured).
+      [this](ObjectsRun& run) {
         cached_ = run.cached;
         latest_ = std::make_shared<const ObjectsComputation>(std::move(run.computation));
         emit resultReady(latest_);
-      });
+      }};
 }
 
 QString ObjectsController::statusLine(const ObjectsComputation& c) {

@@ -1,9 +1,9 @@
 // Objects above the background (seed 001) for the GUI: every parameter change runs
 // ObjectsPipeline on a worker thread (its own JobController), with the same core calls as
 // `fslab-cli objects` — a pipeline over the rig and ObjectsParams, setBackground() from
-// the empty scene's frames, process() of the frame. Requests are coalesced latest-wins:
-// while a computation runs only the newest request is remembered and runs next; the ones
-// in between are dropped, never queued.
+// the empty scene's frames, process() of the frame. Requests are coalesced latest-wins
+// (ui/common/latest_runner.h): while a computation runs only the newest request is
+// remembered and runs next; the ones in between are dropped, never queued.
 //
 // The correction maps and the background depend on most parameters, so a request with new
 // parameters builds a new pipeline (maps, background, frame: ~1–2 s at the demo's 960²);
@@ -28,11 +28,12 @@
 #include "core/objects/objects_params.h"
 #include "core/objects/objects_pipeline.h"
 #include "core/synth/truth.h"
+#include "ui/common/latest_runner.h"
 
 namespace fslab::ui {
 
-class JobController;
 struct ObjectsPipelineCache;
+struct ObjectsRun;
 
 // What is measured: the rig, one or more frames of the empty scene, and the frame.
 struct ObjectsInput {
@@ -72,12 +73,12 @@ class ObjectsController : public QObject {
   // result stays, and the next request with unchanged parameters only measures the frame.
   void setFrame(FrameImages frame);
 
-  bool busy() const;
-  bool hasPending() const { return pending_.has_value(); }
+  bool busy() const { return runner_.busy(); }
+  bool hasPending() const { return runner_.hasPending(); }
   // Runs completed so far (successful or not), and requests dropped because a newer one
   // replaced them.
-  int completedRuns() const { return completed_; }
-  int droppedRequests() const { return dropped_; }
+  int completedRuns() const { return runner_.succeededRuns() + runner_.failedRuns(); }
+  int droppedRequests() const { return runner_.droppedRequests(); }
   const std::shared_ptr<const ObjectsComputation>& latest() const { return latest_; }
 
   // "6 objects · rectified 961x961 px, 0.177°/px · 249187 points · background covers 97.0 % ·
@@ -99,16 +100,14 @@ class ObjectsController : public QObject {
   void idle();
 
  private:
-  void startNext();
+  using Runner = LatestRunner<ObjectsParams, ObjectsRun>;
+  // The job for `params` over the input and the cached pipeline as they are now.
+  Runner::Job prepare(const ObjectsParams& params);
 
-  JobController* jobs_;
   std::shared_ptr<const ObjectsInput> input_;
-  int generation_ = 0;  // setInput() count
   std::shared_ptr<ObjectsPipelineCache> cached_;  // the last run's pipeline, for setFrame()
-  std::optional<ObjectsParams> pending_;
   std::shared_ptr<const ObjectsComputation> latest_;
-  int completed_ = 0;
-  int dropped_ = 0;
+  Runner runner_;  // last: destroyed (its worker waited for) first
 };
 
 // The demo of seed 001: the built-in "road" scene (six objects and shadow patches) and
