@@ -8,28 +8,37 @@ find_package(VTK 9.1 REQUIRED COMPONENTS
 
 fslab_add_library(ui
   SOURCES
+    app_context.cpp
+    calibration/calibration_feature.cpp
     calibration/calibration_jobs.cpp
     calibration/calibration_page.cpp
     calibration/calibration_settings.cpp
     calibration/calibration_views.cpp
+    capture/capture_feature.cpp
     capture/live_source.cpp
     capture/live_source_dialog.cpp
     common/app_setup.cpp
+    common/export_dialogs.cpp
     common/job_controller.cpp
+    common/job_status.cpp
     common/param_fields.cpp
     common/screenshot.cpp
     common/warnings_label.cpp
     floor/floor_controller.cpp
     floor/floor_export.cpp
+    floor/floor_feature.cpp
     floor/floor_params_panel.cpp
     floor/floor_results_view.cpp
     floor/heights_panel.cpp
     main_window.cpp
     objects/objects_controller.cpp
     objects/objects_export.cpp
+    objects/objects_feature.cpp
     objects/objects_panel.cpp
     pose/landmark_panel.cpp
     pose/pose_controller.cpp
+    pose/pose_feature.cpp
+    session/frame_bar.cpp
     session/session_manager.cpp
     session/workspace.cpp
     views/colormap.cpp
@@ -37,6 +46,7 @@ fslab_add_library(ui
     views/image_view.cpp
     views/overlays.cpp
     views/profile_view.cpp
+    views/ruler_tool.cpp
     views/scene_view_3d.cpp
     views/stereo_view.cpp
     views/target_area_view.cpp

@@ -1,50 +1,46 @@
-// The application window: the stereo images in the centre, the 3D scene in a dock, a
-// status bar with the cursor's pixel and the running job's progress. Each task has its
-// own widget (stereo_view, scene_view_3d, …); this class only lays them out, owns the
-// workspace and starts jobs through the JobController.
+// The application window, a shell that builds the features and lays them out: the stereo
+// images in the centre, the 3D scene in a dock, the status bar with the cursor's pixel and
+// the running job's progress. Each feature (ui/floor, objects, capture, calibration, pose,
+// session; ui/views/ruler_tool) owns its state, docks, menu entries and actions; the
+// shell owns the workspace on show and passes a new workspace, frame or rig to each.
+// The accessors and one-line forwards below are the features' public faces (tests and
+// app/gui/main.cpp use them).
 #pragma once
 
 #include <filesystem>
 #include <functional>
 #include <optional>
-#include <vector>
 
 #include <QMainWindow>
 #include <QString>
 
 #include "core/capture/source_spec.h"
-#include "core/objects/objects_pipeline.h"
+#include "ui/app_context.h"
+#include "ui/calibration/calibration_feature.h"
+#include "ui/capture/capture_feature.h"
+#include "ui/floor/floor_feature.h"
+#include "ui/objects/objects_feature.h"
+#include "ui/pose/pose_feature.h"
+#include "ui/session/session_host.h"
 #include "ui/session/workspace.h"
+#include "ui/views/ruler_tool.h"
 
 class QAction;
 class QDockWidget;
 class QLabel;
-class QProgressBar;
-class QSpinBox;
-class QTimer;
-class QToolBar;
-class QToolButton;
 
 namespace fslab::ui {
 
-class FloorController;
 struct FloorComputation;
-class FloorParamsPanel;
-class FloorResultsView;
-class HeightsPanel;
-class ObjectsController;
 struct ObjectsComputation;
-class ObjectsPanel;
 class CalibrationPage;
+class FrameBar;
 class JobController;
-class LandmarkPanel;
-class LiveSource;
 class SceneView3D;
 class SessionManager;
 class StereoView;
-class TargetAreaView;
 
-class MainWindow : public QMainWindow {
+class MainWindow : public QMainWindow, public SessionHost {
   Q_OBJECT
 
  public:
@@ -53,90 +49,83 @@ class MainWindow : public QMainWindow {
 
   StereoView* stereoView() const { return stereo_; }
   SceneView3D* sceneView() const { return scene_; }
-  JobController* jobs() const { return jobs_; }
-  FloorController* floor() const { return floor_; }
-  FloorParamsPanel* floorParamsPanel() const { return params_panel_; }
-  TargetAreaView* targetAreaView() const { return top_view_; }
-  FloorResultsView* floorResultsView() const { return results_; }
-  HeightsPanel* heightsPanel() const { return heights_; }
-  ObjectsController* objects() const { return objects_; }
-  ObjectsPanel* objectsPanel() const { return objects_panel_; }
-  // The road scene of seed 001 with its empty background: objects measured, cylindroids
-  // in 3D, the objects table with the truth. `keep_workspace`: only (re)load the objects
-  // input for the road workspace already shown (a reopened session).
-  void openRoadDemo(bool keep_workspace = false);
-  // The calibration page (created on first use, in its own window).
-  CalibrationPage* calibrationPage();
-  // Saves the pair shown (a live frame, typically) as the next calibration view in the
-  // capture folder (left-NNN.png, right-NNN.png) and adds it to the calibration page's
-  // images. False, with a message, when no pair is shown or it cannot be written.
-  bool captureCalibrationView();
-
-  // Objects on the user's own frames (the Objects menu), as `fslab-cli objects`: frames of
-  // the empty scene are added to the background, then the shown frame is measured, and
-  // with a live source or a recording every new frame after it (the background stays).
-  // A mixed source's fields are measured as the mixed frame they came from.
-  int addObjectsBackground();  // the number of background frames now; 0 if none is shown
-  bool measureObjects();       // false (with a message) without a frame or a background
-  void clearObjectsBackground();
-  int objectsBackgroundFrames() const { return static_cast<int>(objects_background_.size()); }
-  QString calibrationCaptureFolder() const { return capture_folder_; }
-  LandmarkPanel* landmarkPanel() const { return landmark_panel_; }
+  JobController* jobs() const override { return jobs_; }
   SessionManager* sessions() const { return sessions_; }
-  LiveSource* live() const { return live_; }
+
+  // The floor heights (ui/floor/floor_feature.h).
+  FloorController* floor() const { return floor_->controller(); }
+  FloorParamsPanel* floorParamsPanel() const { return floor_->paramsPanel(); }
+  TargetAreaView* targetAreaView() const { return floor_->topView(); }
+  FloorResultsView* floorResultsView() const { return floor_->resultsView(); }
+  HeightsPanel* heightsPanel() const { return floor_->heightsPanel(); }
   // The floor status line (psize, rectified size, valid share, stage timings).
   QString floorStatus() const;
+  // Shows `params` in the panel and recomputes (the target area in the top view too).
+  void applyFloorParams(const FloorParams& params) override { floor_->applyParams(params); }
+  // The floor parameters in use, or nullopt before a target area was chosen.
+  std::optional<FloorParams> currentFloorParams() const override { return floor_->currentParams(); }
+
+  // The objects (ui/objects/objects_feature.h).
+  ObjectsController* objects() const { return objects_->controller(); }
+  ObjectsPanel* objectsPanel() const { return objects_->panel(); }
+  void openRoadDemo(bool keep_workspace = false) override { objects_->openRoadDemo(keep_workspace); }
+  int addObjectsBackground() { return objects_->addBackground(); }
+  bool measureObjects() { return objects_->measure(); }
+  void clearObjectsBackground() { objects_->clearBackground(); }
+  int objectsBackgroundFrames() const { return objects_->backgroundFrames(); }
+
+  // Calibration (ui/calibration/calibration_feature.h).
+  CalibrationPage* calibrationPage() { return calibration_->page(); }
+  bool captureCalibrationView() { return calibration_->captureView(); }
+  QString calibrationCaptureFolder() const { return calibration_->captureFolder(); }
+
+  // The pose (ui/pose/pose_feature.h).
+  LandmarkPanel* landmarkPanel() const { return pose_->panel(); }
+  // Pose → Track the pose on every frame: each frame's poses are refined from the
+  // landmarks found in it, starting from the last frame's (FloorController::setTracking).
+  void setPoseTracking(bool on) { pose_->setTracking(on); }
+  bool poseTracking() const { return pose_->tracking(); }
+  void setLandmarks(const Landmarks& landmarks) override;
+  void setObservations(const Observations& observations) override;
+
+  // Live cameras and recording (ui/capture/capture_feature.h).
+  LiveSource* live() const { return capture_->live(); }
+  void openLiveSource(const capture::CaptureRequest& request) override { capture_->openLiveSource(request); }
+  void openLiveSource(const QString& spec) {
+    capture::CaptureRequest request;
+    request.source = spec.toStdString();
+    openLiveSource(request);
+  }
+  void stopLiveSource() { capture_->stopLiveSource(); }
+  bool startRecording(const QString& dir) { return capture_->startRecording(dir); }
+  void stopRecording() { capture_->stopRecording(); }
+  bool isRecording() const { return capture_->isRecording(); }
+  QString lastRecording() const { return capture_->lastRecording(); }
+  void openLastRecording() { capture_->openLastRecording(); }
+
   // The ruler's last reading ("0.512 m, height difference +35 mm"), "" when none.
-  QString rulerText() const { return ruler_text_; }
+  QString rulerText() const { return ruler_->text(); }
   // Shows and raises the dock `name` ("floorParams", "landmarks", "heights", "floorResults",
   // "objects", "scene", "targetArea"); false for an unknown name.
   bool raiseDock(const QString& name);
   // A job, a floor or an objects computation is running or pending.
   bool busy() const;
-  const Workspace& workspace() const { return workspace_; }
+  const Workspace& workspace() const override { return workspace_; }
 
   // Shows `workspace`: images, image circles and landmark markers in the stereo view,
   // rig, landmarks and target area in the 3D view. Emits workspaceChanged().
-  void setWorkspace(Workspace workspace);
-
+  void setWorkspace(Workspace workspace) override;
   // A new rig (a pose solve, a rig file): overlays, 3D view, top view and heights follow.
-  void applyRig(const Rig& rig);
-  // Pose → Track the pose on every frame: each frame's poses are refined from the
-  // landmarks found in it, starting from the last frame's (FloorController::setTracking).
-  void setPoseTracking(bool on);
-  bool poseTracking() const;
-  void setLandmarks(const Landmarks& landmarks);
-  void setObservations(const Observations& observations);
-  // Shows `params` in the panel and recomputes (the target area in the top view too).
-  void applyFloorParams(const FloorParams& params);
-  // The floor parameters in use, or nullopt before a target area was chosen.
-  std::optional<FloorParams> currentFloorParams() const;
+  void applyRig(const Rig& rig) override;
   // Another pair for the same rig (a recording's frame, a live frame): the images and
   // the heights follow, the rig, landmarks, picks and parameters stay. A pair of another
   // size than the rig's is refused with a message.
   // A live or recorded frame; fields: the two fields of a mixed frame (Workspace::fields).
   void showFrame(const cv::Mat& left, const cv::Mat& right, long index, bool fields = false,
-                 bool swap_fields = false);
-  // Opens live cameras (or any SOURCE of the spec) with the window's rig; for
-  // "synthetic:floor|road" without a rig, the scene's rig and landmarks. The request's
-  // settings are the camera settings `fslab-cli record` takes.
-  void openLiveSource(const capture::CaptureRequest& request);
-  void openLiveSource(const QString& spec);
-  void stopLiveSource();
-  // File → Record live frames: every pair of the live source from now on into `dir` (a
-  // new or empty folder), as `fslab-cli record` writes it, with the window's rig in its
-  // session.json; false (and a message) without a live source. Ends with stopRecording(),
-  // the source's end or a fault; recordingFinished() then.
-  bool startRecording(const QString& dir);
-  void stopRecording();
-  bool isRecording() const;
-  // The folder of the last recording that ended here ("" before): File → Open the last
-  // recording opens it (the live source is stopped first).
-  QString lastRecording() const { return last_recording_; }
-  void openLastRecording();
+                 bool swap_fields = false) override;
 
   // Errors also open a message box (false for --screenshot and tests: status bar only).
-  bool interactive() const { return interactive_; }
+  bool interactive() const override { return interactive_; }
   void setInteractive(bool on) { interactive_ = on; }
 
   // Window geometry and dock state (QSettings). Screenshots and tests leave them alone.
@@ -163,74 +152,45 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* event) override;
 
  private:
+  // SessionHost.
+  QWidget* dialogParent() override { return this; }
+  void showStatus(const QString& text, int timeout_ms) override;
+
+  void connectFeatures();
   void createMenus();
+  void addFileMenu();
+  void addViewMenu();
   void createStatusBar();
-  void showOverlays();
   void saveScreenshotDialog();
   // One view's picture (taken now) to a PNG the user names.
   void saveViewDialog(const QString& what, const QString& name, const QImage& image);
-  void createFloorDocks();
-  void showFloorComputation();
-  void createLandmarkDock();
-  void createFrameToolBar();
-  void openLiveSourceDialog();
-  void recordDialog();
-  void showRecordingState();
   // Runs `write(path)` for the latest floor result after a save dialog.
   void exportDialog(const QString& title, const QString& name, const QString& filter,
                     void (*write)(const FloorComputation&, const std::filesystem::path&));
   // Same for the latest objects result.
   void exportObjectsDialog(const QString& title, const QString& name, const QString& filter,
                            void (*write)(const ObjectsComputation&, const std::filesystem::path&));
-  // Asks for a path (the last export folder first); "" when the user cancels.
-  QString askExportPath(const QString& title, const QString& name, const QString& filter);
-  void runExport(const QString& title, const QString& path, const std::function<void()>& write);
-  void createObjectsDock();
   void showPixel(const QString& camera, const QPointF& pixel);
 
   StereoView* stereo_;
   SceneView3D* scene_;
   QDockWidget* scene_dock_;
   JobController* jobs_;
-  FloorController* floor_;
-  FloorParamsPanel* params_panel_ = nullptr;
-  TargetAreaView* top_view_ = nullptr;
-  FloorResultsView* results_ = nullptr;
-  HeightsPanel* heights_ = nullptr;
-  ObjectsController* objects_ = nullptr;
-  ObjectsPanel* objects_panel_ = nullptr;
-  QDockWidget* objects_dock_ = nullptr;
-  std::vector<FrameImages> objects_background_;
-  bool objects_follow_frames_ = false;  // measureObjects() on a live source or recording
-  QWidget* calibration_window_ = nullptr;
-  CalibrationPage* calibration_page_ = nullptr;
-  std::optional<Rig> calibrated_rig_;
-  QString capture_folder_;
-  int captured_views_ = 0;
-  std::optional<Eigen::Vector3d> ruler_start_;
-  QAction* use_calibrated_action_ = nullptr;
-  QAction* track_pose_action_ = nullptr;
-  LandmarkPanel* landmark_panel_ = nullptr;
-  QLabel* floor_label_ = nullptr;
   Workspace workspace_;
   bool save_settings_ = true;
   bool interactive_ = true;
-  SessionManager* sessions_ = nullptr;
-  LiveSource* live_ = nullptr;
-  QAction* record_action_ = nullptr;
-  QAction* open_last_recording_action_ = nullptr;
-  QString last_recording_;  // the folder the last recording of this window went to
-  QLabel* record_label_ = nullptr;
-  QTimer* record_timer_ = nullptr;
-  QString ruler_text_;
-  QToolBar* frame_bar_ = nullptr;
-  QSpinBox* frame_spin_ = nullptr;
-
+  AppContext ctx_;
+  // The features, in the order their docks are laid out.
+  FloorFeature* floor_;
+  PoseFeature* pose_;
+  ObjectsFeature* objects_;
+  CaptureFeature* capture_;
+  CalibrationFeature* calibration_;
+  RulerTool* ruler_;
+  SessionManager* sessions_;
+  FrameBar* frame_bar_ = nullptr;
   QAction* open_demo_action_ = nullptr;
   QLabel* pixel_label_ = nullptr;
-  QProgressBar* progress_bar_ = nullptr;
-  QToolButton* cancel_button_ = nullptr;
-  QTimer* progress_delay_ = nullptr;
 };
 
 }  // namespace fslab::ui

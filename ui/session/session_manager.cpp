@@ -8,16 +8,14 @@
 #include <QMenu>
 #include <QMessageBox>
 #include <QSettings>
-#include <QStatusBar>
 
 #include "core/capture/source_spec.h"
 #include "core/io/image_io.h"
 #include "core/io/json_reader.h"
 #include "core/io/landmarks.h"
 #include "core/util/error.h"
-#include "ui/floor/floor_params_panel.h"
 #include "ui/common/job_controller.h"
-#include "ui/main_window.h"
+#include "ui/session/session_host.h"
 #include "ui/session/workspace.h"
 
 namespace fslab::ui {
@@ -35,7 +33,7 @@ fs::path toPath(const QString& s) { return fs::path(s.toStdString()); }
 
 }  // namespace
 
-SessionManager::SessionManager(MainWindow* window) : QObject(window), window_(window) {}
+SessionManager::SessionManager(SessionHost* host, QObject* parent) : QObject(parent), host_(host) {}
 
 SessionManager::FileKind SessionManager::classify(const QString& path) {
   const QFileInfo info(path);
@@ -66,15 +64,15 @@ SessionManager::FileKind SessionManager::classify(const QString& path) {
 bool SessionManager::startLoad(const QString& title, std::function<Workspace(const JobContext&)> work,
                                std::function<void(Workspace&)> done) {
   // Failures reach the window's jobs()->failed handler, which names the problem.
-  if (window_->jobs()->start<Workspace>(title, std::move(work), std::move(done))) return true;
-  showError(title, tr("busy with \"%1\": wait for it or cancel it").arg(window_->jobs()->currentTitle()));
+  if (host_->jobs()->start<Workspace>(title, std::move(work), std::move(done))) return true;
+  showError(title, tr("busy with \"%1\": wait for it or cancel it").arg(host_->jobs()->currentTitle()));
   return false;
 }
 
 void SessionManager::showError(const QString& title, const QString& message) {
-  window_->statusBar()->showMessage(title + ": " + message, 15000);
+  host_->showStatus(title + ": " + message, 15000);
   emit error(title + ": " + message);
-  if (window_->interactive()) QMessageBox::warning(window_, title, message);
+  if (host_->interactive()) QMessageBox::warning(host_->dialogParent(), title, message);
 }
 
 QString SessionManager::lastFolder(const char* key) const {
@@ -147,7 +145,7 @@ void SessionManager::openSession(const QString& path) {
         const bool road = w.source.kind == SessionSource::Kind::kBuiltin && w.source.scene == "road";
         const std::string spec = w.source.spec;
         const nlohmann::json capture = w.source.capture;
-        window_->setWorkspace(std::move(w));
+        host_->setWorkspace(std::move(w));
         current_path_ = abs;
         addRecent(abs);
         if (live) {
@@ -155,32 +153,32 @@ void SessionManager::openSession(const QString& path) {
             capture::CaptureRequest request =
                 capture.is_object() ? capture::CaptureRequest::fromJson(capture) : capture::CaptureRequest{};
             request.source = spec;
-            window_->openLiveSource(request);  // a setting it cannot use: failed(), named
+            host_->openLiveSource(request);  // a setting it cannot use: failed(), named
           } catch (const std::exception& e) {
             emit error(tr("%1: source.capture: %2").arg(abs, QString::fromStdString(e.what())));
           }
         }
         // The road scene's objects need its empty background too: measured again.
-        if (road) window_->openRoadDemo(true);
+        if (road) host_->openRoadDemo(true);
       });
 }
 
 bool SessionManager::saveSession(const QString& path) {
   try {
-    writeSession(toPath(path), sessionOf(window_->workspace(), window_->currentFloorParams()));
+    writeSession(toPath(path), sessionOf(host_->workspace(), host_->currentFloorParams()));
   } catch (const std::exception& e) {
     showError(tr("Save session"), QString::fromStdString(e.what()));
     return false;
   }
   current_path_ = QFileInfo(path).absoluteFilePath();
   addRecent(current_path_);
-  window_->statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
+  host_->showStatus(tr("Saved %1").arg(path), 4000);
   emit sessionSaved(current_path_);
   return true;
 }
 
 void SessionManager::openSessionDialog() {
-  const QString path = QFileDialog::getOpenFileName(window_, tr("Open session"), lastFolder("session"),
+  const QString path = QFileDialog::getOpenFileName(host_->dialogParent(), tr("Open session"), lastFolder("session"),
                                                     tr(kSessionFilter));
   if (path.isEmpty()) return;
   rememberFolder("session", path);
@@ -190,7 +188,7 @@ void SessionManager::openSessionDialog() {
 bool SessionManager::saveSessionDialog() {
   QString start = current_path_;
   if (start.isEmpty()) start = QDir(lastFolder("session")).filePath("session.fslab.json");
-  const QString path = QFileDialog::getSaveFileName(window_, tr("Save session"), start, tr(kSessionFilter));
+  const QString path = QFileDialog::getSaveFileName(host_->dialogParent(), tr("Save session"), start, tr(kSessionFilter));
   if (path.isEmpty()) return false;
   rememberFolder("session", path);
   return saveSession(path);
@@ -202,7 +200,7 @@ bool SessionManager::saveCurrent() {
 
 void SessionManager::openImagesDialog() {
   const QStringList paths = QFileDialog::getOpenFileNames(
-      window_, tr("Open a stereo pair: select the left and the right image"), lastFolder("images"),
+      host_->dialogParent(), tr("Open a stereo pair: select the left and the right image"), lastFolder("images"),
       tr(kImageFilter));
   if (paths.isEmpty()) return;
   rememberFolder("images", paths.front());
@@ -211,8 +209,8 @@ void SessionManager::openImagesDialog() {
     return;
   }
   QString rig;
-  if (window_->workspace().rig.cameras.empty()) {
-    rig = QFileDialog::getOpenFileName(window_, tr("The rig of these images"), lastFolder("rig"), tr(kJsonFilter));
+  if (host_->workspace().rig.cameras.empty()) {
+    rig = QFileDialog::getOpenFileName(host_->dialogParent(), tr("The rig of these images"), lastFolder("rig"), tr(kJsonFilter));
     if (rig.isEmpty()) return;
     rememberFolder("rig", rig);
   }
@@ -221,10 +219,10 @@ void SessionManager::openImagesDialog() {
 
 void SessionManager::openImages(const QString& left, const QString& right, const QString& rig_path) {
   Rig rig;
-  Landmarks landmarks = window_->workspace().landmarks;
+  Landmarks landmarks = host_->workspace().landmarks;
   try {
     if (rig_path.isEmpty()) {
-      rig = window_->workspace().rig;
+      rig = host_->workspace().rig;
     } else {
       rig = readRig(toPath(rig_path));
       resolveMaskPaths(rig, toPath(rig_path).parent_path());
@@ -242,12 +240,12 @@ void SessionManager::openImages(const QString& left, const QString& right, const
       [l, r, rig, landmarks](const JobContext&) { return imagesWorkspace(l, r, rig, landmarks); },
       [this](Workspace& w) {
         current_path_.clear();
-        window_->setWorkspace(std::move(w));
+        host_->setWorkspace(std::move(w));
       });
 }
 
 void SessionManager::openRecordingDialog() {
-  const QString dir = QFileDialog::getExistingDirectory(window_, tr("Open a recording folder"), lastFolder("recording"));
+  const QString dir = QFileDialog::getExistingDirectory(host_->dialogParent(), tr("Open a recording folder"), lastFolder("recording"));
   if (dir.isEmpty()) return;
   QSettings().setValue("folders/recording", dir);
   openRecording(dir);
@@ -255,8 +253,8 @@ void SessionManager::openRecordingDialog() {
 
 void SessionManager::openRecording(const QString& dir) {
   std::optional<Rig> rig;
-  if (!window_->workspace().rig.cameras.empty()) rig = window_->workspace().rig;
-  const Landmarks landmarks = window_->workspace().landmarks;
+  if (!host_->workspace().rig.cameras.empty()) rig = host_->workspace().rig;
+  const Landmarks landmarks = host_->workspace().landmarks;
   const fs::path d = toPath(dir);
   // The recording's own rig first; the window's rig when it has none.
   startLoad(
@@ -271,30 +269,30 @@ void SessionManager::openRecording(const QString& dir) {
       },
       [this](Workspace& w) {
         current_path_.clear();
-        window_->setWorkspace(std::move(w));
+        host_->setWorkspace(std::move(w));
       });
 }
 
 void SessionManager::showRecordingFrame(long frame) {
-  const Workspace& now = window_->workspace();
+  const Workspace& now = host_->workspace();
   if (now.source.kind != SessionSource::Kind::kRecording) return;
   try {
     Workspace w = recordingWorkspace(now.source.recording, frame, now.rig, now.landmarks);
-    window_->showFrame(w.left, w.right, frame, w.fields, w.swap_fields);
+    host_->showFrame(w.left, w.right, frame, w.fields, w.swap_fields);
   } catch (const std::exception& e) {
     showError(tr("Recording"), QString::fromStdString(e.what()));
   }
 }
 
 void SessionManager::openRigDialog() {
-  const QString path = QFileDialog::getOpenFileName(window_, tr("Open rig"), lastFolder("rig"), tr(kJsonFilter));
+  const QString path = QFileDialog::getOpenFileName(host_->dialogParent(), tr("Open rig"), lastFolder("rig"), tr(kJsonFilter));
   if (path.isEmpty()) return;
   rememberFolder("rig", path);
   applyRig(path);
 }
 
 void SessionManager::openLandmarksDialog() {
-  const QString path = QFileDialog::getOpenFileName(window_, tr("Open landmarks"), lastFolder("landmarks"), tr(kJsonFilter));
+  const QString path = QFileDialog::getOpenFileName(host_->dialogParent(), tr("Open landmarks"), lastFolder("landmarks"), tr(kJsonFilter));
   if (path.isEmpty()) return;
   rememberFolder("landmarks", path);
   applyLandmarks(path);
@@ -305,9 +303,9 @@ void SessionManager::applyRig(const QString& path) {
     Rig rig = readRig(toPath(path));
     // Masks are kept by absolute path: a session saved elsewhere still finds them.
     resolveMaskPaths(rig, toPath(path).parent_path());
-    const Workspace& w = window_->workspace();
+    const Workspace& w = host_->workspace();
     if (!w.left.empty()) checkFrameMatchesRig(w.left, w.right, w.fields, w.swap_fields, rig);
-    window_->applyRig(rig);
+    host_->applyRig(rig);
   } catch (const std::exception& e) {
     showError(tr("Open rig"), QString::fromStdString(e.what()));
   }
@@ -315,7 +313,7 @@ void SessionManager::applyRig(const QString& path) {
 
 void SessionManager::applyLandmarks(const QString& path) {
   try {
-    window_->setLandmarks(readLandmarks(toPath(path)));
+    host_->setLandmarks(readLandmarks(toPath(path)));
   } catch (const std::exception& e) {
     showError(tr("Open landmarks"), QString::fromStdString(e.what()));
   }
@@ -323,7 +321,7 @@ void SessionManager::applyLandmarks(const QString& path) {
 
 void SessionManager::applyObservations(const QString& path) {
   try {
-    window_->setObservations(readObservations(toPath(path)));
+    host_->setObservations(readObservations(toPath(path)));
   } catch (const std::exception& e) {
     showError(tr("Open observations"), QString::fromStdString(e.what()));
   }
@@ -331,7 +329,7 @@ void SessionManager::applyObservations(const QString& path) {
 
 void SessionManager::applyFloorParams(const QString& path) {
   try {
-    window_->applyFloorParams(readFloorParams(toPath(path)));
+    host_->applyFloorParams(readFloorParams(toPath(path)));
   } catch (const std::exception& e) {
     showError(tr("Open floor parameters"), QString::fromStdString(e.what()));
   }

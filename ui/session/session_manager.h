@@ -3,7 +3,7 @@
 // parameter files, recent sessions and files dropped on the window. Loading runs in the
 // window's job controller (progress, cancel); errors are messages naming the file.
 // The window stays the owner of what is shown: this class only builds workspaces and
-// hands them over through MainWindow::setWorkspace().
+// hands them over through SessionHost::setWorkspace() (ui/session/session_host.h).
 #pragma once
 
 #include <filesystem>
@@ -22,14 +22,15 @@ class QWidget;
 namespace fslab::ui {
 
 class JobContext;
-class MainWindow;
+class SessionHost;
 struct Workspace;
 
 class SessionManager : public QObject {
   Q_OBJECT
 
  public:
-  explicit SessionManager(MainWindow* window);
+  // `host` (the window) outlives the manager; `parent` owns it.
+  SessionManager(SessionHost* host, QObject* parent);
 
   // The session file the window shows ("" when none was opened or saved).
   QString currentPath() const { return current_path_; }
@@ -86,7 +87,7 @@ class SessionManager : public QObject {
   void applyObservations(const QString& path);
   void applyFloorParams(const QString& path);
 
-  MainWindow* window_;
+  SessionHost* host_;
   QString current_path_;
   QMenu* recent_menu_ = nullptr;
 };
