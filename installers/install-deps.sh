@@ -20,7 +20,7 @@ packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git ccache
   # core
-  libeigen3-dev libopencv-dev libceres-dev nlohmann-json3-dev libcli11-dev libssl-dev
+  libeigen3-dev libopencv-dev libceres-dev nlohmann-json3-dev libcli11-dev libssl-dev libyaml-cpp-dev
   # capture
   libaravis-dev aravis-tools-cli libusb-1.0-0-dev libv4l-dev v4l-utils libjpeg-dev
   # GUI

@@ -3,4 +3,5 @@
 fslab_add_library(calib
   SOURCES model_params.cpp bundle.cpp init.cpp calibrate.cpp point_files.cpp file_storage.cpp board.cpp
           detect.cpp views.cpp interop.cpp report.cpp uncertainty.cpp
-  DEPS fslab_io Ceres::ceres ${OpenCV_LIBS})
+  DEPS fslab_io Ceres::ceres ${OpenCV_LIBS}
+  PRIVATE_DEPS yaml-cpp)

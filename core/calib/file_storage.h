@@ -1,9 +1,14 @@
 // Reading OpenCV FileStorage files (calibration files, corner files) so that bad input is
-// an InputError naming the file, never OpenCV's exception or crash. OpenCV 4.6's parser
-// throws cv::Exception, and std::length_error from inside FileStorage::open; operator[]
-// asserts that the top level is a map; cv::read allocates an opencv-matrix's rows x cols
-// before it reads a value; and a mangled XML header with NUL bytes is a NULL dereference
-// inside FileStorage::Impl::open (docs/fuzzing.md, "Findings").
+// an InputError naming the file, never OpenCV's exception, crash or hang. OpenCV 4.6's
+// parser throws cv::Exception, and std::length_error from inside FileStorage::open;
+// operator[] asserts that the top level is a map; cv::read allocates an opencv-matrix's
+// rows x cols before it reads a value; a mangled XML header with NUL bytes is a NULL
+// dereference inside FileStorage::Impl::open; and its YAML parser loops forever on some
+// 22-byte texts (docs/fuzzing.md, "Findings").
+//
+// YAML therefore never reaches OpenCV's YAML parser: yaml-cpp parses it, and FileStorage
+// reads the same tree in its JSON form, from memory (yamlAsFileStorageJson). The readers
+// keep reading cv::FileNode as before.
 #pragma once
 
 #include <exception>
@@ -17,12 +22,30 @@
 
 namespace fslab::calib {
 
+// How openStorage tells the syntax: as FileStorage does, by the text's first bytes
+// (`%YAML`, `{`, `<?xml`), or YAML whatever it starts with (Kalibr writes no header).
+enum class StorageSyntax { kByContent, kYaml };
+
 // Opens `path` for reading: a regular file within limits::kMaxTextFileBytes that holds no
-// NUL byte (a text file never does), then FileStorage::open, which picks the syntax by the
-// extension. With `prepare`, FileStorage parses prepare(the file's text) from memory
-// instead (Kalibr's YAML with OpenCV's header line added). Throws InputError "<path>: ...".
-cv::FileStorage openStorage(const std::filesystem::path& path,
-                            std::string (*prepare)(const std::string& text) = nullptr);
+// NUL byte (a text file never does). YAML goes through yamlAsFileStorageJson, XML and JSON
+// to FileStorage::open. Throws InputError "<path>: ...".
+cv::FileStorage openStorage(const std::filesystem::path& path, StorageSyntax syntax = StorageSyntax::kByContent);
+
+// The JSON FileStorage form of a YAML text as OpenCV writes and reads it, parsed with
+// yaml-cpp: OpenCV's `%YAML:1.0` first line (any `%YAML:1.x` / `%YAML 1.x`; another
+// version is refused, as OpenCV refuses it), tags such as `!!opencv-matrix` (dropped, as
+// OpenCV's parser keeps them out of the tree), the first document of several. Scalars are typed as OpenCV's
+// YAML parser types them: a plain scalar that starts as a number (a digit; + or - then a
+// digit or '.'; '.' then a letter or digit, as in .Inf) and reads whole as one is a number
+// and passes as written, so FileStorage's JSON parser converts the same characters with
+// the same functions (an integer beyond 32 bits, which FileStorage would wrap, passes as
+// the real of its value); quoted scalars and all else are strings. Unlike OpenCV's parser,
+// a `# comment` after a plain text is a comment, not part of the text. Refused, as InputError
+// "<where>: cannot be parsed: line L, column C: ...": YAML that yaml-cpp cannot parse,
+// aliases (*name; OpenCV's YAML has none, and they can grow a small file without bound),
+// keys that are not scalars, control characters in strings, nesting deeper than
+// limits::kMaxJsonDepth, a top level that is not a map or a sequence, no document.
+std::string yamlAsFileStorageJson(const std::string& text, const std::string& where);
 
 // Runs `read`, which reads `path` through FileStorage (operator[], cv::read, >>), and
 // turns what OpenCV throws on bad input into InputError "<path>: cannot be parsed: <why>".

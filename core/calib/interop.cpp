@@ -71,33 +71,6 @@ std::vector<double> numbers(const cv::FileNode& n, const std::string& where, con
   return v;
 }
 
-// PyYAML (Kalibr) writes a block sequence at its key's indentation ("key:\n  - [..]" under
-// "  key:"), which OpenCV's reader rejects; indent such items by two more spaces.
-std::string indentSequences(const std::string& text) {
-  std::istringstream in(text);
-  std::string out, line;
-  int key_indent = -1;  // indentation of the last "key:" line without a value
-  while (std::getline(in, line)) {
-    const size_t ind = line.find_first_not_of(' ');
-    if (ind == std::string::npos) {
-      out += line + "\n";
-      continue;
-    }
-    if (static_cast<int>(ind) == key_indent && line[ind] == '-') {
-      out += "  " + line + "\n";
-      continue;
-    }
-    std::string trimmed = line.substr(ind);
-    while (!trimmed.empty() && (trimmed.back() == ' ' || trimmed.back() == '\r')) trimmed.pop_back();
-    key_indent = (!trimmed.empty() && trimmed.back() == ':') ? static_cast<int>(ind) : -1;
-    out += line + "\n";
-  }
-  return out;
-}
-
-// Kalibr writes plain YAML; OpenCV's reader wants its header line.
-std::string kalibrAsOpenCvYaml(const std::string& text) { return "%YAML:1.0\n" + indentSequences(text); }
-
 void finish(RigCamera* cam, const std::string& where) {
   try {
     cam->model.max_fov_deg = 359.0;
@@ -224,7 +197,9 @@ void writeOpenCv(const fs::path& path, const Rig& rig) {
 // ---- Kalibr camchain ----------------------------------------------------------------
 
 Rig readKalibr(const fs::path& path) {
-  cv::FileStorage f = openStorage(path, kalibrAsOpenCvYaml);
+  // Plain YAML as PyYAML writes it (no %YAML line; block sequences at their key's
+  // indentation), read by yaml-cpp (core/calib/file_storage.h).
+  cv::FileStorage f = openStorage(path, StorageSyntax::kYaml);
   Rig rig;
   std::vector<cv::FileNode> nodes;
   for (int i = 0; !f["cam" + std::to_string(i)].empty(); ++i) nodes.push_back(f["cam" + std::to_string(i)]);

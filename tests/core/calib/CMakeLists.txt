@@ -5,5 +5,6 @@ fslab_add_test(calibrate_ros_test SOURCES calibrate_ros_test.cpp DEPS fslab_cali
 fslab_add_test(detect_test SOURCES detect_test.cpp DEPS fslab_calib)
 fslab_add_test(interop_test SOURCES interop_test.cpp DEPS fslab_calib)
 fslab_add_test(point_files_test SOURCES point_files_test.cpp DEPS fslab_calib)
+fslab_add_test(file_storage_test SOURCES file_storage_test.cpp DEPS fslab_calib)
 fslab_add_test(calibrate_cli_test SOURCES calibrate_cli_test.cpp DEPS fslab_calib)
 fslab_add_test(uncertainty_test SOURCES uncertainty_test.cpp DEPS fslab_calib)

@@ -58,7 +58,7 @@ TEST(PointFiles, OpenCvMatrixSizesAreCheckedBeforeAllocating) {
 
 TEST(PointFiles, FilesFileStorageCannotParseNameTheFile) {
   auto [p, e] = errorReading("seq.yaml", "%YAML:1.0\n---\n- [1.5, 2.5]\n");
-  EXPECT_EQ(e, p + ": the top level is not a map of image_0, image_1, ...");
+  EXPECT_EQ(e, p + ": cannot be parsed: line 3, column 1: the top level is a sequence, not a map");
   // A mangled XML header: OpenCV 4.6 dereferences NULL on it, so it never reaches FileStorage.
   std::tie(p, e) = errorReading("nul.xml", "<?xml version=" + std::string(3, '\0') + "\"1.0\"?>\n<opencv_storage>\n");
   EXPECT_EQ(e, p + ": holds a NUL byte (byte 14): not a YAML, XML or JSON text file");
