@@ -5,13 +5,16 @@
 #   fslab_add_fuzzer builds fuzz_NAME from NAME_fuzz.cpp, instrumented, with libFuzzer's
 #   main, and writes fuzz_NAME.flags (its dictionary and input size limit) for fuzz.sh.
 # - The normal build: each fslab_add_fuzzer registers the ctest fuzz_NAME (label fuzz),
-#   which runs the harness's regression inputs and then fuzzes for a short time, after
-#   fuzz_build has built the clang folder in <build>/fuzz.
+#   which runs the harness's regression inputs and then a fixed number of fuzzing runs with
+#   a fixed seed (the same verdict every time), after fuzz_build has built the clang folder
+#   in <build>/fuzz.
 #
 # Per harness: corpus/NAME holds the seed inputs (small, from tests/data), regressions/NAME
 # the inputs of past findings, each run on every check.
 
-set(FSLAB_FUZZ_SECONDS 20 CACHE STRING "Seconds each harness fuzzes in its ctest (label fuzz)")
+set(FSLAB_FUZZ_RUNS_PERCENT 100 CACHE STRING
+    "The fuzzing runs of each harness's ctest (label fuzz), in percent of its RUNS below (~20 s each here)")
+set(FSLAB_FUZZ_SEED 1 CACHE STRING "libFuzzer's -seed in the fuzz label's checks")
 set(FSLAB_FUZZ_BUILD_DIR ${PROJECT_BINARY_DIR}/fuzz CACHE PATH
     "The clang build folder the fuzz label builds and runs (another fuzz.sh build folder may be named)")
 set(fuzz_dir ${FSLAB_FUZZ_BUILD_DIR})
@@ -28,17 +31,19 @@ if(FSLAB_FUZZ)
     ${core}/objects/objects_params.cpp ${core}/session/session.cpp
     ${core}/calib/interop.cpp ${core}/calib/point_files.cpp ${core}/calib/file_storage.cpp
     ${core}/synth/scene_json.cpp ${core}/synth/scene.cpp ${core}/synth/raycast.cpp)
-  target_link_libraries(fslab_fuzz_readers PUBLIC fslab_io)
+  target_link_libraries(fslab_fuzz_readers PUBLIC fslab_io PRIVATE yaml-cpp)
   add_custom_target(fuzz)
 else()
   add_test(NAME fuzz_build COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh build ${fuzz_dir})
   set_tests_properties(fuzz_build PROPERTIES LABELS fuzz FIXTURES_SETUP fuzz_build TIMEOUT 900)
 endif()
 
-# fslab_add_fuzzer(NAME DICT file MAX_LEN bytes [READERS])
-#   READERS: the harness calls a reader of fslab_fuzz_readers (beyond fslab_io).
+# fslab_add_fuzzer(NAME DICT file MAX_LEN bytes RUNS n [READERS])
+#   RUNS: the check's fuzzing runs (scaled by FSLAB_FUZZ_RUNS_PERCENT), about 20 s of this
+#   harness on the machine of docs/fuzzing.md. READERS: the harness calls a reader of
+#   fslab_fuzz_readers (beyond fslab_io).
 function(fslab_add_fuzzer name)
-  cmake_parse_arguments(A "READERS" "DICT;MAX_LEN" "" ${ARGN})
+  cmake_parse_arguments(A "READERS" "DICT;MAX_LEN;RUNS" "" ${ARGN})
   if(FSLAB_FUZZ)
     add_executable(fuzz_${name} ${name}_fuzz.cpp)
     target_link_libraries(fuzz_${name} PRIVATE fslab_fuzz_support)
@@ -51,8 +56,9 @@ function(fslab_add_fuzzer name)
     file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/fuzz_${name}.flags
          "-dict=${CMAKE_CURRENT_SOURCE_DIR}/dict/${A_DICT} -max_len=${A_MAX_LEN}\n")
   else()
+    math(EXPR runs "${A_RUNS} * ${FSLAB_FUZZ_RUNS_PERCENT} / 100")
     add_test(NAME fuzz_${name}
-             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh check ${fuzz_dir} ${name} ${FSLAB_FUZZ_SECONDS})
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz.sh check ${fuzz_dir} ${name} ${runs} ${FSLAB_FUZZ_SEED})
     set_tests_properties(fuzz_${name} PROPERTIES LABELS fuzz FIXTURES_REQUIRED fuzz_build
                          TIMEOUT 300)
   endif()
@@ -60,15 +66,15 @@ endfunction()
 
 # JSON readers: a larger input limit than libFuzzer's 4096 bytes, or nesting depth and
 # long arrays stay out of reach.
-fslab_add_fuzzer(rig DICT json.dict MAX_LEN 200000)
-fslab_add_fuzzer(landmarks DICT json.dict MAX_LEN 200000)
-fslab_add_fuzzer(observations DICT json.dict MAX_LEN 200000)
-fslab_add_fuzzer(floor_params DICT json.dict MAX_LEN 200000)
-fslab_add_fuzzer(objects_params DICT json.dict MAX_LEN 200000 READERS)
-fslab_add_fuzzer(session DICT json.dict MAX_LEN 200000 READERS)
-fslab_add_fuzzer(scene DICT json.dict MAX_LEN 200000 READERS)
-fslab_add_fuzzer(recording DICT recording.dict MAX_LEN 65536)
-fslab_add_fuzzer(opencv_calib DICT filestorage.dict MAX_LEN 16384 READERS)
-fslab_add_fuzzer(kalibr DICT filestorage.dict MAX_LEN 16384 READERS)
-fslab_add_fuzzer(point_files DICT filestorage.dict MAX_LEN 65536 READERS)
-fslab_add_fuzzer(ocam DICT ocam.dict MAX_LEN 8192 READERS)
+fslab_add_fuzzer(rig DICT json.dict MAX_LEN 200000 RUNS 4000)
+fslab_add_fuzzer(landmarks DICT json.dict MAX_LEN 200000 RUNS 5000)
+fslab_add_fuzzer(observations DICT json.dict MAX_LEN 200000 RUNS 5500)
+fslab_add_fuzzer(floor_params DICT json.dict MAX_LEN 200000 RUNS 5500)
+fslab_add_fuzzer(objects_params DICT json.dict MAX_LEN 200000 RUNS 4500 READERS)
+fslab_add_fuzzer(session DICT json.dict MAX_LEN 200000 RUNS 3000 READERS)
+fslab_add_fuzzer(scene DICT json.dict MAX_LEN 200000 RUNS 3500 READERS)
+fslab_add_fuzzer(recording DICT recording.dict MAX_LEN 65536 RUNS 3000)
+fslab_add_fuzzer(opencv_calib DICT filestorage.dict MAX_LEN 16384 RUNS 4500 READERS)
+fslab_add_fuzzer(kalibr DICT filestorage.dict MAX_LEN 16384 RUNS 4500 READERS)
+fslab_add_fuzzer(point_files DICT filestorage.dict MAX_LEN 65536 RUNS 4500 READERS)
+fslab_add_fuzzer(ocam DICT ocam.dict MAX_LEN 8192 RUNS 5000 READERS)

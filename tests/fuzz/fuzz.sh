@@ -2,24 +2,34 @@
 # Builds and runs the libFuzzer harnesses of tests/fuzz (docs/fuzzing.md).
 #
 #   fuzz.sh build DIR                  configure and build the clang fuzz folder DIR
-#   fuzz.sh check DIR NAME SECONDS     NAME's regression inputs, then SECONDS of fuzzing
-#                                      from its seeds (the ctest fuzz_NAME); fails on
-#                                      any finding
+#   fuzz.sh check DIR NAME RUNS [SEED] NAME's regression inputs, then RUNS executions of
+#                                      fuzzing from its seeds with libFuzzer's -seed=SEED
+#                                      (default 1): the same verdict on every run of the
+#                                      same code (the ctest fuzz_NAME); fails on any
+#                                      finding and ends with what reproduces it
 #   fuzz.sh run DIR NAME MINUTES [libFuzzer flags...]
-#                                      a long run; the corpus grows in DIR/corpus/NAME,
-#                                      findings land in DIR/artifacts/NAME/
+#                                      a long run, random seed; the corpus grows in
+#                                      DIR/corpus/NAME, findings land in DIR/artifacts/NAME/
 #
-# Inputs are written to $TMPDIR (default /dev/shm when there is one: the round trips
-# write files atomically, with an fsync each).
+# Inputs are written to $TMPDIR; unset, /dev/shm when it has 256 MB free (the round trips
+# write files atomically, with an fsync each), else /tmp.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 src="$(cd "$here/../.." && pwd)"
 
-usage() { sed -n '2,13p' "$0" >&2; exit 2; }
+usage() { sed -n '2,16p' "$0" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 cmd=$1 dir=$2
 
-if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
+if [ -z "${TMPDIR:-}" ]; then
+  TMPDIR=/tmp
+  # A container's /dev/shm is often 64 MB: only a roomy one is used.
+  if [ -d /dev/shm ] && [ -w /dev/shm ] &&
+     [ "$(df --output=avail -k /dev/shm 2>/dev/null | tail -1)" -ge $((256 * 1024)) ] 2>/dev/null; then
+    TMPDIR=/dev/shm
+  fi
+  export TMPDIR
+fi
 # Leaks are findings; a UBSan report stops the run with a stack.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
@@ -55,30 +65,55 @@ case "$cmd" in
     cmake --build "$dir" --target fuzz -j"$(nproc)"
     ;;
   check)
-    [ $# -eq 4 ] || usage
-    name=$3 seconds=$4
+    [ $# -eq 4 ] || [ $# -eq 5 ] || usage
+    name=$3 runs=$4 seed=${5:-1}
     harness "$name"
     work="$dir/check/$name"
     rm -rf "$work"
     mkdir -p "$work/corpus" "$work/artifacts"
-    # Past findings one by one, at their full length (a corpus folder would cut them
-    # to -max_len).
-    shopt -s nullglob
-    regressions=("$here/regressions/$name"/*)
-    if [ ${#regressions[@]} -gt 0 ]; then
-      echo "== $name: ${#regressions[@]} regression inputs"
-      "$bin" "${flags[@]}" -timeout=10 -artifact_prefix="$work/artifacts/" "${regressions[@]}"
+    log="$work/log"
+    # The same paths on every run: the fuzzer learns from the bytes the code compares.
+    export FSLAB_FUZZ_WORK_DIR="$TMPDIR/fslab-fuzz-check-$name-$(printf '%s' "$dir" | cksum | cut -d' ' -f1)"
+    rm -rf "$FSLAB_FUZZ_WORK_DIR"
+    set +e
+    (
+      # Past findings one by one, at their full length (a corpus folder would cut them
+      # to -max_len).
+      shopt -s nullglob
+      regressions=("$here/regressions/$name"/*)
+      if [ ${#regressions[@]} -gt 0 ]; then
+        echo "== $name: ${#regressions[@]} regression inputs"
+        "$bin" "${flags[@]}" -timeout=10 -artifact_prefix="$work/artifacts/" "${regressions[@]}" || exit 1
+      fi
+      # The seeds as a sorted list of files, not a folder (whose order the file system
+      # picks), no corpus reloading (-reload=0), a fixed -seed and a count of runs, not a
+      # time: the same inputs are tried on every run.
+      seeds=$(cd "$here/corpus/$name" && LC_ALL=C ls | sed "s|^|$here/corpus/$name/|" | paste -sd, -)
+      echo "== $name: fuzzing $runs runs with -seed=$seed from $(ls "$here/corpus/$name" | wc -l) seeds"
+      "$bin" "${flags[@]}" -timeout=10 -seed="$seed" -runs="$runs" -reload=0 -print_final_stats=1 \
+             -artifact_prefix="$work/artifacts/" -seed_inputs="$seeds" "$work/corpus"
+    ) 2>&1 | tee "$log"
+    status=${PIPESTATUS[0]}
+    set -e
+    if [ "$status" -ne 0 ]; then
+      # What a CI log, which shows a long output's beginning and end, needs to reproduce
+      # the finding, at the end.
+      echo
+      echo "==== fuzz_$name failed (exit $status; seed $seed, $runs runs; full log $log)"
+      grep -aE '^(SUMMARY|==[0-9]+==ERROR|ERROR: libFuzzer|terminate called|  what\(\))|runtime error:|==== fslab fuzz finding|deadly signal|^MS: |Running: |Test unit written' \
+           "$log" | tail -n 20 | cut -c1-400
+      shopt -s nullglob
+      for artifact in "$work"/artifacts/*; do
+        size=$(stat -c %s "$artifact")
+        echo "---- artifact $(basename "$artifact") ($size bytes), base64 of the first 3000 bytes:"
+        head -c 3000 "$artifact" | base64 -w 100
+        echo "---- reproduce: base64 -d > input (the lines above), then $bin input"
+      done
+      if [ -z "$(ls -A "$work/artifacts")" ]; then
+        echo "---- no artifact written; a regression input fails: $(grep -a 'Running: ' "$log" | tail -1)"
+      fi
+      exit 1
     fi
-    echo "== $name: fuzzing for $seconds s from $(ls "$here/corpus/$name" | wc -l) seeds"
-    # A harness with an open upstream hang (tests/fuzz/open/NAME: OpenCV 4.6's YAML parser,
-    # docs/fuzzing.md) fuzzes in fork mode that counts timeouts without failing on them;
-    # crashes, leaks and mismatches still fail the check.
-    if [ -d "$here/open/$name" ]; then
-      echo "== $name: timeouts ignored while tests/fuzz/open/$name holds an open hang"
-      flags+=(-fork=1 -ignore_timeouts=1)
-    fi
-    "$bin" "${flags[@]}" -timeout=10 -max_total_time="$seconds" -print_final_stats=1 \
-           -artifact_prefix="$work/artifacts/" "$work/corpus" "$here/corpus/$name"
     ;;
   run)
     [ $# -ge 4 ] || usage

@@ -1,6 +1,9 @@
 #include "tests/fuzz/fuzz_support.h"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <cmath>
 #include <cstdio>
@@ -12,9 +15,34 @@
 namespace fslab::fuzz {
 namespace fs = std::filesystem;
 
+namespace {
+
+// Folders fslab-fuzz-<pid> of processes that are gone: a run killed by a timeout, a fork
+// mode's children, a harness stopped with Ctrl-C never reach the removal at exit.
+void removeStaleWorkDirs(const fs::path& tmp) {
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(tmp, ec)) {
+    const std::string name = entry.path().filename().string();
+    const std::string prefix = "fslab-fuzz-";
+    if (name.rfind(prefix, 0) != 0 || name.size() == prefix.size() ||
+        name.find_first_not_of("0123456789", prefix.size()) != std::string::npos) {
+      continue;
+    }
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), ec);
+  }
+}
+
+}  // namespace
+
 const fs::path& workDir() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("fslab-fuzz-" + std::to_string(::getpid()));
+    const fs::path tmp = fs::temp_directory_path();
+    removeStaleWorkDirs(tmp);
+    // fuzz.sh check names the folder, so that its runs see the same paths every time (the
+    // fuzzer learns from the bytes the code compares, paths too).
+    const char* named = std::getenv("FSLAB_FUZZ_WORK_DIR");
+    const fs::path d = named && *named ? fs::path(named) : tmp / ("fslab-fuzz-" + std::to_string(::getpid()));
     fs::create_directories(d);
     cv::imwrite((d / "mask-4x3.png").string(), cv::Mat(3, 4, CV_8UC1, cv::Scalar(255)));
     std::atexit([] {
