@@ -3,7 +3,7 @@ fslab_add_test(calibrate_synthetic_test SOURCES calibrate_synthetic_test.cpp DEP
 fslab_add_test(calibrate_opencv_test SOURCES calibrate_opencv_test.cpp DEPS fslab_calib)
 fslab_add_test(calibrate_ros_test SOURCES calibrate_ros_test.cpp DEPS fslab_calib)
 fslab_add_test(detect_test SOURCES detect_test.cpp DEPS fslab_calib)
-fslab_add_test(interop_test SOURCES interop_test.cpp DEPS fslab_calib)
+fslab_add_test(interop_test SOURCES interop_test.cpp DEPS fslab_calib yaml-cpp)
 fslab_add_test(point_files_test SOURCES point_files_test.cpp DEPS fslab_calib)
 fslab_add_test(file_storage_test SOURCES file_storage_test.cpp DEPS fslab_calib)
 fslab_add_test(calibrate_cli_test SOURCES calibrate_cli_test.cpp DEPS fslab_calib)

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "core/calib/interop.h"
 #include "core/camera/ocam_import.h"
@@ -188,6 +189,94 @@ TEST(Interop, ReadsKalibrCamchain) {
   EXPECT_DOUBLE_EQ(rig.cameras[1].model.beta, 1.1);
   EXPECT_NEAR(rig.cameras[1].pose->position.x(), 0.11, 2e-3);
   EXPECT_GT(rig.cameras[0].model.max_fov_deg, 150.0);
+}
+
+// Kalibr's own files (tests/data/kalibr, PROVENANCE.md): camchain-imucam with T_cam_imu
+// and timeshift_cam_imu beside the camera keys, three omni-radtan cameras chained by
+// T_cn_cnm1, a double-sphere camera alone. Every number against the file's own, read with
+// yaml-cpp's node API: intrinsics in Kalibr's order, camera n's pose the chain of the
+// inverses of T_cn_cnm1 (world = cam0).
+TEST(Interop, ReadsKalibrFilesAsKalibrWritesThem) {
+  const fs::path dir = fs::path(FSLAB_TEST_DATA_DIR) / "kalibr";
+  for (const char* name : {"camchain-imucam-pinhole-equidistant.yaml", "camchain-omni-radtan-3cams.yaml",
+                           "camchain-ds-mono.yaml"}) {
+    SCOPED_TRACE(name);
+    const fs::path p = dir / name;
+    ASSERT_EQ(detectInputFormat(p), CalibFileFormat::kKalibr);
+    const Rig rig = readCalibrationFile(p, CalibFileFormat::kKalibr);
+    const YAML::Node file = YAML::LoadFile(p.string());
+    ASSERT_EQ(rig.cameras.size(), file.size());
+    Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
+    for (size_t i = 0; i < rig.cameras.size(); ++i) {
+      const YAML::Node cam = file["cam" + std::to_string(i)];
+      const CameraModel& m = rig.cameras[i].model;
+      const auto intrinsics = cam["intrinsics"].as<std::vector<double>>();
+      const std::string kind = cam["camera_model"].as<std::string>();
+      const size_t k = kind == "pinhole" ? 0 : kind == "omni" ? 1 : 2;  // where fu starts
+      EXPECT_EQ(m.type, k == 0 ? ModelType::kKannalaBrandt : k == 1 ? ModelType::kMei : ModelType::kDoubleSphere);
+      EXPECT_EQ(m.fx, intrinsics[k]);
+      EXPECT_EQ(m.fy, intrinsics[k + 1]);
+      EXPECT_EQ(m.cx, intrinsics[k + 2]);
+      EXPECT_EQ(m.cy, intrinsics[k + 3]);
+      if (k >= 1) EXPECT_EQ(m.xi, intrinsics[0]);
+      if (k == 2) EXPECT_EQ(m.alpha, intrinsics[1]);
+      EXPECT_EQ(m.coeffs, k == 2 ? std::vector<double>() : cam["distortion_coeffs"].as<std::vector<double>>());
+      EXPECT_EQ(rig.cameras[i].width, cam["resolution"][0].as<int>());
+      EXPECT_EQ(rig.cameras[i].height, cam["resolution"][1].as<int>());
+      EXPECT_GT(m.max_fov_deg, 150.0);
+      if (i > 0) {
+        Eigen::Matrix4d cur_from_prev;
+        for (int r = 0; r < 4; ++r) {
+          for (int c = 0; c < 4; ++c) cur_from_prev(r, c) = cam["T_cn_cnm1"][r][c].as<double>();
+        }
+        world_from_cam = world_from_cam * Eigen::Isometry3d(cur_from_prev).inverse();
+      }
+      ASSERT_TRUE(rig.cameras[i].pose.has_value());
+      EXPECT_LT((rig.cameras[i].pose->position - world_from_cam.translation()).norm(), 1e-15);
+      EXPECT_LT(rig.cameras[i].pose->orientation.angularDistance(Eigen::Quaterniond(world_from_cam.linear())), 1e-12);
+    }
+  }
+  EXPECT_EQ(readCalibrationFile(dir / "camchain-omni-radtan-3cams.yaml", CalibFileFormat::kKalibr).cameras[2].name,
+            "cam2");
+}
+
+// Kalibr files that are almost right: each message names the file and the key (or the
+// line, for YAML that does not parse).
+TEST(Interop, KalibrErrorsNameTheFileAndKey) {
+  const std::string good = readFile(fs::path(FSLAB_TEST_DATA_DIR) / "kalibr" / "camchain-omni-radtan-3cams.yaml");
+  auto errorReading = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = good;
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    const fs::path p = tmpDir() / name;
+    writeFileAtomic(p, text);
+    return std::make_pair(p.string(), fslab::testing::errorOf([&] { readCalibrationFile(p, CalibFileFormat::kKalibr); }));
+  };
+  // cam1's T_cn_cnm1 without its last row.
+  auto [p, e] = errorReading("short-T-camchain.yaml", "  - [0.0, 0.0, 0.0, 1.0]\n  cam_overlaps: [0, 2]",
+                             "  cam_overlaps: [0, 2]");
+  EXPECT_EQ(e, p + ": cam1.T_cn_cnm1: needs 16 numbers, got 12");
+  std::tie(p, e) = errorReading("no-intrinsics-camchain.yaml", "  intrinsics: [1.7257", "  intrinsic: [1.7257");
+  EXPECT_EQ(e, p + ": cam0.intrinsics: missing");
+  std::tie(p, e) = errorReading("fov-camchain.yaml", "  distortion_model: radtan\n  intrinsics: [1.739",
+                                "  distortion_model: fov\n  intrinsics: [1.739");
+  EXPECT_EQ(e, p + ": cam1.camera_model: omni-fov is not supported (pinhole-equidistant, omni-radtan, ds-none, eucm-none)");
+  std::tie(p, e) = errorReading("word-camchain.yaml", "[-0.2766869612186657,", "[minus,");
+  EXPECT_EQ(e, p + ": cam0.distortion_coeffs: needs 4 numbers, got 3");
+  // A row of T_cn_cnm1 one space in: a YAML error, with its line.
+  std::tie(p, e) = errorReading("indent-camchain.yaml", "  - [0.0, 0.0, 0.0, 1.0]\n  cam_overlaps: [0, 2]",
+                                "  - [0.0, 0.0, 0.0, 1.0]\n   cam_overlaps: [0, 2]");
+  EXPECT_EQ(e.rfind(p + ": cannot be parsed: line 15, column ", 0), 0u) << e;
+  // Rows indented below the key, as other YAML writers put them, read the same.
+  std::string text = good;
+  for (size_t at = 0; (at = text.find("\n  - [", at)) != std::string::npos; at += 4) text.insert(at + 1, "  ");
+  const fs::path indented = tmpDir() / "indented-camchain.yaml";
+  writeFileAtomic(indented, text);
+  const Rig a = readCalibrationFile(indented, CalibFileFormat::kKalibr);
+  const Rig b = readCalibrationFile(fs::path(FSLAB_TEST_DATA_DIR) / "kalibr" / "camchain-omni-radtan-3cams.yaml",
+                                    CalibFileFormat::kKalibr);
+  EXPECT_EQ(rigToJson(a), rigToJson(b));
 }
 
 // Image sizes are checked as read, before they become ints: a negative or huge Kalibr
