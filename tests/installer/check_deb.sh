@@ -2,7 +2,7 @@
 # Builds the .deb from a build folder with cpack, into a temporary folder, and checks it:
 # the binaries, the desktop entry, the icons, the AppStream metadata and the docs are in
 # it where they belong; its control fields (name, version, maintainer, description, a
-# Depends line naming Qt 5, VTK, OpenCV and Aravis); the desktop entry and the
+# Depends line naming Qt 5, VTK, OpenCV, Aravis and yaml-cpp); the desktop entry and the
 # metadata validate; and fslab-cli and fslab run from the extracted tree.
 #
 #   check_deb.sh BUILD_DIR SOURCE_DIR VERSION CPACK
@@ -76,7 +76,7 @@ check "Description: a summary and a long text" description_ok
 field Depends | tr ',' '\n' | sed 's/^ *//' >"$tmp/depends"
 echo "      Depends: $(field Depends | cut -c1-200)..."
 for lib in libqt5widgets5 libqt5gui5 libqt5core5a libvtk9 libopencv-core libopencv-calib3d \
-           libaravis-0.8-0 libstdc++6; do
+           libaravis-0.8-0 libyaml-cpp0.7 libstdc++6; do
   check "Depends names $lib" grep -q "^$lib" "$tmp/depends"
 done
 
