@@ -216,11 +216,11 @@ cv::FileStorage openStorage(const std::filesystem::path& path, StorageSyntax syn
   // FileStorage tells the syntax by the first bytes after a byte order mark.
   const size_t start = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
   const bool yaml = syntax == StorageSyntax::kYaml || text.compare(start, 5, "%YAML") == 0;
-  const std::string json = yaml ? yamlAsFileStorageJson(text, path.string()) : "";
   return readStorage(path, [&] {
     cv::FileStorage f;
     if (yaml) {
-      f.open(json, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_JSON);
+      f.open(yamlAsFileStorageJson(text, path.string()),
+             cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_JSON);
     } else {
       f.open(path.string(), cv::FileStorage::READ);
     }
