@@ -72,6 +72,12 @@ case "$cmd" in
     rm -rf "$work"
     mkdir -p "$work/corpus" "$work/artifacts"
     log="$work/log"
+    # Work folders of harnesses that are gone (fuzz_support.cpp removes them too, but not
+    # in a check, whose coverage must not depend on what the temporary folder holds).
+    for stale in "$TMPDIR"/fslab-fuzz-[0-9]*; do
+      pid=${stale##*-}
+      if [[ $pid =~ ^[0-9]+$ ]] && ! kill -0 "$pid" 2>/dev/null; then rm -rf "$stale"; fi
+    done
     # The same paths on every run: the fuzzer learns from the bytes the code compares.
     export FSLAB_FUZZ_WORK_DIR="$TMPDIR/fslab-fuzz-check-$name-$(printf '%s' "$dir" | cksum | cut -d' ' -f1)"
     rm -rf "$FSLAB_FUZZ_WORK_DIR"
@@ -90,11 +96,17 @@ case "$cmd" in
       # time: the same inputs are tried on every run.
       seeds=$(cd "$here/corpus/$name" && LC_ALL=C ls | sed "s|^|$here/corpus/$name/|" | paste -sd, -)
       echo "== $name: fuzzing $runs runs with -seed=$seed from $(ls "$here/corpus/$name" | wc -l) seeds"
-      "$bin" "${flags[@]}" -timeout=10 -seed="$seed" -runs="$runs" -reload=0 -print_final_stats=1 \
+      # Without address randomisation where the system allows it: code whose path depends
+      # on an address (Eigen's loops peel to the alignment of the data) covers other edges
+      # from run to run.
+      norandom=()
+      if setarch -R true 2>/dev/null; then norandom=(setarch -R); fi
+      "${norandom[@]}" "$bin" "${flags[@]}" -timeout=10 -seed="$seed" -runs="$runs" -reload=0 -print_final_stats=1 \
              -artifact_prefix="$work/artifacts/" -seed_inputs="$seeds" "$work/corpus"
     ) 2>&1 | tee "$log"
     status=${PIPESTATUS[0]}
     set -e
+    rm -rf "$FSLAB_FUZZ_WORK_DIR"
     if [ "$status" -ne 0 ]; then
       # What a CI log, which shows a long output's beginning and end, needs to reproduce
       # the finding, at the end.

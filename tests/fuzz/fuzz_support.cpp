@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 namespace fslab::fuzz {
@@ -33,15 +34,21 @@ void removeStaleWorkDirs(const fs::path& tmp) {
   }
 }
 
+// OpenCV's worker threads run instrumented code (fslab's loop bodies) and race on its
+// coverage counters, so that one input's coverage, and with it the whole run, would differ
+// from run to run: one thread.
+const bool kOneThread = (cv::setNumThreads(0), true);
+
 }  // namespace
 
 const fs::path& workDir() {
   static const fs::path dir = [] {
     const fs::path tmp = fs::temp_directory_path();
-    removeStaleWorkDirs(tmp);
     // fuzz.sh check names the folder, so that its runs see the same paths every time (the
-    // fuzzer learns from the bytes the code compares, paths too).
+    // fuzzer learns from the bytes the code compares, paths too), and removes the stale
+    // ones itself: what is left in the temporary folder must not change the coverage.
     const char* named = std::getenv("FSLAB_FUZZ_WORK_DIR");
+    if (!named || !*named) removeStaleWorkDirs(tmp);
     const fs::path d = named && *named ? fs::path(named) : tmp / ("fslab-fuzz-" + std::to_string(::getpid()));
     fs::create_directories(d);
     cv::imwrite((d / "mask-4x3.png").string(), cv::Mat(3, 4, CV_8UC1, cv::Scalar(255)));

@@ -20,8 +20,8 @@
 namespace fslab::fuzz {
 
 // fslab-fuzz-<pid> under the temporary folder ($TMPDIR), or $FSLAB_FUZZ_WORK_DIR when set
-// (fuzz.sh check), created on first use and removed at exit; the first use also removes
-// the fslab-fuzz-<pid> folders of processes that are gone. It holds a mask for the rigs
+// (fuzz.sh check), created on first use and removed at exit; outside a check the first
+// use also removes the fslab-fuzz-<pid> folders of processes that are gone. It holds a mask for the rigs
 // the inputs hold (rig, session): a white 4 x 3 px mask-4x3.png (the seeds
 // corpus/rig/mask.json and corpus/session/* name it).
 const std::filesystem::path& workDir();
