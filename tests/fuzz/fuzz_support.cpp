@@ -1,20 +1,55 @@
 #include "tests/fuzz/fuzz_support.h"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 namespace fslab::fuzz {
 namespace fs = std::filesystem;
 
+namespace {
+
+// Folders fslab-fuzz-<pid> of processes that are gone: a run killed by a timeout, a fork
+// mode's children, a harness stopped with Ctrl-C never reach the removal at exit.
+void removeStaleWorkDirs(const fs::path& tmp) {
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(tmp, ec)) {
+    const std::string name = entry.path().filename().string();
+    const std::string prefix = "fslab-fuzz-";
+    if (name.rfind(prefix, 0) != 0 || name.size() == prefix.size() ||
+        name.find_first_not_of("0123456789", prefix.size()) != std::string::npos) {
+      continue;
+    }
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(entry.path(), ec);
+  }
+}
+
+// OpenCV's worker threads run instrumented code (fslab's loop bodies) and race on its
+// coverage counters, so that one input's coverage, and with it the whole run, would differ
+// from run to run: one thread.
+const bool kOneThread = (cv::setNumThreads(0), true);
+
+}  // namespace
+
 const fs::path& workDir() {
   static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("fslab-fuzz-" + std::to_string(::getpid()));
+    const fs::path tmp = fs::temp_directory_path();
+    // fuzz.sh check names the folder, so that its runs see the same paths every time (the
+    // fuzzer learns from the bytes the code compares, paths too), and removes the stale
+    // ones itself: what is left in the temporary folder must not change the coverage.
+    const char* named = std::getenv("FSLAB_FUZZ_WORK_DIR");
+    if (!named || !*named) removeStaleWorkDirs(tmp);
+    const fs::path d = named && *named ? fs::path(named) : tmp / ("fslab-fuzz-" + std::to_string(::getpid()));
     fs::create_directories(d);
     cv::imwrite((d / "mask-4x3.png").string(), cv::Mat(3, 4, CV_8UC1, cv::Scalar(255)));
     std::atexit([] {
