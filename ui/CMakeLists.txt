@@ -34,13 +34,12 @@ fslab_add_library(ui
     pose_controller.cpp
     profile_view.cpp
     scene_view_3d.cpp
-    workspace.cpp
     screenshot.cpp
     session_manager.cpp
     stereo_view.cpp
     target_area_view.cpp
     warnings_label.cpp
-  DEPS fslab_session fslab_objects fslab_capture fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
+  DEPS fslab_tasks fslab_session fslab_objects fslab_capture fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
   PRIVATE_DEPS Qt5::OpenGL ${VTK_LIBRARIES})
 set_target_properties(fslab_ui PROPERTIES AUTOMOC ON)
 # VTK's object factories (OpenGL2 render window, FreeType text) register through autoinit.

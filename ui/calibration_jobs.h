@@ -1,7 +1,7 @@
 // The calibration page's work, without widgets: board detection over the chosen images
 // and the solve, each run on a JobController worker, and the files they leave — the rig
-// and the report `fslab-cli calibrate --out --report` writes, through the same core
-// functions (core/calib/views.h, calibrate.h, report.h; core/io/rig.h).
+// and the report `fslab-cli calibrate --out --report` writes, through the same task
+// (core/tasks/calibration.h).
 #pragma once
 
 #include <filesystem>
@@ -13,27 +13,10 @@
 
 #include "core/calib/board.h"
 #include "core/calib/calibrate.h"
-#include "core/calib/views.h"
-#include "core/io/rig.h"
+#include "core/tasks/calibration.h"
 #include "ui/job_controller.h"
 
 namespace fslab::ui {
-
-// The board found in the images: CalibData for the solve plus what was found where.
-struct CalibrationDetection {
-  std::vector<std::filesystem::path> left, right;  // right empty: one camera
-  calib::BoardSpec board;
-  calib::CalibData data;
-  calib::DetectionReport report;
-  double elapsed_ms = 0.0;
-};
-
-struct CalibrationSolve {
-  calib::CalibOptions options;  // as used, without the callbacks
-  calib::CalibResult result;
-  Rig rig;                      // result.toRig()
-  double elapsed_ms = 0.0;
-};
 
 // The solve's latest progress, written by the worker and read by the GUI on a timer
 // (style.md 7: the producer writes under a lock, the GUI coalesces).

@@ -1,9 +1,7 @@
 #include "ui/floor_controller.h"
 
-#include "core/floor/floor_warnings.h"
-
+#include "core/tasks/floor_frame.h"
 #include "ui/job_controller.h"
-#include "ui/workspace.h"
 
 namespace fslab::ui {
 
@@ -86,32 +84,21 @@ void FloorController::startNext() {
   jobs_->start<FloorComputation>(
       tr("Floor heights"),
       [input, pipeline, tracker, params](const JobContext&) {
+        // The frame as `fslab-cli floor` runs it (core/tasks/floor_frame.h), dense with
+        // the world grid; a pose that fails on a frame keeps the last poses.
+        FloorFrame frame{input->left, input->right, input->fields, input->swap_fields, std::nullopt, nullptr};
+        FloorFrameOptions options;
+        options.run.dense = true;
+        options.run.grid = true;
+        options.keep_poses_on_failure = true;
+        FloorFrameResult r = runFloorFrame(*pipeline, tracker.get(), input->rig, frame, params, options);
         FloorComputation c;
         c.params = params;
-        const Rig* rig = &input->rig;
-        if (tracker) {
-          try {
-            const bool f = input->fields;
-            const DetectResult det = tracker->update(CameraImages{
-                {"left", fullFrameView(input->left, f, true, input->swap_fields, input->rig)},
-                {"right", fullFrameView(input->right, f, false, input->swap_fields, input->rig)}});
-            c.pose_rms_px = det.pose.rms_px;
-          } catch (const std::exception& e) {
-            c.pose_error = e.what();  // this frame is measured with the last poses
-          }
-          c.tracked_rig = tracker->rig();
-          rig = &*c.tracked_rig;
-        }
-        // configure() reuses the maps unless the geometry changed (floor_pipeline.h).
-        pipeline->configure(rig->left(), rig->right(), params);
-        FloorRunOptions run;
-        run.dense = true;
-        run.grid = true;
-        c.result = input->fields ? pipeline->processFields(input->left, input->right, input->swap_fields, run)
-                                 : pipeline->process(input->left, input->right, run);
-        const bool pose_refined = tracker && c.pose_error.empty();
-        c.warnings = floorWarnings(c.result, params, pose_refined ? std::optional<double>(c.pose_rms_px) : std::nullopt,
-                                   std::nullopt);
+        c.result = std::move(r.floor);
+        if (tracker) c.tracked_rig = std::move(r.rig);
+        c.pose_rms_px = r.pose ? r.pose->rms_px : 0.0;
+        c.pose_error = std::move(r.pose_error);
+        c.warnings = std::move(r.floor_warnings);
         return c;
       },
       [this, input](FloorComputation& c) {

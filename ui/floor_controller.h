@@ -1,6 +1,7 @@
-// Live floor heights for the GUI: every parameter change runs FloorPipeline on a worker
-// thread (its own JobController, so it never blocks the window or the scene loader),
-// dense, with the world grid, for the views. Requests are coalesced latest-wins: while a
+// Live floor heights for the GUI: every parameter change runs the floor frame task
+// (core/tasks/floor_frame.h, as `fslab-cli floor` runs each frame) on a worker thread (its
+// own JobController, so it never blocks the window or the scene loader), dense, with the
+// world grid, for the views. Requests are coalesced latest-wins: while a
 // computation runs only the newest request is remembered, and it runs when the current
 // one is done; the ones in between are dropped, never queued.
 //

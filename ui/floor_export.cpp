@@ -1,33 +1,15 @@
 #include "ui/floor_export.h"
 
-#include "core/floor/floor_output.h"
-#include "core/util/atomic_file.h"
-#include "core/util/error.h"
-
 namespace fslab::ui {
 
-void exportHeightsCsv(const FloorComputation& c, const std::filesystem::path& path) {
-  // A single pair: no frame column, as the CLI without --recording.
-  std::string csv = floorCsvHeader(false);
-  appendFloorCsvRows(&csv, c.result.samples);
-  writeFileAtomic(path, csv);
+void exportFloor(const ExportSpec<FloorExportSource>& spec, const FloorComputation& c,
+                 const std::filesystem::path& path) {
+  const std::string heights = floorHeightsCsv(c.result);
+  spec.write(FloorExportSource{c.result, c.params, heights}, path);
 }
 
-void exportGridCsv(const FloorComputation& c, const std::filesystem::path& path) {
-  if (!c.result.grid) throw InputError(path.string() + ": no world-grid height map was computed");
-  writeFileAtomic(path, heightGridCsv(*c.result.grid));
-}
-
-void exportDisparityPng(const FloorComputation& c, const std::filesystem::path& path) {
-  writePngAtomic(path, disparityImage(c.result.disparity, c.params.searchRangePx()));
-}
-
-void exportRectifiedLeftPng(const FloorComputation& c, const std::filesystem::path& path) {
-  writePngAtomic(path, c.result.rect_left);
-}
-
-void exportRectifiedRightPng(const FloorComputation& c, const std::filesystem::path& path) {
-  writePngAtomic(path, c.result.rect_right);
+void exportFloor(const std::string& id, const FloorComputation& c, const std::filesystem::path& path) {
+  exportFloor(exportSpec(floorExports(), id), c, path);
 }
 
 }  // namespace fslab::ui

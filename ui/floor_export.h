@@ -1,21 +1,22 @@
-// The GUI's floor exports: the files `fslab-cli floor` writes (--out, --grid-out,
-// --disparity), through the same core functions (core/floor/floor_output.h), so they are
+// The GUI's floor exports: the rows of the exports table (core/tasks/exports.h,
+// floorExports()) written for the latest computation, through the writers `fslab-cli
+// floor` uses (--out, --grid-out, --rectified-left/right, --disparity), so they are
 // byte-identical for the same inputs and parameters. Each write is atomic; errors are
-// InputError naming the path.
+// InputError naming the path (the grid's when the computation has none).
 #pragma once
 
 #include <filesystem>
+#include <string>
 
+#include "core/tasks/exports.h"
 #include "ui/floor_controller.h"
 
 namespace fslab::ui {
 
-void exportHeightsCsv(const FloorComputation& c, const std::filesystem::path& path);
-// Throws InputError when the computation has no grid.
-void exportGridCsv(const FloorComputation& c, const std::filesystem::path& path);
-void exportDisparityPng(const FloorComputation& c, const std::filesystem::path& path);
-// --rectified-left / --rectified-right.
-void exportRectifiedLeftPng(const FloorComputation& c, const std::filesystem::path& path);
-void exportRectifiedRightPng(const FloorComputation& c, const std::filesystem::path& path);
+// A single pair: the heights CSV without a frame column, as the CLI without --recording.
+void exportFloor(const ExportSpec<FloorExportSource>& spec, const FloorComputation& c,
+                 const std::filesystem::path& path);
+// The row with `id` ("heights", "grid", "rectified-left", "rectified-right", "disparity").
+void exportFloor(const std::string& id, const FloorComputation& c, const std::filesystem::path& path);
 
 }  // namespace fslab::ui

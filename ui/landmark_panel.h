@@ -31,7 +31,7 @@
 #include "core/io/landmarks.h"
 #include "core/io/rig.h"
 #include "core/pose/pose_estimator.h"
-#include "ui/workspace.h"
+#include "core/tasks/workspace.h"
 
 class QAction;
 class QCheckBox;

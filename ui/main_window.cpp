@@ -27,6 +27,7 @@
 #include <QToolButton>
 
 #include "core/floor/floor_output.h"
+#include "core/io/image_io.h"
 #include "core/io/report.h"
 #include "core/io/rig.h"
 #include "core/util/error.h"
@@ -171,28 +172,13 @@ void MainWindow::createMenus() {
     if (!path.isEmpty()) runExport(tr("Save landmarks"), path, [&]() { writeLandmarks(path.toStdString(), workspace_.landmarks); });
   });
   file->addSeparator();
-  QAction* export_heights = file->addAction(tr("Export &heights CSV…"), this, [this]() {
-    exportDialog(tr("Export heights CSV"), "heights.csv", tr("CSV files (*.csv)"), &exportHeightsCsv);
-  });
-  export_heights->setShortcut(QKeySequence(QStringLiteral("Ctrl+E")));
-  file->addAction(tr("Export &grid CSV…"), this, [this]() {
-    exportDialog(tr("Export grid CSV"), "grid.csv", tr("CSV files (*.csv)"), &exportGridCsv);
-  });
-  file->addAction(tr("Export &disparity PNG…"), this, [this]() {
-    exportDialog(tr("Export disparity PNG"), "disparity.png", tr("PNG images (*.png)"), &exportDisparityPng);
-  });
-  file->addAction(tr("Export rectified &left PNG…"), this, [this]() {
-    exportDialog(tr("Export rectified left PNG"), "rectified-left.png", tr("PNG images (*.png)"), &exportRectifiedLeftPng);
-  });
-  file->addAction(tr("Export rectified &right PNG…"), this, [this]() {
-    exportDialog(tr("Export rectified right PNG"), "rectified-right.png", tr("PNG images (*.png)"), &exportRectifiedRightPng);
-  });
-  file->addAction(tr("Export &objects CSV…"), this, [this]() {
-    exportObjectsDialog(tr("Export objects CSV"), "objects.csv", tr("CSV files (*.csv)"), &exportObjectsCsv);
-  });
-  file->addAction(tr("Export labelled &cloud PLY…"), this, [this]() {
-    exportObjectsDialog(tr("Export labelled cloud PLY"), "cloud.ply", tr("PLY files (*.ply)"), &exportLabelledCloudPly);
-  });
+  // The export entries, from the exports table (core/tasks/exports.h).
+  for (const auto& e : floorExports()) {
+    QAction* action = file->addAction(exportMenuText(e.menu_text), this, [this, &e]() { exportDialog(e); });
+    if (!e.shortcut.empty()) action->setShortcut(QKeySequence(QString::fromStdString(e.shortcut)));
+  }
+  for (const auto& e : objectsExports())
+    file->addAction(exportMenuText(e.menu_text), this, [this, &e]() { exportObjectsDialog(e); });
   file->addSeparator();
   file->addAction(tr("Save &screenshot…"), this, &MainWindow::saveScreenshotDialog);
   QMenu* views = file->addMenu(tr("Save screenshot of a &view"));
@@ -877,27 +863,33 @@ void MainWindow::runExport(const QString& title, const QString& path, const std:
   }
 }
 
-void MainWindow::exportDialog(const QString& title, const QString& name, const QString& filter,
-                              void (*write)(const FloorComputation&, const std::filesystem::path&)) {
+QString MainWindow::exportMenuText(const std::string& menu_text) {
+  return tr("Export %1…").arg(QString::fromStdString(menu_text));
+}
+
+void MainWindow::exportDialog(const ExportSpec<FloorExportSource>& spec) {
+  const QString title = tr("Export %1").arg(QString::fromStdString(spec.title));
   const auto c = floor_->latest();
   if (!c) {
     QMessageBox::information(this, title, tr("No floor heights yet: open a scene first."));
     return;
   }
-  const QString path = askExportPath(title, name, filter);
-  if (!path.isEmpty()) runExport(title, path, [&]() { write(*c, path.toStdString()); });
+  const QString path =
+      askExportPath(title, QString::fromStdString(spec.file_name), QString::fromStdString(spec.filter));
+  if (!path.isEmpty()) runExport(title, path, [&]() { exportFloor(spec, *c, path.toStdString()); });
 }
 
-void MainWindow::exportObjectsDialog(const QString& title, const QString& name, const QString& filter,
-                                     void (*write)(const ObjectsComputation&, const std::filesystem::path&)) {
+void MainWindow::exportObjectsDialog(const ExportSpec<ObjectsExportSource>& spec) {
+  const QString title = tr("Export %1").arg(QString::fromStdString(spec.title));
   const auto c = objects_->latest();
   if (!c) {
     QMessageBox::information(this, title, tr("No objects measured yet: open the road demo (File menu), or measure the "
                                                "shown frame (Objects menu)."));
     return;
   }
-  const QString path = askExportPath(title, name, filter);
-  if (!path.isEmpty()) runExport(title, path, [&]() { write(*c, path.toStdString()); });
+  const QString path =
+      askExportPath(title, QString::fromStdString(spec.file_name), QString::fromStdString(spec.filter));
+  if (!path.isEmpty()) runExport(title, path, [&]() { exportObjects(spec, *c, path.toStdString()); });
 }
 
 void MainWindow::createObjectsDock() {

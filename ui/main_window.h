@@ -14,7 +14,8 @@
 
 #include "core/capture/source_spec.h"
 #include "core/objects/objects_pipeline.h"
-#include "ui/workspace.h"
+#include "core/tasks/exports.h"
+#include "core/tasks/workspace.h"
 
 class QAction;
 class QDockWidget;
@@ -176,12 +177,12 @@ class MainWindow : public QMainWindow {
   void openLiveSourceDialog();
   void recordDialog();
   void showRecordingState();
-  // Runs `write(path)` for the latest floor result after a save dialog.
-  void exportDialog(const QString& title, const QString& name, const QString& filter,
-                    void (*write)(const FloorComputation&, const std::filesystem::path&));
+  // "Export &heights CSV…": an export's File menu entry.
+  static QString exportMenuText(const std::string& menu_text);
+  // Writes `spec`'s file for the latest floor result after a save dialog.
+  void exportDialog(const ExportSpec<FloorExportSource>& spec);
   // Same for the latest objects result.
-  void exportObjectsDialog(const QString& title, const QString& name, const QString& filter,
-                           void (*write)(const ObjectsComputation&, const std::filesystem::path&));
+  void exportObjectsDialog(const ExportSpec<ObjectsExportSource>& spec);
   // Asks for a path (the last export folder first); "" when the user cancels.
   QString askExportPath(const QString& title, const QString& name, const QString& filter);
   void runExport(const QString& title, const QString& path, const std::function<void()>& write);

@@ -1,11 +1,11 @@
 #include "ui/objects_controller.h"
 
 #include <chrono>
-#include <cmath>
 
-#include "core/objects/objects_warnings.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
+#include "core/tasks/objects_frame.h"
+#include "core/util/timing.h"
 #include "ui/job_controller.h"
 
 namespace fslab::ui {
@@ -14,7 +14,7 @@ namespace fslab::ui {
 // it, so it always belongs to the current rig and background.
 struct ObjectsPipelineCache {
   nlohmann::json params;
-  std::unique_ptr<ObjectsPipeline> pipeline;
+  std::unique_ptr<ObjectsFrameTask> task;
 };
 
 namespace {
@@ -24,10 +24,6 @@ struct ObjectsRun {
   ObjectsComputation computation;
   std::shared_ptr<ObjectsPipelineCache> cached;
 };
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 }  // namespace
 
@@ -97,29 +93,30 @@ void ObjectsController::startNext() {
         // background): the maps and the background are still right.
         const bool same = reuse && reuse->params == key;
         run.cached = same ? reuse : std::make_shared<ObjectsPipelineCache>();
-        ObjectsPipeline* pipeline = run.cached->pipeline.get();
         if (!same) {
-          // As `fslab-cli objects`: the pipeline, then the background from the empty scene.
+          // As `fslab-cli objects` (core/tasks/objects_frame.h): the pipeline, then the
+          // background from the empty scene.
           const auto t0 = std::chrono::steady_clock::now();
           run.cached->params = std::move(key);
-          run.cached->pipeline = std::make_unique<ObjectsPipeline>(input->rig, params, input->swap_fields);
-          pipeline = run.cached->pipeline.get();
+          run.cached->task = std::make_unique<ObjectsFrameTask>(input->rig, params, input->swap_fields);
           ctx.setProgress(0.05);
           ctx.throwIfCancelled();
-          pipeline->setBackground(input->background);
+          run.cached->task->setBackground(input->background);
           run.computation.background_ms = msSince(t0);
           ctx.setProgress(0.5);
           ctx.throwIfCancelled();
         }
+        ObjectsFrameTask& task = *run.cached->task;
+        ObjectsFrameResult r = task.run(input->frame, std::nullopt);
         ObjectsComputation& c = run.computation;
         c.params = params;
-        c.result = pipeline->process(input->frame);
-        c.rectified_width = pipeline->rectification().width();
-        c.rectified_height = pipeline->rectification().height();
-        c.rect_step_deg = pipeline->rectification().stepRad() * 180.0 / M_PI;
-        c.background_filled_fraction = pipeline->background().filledFraction();
-        c.warnings = backgroundWarnings(pipeline->background(), params);
-        for (Warning& w : objectsWarnings(c.result, params, std::nullopt)) c.warnings.push_back(std::move(w));
+        c.result = std::move(r.result);
+        c.rectified_width = r.rectified_width;
+        c.rectified_height = r.rectified_height;
+        c.rect_step_deg = r.rect_step_deg;
+        c.background_filled_fraction = r.background_filled_fraction;
+        c.warnings = task.backgroundWarnings();
+        for (Warning& w : r.warnings) c.warnings.push_back(std::move(w));
         ctx.setProgress(1.0);
         return run;
       },

@@ -1,7 +1,7 @@
-// Objects above the background (seed 001) for the GUI: every parameter change runs
-// ObjectsPipeline on a worker thread (its own JobController), with the same core calls as
-// `fslab-cli objects` — a pipeline over the rig and ObjectsParams, setBackground() from
-// the empty scene's frames, process() of the frame. Requests are coalesced latest-wins:
+// Objects above the background (seed 001) for the GUI: every parameter change runs the
+// objects frame task (core/tasks/objects_frame.h) on a worker thread (its own
+// JobController), as `fslab-cli objects` runs it — a task over the rig and ObjectsParams,
+// setBackground() from the empty scene's frames, run() of the frame. Requests are coalesced latest-wins:
 // while a computation runs only the newest request is remembered and runs next; the ones
 // in between are dropped, never queued.
 //

@@ -1,16 +1,17 @@
 #include "ui/objects_export.h"
 
 #include "core/objects/objects_output.h"
-#include "core/util/atomic_file.h"
 
 namespace fslab::ui {
 
-void exportObjectsCsv(const ObjectsComputation& c, const std::filesystem::path& path) {
-  writeFileAtomic(path, objectsCsv(c.result.objects));
+void exportObjects(const ExportSpec<ObjectsExportSource>& spec, const ObjectsComputation& c,
+                   const std::filesystem::path& path) {
+  const std::string csv = objectsCsv(c.result.objects);
+  spec.write(ObjectsExportSource{c.result, csv}, path);
 }
 
-void exportLabelledCloudPly(const ObjectsComputation& c, const std::filesystem::path& path) {
-  writeLabelledCloudPly(path, c.result.measurement.cloud, c.result.labels);
+void exportObjects(const std::string& id, const ObjectsComputation& c, const std::filesystem::path& path) {
+  exportObjects(exportSpec(objectsExports(), id), c, path);
 }
 
 }  // namespace fslab::ui

@@ -18,7 +18,7 @@
 #include "ui/floor_params_panel.h"
 #include "ui/job_controller.h"
 #include "ui/main_window.h"
-#include "ui/workspace.h"
+#include "core/tasks/workspace.h"
 
 namespace fslab::ui {
 namespace fs = std::filesystem;

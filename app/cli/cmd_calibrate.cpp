@@ -5,15 +5,17 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "app/cli/command.h"
 #include "core/io/report.h"
 #include "core/calib/calibrate.h"
-#include "core/calib/report.h"
 #include "core/calib/views.h"
 #include "core/io/rig.h"
+#include "core/tasks/calibration.h"
 #include "core/util/error.h"
 #include "core/util/output_set.h"
+#include "core/util/timing.h"
 
 namespace fslab::cli {
 namespace {
@@ -24,10 +26,6 @@ struct CalibrateArgs {
   int polynomial_terms = 9;
   bool keep_outliers = false;
 };
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 int runCalibrate(const CalibrateArgs& args) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -57,49 +55,47 @@ int runCalibrate(const CalibrateArgs& args) {
   std::vector<std::filesystem::path> inputs{a.points_left, a.points_right, a.object_points};
   for (const auto* list : {&a.images_left, &a.images_right}) inputs.insert(inputs.end(), list->begin(), list->end());
   OutputSet outputs({{"--out", a.out}, {"--report", a.report}}, inputs);
-  Report report("calibrate");
 
+  // The views, and the report's inputs and parameters (core/tasks/calibration.h): images'
+  // files are read for the report before the board is looked for in them; point files are
+  // read first.
   auto t0 = std::chrono::steady_clock::now();
   calib::CalibData data;
-  calib::DetectionReport detection;
-  nlohmann::json params;
+  std::optional<calib::DetectionReport> detection;
+  std::optional<Report> report;
+  std::string stage;
   if (from_images) {
     if (a.board.empty()) throw InputError("--board is required with --images-left or --images-right");
     const calib::BoardSpec board = calib::BoardSpec::parse(a.board);
-    params = calib::calibParametersJson(opt, &board);
     const auto left = calib::expandImageArgs(a.images_left);
     const auto right = a.images_right.empty() ? std::vector<std::filesystem::path>{}
                                               : calib::expandImageArgs(a.images_right);
-    for (const auto& p : left) report.addInput(only_name, p);
-    for (const auto& p : right) report.addInput("right", p);
-    data = calib::detectCalibData(left, right, board, {}, &detection, [](int done, int total) {
+    report = calibrationImagesReport(left, right, only_name, board, opt);
+    CalibrationDetection d = detectCalibration(left, right, board, [](int done, int total) {
       std::cerr << "\rcalibrate: detecting " << done << "/" << total << std::flush;
-    });
+    }, only_name);
     std::cerr << "\n";
-    for (int c = 0; c < data.num_cameras; ++c) {
+    for (int c = 0; c < d.data.num_cameras; ++c) {
       int found = 0;
-      for (const auto& im : detection.cameras[c]) found += im.found;
+      for (const auto& im : d.report.cameras[c]) found += im.found;
       std::cerr << "calibrate: " << (c == 0 ? only_name : "right") << ": board found in " << found << "/"
-                << detection.cameras[c].size() << " images\n";
+                << d.report.cameras[c].size() << " images\n";
     }
-    report.addTiming("detect", msSince(t0));
+    data = std::move(d.data);
+    detection = std::move(d.report);
+    stage = "detect";
   } else {
     if (a.object_points.empty() || a.image_size.empty()) {
       throw InputError("--points-left needs --object-points and --image-size WxH");
     }
     const Eigen::Vector2i size = calib::parseImageSize(a.image_size);
-    params = calib::calibParametersJson(opt, nullptr);
-    params["image_size"] = {size.x(), size.y()};
-    data = calib::loadPointFiles(a.points_left, a.points_right, a.object_points, size);
-    report.addInput(right_only ? "points_right" : "points_left", a.points_left);
-    report.addInput("points_right", a.points_right);
-    report.addInput("object_points", a.object_points);
-    report.addTiming("read", msSince(t0));
+    CalibrationPoints points = loadCalibrationPoints(a.points_left, a.points_right, a.object_points, size, only_name);
+    report = calibrationPointsReport(points, opt);
+    data = std::move(points.data);
+    stage = "read";
   }
-  if (data.num_cameras == 1) data.camera_names[0] = only_name;
-  report.setParameters(params);
+  const double stage_ms = msSince(t0);
 
-  t0 = std::chrono::steady_clock::now();
   std::string last_stage;
   opt.progress = [&](const calib::CalibProgress& p) {
     if (p.stage != last_stage) std::cerr << (last_stage.empty() ? "" : "\n");
@@ -107,18 +103,17 @@ int runCalibrate(const CalibrateArgs& args) {
     std::cerr << "\rcalibrate: " << p.stage << ": iteration " << p.iteration << ", rms " << std::fixed
               << std::setprecision(4) << p.rms_px << " px   " << std::flush;
   };
-  const calib::CalibResult result = calib::calibrate(data, opt);
+  const CalibrationSolve solve = solveCalibration(data, opt);
   std::cerr << "\n";
-  report.addTiming("calibrate", msSince(t0));
+  const calib::CalibResult& result = solve.result;
 
   t0 = std::chrono::steady_clock::now();
-  const Rig rig = result.toRig();
+  const Rig& rig = solve.rig;
   outputs.write("--out", [&](const std::filesystem::path& tmp) { writeRig(tmp, rig); });
-  report.setPoses(rig);
-  report.results() = calib::calibResultsJson(data, result, rig, from_images ? &detection : nullptr);
-  report.addTiming("write", msSince(t0));
-  report.addTiming("total", msSince(t_start));
-  report.write(outputs, "--report");
+  addCalibrationResults(&*report, data, detection ? &*detection : nullptr, stage, stage_ms, solve);
+  report->addTiming("write", msSince(t0));
+  report->addTiming("total", msSince(t_start));
+  report->write(outputs, "--report");
   outputs.commit();
 
   std::cerr << std::fixed << std::setprecision(4);

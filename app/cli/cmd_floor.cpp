@@ -1,7 +1,9 @@
-// fslab-cli floor: floor heights around the foothold (seed 000) for one stereo pair or
-// every frame of a recording (stereo, or one camera's mixed frames).
-#include <chrono>
+// fslab-cli floor: floor heights around the foothold (the floor-plane rectification
+// paper) for one stereo pair or every frame of a recording (stereo, or one camera's mixed
+// frames): the arguments are parsed, each frame runs core/tasks/floor_frame.h, and the
+// files are written through the exports table (core/tasks/exports.h).
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -9,7 +11,6 @@
 #include "core/io/report.h"
 #include "core/floor/floor_output.h"
 #include "core/floor/floor_pipeline.h"
-#include "core/floor/floor_warnings.h"
 #include "core/io/floor_params.h"
 #include "core/io/image_io.h"
 #include "core/io/json_reader.h"
@@ -21,6 +22,8 @@
 #include "core/pose/pose_estimator.h"
 #include "core/pose/pose_json.h"
 #include "core/util/error.h"
+#include "core/tasks/exports.h"
+#include "core/tasks/floor_frame.h"
 #include "core/util/output_set.h"
 
 namespace fslab::cli {
@@ -28,15 +31,13 @@ namespace {
 
 struct FloorArgs {
   std::string rig, left, right, recording, params, landmarks, observations;
-  std::string rig_out, out, grid_out, report, frames_out;
+  std::string rig_out, report, frames_out;
+  std::map<std::string, std::string> exports;  // floorExports()' CLI flag -> path
   bool joint = false, independent = false;
   double max_rms_px = PoseOptions().max_rms_px;
-  std::string rectified_left, rectified_right, disparity;
-};
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+  const std::string& exportPath(const std::string& id) const { return exports.at(exportSpec(floorExports(), id).cli_flag); }
+};
 
 struct FramePaths {
   std::optional<long> index;  // set for recordings
@@ -45,28 +46,8 @@ struct FramePaths {
   std::filesystem::path mixed;  // a mixed recording's frame (then left, right are empty)
 };
 
-// A refined pose's fits into the frame's report and stderr (with its warnings); the
-// warnings are returned to join the frame's (report `warnings`, --frames-out).
-std::vector<Warning> reportPose(const PoseResult& pose, const std::optional<long>& frame,
-                                nlohmann::json* frame_report) {
-  const std::string prefix = frame ? "frame " + std::to_string(*frame) + ": pose: " : "pose: ";
-  std::cerr << poseFitsText(pose, prefix);
-  (*frame_report)["pose"] = poseFitsToJson(pose);
-  std::vector<Warning> warnings;
-  for (const PoseWarning& w : pose.warnings) warnings.push_back({w.code, w.message, frame});
-  return warnings;
-}
-
-// Runs one frame's pose update; a rejected pose names the frame and shows its fits.
-template <typename Update>
-auto trackPose(const std::optional<long>& frame, Update update) {
-  try {
-    return update();
-  } catch (const PoseRejected& e) {
-    std::cerr << poseFitsText(e.result(), frame ? "frame " + std::to_string(*frame) + ": pose: " : "pose: ");
-    if (!frame) throw;
-    throw InputError("frame " + std::to_string(*frame) + ": " + e.what());
-  }
+std::string framePrefix(const std::optional<long>& frame) {
+  return frame ? "frame " + std::to_string(*frame) + ": pose: " : "pose: ";
 }
 
 int runFloor(const FloorArgs& a) {
@@ -77,17 +58,30 @@ int runFloor(const FloorArgs& a) {
     throw InputError("give --left and --right (or --recording)");
   if (!a.observations.empty() && a.landmarks.empty())
     throw InputError("--observations needs --landmarks");
-  if (from_recording && (!a.rectified_left.empty() || !a.rectified_right.empty() || !a.disparity.empty() ||
-                         !a.grid_out.empty()))
-    throw InputError("--grid-out/--rectified-left/--rectified-right/--disparity are for a single pair, not --recording");
+  if (from_recording) {
+    std::string single;  // "--grid-out/--rectified-left/--rectified-right/--disparity"
+    bool asked = false;
+    for (const auto& e : floorExports()) {
+      if (!e.single_frame) continue;
+      single += (single.empty() ? "" : "/") + e.cli_flag;
+      asked = asked || !a.exports.at(e.cli_flag).empty();
+    }
+    if (asked) throw InputError(single + " are for a single pair, not --recording");
+  }
   // Every output is checked before anything is read, and all are written together at the end.
   std::vector<std::filesystem::path> inputs{a.rig, a.left, a.right, a.params, a.landmarks, a.observations};
   for (const auto& p : recordingInputs(a.recording)) inputs.push_back(p);
   if (!from_recording && !a.frames_out.empty()) throw InputError("--frames-out is for --recording");
-  OutputSet outputs({{"--out", a.out}, {"--grid-out", a.grid_out}, {"--frames-out", a.frames_out}, {"--rectified-left", a.rectified_left},
-                     {"--rectified-right", a.rectified_right}, {"--disparity", a.disparity},
-                     {"--rig-out", a.rig_out}, {"--report", a.report}},
-                    inputs);
+  // Declared in the order their messages have always been checked in: --frames-out
+  // after --grid-out.
+  std::vector<OutputSet::Output> declared;
+  for (const auto& e : floorExports()) {
+    declared.push_back({e.cli_flag, a.exports.at(e.cli_flag)});
+    if (e.id == "grid") declared.push_back({"--frames-out", a.frames_out});
+  }
+  declared.push_back({"--rig-out", a.rig_out});
+  declared.push_back({"--report", a.report});
+  OutputSet outputs(declared, inputs);
 
   Report report("floor");
   Rig rig = readRig(a.rig);
@@ -98,7 +92,7 @@ int runFloor(const FloorArgs& a) {
     params = readFloorParams(a.params);
     report.addInput("params", a.params);
   } else {
-    // The spec's example: seed 000's target area.
+    // The spec's example: the floor-plane rectification paper's target area.
     params.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
   }
   params.check();
@@ -138,9 +132,12 @@ int runFloor(const FloorArgs& a) {
   }
 
   FloorPipeline pipeline;
-  FloorRunOptions run;
-  run.dense = !a.disparity.empty();
-  run.grid = !a.grid_out.empty() && !from_recording;
+  FloorFrameOptions options;
+  options.run.dense = !a.exportPath("disparity").empty();
+  options.run.grid = !a.exportPath("grid").empty() && !from_recording;
+  // The parameters and the rig together: name both.
+  options.configure_context =
+      (a.params.empty() ? std::string("the default parameters") : a.params) + " with " + a.rig + ": ";
   std::string csv = floorCsvHeader(from_recording);
   std::string frames_csv = floorFramesCsvHeader();
   std::vector<Warning> warnings;
@@ -150,62 +147,51 @@ int runFloor(const FloorArgs& a) {
   size_t valid = 0, samples = 0;
   for (const FramePaths& f : frames) {
     // Checked against the rig here so that a message names the file.
-    // A mixed frame is split into its fields once: left_image and right_image are them.
-    cv::Mat left_image, right_image;
-    const bool fields = !f.mixed.empty();
-    if (fields) {
+    // A mixed frame is split into its fields once: the frame's left and right are them.
+    FloorFrame frame;
+    frame.index = f.index;
+    frame.fields = !f.mixed.empty();
+    frame.swap_fields = mixed_swap;
+    if (frame.fields) {
       const cv::Mat mixed = toGrey8(readImage(f.mixed, rig.left()), rig.left(), f.mixed.string());
       checkMixedFrame(mixed, f.mixed.string());
       Fields split = splitMixedFrame(mixed, mixed_swap);
-      left_image = std::move(split.left);
-      right_image = std::move(split.right);
+      frame.left = std::move(split.left);
+      frame.right = std::move(split.right);
     } else {
-      left_image = toGrey8(readImage(f.left, rig.left()), rig.left(), f.left.string());
-      right_image = toGrey8(readImage(f.right, rig.right()), rig.right(), f.right.string());
+      frame.left = toGrey8(readImage(f.left, rig.left()), rig.left(), f.left.string());
+      frame.right = toGrey8(readImage(f.right, rig.right()), rig.right(), f.right.string());
     }
+    if (tracker && observations) {
+      frame.observations = &observations->cameras;
+      if (f.index) {
+        const auto it = observations->frames.find(*f.index);
+        if (it != observations->frames.end()) frame.observations = &it->second;
+        else if (!observations->frames.empty())
+          throw InputError(a.observations + ": no observations for frame " + std::to_string(*f.index));
+      }
+    }
+    // A refined pose's fits go to stderr at once (with its warnings); a rejected one's
+    // too, and the message names the frame.
+    options.on_pose = [&](const PoseResult& pose) { std::cerr << poseFitsText(pose, framePrefix(f.index)); };
+    FloorFrameResult r;
+    try {
+      r = runFloorFrame(pipeline, tracker ? &*tracker : nullptr, rig, frame, params, options);
+    } catch (const PoseRejected& e) {
+      std::cerr << poseFitsText(e.result(), framePrefix(f.index));
+      if (!f.index) throw;
+      throw InputError("frame " + std::to_string(*f.index) + ": " + e.what());
+    }
+    rig = r.rig;
     nlohmann::json frame_report;
     if (f.index) frame_report["frame"] = *f.index;
-    std::optional<double> pose_rms_px;
-    std::vector<Warning> pose_warnings;  // printed with the pose's fits
-    if (tracker) {
-      const auto t0 = std::chrono::steady_clock::now();
-      if (observations) {
-        const ObservationSet* obs = &observations->cameras;
-        if (f.index) {
-          const auto it = observations->frames.find(*f.index);
-          if (it != observations->frames.end()) obs = &it->second;
-          else if (!observations->frames.empty())
-            throw InputError(a.observations + ": no observations for frame " + std::to_string(*f.index));
-        }
-        const PoseResult pose = trackPose(f.index, [&] { return tracker->update(*obs); });
-        pose_warnings = reportPose(pose, f.index, &frame_report);
-        pose_rms_px = pose.rms_px;
-        frame_report["pose_rms_px"] = pose.rms_px;
-      } else {
-        CameraImages images{{"left", left_image}, {"right", right_image}};
-        if (fields) {
-          // Markers are looked for in each field shown at the full frame's size (as the
-          // app's views show it), whose pixels are the rig's.
-          images = {{"left", fieldToFullFrame(left_image, fieldLayout(true, mixed_swap), rig.left().height)},
-                    {"right", fieldToFullFrame(right_image, fieldLayout(false, mixed_swap), rig.right().height)}};
-        }
-        const DetectResult det = trackPose(f.index, [&] { return tracker->update(images); });
-        pose_warnings = reportPose(det.pose, f.index, &frame_report);
-        pose_rms_px = det.pose.rms_px;
-        frame_report["pose_rms_px"] = det.pose.rms_px;
-        frame_report["landmarks_detected"] = det.observations.count("left") ? det.observations.at("left").size() : 0;
-      }
-      rig = tracker->rig();
-      pose_ms += msSince(t0);
+    if (r.pose) {
+      frame_report["pose"] = poseFitsToJson(*r.pose);
+      frame_report["pose_rms_px"] = r.pose->rms_px;
+      if (r.landmarks_detected) frame_report["landmarks_detected"] = *r.landmarks_detected;
+      pose_ms += r.pose_ms;
     }
-    try {
-      pipeline.configure(rig.left(), rig.right(), params);
-    } catch (const InputError& e) {  // the parameters and the rig together: name both
-      rethrowWithPrefix(e, (a.params.empty() ? std::string("the default parameters") : a.params) + " with " +
-                               a.rig + ": ");
-    }
-    result = fields ? pipeline.processFields(left_image, right_image, mixed_swap, run)
-                    : pipeline.process(left_image, right_image, run);
+    result = std::move(r.floor);
     appendFloorCsvRows(&csv, result.samples, f.index);
     size_t frame_valid = 0;
     for (const FloorSample& s : result.samples) frame_valid += s.valid;
@@ -213,12 +199,12 @@ int runFloor(const FloorArgs& a) {
     samples += result.samples.size();
     total_ms += result.timings.total_ms;
     frame_report["valid_fraction"] = result.valid_fraction;
-    std::vector<Warning> frame_warnings = floorWarnings(result, params, pose_rms_px, f.index);
-    for (const Warning& w : frame_warnings) std::cerr << warningLine(w) << "\n";
-    frame_warnings.insert(frame_warnings.begin(), pose_warnings.begin(), pose_warnings.end());
+    for (const Warning& w : r.floor_warnings) std::cerr << warningLine(w) << "\n";
+    std::vector<Warning> frame_warnings = r.pose_warnings;
+    frame_warnings.insert(frame_warnings.end(), r.floor_warnings.begin(), r.floor_warnings.end());
     warnings.insert(warnings.end(), frame_warnings.begin(), frame_warnings.end());
     if (from_recording) {
-      appendFloorFramesCsvRow(&frames_csv, *f.index, f.t_ns, result.valid_fraction, pose_rms_px, frame_warnings);
+      appendFloorFramesCsvRow(&frames_csv, *f.index, f.t_ns, result.valid_fraction, r.poseRmsPx(), frame_warnings);
       per_frame.push_back(frame_report);
       std::cerr << "frame " << *f.index << ": " << frame_valid << "/" << result.samples.size() << " matched\n";
     } else {
@@ -229,12 +215,8 @@ int runFloor(const FloorArgs& a) {
 
   // Everything is computed: now stage each output (renamed together by commit below).
   using Tmp = const std::filesystem::path&;
-  outputs.write("--out", csv);
-  if (result.grid) outputs.write("--grid-out", heightGridCsv(*result.grid));
-  outputs.write("--rectified-left", [&](Tmp tmp) { writePngAtomic(tmp, result.rect_left); });
-  outputs.write("--rectified-right", [&](Tmp tmp) { writePngAtomic(tmp, result.rect_right); });
-  outputs.write("--disparity",
-                [&](Tmp tmp) { writePngAtomic(tmp, disparityImage(result.disparity, params.searchRangePx())); });
+  const FloorExportSource source{result, params, csv};
+  for (const auto& e : floorExports()) outputs.write(e.cli_flag, [&](Tmp tmp) { e.write(source, tmp); });
   outputs.write("--rig-out", [&](Tmp tmp) { writeRig(tmp, rig); });
   outputs.write("--frames-out", frames_csv);
 
@@ -252,15 +234,15 @@ int runFloor(const FloorArgs& a) {
   report.addTiming("match", result.timings.match_ms);
   report.addTiming("heights", result.timings.heights_ms);
   report.addTiming("total", total_ms + pose_ms);
-  auto& r = report.results();
-  r["psize"] = rect.psize();
-  r["rectified_size"] = {rect.width(), rect.height()};
-  r["search_range_px"] = params.searchRangePx();
-  r["valid_fraction"] = valid_fraction;
-  r["samples"] = samples;
-  r["valid_samples"] = valid;
-  r["frames"] = frames.size();
-  if (from_recording) r["per_frame"] = per_frame;
+  auto& res = report.results();
+  res["psize"] = rect.psize();
+  res["rectified_size"] = {rect.width(), rect.height()};
+  res["search_range_px"] = params.searchRangePx();
+  res["valid_fraction"] = valid_fraction;
+  res["samples"] = samples;
+  res["valid_samples"] = valid;
+  res["frames"] = frames.size();
+  if (from_recording) res["per_frame"] = per_frame;
   report.write(outputs, "--report");
   outputs.commit();
   return 0;
@@ -282,14 +264,14 @@ const bool registered = registerCommand(
       sub.add_option("--max-rms-px", a->max_rms_px, "reject a pose whose rms over a camera's observations exceeds this (px)")
           ->capture_default_str();
       sub.add_option("--rig-out", a->rig_out, "write the rig with the poses used")->check(outputPath());
-      sub.add_option("--out", a->out, "heights CSV")->check(outputPath())->required();
-      sub.add_option("--grid-out", a->grid_out, "world-grid height map CSV")->check(outputPath());
+      // The frame's files, from the exports table (core/tasks/exports.h); --out is required.
+      for (const auto& e : floorExports()) {
+        CLI::Option* o = sub.add_option(e.cli_flag, a->exports[e.cli_flag], e.cli_help)->check(outputPath());
+        if (e.id == "heights") o->required();
+      }
       sub.add_option("--report", a->report, "report JSON")->check(outputPath());
       sub.add_option("--frames-out", a->frames_out, "per-frame CSV of a recording (matched, pose rms, warnings)")
           ->check(outputPath());
-      sub.add_option("--rectified-left", a->rectified_left, "left rectified image PNG")->check(outputPath());
-      sub.add_option("--rectified-right", a->rectified_right, "right rectified image PNG")->check(outputPath());
-      sub.add_option("--disparity", a->disparity, "disparity image PNG (seed 000 Fig. 8(c))")->check(outputPath());
       return [a] { return runFloor(*a); };
     });
 

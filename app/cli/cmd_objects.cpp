@@ -1,6 +1,9 @@
-// fslab-cli objects: 3D measurement of the objects above the background (seed 001) for
-// one stereo pair, one mixed frame or every frame of a recording.
+// fslab-cli objects: 3D measurement of the objects above the background (Yamaguchi, "Three
+// Dimensional Measurement Using Fisheye Stereo Vision") for one stereo pair, one mixed
+// frame or every frame of a recording: the arguments are parsed, the frames run
+// core/tasks/objects_frame.h, and the files are written through the exports table.
 #include <iostream>
+#include <map>
 #include <optional>
 #include <memory>
 #include <string>
@@ -14,7 +17,8 @@
 #include "core/io/rig.h"
 #include "core/objects/objects_output.h"
 #include "core/objects/objects_pipeline.h"
-#include "core/objects/objects_warnings.h"
+#include "core/tasks/exports.h"
+#include "core/tasks/objects_frame.h"
 #include "core/util/error.h"
 #include "core/util/output_set.h"
 
@@ -22,7 +26,8 @@ namespace fslab::cli {
 namespace {
 
 struct ObjectsArgs {
-  std::string rig, left, right, mixed, recording, params, out, points_out, report, frames_out;
+  std::string rig, left, right, mixed, recording, params, report, frames_out;
+  std::map<std::string, std::string> exports;  // objectsExports()' CLI flag -> path
   std::vector<std::string> background_left, background_right, background_mixed;
   bool swap_fields = false;
 };
@@ -81,8 +86,11 @@ int runObjects(const ObjectsArgs& a) {
   for (const auto* list : {&a.background_left, &a.background_right, &a.background_mixed})
     inputs.insert(inputs.end(), list->begin(), list->end());
   for (const auto& p : recordingInputs(a.recording)) inputs.push_back(p);
-  OutputSet outputs(
-      {{"--out", a.out}, {"--points-out", a.points_out}, {"--frames-out", a.frames_out}, {"--report", a.report}}, inputs);
+  std::vector<OutputSet::Output> declared;
+  for (const auto& e : objectsExports()) declared.push_back({e.cli_flag, a.exports.at(e.cli_flag)});
+  declared.push_back({"--frames-out", a.frames_out});
+  declared.push_back({"--report", a.report});
+  OutputSet outputs(declared, inputs);
 
   Report report("objects");
   const Rig rig = readRig(a.rig);
@@ -98,14 +106,9 @@ int runObjects(const ObjectsArgs& a) {
   if (!a.recording.empty()) rec = readRecording(a.recording);
   const bool swap_fields = a.swap_fields || (rec && rec->mixed && recordingSwapFields(*rec));
   checkStereoRig(rig, a.rig);
-  std::optional<ObjectsPipeline> made;
-  try {
-    made.emplace(rig, params, swap_fields);
-  } catch (const InputError& e) {  // the parameters and the rig together: name both
-    rethrowWithPrefix(e, (a.params.empty() ? std::string("the default parameters") : a.params) + " with " +
-                             a.rig + ": ");
-  }
-  ObjectsPipeline& pipeline = *made;
+  // The parameters and the rig together: a message names both.
+  ObjectsFrameTask task(rig, params, swap_fields,
+                        (a.params.empty() ? std::string("the default parameters") : a.params) + " with " + a.rig + ": ");
 
   std::vector<FrameImages> background;
   for (std::size_t i = 0; i < a.background_left.size(); ++i) {
@@ -116,22 +119,21 @@ int runObjects(const ObjectsArgs& a) {
     background.push_back(readMixed(rig, a.background_mixed[i], &report,
                                    "background[" + std::to_string(a.background_left.size() + i) + "]"));
   }
-  pipeline.setBackground(background);
+  task.setBackground(background);
   background.clear();
-  std::vector<Warning> warnings = backgroundWarnings(pipeline.background(), params);
+  std::vector<Warning> warnings = task.backgroundWarnings();
   for (const Warning& w : warnings) std::cerr << warningLine(w) << "\n";
   // Each frame's warnings: on stderr at once, kept for the report.
-  auto frameWarnings = [&](const ObjectsResult& r, std::optional<long> frame) {
-    std::vector<Warning> list = objectsWarnings(r, params, frame);
-    for (const Warning& w : list) std::cerr << warningLine(w) << "\n";
-    warnings.insert(warnings.end(), list.begin(), list.end());
-    return list;
+  auto frameWarnings = [&](const ObjectsFrameResult& r) {
+    for (const Warning& w : r.warnings) std::cerr << warningLine(w) << "\n";
+    warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+    return r.warnings;
   };
 
   // Every frame is computed before anything is written.
   std::string csv, frames_csv = objectsFramesCsvHeader();
   nlohmann::json per_frame = nlohmann::json::array();
-  std::unique_ptr<ObjectsResult> last;
+  std::unique_ptr<ObjectsFrameResult> last;
   std::size_t frames = 0;
   if (rec) {
     report.addInput("recording_frames", rec->dir / "frames.csv");
@@ -141,50 +143,48 @@ int runObjects(const ObjectsArgs& a) {
       const FrameImages f = rec->mixed ? FrameImages::mixedFrame(readImage(rf.mixed, rig.left()), rf.mixed.string())
                                       : FrameImages::pair(readImage(rf.left, rig.left()), readImage(rf.right, rig.right()),
                                                           rf.left.string() + " / " + rf.right.string());
-      ObjectsResult r = pipeline.process(f);
+      ObjectsFrameResult fr = task.run(f, rf.index);
+      const ObjectsResult& r = fr.result;
       appendObjectsCsvRows(&csv, r.objects, rf.index);
-      appendObjectsFramesCsvRow(&frames_csv, rf.index, rec->mixed ? rf.t_ns : rf.t_left_ns, r,
-                                frameWarnings(r, rf.index));
+      appendObjectsFramesCsvRow(&frames_csv, rf.index, rec->mixed ? rf.t_ns : rf.t_left_ns, r, frameWarnings(fr));
       per_frame.push_back({{"frame", rf.index}, {"objects", r.objects.size()},
                            {"points", r.measurement.cloud.size()},
                            {"matched_fraction", r.measurement.matched_fraction}, {"total_ms", r.timings.total_ms}});
       std::cerr << "objects: frame " << rf.index << ": " << r.objects.size() << " objects, "
                 << r.timings.total_ms << " ms\n";
-      last = std::make_unique<ObjectsResult>(std::move(r));
+      last = std::make_unique<ObjectsFrameResult>(std::move(fr));
       ++frames;
     }
   } else {
     const FrameImages f = !a.mixed.empty() ? readMixed(rig, a.mixed, &report, "frame")
                                            : readPair(rig, a.left, a.right, &report, "frame");
-    last = std::make_unique<ObjectsResult>(pipeline.process(f));
-    frameWarnings(*last, std::nullopt);
-    csv = objectsCsv(last->objects);
+    last = std::make_unique<ObjectsFrameResult>(task.run(f, std::nullopt));
+    frameWarnings(*last);
+    csv = objectsCsv(last->result.objects);
     frames = 1;
   }
 
-  outputs.write("--out", csv);
+  const ObjectsExportSource source{last->result, csv};
+  for (const auto& e : objectsExports())
+    outputs.write(e.cli_flag, [&](const std::filesystem::path& tmp) { e.write(source, tmp); });
   outputs.write("--frames-out", frames_csv);
-  outputs.write("--points-out", [&](const std::filesystem::path& tmp) {
-    writeLabelledCloudPly(tmp, last->measurement.cloud, last->labels);
-  });
 
-  const ObjectsResult& r = *last;
+  const ObjectsResult& r = last->result;
   std::cerr << "objects: " << r.objects.size() << " objects";
   for (const ObjectModel& o : r.objects) {
     std::cerr << "\n  " << o.id << ": X " << o.x << " Z " << o.z << ", " << o.major << " x " << o.minor
               << " m at " << o.angle_deg << " deg, height " << o.height << " m, " << o.points << " points";
   }
-  std::cerr << "\n  rectified " << pipeline.rectification().width() << "x" << pipeline.rectification().height()
-            << " px, " << r.measurement.cloud.size() << " points, " << r.timings.total_ms << " ms\n";
+  std::cerr << "\n  rectified " << last->rectified_width << "x" << last->rectified_height << " px, " << r.measurement.cloud.size() << " points, " << r.timings.total_ms << " ms\n";
 
   report.setParameters(objectsParamsToJson(params));
   report.setPoses(rig);
   report.addWarnings(warnings);
   addTimings(&report, r.timings, frames > 1 ? "last_frame_" : "");
   auto& res = report.results();
-  res["rectified_size"] = {pipeline.rectification().width(), pipeline.rectification().height()};
-  res["rect_step_deg"] = pipeline.rectification().stepRad() * 180.0 / M_PI;
-  res["background_filled_fraction"] = pipeline.background().filledFraction();
+  res["rectified_size"] = {last->rectified_width, last->rectified_height};
+  res["rect_step_deg"] = last->rect_step_deg;
+  res["background_filled_fraction"] = last->background_filled_fraction;
   res["frames"] = frames;
   res["points"] = r.measurement.cloud.size();
   res["matched_fraction"] = r.measurement.matched_fraction;
@@ -209,8 +209,11 @@ const bool registered = registerCommand(
       sub.add_option("--background-mixed", a->background_mixed, "empty-scene mixed frame (repeatable)");
       sub.add_flag("--swap-fields", a->swap_fields, "mixed frames: left camera in the odd rows");
       sub.add_option("--params", a->params, "objects parameters (fslab.objects.v1)");
-      sub.add_option("--out", a->out, "objects CSV")->check(outputPath())->required();
-      sub.add_option("--points-out", a->points_out, "labelled point cloud PLY")->check(outputPath());
+      // The frame's files, from the exports table (core/tasks/exports.h); --out is required.
+      for (const auto& e : objectsExports()) {
+        CLI::Option* o = sub.add_option(e.cli_flag, a->exports[e.cli_flag], e.cli_help)->check(outputPath());
+        if (e.id == "objects") o->required();
+      }
       sub.add_option("--report", a->report, "report JSON")->check(outputPath());
       sub.add_option("--frames-out", a->frames_out, "per-frame CSV of a recording (matched, points, objects, warnings)")
           ->check(outputPath());

@@ -16,6 +16,7 @@
 #include "core/pose/pose_json.h"
 #include "core/util/error.h"
 #include "core/util/output_set.h"
+#include "core/util/timing.h"
 
 namespace fslab::cli {
 namespace {
@@ -25,10 +26,6 @@ struct PoseArgs {
   bool joint = false, independent = false;
   double max_rms_px = PoseOptions().max_rms_px;
 };
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 nlohmann::json posesOf(const Rig& rig) {
   nlohmann::json poses = nlohmann::json::object();

@@ -1,8 +1,8 @@
 // fslab: the Qt application.
 //
 //   fslab [--demo | --scene NAME | --session FILE] [--dock NAME] [--screenshot FILE.png] [--size WxH] [--timeout S]
-//         [--export-heights FILE.csv] [--export-grid FILE.csv] [--export-disparity FILE.png]
-//         [FILE...]
+//         [--export-heights FILE.csv] [--export-grid FILE.csv] [--export-rectified-left FILE.png]
+//         [--export-rectified-right FILE.png] [--export-disparity FILE.png] [FILE...]
 //
 // --demo opens the built-in synthetic scene "floor" (core/synth); --session a session
 // file (fslab.session.v1, docs/sessions.md). FILE... are opened as if dropped on the
@@ -11,15 +11,19 @@
 // and drawn, then exits: 0 when the PNG was written, 1 on failure or after --timeout
 // seconds, 2 for bad arguments. Screenshots use a fixed window size (--size, default
 // 1600x900) and neither read nor write the saved window layout, so they are repeatable.
-// The --export-* options (with --demo or --session) compute the floor heights once with the default
-// parameters over the scene's target area, write the files exactly as `fslab-cli floor`
-// does (--out, --grid-out, --disparity) and exit: 0 when written, 1 on failure.
+// The --export-* options (with --demo or --session), one per row of the floor exports table
+// (core/tasks/exports.h), compute the floor heights once with the default parameters over
+// the scene's target area, write the files exactly as `fslab-cli floor` does (--out,
+// --grid-out, --rectified-left/right, --disparity) and exit: 0 when written, 1 on failure.
 // --help and --version need no display; without one anything else exits 1 with a message.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -62,10 +66,8 @@ void saveWhenExposed(fslab::ui::MainWindow* window, const QString& path) {
   }
 }
 
-struct Exports {
-  QString heights, grid, disparity;
-  bool any() const { return !heights.isEmpty() || !grid.isEmpty() || !disparity.isEmpty(); }
-};
+// The floor exports asked for: each row's id with its path.
+using Exports = std::vector<std::pair<std::string, QString>>;
 
 // Writes the requested files from the first floor result, then exits.
 void exportWhenComputed(fslab::ui::MainWindow* window, const Exports& ex) {
@@ -73,9 +75,7 @@ void exportWhenComputed(fslab::ui::MainWindow* window, const Exports& ex) {
   QObject::connect(floor, &fslab::ui::FloorController::resultReady, window,
                    [ex](std::shared_ptr<const fslab::ui::FloorComputation> c) {
                      try {
-                       if (!ex.heights.isEmpty()) fslab::ui::exportHeightsCsv(*c, ex.heights.toStdString());
-                       if (!ex.grid.isEmpty()) fslab::ui::exportGridCsv(*c, ex.grid.toStdString());
-                       if (!ex.disparity.isEmpty()) fslab::ui::exportDisparityPng(*c, ex.disparity.toStdString());
+                       for (const auto& [id, path] : ex) fslab::ui::exportFloor(id, *c, path.toStdString());
                        std::fprintf(stderr, "fslab: %s\n", qPrintable(fslab::ui::FloorController::statusLine(*c)));
                        QCoreApplication::exit(0);
                      } catch (const std::exception& e) {
@@ -112,21 +112,39 @@ struct Options {
   QCommandLineOption screenshot{"screenshot", "Save the window as FILE.png and exit.", "FILE.png"};
   QCommandLineOption size{"size", "Window size for --screenshot (default 1600x900).", "WxH", "1600x900"};
   QCommandLineOption timeout{"timeout", "Give up --screenshot after S seconds (default 60).", "S", "60"};
-  QCommandLineOption export_heights{"export-heights", "With --demo: write the heights CSV and exit.", "FILE.csv"};
-  QCommandLineOption export_grid{"export-grid", "With --demo: write the grid CSV and exit.", "FILE.csv"};
-  QCommandLineOption export_disparity{"export-disparity", "With --demo: write the disparity PNG and exit.",
-                                      "FILE.png"};
   QCommandLineOption session{"session", "Open the session FILE (fslab.session.v1).", "FILE"};
   QCommandLineOption scene{"scene", "Open the built-in scene NAME (floor, road); implies --demo.", "NAME"};
   QCommandLineOption dock{"dock", "Raise the dock NAME first (floorParams, landmarks, heights, floorResults, objects).",
                           "NAME"};
 
+  // --export-ID FILE.EXT for each floor export (core/tasks/exports.h), in the table's order.
+  std::vector<QCommandLineOption> exports = [] {
+    std::vector<QCommandLineOption> list;
+    for (const auto& e : fslab::floorExports()) {
+      const std::string ext = std::filesystem::path(e.file_name).extension().string();
+      list.emplace_back(QString::fromStdString(e.appOption()),
+                        QString::fromStdString("With --demo: write the " + e.title + " and exit."),
+                        QString::fromStdString("FILE" + ext));
+    }
+    return list;
+  }();
+
+  // The floor exports asked for, in the table's order.
+  Exports exportsAsked(const QCommandLineParser& parser) const {
+    Exports asked;
+    for (std::size_t i = 0; i < exports.size(); ++i) {
+      const QString path = parser.value(exports[i]);
+      if (!path.isEmpty()) asked.emplace_back(fslab::floorExports()[i].id, path);
+    }
+    return asked;
+  }
+
   void addTo(QCommandLineParser& parser) const {
     parser.setApplicationDescription("fslab — fisheye stereo floor heights and 3D measurement");
     parser.addHelpOption();
     parser.addVersionOption();
-    parser.addOptions({demo, session, scene, dock, screenshot, size, timeout, export_heights, export_grid,
-                       export_disparity});
+    parser.addOptions({demo, session, scene, dock, screenshot, size, timeout});
+    for (const QCommandLineOption& e : exports) parser.addOption(e);
     parser.addPositionalArgument("files", "Files to open, as if dropped on the window.", "[FILE...]");
   }
 };
@@ -214,8 +232,8 @@ int main(int argc, char** argv) {
       window.sessions()->openFiles(parser.positionalArguments());
     }
   };
-  const Exports exports{parser.value(o.export_heights), parser.value(o.export_grid), parser.value(o.export_disparity)};
-  if (exports.any()) {
+  const Exports exports = o.exportsAsked(parser);
+  if (!exports.empty()) {
     if (!load || shoot) {
       std::fprintf(stderr, "fslab: --export-* need --demo or --session and exclude --screenshot\n");
       return 2;

@@ -3,11 +3,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include <opencv2/imgcodecs.hpp>
-
-#include "core/util/atomic_file.h"
-#include "core/util/error.h"
-
 namespace fslab {
 
 std::string floorCsvHeader(bool with_frame) {
@@ -66,18 +61,6 @@ cv::Mat disparityImage(const cv::Mat& disparity, int search_range) {
     }
   }
   return out;
-}
-
-void writePngAtomic(const std::filesystem::path& path, const cv::Mat& image) {
-  writeFileAtomic(path, [&](const std::filesystem::path& tmp) {
-    bool ok = false;
-    try {
-      ok = cv::imwrite(tmp.string(), image);
-    } catch (const cv::Exception& e) {
-      throw InputError(path.string() + ": cannot write image: " + e.what());
-    }
-    if (!ok) throw InputError(path.string() + ": cannot write image");
-  });
 }
 
 }  // namespace fslab

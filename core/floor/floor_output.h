@@ -36,7 +36,4 @@ void appendFloorFramesCsvRow(std::string* out, long frame, std::int64_t t_ns, do
 // grey = 128 + round(disparity * 127 / D), 0 where there is no match.
 cv::Mat disparityImage(const cv::Mat& disparity, int search_range);
 
-// Atomic PNG write; InputError naming the path on failure.
-void writePngAtomic(const std::filesystem::path& path, const cv::Mat& image);
-
 }  // namespace fslab

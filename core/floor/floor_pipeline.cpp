@@ -6,13 +6,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
+#include "core/util/timing.h"
 
 namespace fslab {
 namespace {
-
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 bool samePose(const std::optional<Pose>& a, const std::optional<Pose>& b) {
   if (!a || !b) return false;

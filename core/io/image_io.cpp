@@ -288,4 +288,16 @@ cv::Mat readGreyImage(const std::filesystem::path& path) {
   return image;
 }
 
+void writePngAtomic(const std::filesystem::path& path, const cv::Mat& image) {
+  writeFileAtomic(path, [&](const std::filesystem::path& tmp) {
+    bool ok = false;
+    try {
+      ok = cv::imwrite(tmp.string(), image);
+    } catch (const cv::Exception& e) {
+      throw InputError(path.string() + ": cannot write image: " + e.what());
+    }
+    if (!ok) throw InputError(path.string() + ": cannot write image");
+  });
+}
+
 }  // namespace fslab

@@ -46,4 +46,7 @@ cv::Mat readImage(const std::filesystem::path& path, const RigCamera& camera);
 // Reads an image and converts it to 8-bit grey.
 cv::Mat readGreyImage(const std::filesystem::path& path);
 
+// Atomic PNG write; InputError naming the path on failure.
+void writePngAtomic(const std::filesystem::path& path, const cv::Mat& image);
+
 }  // namespace fslab

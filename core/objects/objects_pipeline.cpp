@@ -9,15 +9,12 @@
 #include "core/io/mixed_frame.h"
 #include "core/objects/row_matcher.h"
 #include "core/util/error.h"
+#include "core/util/timing.h"
 
 namespace fslab {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
 std::string sizeText(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
 
 const RigCamera& checked(const RigCamera& camera) {

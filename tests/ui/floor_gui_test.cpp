@@ -107,11 +107,11 @@ TEST_F(FloorGuiTest, ExportsEqualTheCliOutputByteForByte) {
   synth::writeRenderedScene(d, synth::builtinScene("floor"),
                             synth::RenderedScene{w.left, w.right, w.rig, w.landmarks, w.observations});
   writeFloorParams(d + "/floor.json", first->params);
-  exportHeightsCsv(*first, d + "/gui_heights.csv");
-  exportGridCsv(*first, d + "/gui_grid.csv");
-  exportDisparityPng(*first, d + "/gui_disparity.png");
-  exportRectifiedLeftPng(*first, d + "/gui_rectified-left.png");
-  exportRectifiedRightPng(*first, d + "/gui_rectified-right.png");
+  exportFloor("heights", *first, d + "/gui_heights.csv");
+  exportFloor("grid", *first, d + "/gui_grid.csv");
+  exportFloor("disparity", *first, d + "/gui_disparity.png");
+  exportFloor("rectified-left", *first, d + "/gui_rectified-left.png");
+  exportFloor("rectified-right", *first, d + "/gui_rectified-right.png");
 
   QProcess cli;
   cli.start(FSLAB_CLI, {"floor", "--rig", dir.filePath("rig.json"), "--left", dir.filePath("left.png"), "--right",

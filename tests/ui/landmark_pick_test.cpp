@@ -21,7 +21,7 @@
 #include "ui/main_window.h"
 #include "ui/pose_controller.h"
 #include "ui/stereo_view.h"
-#include "ui/workspace.h"
+#include "core/tasks/workspace.h"
 
 namespace fslab::ui {
 namespace {

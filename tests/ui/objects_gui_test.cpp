@@ -157,8 +157,8 @@ TEST_F(ObjectsGuiTest, ExportsEqualTheCliOutputByteForByte) {
   ASSERT_TRUE(cv::imwrite(d + "/bg_left.png", in.background.at(0).left));
   ASSERT_TRUE(cv::imwrite(d + "/bg_right.png", in.background.at(0).right));
   writeObjectsParams(d + "/objects.json", first->params);
-  exportObjectsCsv(*first, d + "/gui_objects.csv");
-  exportLabelledCloudPly(*first, d + "/gui_points.ply");
+  exportObjects("objects", *first, d + "/gui_objects.csv");
+  exportObjects("cloud", *first, d + "/gui_points.ply");
 
   QProcess cli;
   cli.start(FSLAB_CLI, {"objects", "--rig", dir.filePath("rig.json"), "--left", dir.filePath("left.png"), "--right",

@@ -39,7 +39,7 @@
 #include "ui/main_window.h"
 #include "ui/calibration_page.h"
 #include "ui/session_manager.h"
-#include "ui/workspace.h"
+#include "core/tasks/workspace.h"
 
 namespace fslab::ui {
 namespace {

@@ -1,7 +1,7 @@
-// What the main window shows: one stereo pair with its rig and landmarks. Plain data,
-// built by whoever loads it (a built-in scene, image files, a recording's frame, a live
-// source's frame or a session file; the loaders below run in jobs) and handed to the
-// window in one piece on the GUI thread.
+// What the app measures and shows: one stereo pair with its rig and landmarks. Plain
+// data, built by whoever loads it (a built-in scene, image files, a recording's frame, a
+// live source's frame or a session file; the loaders below run in the app's jobs, and
+// tests call them directly) and handed to the window in one piece on the GUI thread.
 #pragma once
 
 #include <functional>
@@ -23,7 +23,7 @@ namespace fslab::synth {
 struct Scene;
 }
 
-namespace fslab::ui {
+namespace fslab {
 
 struct Workspace {
   std::string title;          // shown in the window title, e.g. "demo: floor"
@@ -88,4 +88,4 @@ inline cv::Mat fullFrameView(const Workspace& w, bool left) {
   return fullFrameView(left ? w.left : w.right, w.fields, left, w.swap_fields, w.rig);
 }
 
-}  // namespace fslab::ui
+}  // namespace fslab

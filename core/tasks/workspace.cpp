@@ -1,4 +1,4 @@
-#include "ui/workspace.h"
+#include "core/tasks/workspace.h"
 
 #include <algorithm>
 
@@ -9,7 +9,7 @@
 #include "core/synth/scene.h"
 #include "core/util/error.h"
 
-namespace fslab::ui {
+namespace fslab {
 namespace fs = std::filesystem;
 
 TargetArea sceneTargetArea(const synth::Scene& scene) {
@@ -197,4 +197,4 @@ Session sessionOf(const Workspace& w, const std::optional<FloorParams>& floor) {
   return s;
 }
 
-}  // namespace fslab::ui
+}  // namespace fslab
