@@ -19,11 +19,14 @@
 class QMenu;
 class QWidget;
 
+namespace fslab {
+struct Workspace;  // core/tasks/workspace.h
+}
+
 namespace fslab::ui {
 
 class JobContext;
 class MainWindow;
-struct Workspace;
 
 class SessionManager : public QObject {
   Q_OBJECT
