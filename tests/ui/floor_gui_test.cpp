@@ -4,9 +4,12 @@
 // change the measured target area (stale requests dropped), and invalid parameters show
 // a message instead of computing.
 #include <QApplication>
+#include <QAction>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFile>
+#include <QMenu>
+#include <QMenuBar>
 #include <QMouseEvent>
 #include <QProcess>
 #include <QSignalSpy>
@@ -19,6 +22,7 @@
 #include "core/io/floor_params.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
+#include "core/tasks/exports.h"
 #include "ui/floor_controller.h"
 #include "ui/floor_export.h"
 #include "ui/floor_params_panel.h"
@@ -130,10 +134,40 @@ TEST_F(FloorGuiTest, ExportsEqualTheCliOutputByteForByte) {
   // The application's headless hook writes the same file (the demo's default parameters
   // are the first computation's).
   QProcess app;
-  app.start(FSLAB_GUI, {"--demo", "--export-heights", dir.filePath("app_heights.csv")});
+  app.start(FSLAB_GUI, {"--demo", "--export-heights", dir.filePath("app_heights.csv"), "--export-rectified-left",
+                        dir.filePath("app_rectified-left.png"), "--export-disparity",
+                        dir.filePath("app_disparity.png")});
   ASSERT_TRUE(app.waitForFinished(kTimeoutMs));
   ASSERT_EQ(app.exitCode(), 0) << app.readAllStandardError().toStdString();
   EXPECT_TRUE(readAll(dir.filePath("app_heights.csv")) == readAll(dir.filePath("cli_heights.csv")));
+  // --export-ID for every row of the exports table (core/tasks/exports.h).
+  for (const char* name : {"rectified-left.png", "disparity.png"}) {
+    const QByteArray written = readAll(dir.filePath(QString("app_") + name));
+    ASSERT_FALSE(written.isEmpty()) << name;
+    EXPECT_TRUE(written == readAll(dir.filePath(QString("cli_") + name))) << name;
+  }
+}
+
+// The File menu's export entries are the exports table's rows, in its order, floor then
+// objects; the heights export keeps its Ctrl+E.
+TEST_F(FloorGuiTest, FileMenuExportsAreTheTable) {
+  QStringList expected;
+  for (const auto& e : floorExports()) expected << "Export " + QString::fromStdString(e.menu_text) + "…";
+  for (const auto& e : objectsExports()) expected << "Export " + QString::fromStdString(e.menu_text) + "…";
+  QStringList found;
+  QAction* heights = nullptr;
+  for (QAction* menu : window->menuBar()->actions()) {
+    if (!menu->menu()) continue;
+    for (QAction* a : menu->menu()->actions()) {
+      if (!a->text().startsWith("Export ")) continue;
+      found << a->text();
+      if (a->text() == "Export &heights CSV…") heights = a;
+    }
+  }
+  EXPECT_EQ(found, expected);
+  ASSERT_EQ(expected.size(), 7);
+  ASSERT_TRUE(heights);
+  EXPECT_EQ(heights->shortcut(), QKeySequence(QStringLiteral("Ctrl+E")));
 }
 
 TEST_F(FloorGuiTest, PanelEditChangesTheResultWhileTheEventLoopRuns) {
