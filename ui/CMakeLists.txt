@@ -40,7 +40,6 @@ fslab_add_library(ui
     pose/pose_feature.cpp
     session/frame_bar.cpp
     session/session_manager.cpp
-    session/workspace.cpp
     views/colormap.cpp
     views/height_map_view.cpp
     views/image_view.cpp
@@ -50,7 +49,7 @@ fslab_add_library(ui
     views/scene_view_3d.cpp
     views/stereo_view.cpp
     views/target_area_view.cpp
-  DEPS fslab_session fslab_objects fslab_capture fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
+  DEPS fslab_tasks fslab_session fslab_objects fslab_capture fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
   PRIVATE_DEPS Qt5::OpenGL ${VTK_LIBRARIES})
 set_target_properties(fslab_ui PROPERTIES AUTOMOC ON)
 # VTK's object factories (OpenGL2 render window, FreeType text) register through autoinit.

@@ -11,12 +11,15 @@ class QDockWidget;
 class QMainWindow;
 class QWidget;
 
+namespace fslab {
+struct Workspace;  // core/tasks/workspace.h
+}  // namespace fslab
+
 namespace fslab::ui {
 
 class JobController;
 class SceneView3D;
 class StereoView;
-struct Workspace;
 
 struct AppContext {
   QMainWindow* window = nullptr;

@@ -15,6 +15,9 @@
 #include <QString>
 
 #include "core/capture/source_spec.h"
+#include "core/objects/objects_pipeline.h"
+#include "core/tasks/exports.h"
+#include "core/tasks/workspace.h"
 #include "ui/app_context.h"
 #include "ui/calibration/calibration_feature.h"
 #include "ui/capture/capture_feature.h"
@@ -22,7 +25,6 @@
 #include "ui/objects/objects_feature.h"
 #include "ui/pose/pose_feature.h"
 #include "ui/session/session_host.h"
-#include "ui/session/workspace.h"
 #include "ui/views/ruler_tool.h"
 
 class QAction;
@@ -164,12 +166,12 @@ class MainWindow : public QMainWindow, public SessionHost {
   void saveScreenshotDialog();
   // One view's picture (taken now) to a PNG the user names.
   void saveViewDialog(const QString& what, const QString& name, const QImage& image);
-  // Runs `write(path)` for the latest floor result after a save dialog.
-  void exportDialog(const QString& title, const QString& name, const QString& filter,
-                    void (*write)(const FloorComputation&, const std::filesystem::path&));
+  // "Export &heights CSV…": an export's File menu entry.
+  static QString exportMenuText(const std::string& menu_text);
+  // Writes `spec`'s file for the latest floor result after a save dialog.
+  void exportDialog(const ExportSpec<FloorExportSource>& spec);
   // Same for the latest objects result.
-  void exportObjectsDialog(const QString& title, const QString& name, const QString& filter,
-                           void (*write)(const ObjectsComputation&, const std::filesystem::path&));
+  void exportObjectsDialog(const ExportSpec<ObjectsExportSource>& spec);
   void showPixel(const QString& camera, const QPointF& pixel);
 
   StereoView* stereo_;

@@ -19,9 +19,9 @@
 #include "ui/views/image_view.h"
 #include "ui/pose/landmark_panel.h"
 #include "ui/main_window.h"
+#include "core/tasks/workspace.h"
 #include "ui/pose/pose_controller.h"
 #include "ui/views/stereo_view.h"
-#include "ui/session/workspace.h"
 
 namespace fslab::ui {
 namespace {

@@ -37,9 +37,9 @@
 #include "ui/capture/live_source.h"
 #include "ui/objects/objects_controller.h"
 #include "ui/main_window.h"
+#include "core/tasks/workspace.h"
 #include "ui/calibration/calibration_page.h"
 #include "ui/session/session_manager.h"
-#include "ui/session/workspace.h"
 
 namespace fslab::ui {
 namespace {

@@ -6,9 +6,9 @@
 #include <QMainWindow>
 #include <QMenu>
 
-#include "core/floor/floor_output.h"
+#include "core/io/image_io.h"
+#include "core/tasks/workspace.h"
 #include "ui/calibration/calibration_page.h"
-#include "ui/session/workspace.h"
 
 namespace fslab::ui {
 

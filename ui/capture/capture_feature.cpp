@@ -15,7 +15,7 @@
 #include "core/synth/scene.h"
 #include "ui/capture/live_source.h"
 #include "ui/capture/live_source_dialog.h"
-#include "ui/session/workspace.h"
+#include "core/tasks/workspace.h"
 
 namespace fslab::ui {
 

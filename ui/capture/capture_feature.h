@@ -16,10 +16,13 @@ class QLabel;
 class QMenu;
 class QTimer;
 
+namespace fslab {
+struct Workspace;  // core/tasks/workspace.h
+}  // namespace fslab
+
 namespace fslab::ui {
 
 class LiveSource;
-struct Workspace;
 
 class CaptureFeature : public QObject {
   Q_OBJECT

@@ -10,7 +10,7 @@
 #include "ui/floor/floor_params_panel.h"
 #include "ui/floor/floor_results_view.h"
 #include "ui/floor/heights_panel.h"
-#include "ui/session/workspace.h"
+#include "core/tasks/workspace.h"
 #include "ui/views/image_view.h"
 #include "ui/views/overlays.h"
 #include "ui/views/scene_view_3d.h"

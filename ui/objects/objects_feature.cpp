@@ -8,7 +8,7 @@
 #include "core/synth/scene.h"
 #include "ui/objects/objects_controller.h"
 #include "ui/objects/objects_panel.h"
-#include "ui/session/workspace.h"
+#include "core/tasks/workspace.h"
 #include "ui/common/job_controller.h"
 #include "ui/views/scene_view_3d.h"
 

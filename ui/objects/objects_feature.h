@@ -19,11 +19,14 @@
 class QDockWidget;
 class QMenu;
 
+namespace fslab {
+struct Workspace;  // core/tasks/workspace.h
+}  // namespace fslab
+
 namespace fslab::ui {
 
 class ObjectsController;
 class ObjectsPanel;
-struct Workspace;
 
 class ObjectsFeature : public QObject {
   Q_OBJECT

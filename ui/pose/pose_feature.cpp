@@ -6,7 +6,7 @@
 #include <QMenu>
 
 #include "ui/pose/landmark_panel.h"
-#include "ui/session/workspace.h"
+#include "core/tasks/workspace.h"
 #include "ui/views/image_view.h"
 #include "ui/views/overlays.h"
 #include "ui/views/scene_view_3d.h"

@@ -16,10 +16,13 @@
 
 class QWidget;
 
+namespace fslab {
+struct Workspace;  // core/tasks/workspace.h
+}  // namespace fslab
+
 namespace fslab::ui {
 
 class JobController;
-struct Workspace;
 
 class SessionHost {
  public:

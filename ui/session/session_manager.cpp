@@ -14,9 +14,11 @@
 #include "core/io/json_reader.h"
 #include "core/io/landmarks.h"
 #include "core/util/error.h"
+#include "core/tasks/workspace.h"
 #include "ui/common/job_controller.h"
+#include "ui/floor/floor_params_panel.h"
+#include "ui/main_window.h"
 #include "ui/session/session_host.h"
-#include "ui/session/workspace.h"
 
 namespace fslab::ui {
 namespace fs = std::filesystem;
