@@ -7,6 +7,8 @@ if(FSLAB_BUILD_BENCH)
     add_executable(fslab-bench ${FSLAB_BENCH_SOURCES})
     target_link_libraries(fslab-bench PRIVATE fslab_core benchmark::benchmark_main ${OpenCV_LIBS})
     target_include_directories(fslab-bench PRIVATE ${PROJECT_SOURCE_DIR})
+    # camera_bench reads the OCamCalib sample through tests/core/camera/test_models.h.
+    target_compile_definitions(fslab-bench PRIVATE FSLAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   endif()
 endif()
 
