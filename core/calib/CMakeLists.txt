@@ -1,6 +1,6 @@
 # fslab_calib: fisheye intrinsic and stereo calibration from board views (Ceres), board
 # and image-circle detection, and import/export of other tools' calibration files.
 fslab_add_library(calib
-  SOURCES model_params.cpp bundle.cpp init.cpp calibrate.cpp point_files.cpp file_storage.cpp board.cpp
+  SOURCES bundle.cpp init.cpp calibrate.cpp point_files.cpp file_storage.cpp board.cpp
           detect.cpp views.cpp interop.cpp report.cpp uncertainty.cpp
   DEPS fslab_io Ceres::ceres ${OpenCV_LIBS})

@@ -9,10 +9,21 @@
 #include <ceres/rotation.h>
 #include <Eigen/Dense>
 
-#include "core/calib/model_params.h"
 #include "core/util/error.h"
 
 namespace fslab::calib {
+
+std::vector<double> paramsFromModel(const CameraModel& m) {
+  if (m.type == ModelType::kOcam) {
+    throw InputError("model ocam: imported from OCamCalib files only, not calibrated here");
+  }
+  return modelParams(m);
+}
+
+std::vector<int> constantParams(ModelType type) {
+  if (type == ModelType::kPolynomial) return {4};
+  return {};
+}
 namespace {
 
 constexpr int kMinParams = 4, kMaxParams = 13;

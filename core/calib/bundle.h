@@ -14,10 +14,34 @@
 #include <Eigen/Core>
 
 #include "core/calib/calibrate.h"
+#include "core/camera/camera_model_impl.h"
 
 namespace fslab::calib {
 
 using PoseVec = std::array<double, 6>;  // angle-axis (rad), translation (m)
+
+// A camera's intrinsics are its model's parameter vector (modelParams in
+// camera_model.h: [fx, fy, cx, cy, extra...]); polynomial's c1 is held at 1 while
+// calibrating (fx carries the scale).
+
+// The intrinsics of a model to calibrate. InputError for ocam, which is imported, never
+// calibrated here.
+std::vector<double> paramsFromModel(const CameraModel& model);
+
+// Indices of intrinsics that a calibration keeps constant (polynomial's c1).
+std::vector<int> constantParams(ModelType type);
+
+// The model's formula (camera_detail::Model) on intrinsics k of n values, templated on
+// the parameters as well as the point so that Ceres differentiates with respect to both.
+// Unlike CameraModel::project, no field-of-view test is made (a calibration target's
+// corners are in the view by construction): it fails only where the formula has no
+// value (a denominator <= 0).
+template <typename T>
+inline bool projectWithParams(ModelType type, const T* k, int n, const T p[3], T px[2]) {
+  using camera_detail::Assoc;
+  return camera_detail::projectWithParams<Assoc::kSolver>(type, k, n, camera_detail::Limits::unbounded(),
+                                                          p, px);
+}
 
 struct SolveSettings {
   std::string stage;
@@ -45,7 +69,7 @@ double solveStereo(ModelType type, std::array<std::vector<double>, 2>* intrinsic
 // the camera's intrinsics, with J the Jacobian of the residuals over all free
 // parameters, noise_px^2 = sum of squared residuals / (residuals - free parameters).
 struct IntrinsicsCovariance {
-  std::vector<Eigen::MatrixXd> cameras;  // per camera; parameter layout of model_params.h,
+  std::vector<Eigen::MatrixXd> cameras;  // per camera; intrinsics' layout (above),
                                          // zero rows/columns for constant parameters
   double noise_px = 0.0;                 // sigma of one pixel coordinate
   int redundancy = 0;                    // residuals - free parameters

@@ -9,7 +9,6 @@
 
 #include "core/calib/bundle.h"
 #include "core/calib/init.h"
-#include "core/calib/model_params.h"
 #include "core/calib/uncertainty.h"
 #include "core/util/error.h"
 
@@ -60,7 +59,11 @@ std::vector<double> startFromEquidistant(ModelType type, const std::vector<doubl
       p[0] *= 2.0, p[1] *= 2.0;
       p.insert(p.end(), {1.0, 0.0, 0.0, 0.0, 0.0});
       break;
-    default:
+    case ModelType::kEquidistant:
+    case ModelType::kEquisolid:
+    case ModelType::kStereographic:
+    case ModelType::kOrthographic:
+    case ModelType::kOcam:  // not calibrated (CalibOptions::check)
       break;
   }
   return p;

@@ -123,7 +123,7 @@ struct ViewResidual {
 // from the residuals, propagated through the solve to the projection of a direction.
 struct ProjectionUncertainty {
   double noise_px = 0.0;               // sigma of one corner coordinate
-  Eigen::MatrixXd covariance;          // of the intrinsics (model_params.h layout)
+  Eigen::MatrixXd covariance;          // of the intrinsics (bundle.h: the model's parameter vector)
   double max_theta_seen_deg = 0.0;     // largest incidence angle of a corner used
   struct AtAngle {
     double theta_deg = 0.0;

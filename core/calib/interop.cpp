@@ -321,7 +321,12 @@ void writeKalibr(const fs::path& path, const Rig& rig) {
         cm = "eucm", dm = "none", intr = {m.alpha, m.beta};
         intr.insert(intr.end(), K.begin(), K.end());
         break;
-      default:
+      case ModelType::kEquidistant:
+      case ModelType::kEquisolid:
+      case ModelType::kStereographic:
+      case ModelType::kOrthographic:
+      case ModelType::kPolynomial:
+      case ModelType::kOcam:
         throw InputError("cameras[" + std::to_string(i) + "].model: " + std::string(modelTypeName(m.type)) +
                          " has no Kalibr form (pinhole-equi, omni-radtan, ds, eucm)");
     }

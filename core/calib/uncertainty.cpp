@@ -6,7 +6,7 @@
 #include <ceres/jet.h>
 #include <Eigen/Eigenvalues>
 
-#include "core/calib/model_params.h"
+#include "core/calib/bundle.h"
 
 namespace fslab::calib {
 namespace {

@@ -24,7 +24,7 @@
 namespace fslab::calib {
 
 // The 2x2 covariance (px^2) of the pixel of camera-frame direction `dir` under an
-// intrinsics covariance `cov` (model_params.h layout); false where the direction does not
+// intrinsics covariance `cov` (the model's parameter vector, bundle.h); false where the direction does not
 // project.
 bool projectionCovariance(const CameraModel& model, const Eigen::MatrixXd& cov, const Eigen::Vector3d& dir,
                           Eigen::Matrix2d* pixel_cov);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include <ceres/jet.h>
@@ -39,6 +40,73 @@ std::vector<ModelType> allModelTypes() {
       FSLAB_CAMERA_MODELS(FSLAB_LIST)
 #undef FSLAB_LIST
   };
+}
+
+namespace camera_detail {
+
+ParamVector::ParamVector(const CameraModel& m) {
+  dispatch(m.type, [&](auto tag) {
+    n_ = 4;
+    for (const ParamField& f : decltype(tag)::Impl::kParams) {
+      n_ += f.number ? 1 : static_cast<int>((m.*f.list).size());
+    }
+  });
+  double* out = small_;
+  if (n_ > kSmall) {
+    heap_.resize(n_);
+    out = heap_.data();
+  }
+  out[0] = m.fx, out[1] = m.fy, out[2] = m.cx, out[3] = m.cy;
+  int i = 4;
+  dispatch(m.type, [&](auto tag) {
+    for (const ParamField& f : decltype(tag)::Impl::kParams) {
+      if (f.number) {
+        out[i++] = m.*f.number;
+      } else {
+        for (double v : m.*f.list) out[i++] = v;
+      }
+    }
+  });
+}
+
+}  // namespace camera_detail
+
+std::vector<double> modelParams(const CameraModel& model) {
+  const camera_detail::ParamVector k(model);
+  return std::vector<double>(k.data(), k.data() + k.size());
+}
+
+CameraModel modelFromParams(ModelType type, const std::vector<double>& p) {
+  CameraModel m;
+  m.type = type;
+  m.fx = p.at(0), m.fy = p.at(1), m.cx = p.at(2), m.cy = p.at(3);
+  camera_detail::dispatch(type, [&](auto tag) {
+    const auto& fields = decltype(tag)::Impl::kParams;
+    size_t fixed = 4;  // values of the numbers and the fixed-length lists
+    int free_lists = 0;
+    for (const camera_detail::ParamField& f : fields) {
+      if (f.number || f.min_count == f.max_count) {
+        fixed += f.number ? 1 : f.min_count;
+      } else {
+        ++free_lists;
+      }
+    }
+    if (free_lists > 1 || p.size() < fixed || (free_lists == 0 && p.size() != fixed)) {
+      throw std::invalid_argument("modelFromParams: " + std::to_string(p.size()) + " values for " +
+                                  std::string(modelTypeName(type)));
+    }
+    size_t i = 4;
+    for (const camera_detail::ParamField& f : fields) {
+      if (f.number) {
+        m.*f.number = p[i++];
+        continue;
+      }
+      const size_t count = f.min_count == f.max_count ? f.min_count : p.size() - fixed;
+      (m.*f.list).assign(p.begin() + i, p.begin() + i + count);
+      i += count;
+    }
+  });
+  return m;
 }
 
 namespace {
@@ -129,13 +197,13 @@ double bisect(F f, double x0, double x1) {
 // Where g' first reaches 0 on (0, cap], or cap. A scan at cap/256 steps: a dip of g'
 // below 0 narrower than that would be missed, which no lens curve has.
 template <class G>
-double increasingUpTo(const CameraModel& m, double cap) {
+double increasingUpTo(const ParamVector& k, double cap) {
   constexpr int kSteps = 256;
   double prev = 0.0;
   for (int i = 1; i <= kSteps; ++i) {
     const double t = cap * i / kSteps;
-    if (!(G::dg(m, t) > 0.0)) {
-      return bisect([&](double x) { return G::dg(m, x); }, prev, t);
+    if (!(G::dg(k.data(), k.size(), t) > 0.0)) {
+      return bisect([&](double x) { return G::dg(k.data(), k.size(), x); }, prev, t);
     }
     prev = t;
   }
@@ -190,10 +258,10 @@ Limits computeLimits(const CameraModel& m) {
       domain = 0.5 * kPi;
       break;
     case ModelType::kPolynomial:
-      domain = increasingUpTo<Polynomial>(m, cap);
+      domain = increasingUpTo<Polynomial>(ParamVector(m), cap);
       break;
     case ModelType::kKannalaBrandt:
-      domain = increasingUpTo<KannalaBrandt>(m, cap);
+      domain = increasingUpTo<KannalaBrandt>(ParamVector(m), cap);
       break;
     case ModelType::kDoubleSphere: {  // Usenko et al. 2018: the valid set z > -w2 d1
       const double w1 = m.alpha <= 0.5 ? m.alpha / (1.0 - m.alpha) : (1.0 - m.alpha) / m.alpha;
@@ -236,8 +304,12 @@ Limits computeLimits(const CameraModel& m) {
   }
   lim.max_theta = std::min(cap, domain);
   lim.cos_max_theta = std::cos(lim.max_theta);
-  if (m.type == ModelType::kPolynomial) lim.max_r = Polynomial::g(m, lim.max_theta);
-  if (m.type == ModelType::kKannalaBrandt) lim.max_r = KannalaBrandt::g(m, lim.max_theta);
+  if (m.type == ModelType::kPolynomial || m.type == ModelType::kKannalaBrandt) {
+    const ParamVector k(m);
+    lim.max_r = m.type == ModelType::kPolynomial ? Polynomial::g(k.data(), k.size(), lim.max_theta)
+                                                 : KannalaBrandt::g(k.data(), k.size(), lim.max_theta);
+  }
+  lim.pol_size = static_cast<int>(m.pol.size());
   if (m.type == ModelType::kMei) {
     const double den = lim.cos_max_theta + m.xi;
     lim.max_r = den > 0.0 ? std::sin(lim.max_theta) / den : HUGE_VAL;
@@ -270,14 +342,17 @@ bool CameraModel::project(const Eigen::Vector3d& point_in_cam, Eigen::Vector2d* 
 
 bool CameraModel::unproject(const Eigen::Vector2d& pixel, Eigen::Vector3d* ray_in_cam) const {
   const auto lim = camera_detail::computeLimits(*this);
+  const camera_detail::ParamVector k(*this);
   return camera_detail::dispatch(type, [&](auto tag) {
-    return decltype(tag)::Impl::unproject(*this, lim, pixel.data(), ray_in_cam->data());
+    return decltype(tag)::Impl::unproject(k.data(), k.size(), lim, pixel.data(), ray_in_cam->data());
   });
 }
 
 void CameraModel::projectMany(const Eigen::Matrix3Xd& points_in_cam, Eigen::Matrix2Xd* pixels,
                               std::vector<unsigned char>* ok) const {
+  using camera_detail::Assoc;
   const auto lim = camera_detail::computeLimits(*this);
+  const camera_detail::ParamVector k(*this);
   const Eigen::Index n = points_in_cam.cols();
   pixels->resize(2, n);
   ok->assign(n, 0);
@@ -285,7 +360,8 @@ void CameraModel::projectMany(const Eigen::Matrix3Xd& points_in_cam, Eigen::Matr
     using Impl = typename decltype(tag)::Impl;
     for (Eigen::Index i = 0; i < n; ++i) {
       double* px = pixels->col(i).data();
-      (*ok)[i] = Impl::project(*this, lim, points_in_cam.col(i).data(), px);
+      (*ok)[i] = Impl::template project<Assoc::kProjection>(k.data(), k.size(), lim,
+                                                            points_in_cam.col(i).data(), px);
       if (!(*ok)[i]) px[0] = px[1] = std::numeric_limits<double>::quiet_NaN();
     }
   });
@@ -294,6 +370,7 @@ void CameraModel::projectMany(const Eigen::Matrix3Xd& points_in_cam, Eigen::Matr
 void CameraModel::unprojectMany(const Eigen::Matrix2Xd& pixels, Eigen::Matrix3Xd* rays_in_cam,
                                 std::vector<unsigned char>* ok) const {
   const auto lim = camera_detail::computeLimits(*this);
+  const camera_detail::ParamVector k(*this);
   const Eigen::Index n = pixels.cols();
   rays_in_cam->resize(3, n);
   ok->assign(n, 0);
@@ -301,7 +378,7 @@ void CameraModel::unprojectMany(const Eigen::Matrix2Xd& pixels, Eigen::Matrix3Xd
     using Impl = typename decltype(tag)::Impl;
     for (Eigen::Index i = 0; i < n; ++i) {
       double* ray = rays_in_cam->col(i).data();
-      (*ok)[i] = Impl::unproject(*this, lim, pixels.col(i).data(), ray);
+      (*ok)[i] = Impl::unproject(k.data(), k.size(), lim, pixels.col(i).data(), ray);
       if (!(*ok)[i]) ray[0] = ray[1] = ray[2] = std::numeric_limits<double>::quiet_NaN();
     }
   });

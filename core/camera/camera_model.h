@@ -7,8 +7,38 @@
 // theta > max_fov_deg / 2 does not project, and a pixel whose ray would have such a
 // theta is outside the image. Fields of view above 180 degrees are normal input.
 //
-// The list of models is written once (FSLAB_CAMERA_MODELS); every switch over model
-// types is generated from it.
+// Each model's formula is written once, templated on the scalar of the point and of
+// its parameters (camera_detail::Model<type> in radial_models.h, sphere_models.h,
+// ocam_model.h), and used by projection here, by the pose and calibration solvers
+// (ceres::Jet) and, through its parameter list, by the rig reader and writer and the
+// solver's parameter vector (modelParams). The list of models is written once
+// (FSLAB_CAMERA_MODELS); every switch over model types is generated from it or lists
+// every model without a `default:`, so that -Wswitch names each place a new model must
+// be handled.
+//
+// Adding a camera model (docs/architecture.md, "Adding a camera model"):
+//  1. Here: an X(kNew, "file_name") line in FSLAB_CAMERA_MODELS, and its fields in the
+//     CameraModel comment below (reuse coeffs / xi / alpha / beta where they fit; a new
+//     field needs a line in validate()'s finite checks too).
+//  2. Its formula: template <> struct camera_detail::Model<ModelType::kNew> in the header
+//     of its family (or a new one included by camera_model_impl.h) with kParams (the
+//     parameters after fx, fy, cx, cy: rig keys, CameraModel fields, counts), project<A,
+//     P, T> on any scalar and unproject in double, the formula and its valid set in the
+//     comment, and a cited source. Everything written in T(k[i]) terms (model_common.h).
+//  3. camera_model.cpp: its parameter ranges in CameraModel::validate() and its domain
+//     (the largest theta where the mapping is one to one) in computeLimits().
+//  4. core/calib/calibrate.cpp: its start from the equidistant fit (startFromEquidistant);
+//     a model that is not calibrated is refused in CalibOptions::check (as ocam).
+//     core/calib/bundle.cpp: parameters the solver keeps constant (constantParams).
+//  5. core/calib/interop.cpp: its Kalibr / OpenCV form in writeKalibr (or the message of
+//     models without one) and in the readers where those tools have the model.
+//  6. Tests: its parameter sets in tests/core/camera/test_models.h (the typed tests then
+//     cover it: round trips, Jacobians, the domain, invalid parameters), reference
+//     projections from a peer or the paper in tests/core/camera/model_projections_test.cpp,
+//     a recovery case in tests/core/calib/calibrate_synthetic_test.cpp.
+//  7. docs/formats.md, "Camera models": the file form and the formula.
+// Nothing else: the rig reader and writer (core/io/rig.cpp), the solver's parameter
+// vector, the CLI's and the app's model lists follow from the above.
 #pragma once
 
 #include <optional>
@@ -90,6 +120,16 @@ struct CameraModel {
                      std::vector<unsigned char>* ok) const;
 };
 
+// The model's parameter vector: [fx, fy, cx, cy, then the model's parameters in the
+// order of its kParams] (numbers, or a list's values in order):
+//   polynomial: c1..cn; kannala_brandt: k1..k4; double_sphere: xi, alpha; eucm: alpha,
+//   beta; mei: xi, k1, k2, p1, p2; ocam: pol, invpol, c, d, e; others: none.
+// The calibration solver's layout, and what the formulas read.
+std::vector<double> modelParams(const CameraModel& model);
+// Back from such a vector. A model with two lists of free length (ocam) cannot be told
+// apart: std::invalid_argument.
+CameraModel modelFromParams(ModelType type, const std::vector<double>& params);
+
 // The largest incidence angle (rad) that a pixel of a width x height image sees, capped
 // by model.maxTheta() (and equal to it when part of the image lies past the model's
 // domain or field of view). Gives a field of view to models imported without one
@@ -100,4 +140,4 @@ double maxThetaInImage(const CameraModel& model, int width, int height);
 
 // Templated projection on any scalar (double, float, ceres::Jet) for least squares:
 //   template <typename T> bool fslab::projectT(const CameraModel&, const T point[3], T pixel[2]);
-// defined in camera_model_impl.h.
+// and the formula on a parameter vector for the calibration solver, in camera_model_impl.h.

@@ -4,7 +4,14 @@
 //   bool fslab::projectT(const CameraModel&, const T point_in_cam[3], T pixel[2]);
 //
 // T is double, float or ceres::Jet (the model's parameters stay double). Include
-// ceres/jet.h before using it with Jets; this header does not need Ceres. The scalar
+// ceres/jet.h before using it with Jets; this header does not need Ceres.
+//
+//   template <Assoc A, typename P, typename T>
+//   bool fslab::camera_detail::projectWithParams(ModelType, const P* k, int n, const Limits&,
+//                                                const T point_in_cam[3], T pixel[2]);
+//
+// The same formula on a parameter vector k (modelParams' layout), for the calibration
+// solver: P = T = ceres::Jet differentiates with respect to the parameters too. The scalar
 // parts decide the domain checks only, so autodiff sees one smooth formula per point,
 // also on the optical axis. projectT computes the model's limits (maxTheta) on every
 // call, which for polynomial, kannala_brandt and ocam is a scan of the curve: in loops
@@ -47,14 +54,37 @@ inline decltype(auto) dispatch(ModelType type, F&& f) {
   return std::forward<F>(f)(ModelTag<ModelType::kEquidistant>{});  // unreachable
 }
 
+// A model's parameter vector (modelParams' layout), on the stack where it fits: for
+// per-point calls.
+class ParamVector {
+ public:
+  explicit ParamVector(const CameraModel& model);
+  const double* data() const { return heap_.empty() ? small_ : heap_.data(); }
+  int size() const { return n_; }
+
+ private:
+  static constexpr int kSmall = 16;  // every calibratable model
+  double small_[kSmall];
+  std::vector<double> heap_;
+  int n_ = 0;
+};
+
+template <Assoc A, typename P, typename T>
+inline bool projectWithParams(ModelType type, const P* k, int n, const Limits& limits,
+                              const T point_in_cam[3], T pixel[2]) {
+  return dispatch(type, [&](auto tag) {
+    return decltype(tag)::Impl::template project<A>(k, n, limits, point_in_cam, pixel);
+  });
+}
+
 }  // namespace camera_detail
 
 template <typename T>
 inline bool projectT(const CameraModel& model, const camera_detail::Limits& limits,
                      const T point_in_cam[3], T pixel[2]) {
-  return camera_detail::dispatch(model.type, [&](auto tag) {
-    return decltype(tag)::Impl::project(model, limits, point_in_cam, pixel);
-  });
+  const camera_detail::ParamVector k(model);
+  return camera_detail::projectWithParams<camera_detail::Assoc::kProjection>(
+      model.type, k.data(), k.size(), limits, point_in_cam, pixel);
 }
 
 template <typename T>

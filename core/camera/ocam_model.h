@@ -14,7 +14,8 @@
 // ray has incidence theta, started at invpol's rho), so the two are each other's inverse.
 // The model's domain ends where the incidence angle atan2(rho, -pol(rho)) stops growing
 // with rho, i.e. where rho pol'(rho) - pol(rho) reaches 0; past 180 deg is fine.
-// fx and fy are 1 (the affine c, d, e carry any scale).
+// fx and fy are 1 (the affine c, d, e carry any scale). Parameters after fx, fy, cx, cy:
+// pol, invpol, c, d, e (the rig file's order); Limits::pol_size says where pol ends.
 #pragma once
 
 #include <cmath>
@@ -24,24 +25,26 @@
 
 namespace fslab::camera_detail {
 
-template <ModelType>
-struct Model;
-
 template <>
 struct Model<ModelType::kOcam> {
+  static constexpr std::array<ParamField, 5> kParams{
+      listParam("pol", &CameraModel::pol, 0, INT_MAX), listParam("invpol", &CameraModel::invpol, 0, INT_MAX),
+      numberParam("c", &CameraModel::c), numberParam("d", &CameraModel::d), numberParam("e", &CameraModel::e)};
+
   // rho in [0, lim.max_r] whose ray has incidence theta (<= lim.max_theta).
-  static bool solveRho(const CameraModel& m, const Limits& lim, double theta, double* rho) {
-    const double* a = m.pol.data();
-    const int n = static_cast<int>(m.pol.size());
+  template <typename P>
+  static bool solveRho(const P* k, int n, const Limits& lim, double theta, double* rho) {
+    const P* a = k + 4;
+    const int np = lim.pol_size;
     const double st = std::sin(theta), ct = std::cos(theta);
     double lo = 0.0, hi = lim.max_r;
-    double r = polyEval(m.invpol.data(), static_cast<int>(m.invpol.size()), theta - M_PI / 2);
+    double r = polyEval(k + 4 + np, n - 7 - np, theta - M_PI / 2);
     if (!(r > lo && r < hi)) r = 0.5 * hi;  // computeLimits keeps max_r finite
     for (int it = 0; it < 60; ++it) {
-      const double h = r * ct + polyEval(a, n, r) * st;
+      const double h = r * ct + polyEval(a, np, r) * st;
       if (h == 0.0) break;
       (h > 0.0 ? hi : lo) = r;
-      double next = r - h / (ct + polyDeriv(a, n, r) * st);
+      double next = r - h / (ct + polyDeriv(a, np, r) * st);
       if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
       const double step = std::fabs(next - r);
       r = next;
@@ -52,11 +55,11 @@ struct Model<ModelType::kOcam> {
     return std::isfinite(r);
   }
 
-  template <typename T>
-  static bool project(const CameraModel& m, const Limits& lim, const T p[3], T px[2]) {
+  template <Assoc, typename P, typename T>
+  static bool project(const P* k, int n, const Limits& lim, const T p[3], T px[2]) {
     using std::sqrt;
-    const double* a = m.pol.data();
-    const int n = static_cast<int>(m.pol.size());
+    const P* a = k + 4;
+    const int np = lim.pol_size;
     const T R2 = p[0] * p[0] + p[1] * p[1];
     const double R2v = value(R2), zv = value(p[2]);
     T s;  // rho / |(X, Y)|
@@ -67,7 +70,7 @@ struct Model<ModelType::kOcam> {
       const double Rv = std::sqrt(R2v);
       const double theta = std::atan2(Rv, zv);
       double rho;
-      if (!(theta <= lim.max_theta) || !solveRho(m, lim, theta, &rho)) return false;
+      if (!(theta <= lim.max_theta) || !solveRho(k, n, lim, theta, &rho)) return false;
       if constexpr (std::is_arithmetic_v<T>) {
         s = T(rho / Rv);
       } else {
@@ -75,26 +78,26 @@ struct Model<ModelType::kOcam> {
         // value stays, the derivatives become the implicit function's.
         const T R = sqrt(R2);
         const T s0 = T(rho / Rv);
-        const T k = s0 * p[2] + polyEval(a, n, s0 * R);
-        const T dk = p[2] + R * polyDeriv(a, n, s0 * R);
-        s = s0 - k / dk;
+        const T h = s0 * p[2] + polyEval(a, np, s0 * R);
+        const T dh = p[2] + R * polyDeriv(a, np, s0 * R);
+        s = s0 - h / dh;
       }
     }
     const T x = s * p[1], y = s * p[0];  // OCam's row and column offsets before the affine
-    px[0] = T(m.e) * x + y + T(m.cx);
-    px[1] = T(m.c) * x + T(m.d) * y + T(m.cy);
+    px[0] = T(k[n - 1]) * x + y + T(k[2]);
+    px[1] = T(k[n - 3]) * x + T(k[n - 2]) * y + T(k[3]);
     return true;
   }
 
-  static bool unproject(const CameraModel& m, const Limits& lim, const double px[2],
-                        double ray[3]) {
-    const double dcol = px[0] - m.cx, drow = px[1] - m.cy;
-    const double inv_det = 1.0 / (m.c - m.d * m.e);
-    const double xp = inv_det * (drow - m.d * dcol);
-    const double yp = inv_det * (-m.e * drow + m.c * dcol);
+  static bool unproject(const double* k, int n, const Limits& lim, const double px[2], double ray[3]) {
+    const double c = k[n - 3], d = k[n - 2], e = k[n - 1];
+    const double dcol = px[0] - k[2], drow = px[1] - k[3];
+    const double inv_det = 1.0 / (c - d * e);
+    const double xp = inv_det * (drow - d * dcol);
+    const double yp = inv_det * (-e * drow + c * dcol);
     const double rho = std::sqrt(xp * xp + yp * yp);
     if (!(rho <= lim.max_r)) return false;
-    const double zp = polyEval(m.pol.data(), static_cast<int>(m.pol.size()), rho);
+    const double zp = polyEval(k + 4, lim.pol_size, rho);
     const double inv_norm = 1.0 / std::sqrt(rho * rho + zp * zp);
     const double z = -zp * inv_norm;
     if (!(z >= lim.cos_max_theta)) return false;

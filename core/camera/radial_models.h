@@ -9,6 +9,7 @@
 //   kannala_brandt  g = theta (1 + k1 theta^2 + k2 theta^4 + k3 theta^6 + k4 theta^8)
 //                   (cv::fisheye), up to where g' first reaches 0
 //
+// Parameters after fx, fy, cx, cy: polynomial [c1..cn], kannala_brandt [k1, k2, k3, k4].
 // Unprojection inverts g in closed form, or for the polynomials by Newton's method on
 // theta, safeguarded by bisection inside [0, max_theta], where g increases
 // (computeLimits caps max_theta where g' reaches 0, so the root there is unique).
@@ -21,34 +22,34 @@
 namespace fslab::camera_detail {
 
 // u = cx + fx * (g(theta) / r) * x, with r = |(x, y)|; G supplies g and g'(0).
-template <class G, typename T>
-inline bool projectRadial(const CameraModel& m, const Limits& lim, const T p[3], T px[2]) {
+template <class G, Assoc A, typename P, typename T>
+inline bool projectRadial(const P* k, int n, const Limits& lim, const T p[3], T px[2]) {
   using std::atan2;
   using std::sqrt;
   const T r2 = p[0] * p[0] + p[1] * p[1];
   const double r2v = value(r2), zv = value(p[2]);
   T scale;  // g(theta) / r
   if (zv > 0.0 && r2v <= kAxisEps2 * zv * zv) {
-    scale = T(G::dg0(m)) / p[2];
+    scale = T(G::dg0(k)) / p[2];
   } else {
     if (!(r2v > 0.0)) return false;  // on the axis behind the camera, zero or NaN
     const T r = sqrt(r2);
     const T theta = atan2(r, p[2]);
     if (!(value(theta) <= lim.max_theta)) return false;
-    scale = G::g(m, theta) / r;
+    scale = G::g(k, n, theta) / r;
   }
-  px[0] = T(m.fx) * scale * p[0] + T(m.cx);
-  px[1] = T(m.fy) * scale * p[1] + T(m.cy);
+  px[0] = focalTimes<A>(T(k[0]), scale, p[0], T(k[2]));
+  px[1] = focalTimes<A>(T(k[1]), scale, p[1], T(k[3]));
   return true;
 }
 
 template <class G>
-inline bool unprojectRadial(const CameraModel& m, const Limits& lim, const double px[2],
+inline bool unprojectRadial(const double* k, int n, const Limits& lim, const double px[2],
                             double ray[3]) {
-  const double mx = (px[0] - m.cx) / m.fx, my = (px[1] - m.cy) / m.fy;
+  const double mx = (px[0] - k[2]) / k[0], my = (px[1] - k[3]) / k[1];
   const double r = std::sqrt(mx * mx + my * my);
   double theta;
-  if (!G::invert(m, lim, r, &theta) || !(theta <= lim.max_theta)) return false;
+  if (!G::invert(k, n, lim, r, &theta) || !(theta <= lim.max_theta)) return false;
   if (r == 0.0) {
     ray[0] = 0.0, ray[1] = 0.0, ray[2] = 1.0;
     return true;
@@ -60,15 +61,15 @@ inline bool unprojectRadial(const CameraModel& m, const Limits& lim, const doubl
 
 // g(theta) = r for g increasing on [0, lim.max_theta], g(0) = 0, lim.max_r = g(max_theta).
 template <class G>
-inline bool invertByNewton(const CameraModel& m, const Limits& lim, double r, double* theta) {
+inline bool invertByNewton(const double* k, int n, const Limits& lim, double r, double* theta) {
   if (!(r >= 0.0 && r <= lim.max_r)) return false;
   double lo = 0.0, hi = lim.max_theta;
-  double t = std::fmin(r / G::dg0(m), hi);
+  double t = std::fmin(r / G::dg0(k), hi);
   for (int it = 0; it < 60; ++it) {
-    const double f = G::g(m, t) - r;
+    const double f = G::g(k, n, t) - r;
     if (f == 0.0) break;
     (f > 0.0 ? hi : lo) = t;
-    const double d = G::dg(m, t);
+    const double d = G::dg(k, n, t);
     double next = t - f / d;
     // Leave Newton for bisection when it steps out of the bracket (or d <= 0).
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
@@ -82,23 +83,27 @@ inline bool invertByNewton(const CameraModel& m, const Limits& lim, double r, do
 }
 
 struct Equidistant {
-  template <typename T>
-  static T g(const CameraModel&, const T& t) { return t; }
-  static double dg0(const CameraModel&) { return 1.0; }
-  static bool invert(const CameraModel&, const Limits&, double r, double* t) {
+  static constexpr std::array<ParamField, 0> kParams{};
+  template <typename P, typename T>
+  static T g(const P*, int, const T& t) { return t; }
+  template <typename P>
+  static P dg0(const P*) { return P(1.0); }
+  static bool invert(const double*, int, const Limits&, double r, double* t) {
     *t = r;
     return true;
   }
 };
 
 struct Equisolid {
-  template <typename T>
-  static T g(const CameraModel&, const T& t) {
+  static constexpr std::array<ParamField, 0> kParams{};
+  template <typename P, typename T>
+  static T g(const P*, int, const T& t) {
     using std::sin;
     return T(2.0) * sin(t * T(0.5));
   }
-  static double dg0(const CameraModel&) { return 1.0; }
-  static bool invert(const CameraModel&, const Limits&, double r, double* t) {
+  template <typename P>
+  static P dg0(const P*) { return P(1.0); }
+  static bool invert(const double*, int, const Limits&, double r, double* t) {
     if (!(r <= 2.0)) return false;
     *t = 2.0 * std::asin(0.5 * r);
     return true;
@@ -106,84 +111,93 @@ struct Equisolid {
 };
 
 struct Stereographic {
-  template <typename T>
-  static T g(const CameraModel&, const T& t) {
+  static constexpr std::array<ParamField, 0> kParams{};
+  template <typename P, typename T>
+  static T g(const P*, int, const T& t) {
     using std::tan;
     return T(2.0) * tan(t * T(0.5));
   }
-  static double dg0(const CameraModel&) { return 1.0; }
-  static bool invert(const CameraModel&, const Limits&, double r, double* t) {
+  template <typename P>
+  static P dg0(const P*) { return P(1.0); }
+  static bool invert(const double*, int, const Limits&, double r, double* t) {
     *t = 2.0 * std::atan(0.5 * r);
     return true;
   }
 };
 
 struct Orthographic {
-  template <typename T>
-  static T g(const CameraModel&, const T& t) {
+  static constexpr std::array<ParamField, 0> kParams{};
+  template <typename P, typename T>
+  static T g(const P*, int, const T& t) {
     using std::sin;
     return sin(t);
   }
-  static double dg0(const CameraModel&) { return 1.0; }
-  static bool invert(const CameraModel&, const Limits&, double r, double* t) {
+  template <typename P>
+  static P dg0(const P*) { return P(1.0); }
+  static bool invert(const double*, int, const Limits&, double r, double* t) {
     if (!(r <= 1.0)) return false;
     *t = std::asin(r);
     return true;
   }
 };
 
-// coeffs = [c1..cn]: g = theta * (c1 + c2 theta + ... + cn theta^(n-1)).
+// k[4..n) = [c1..cn]: g = theta * (c1 + c2 theta + ... + cn theta^(n-1)).
 struct Polynomial {
-  template <typename T>
-  static T g(const CameraModel& m, const T& t) {
-    return t * polyEval(m.coeffs.data(), static_cast<int>(m.coeffs.size()), t);
+  static constexpr std::array<ParamField, 1> kParams{
+      listParam("coeffs", &CameraModel::coeffs, 1, 9, "[c1, ..., cn]")};
+  template <typename P, typename T>
+  static T g(const P* k, int n, const T& t) {
+    return t * polyEval(k + 4, n - 4, t);
   }
-  static double dg(const CameraModel& m, double t) {
-    const int n = static_cast<int>(m.coeffs.size());
-    double sum = n * m.coeffs[n - 1];
-    for (int i = n - 1; i >= 1; --i) sum = sum * t + i * m.coeffs[i - 1];
+  static double dg(const double* k, int n, double t) {
+    const double* c = k + 4;
+    const int m = n - 4;
+    double sum = m * c[m - 1];
+    for (int i = m - 1; i >= 1; --i) sum = sum * t + i * c[i - 1];
     return sum;
   }
-  static double dg0(const CameraModel& m) { return m.coeffs[0]; }
-  static bool invert(const CameraModel& m, const Limits& lim, double r, double* t) {
-    return invertByNewton<Polynomial>(m, lim, r, t);
+  template <typename P>
+  static P dg0(const P* k) { return k[4]; }
+  static bool invert(const double* k, int n, const Limits& lim, double r, double* t) {
+    return invertByNewton<Polynomial>(k, n, lim, r, t);
   }
 };
 
-// coeffs = [k1, k2, k3, k4], as cv::fisheye.
+// k[4..8) = [k1, k2, k3, k4], as cv::fisheye.
 struct KannalaBrandt {
-  template <typename T>
-  static T g(const CameraModel& m, const T& t) {
-    const double* k = m.coeffs.data();
+  static constexpr std::array<ParamField, 1> kParams{
+      listParam("coeffs", &CameraModel::coeffs, 4, 4, "[k1, k2, k3, k4]")};
+  template <typename P, typename T>
+  static T g(const P* k, int, const T& t) {
+    const P* d = k + 4;
     const T t2 = t * t;
-    return t * (T(1.0) + t2 * (T(k[0]) + t2 * (T(k[1]) + t2 * (T(k[2]) + t2 * T(k[3])))));
+    return t * (T(1.0) + t2 * (T(d[0]) + t2 * (T(d[1]) + t2 * (T(d[2]) + t2 * T(d[3])))));
   }
-  static double dg(const CameraModel& m, double t) {
-    const double* k = m.coeffs.data();
+  static double dg(const double* k, int, double t) {
+    const double* d = k + 4;
     const double t2 = t * t;
-    return 1.0 + t2 * (3.0 * k[0] + t2 * (5.0 * k[1] + t2 * (7.0 * k[2] + t2 * 9.0 * k[3])));
+    return 1.0 + t2 * (3.0 * d[0] + t2 * (5.0 * d[1] + t2 * (7.0 * d[2] + t2 * 9.0 * d[3])));
   }
-  static double dg0(const CameraModel&) { return 1.0; }
-  static bool invert(const CameraModel& m, const Limits& lim, double r, double* t) {
-    return invertByNewton<KannalaBrandt>(m, lim, r, t);
+  template <typename P>
+  static P dg0(const P*) { return P(1.0); }
+  static bool invert(const double* k, int n, const Limits& lim, double r, double* t) {
+    return invertByNewton<KannalaBrandt>(k, n, lim, r, t);
   }
 };
 
-template <ModelType>
-struct Model;
-
-#define FSLAB_RADIAL_MODEL(kType, G)                                                      \
-  template <>                                                                             \
-  struct Model<ModelType::kType> {                                                        \
-    using Curve = G;                                                                      \
-    template <typename T>                                                                 \
-    static bool project(const CameraModel& m, const Limits& l, const T p[3], T px[2]) {   \
-      return projectRadial<G>(m, l, p, px);                                               \
-    }                                                                                     \
-    static bool unproject(const CameraModel& m, const Limits& l, const double px[2],      \
-                          double ray[3]) {                                                \
-      return unprojectRadial<G>(m, l, px, ray);                                           \
-    }                                                                                     \
+#define FSLAB_RADIAL_MODEL(kType, G)                                                         \
+  template <>                                                                                \
+  struct Model<ModelType::kType> {                                                           \
+    using Curve = G;                                                                         \
+    static constexpr auto kParams = G::kParams;                                              \
+    template <Assoc A, typename P, typename T>                                               \
+    static bool project(const P* k, int n, const Limits& l, const T p[3], T px[2]) {         \
+      return projectRadial<G, A>(k, n, l, p, px);                                            \
+    }                                                                                        \
+    static bool unproject(const double* k, int n, const Limits& l, const double px[2],       \
+                          double ray[3]) {                                                   \
+      return unprojectRadial<G>(k, n, l, px, ray);                                           \
+    }                                                                                        \
   };
 FSLAB_RADIAL_MODEL(kEquidistant, Equidistant)
 FSLAB_RADIAL_MODEL(kEquisolid, Equisolid)

@@ -20,6 +20,8 @@
 //   so a FOV past 180 deg needs xi > 1. Unprojection undoes the distortion by Newton's method
 //   in 2D and lifts to the sphere: f = (xi + sqrt(1 + (1 - xi^2) r2)) / (r2 + 1),
 //   ray = (f xu, f yu, f - xi).
+// Parameters after fx, fy, cx, cy: double_sphere [xi, alpha], eucm [alpha, beta],
+// mei [xi, k1, k2, p1, p2].
 #pragma once
 
 #include <cmath>
@@ -28,9 +30,6 @@
 
 namespace fslab::camera_detail {
 
-template <ModelType>
-struct Model;
-
 // z >= cos(max_theta) |p|, on scalar parts; false for the zero vector and NaN.
 inline bool insideFov(const Limits& lim, double zv, double normv) {
   return normv > 0.0 && zv >= lim.cos_max_theta * normv;
@@ -38,25 +37,27 @@ inline bool insideFov(const Limits& lim, double zv, double normv) {
 
 template <>
 struct Model<ModelType::kDoubleSphere> {
-  template <typename T>
-  static bool project(const CameraModel& m, const Limits& lim, const T p[3], T px[2]) {
+  static constexpr std::array<ParamField, 2> kParams{numberParam("xi", &CameraModel::xi),
+                                                     numberParam("alpha", &CameraModel::alpha)};
+  template <Assoc A, typename P, typename T>
+  static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
     using std::sqrt;
     const T r2 = p[0] * p[0] + p[1] * p[1];
     const T d1 = sqrt(r2 + p[2] * p[2]);
     if (!insideFov(lim, value(p[2]), value(d1))) return false;
-    const T k = T(m.xi) * d1 + p[2];
-    const T d2 = sqrt(r2 + k * k);
-    const T den = T(m.alpha) * d2 + T(1.0 - m.alpha) * k;
+    const T alpha = T(k[5]);
+    const T kz = T(k[4]) * d1 + p[2];
+    const T d2 = sqrt(r2 + kz * kz);
+    const T den = alpha * d2 + (T(1.0) - alpha) * kz;
     if (!(value(den) > 0.0)) return false;
-    px[0] = T(m.fx) * p[0] / den + T(m.cx);
-    px[1] = T(m.fy) * p[1] / den + T(m.cy);
+    px[0] = focalOver<A>(T(k[0]), p[0], den, T(k[2]));
+    px[1] = focalOver<A>(T(k[1]), p[1], den, T(k[3]));
     return true;
   }
-  static bool unproject(const CameraModel& m, const Limits& lim, const double px[2],
-                        double ray[3]) {
-    const double mx = (px[0] - m.cx) / m.fx, my = (px[1] - m.cy) / m.fy;
+  static bool unproject(const double* k, int, const Limits& lim, const double px[2], double ray[3]) {
+    const double mx = (px[0] - k[2]) / k[0], my = (px[1] - k[3]) / k[1];
     const double r2 = mx * mx + my * my;
-    const double a = m.alpha, xi = m.xi;
+    const double xi = k[4], a = k[5];
     const double s = 1.0 - (2.0 * a - 1.0) * r2;
     if (!(s >= 0.0)) return false;
     const double mz = (1.0 - a * a * r2) / (a * std::sqrt(s) + 1.0 - a);
@@ -74,24 +75,26 @@ struct Model<ModelType::kDoubleSphere> {
 
 template <>
 struct Model<ModelType::kEucm> {
-  template <typename T>
-  static bool project(const CameraModel& m, const Limits& lim, const T p[3], T px[2]) {
+  static constexpr std::array<ParamField, 2> kParams{numberParam("alpha", &CameraModel::alpha),
+                                                     numberParam("beta", &CameraModel::beta)};
+  template <Assoc A, typename P, typename T>
+  static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
     using std::sqrt;
     const T r2 = p[0] * p[0] + p[1] * p[1];
     const double zv = value(p[2]);
     if (!insideFov(lim, zv, std::sqrt(value(r2) + zv * zv))) return false;
-    const T d = sqrt(T(m.beta) * r2 + p[2] * p[2]);
-    const T den = T(m.alpha) * d + T(1.0 - m.alpha) * p[2];
+    const T alpha = T(k[4]);
+    const T d = sqrt(T(k[5]) * r2 + p[2] * p[2]);
+    const T den = alpha * d + (T(1.0) - alpha) * p[2];
     if (!(value(den) > 0.0)) return false;
-    px[0] = T(m.fx) * p[0] / den + T(m.cx);
-    px[1] = T(m.fy) * p[1] / den + T(m.cy);
+    px[0] = focalOver<A>(T(k[0]), p[0], den, T(k[2]));
+    px[1] = focalOver<A>(T(k[1]), p[1], den, T(k[3]));
     return true;
   }
-  static bool unproject(const CameraModel& m, const Limits& lim, const double px[2],
-                        double ray[3]) {
-    const double mx = (px[0] - m.cx) / m.fx, my = (px[1] - m.cy) / m.fy;
+  static bool unproject(const double* k, int, const Limits& lim, const double px[2], double ray[3]) {
+    const double mx = (px[0] - k[2]) / k[0], my = (px[1] - k[3]) / k[1];
     const double r2 = mx * mx + my * my;
-    const double a = m.alpha, b = m.beta;
+    const double a = k[4], b = k[5];
     const double s = 1.0 - (2.0 * a - 1.0) * b * r2;
     if (!(s >= 0.0)) return false;
     const double mz = (1.0 - b * a * a * r2) / (a * std::sqrt(s) + 1.0 - a);
@@ -104,37 +107,39 @@ struct Model<ModelType::kEucm> {
 
 template <>
 struct Model<ModelType::kMei> {
-  template <typename T>
-  static bool project(const CameraModel& m, const Limits& lim, const T p[3], T px[2]) {
+  static constexpr std::array<ParamField, 2> kParams{
+      numberParam("xi", &CameraModel::xi),
+      listParam("coeffs", &CameraModel::coeffs, 4, 4, "[k1, k2, p1, p2]")};
+  template <Assoc A, typename P, typename T>
+  static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
     using std::sqrt;
     const T norm = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     if (!insideFov(lim, value(p[2]), value(norm))) return false;
-    const T den = p[2] + T(m.xi) * norm;
+    const T den = p[2] + T(k[4]) * norm;
     if (!(value(den) > 0.0)) return false;
     const T xu = p[0] / den, yu = p[1] / den;
     T xd, yd;
-    distort(m, xu, yu, &xd, &yd);
-    px[0] = T(m.fx) * xd + T(m.cx);
-    px[1] = T(m.fy) * yd + T(m.cy);
+    distort(k, xu, yu, &xd, &yd);
+    px[0] = T(k[0]) * xd + T(k[2]);
+    px[1] = T(k[1]) * yd + T(k[3]);
     return true;
   }
 
-  template <typename T>
-  static void distort(const CameraModel& m, const T& x, const T& y, T* xd, T* yd) {
-    const double* k = m.coeffs.data();  // k1, k2, p1, p2
+  template <typename P, typename T>
+  static void distort(const P* k, const T& x, const T& y, T* xd, T* yd) {
+    const P* d = k + 5;  // k1, k2, p1, p2
     const T r2 = x * x + y * y;
-    const T radial = T(1.0) + r2 * (T(k[0]) + r2 * T(k[1]));
+    const T radial = T(1.0) + r2 * (T(d[0]) + r2 * T(d[1]));
     const T xy2 = T(2.0) * x * y;
-    *xd = x * radial + T(k[2]) * xy2 + T(k[3]) * (r2 + T(2.0) * x * x);
-    *yd = y * radial + T(k[2]) * (r2 + T(2.0) * y * y) + T(k[3]) * xy2;
+    *xd = x * radial + T(d[2]) * xy2 + T(d[3]) * (r2 + T(2.0) * x * x);
+    *yd = y * radial + T(d[2]) * (r2 + T(2.0) * y * y) + T(d[3]) * xy2;
   }
 
-  static bool unproject(const CameraModel& m, const Limits& lim, const double px[2],
-                        double ray[3]) {
-    const double xd = (px[0] - m.cx) / m.fx, yd = (px[1] - m.cy) / m.fy;
+  static bool unproject(const double* k, int, const Limits& lim, const double px[2], double ray[3]) {
+    const double xd = (px[0] - k[2]) / k[0], yd = (px[1] - k[3]) / k[1];
     double x, y;
-    if (!undistort(m, lim, xd, yd, &x, &y)) return false;
-    const double r2 = x * x + y * y, xi = m.xi;
+    if (!undistort(k, lim, xd, yd, &x, &y)) return false;
+    const double r2 = x * x + y * y, xi = k[4];
     const double q = 1.0 + (1.0 - xi * xi) * r2;
     if (!(q >= 0.0)) return false;
     const double f = (xi + std::sqrt(q)) / (r2 + 1.0);
@@ -146,16 +151,16 @@ struct Model<ModelType::kMei> {
 
   // Newton's method on distort(x, y) = (xd, yd), started at the distorted point. Fails if
   // it does not converge or ends outside the radius where the distortion is invertible.
-  static bool undistort(const CameraModel& m, const Limits& lim, double xd, double yd,
-                        double* xu, double* yu) {
-    const double k1 = m.coeffs[0], k2 = m.coeffs[1], p1 = m.coeffs[2], p2 = m.coeffs[3];
+  static bool undistort(const double* k, const Limits& lim, double xd, double yd, double* xu,
+                        double* yu) {
+    const double k1 = k[5], k2 = k[6], p1 = k[7], p2 = k[8];
     double x = xd, y = yd;
     // After a Newton step this small the remaining error is its square: rounding level.
     const double tol = 1e-12 * (1.0 + std::fabs(xd) + std::fabs(yd));
     bool converged = false;
     for (int it = 0; it < 40 && !converged; ++it) {
       double fx, fy;
-      distort(m, x, y, &fx, &fy);
+      distort(k, x, y, &fx, &fy);
       const double ex = fx - xd, ey = fy - yd;
       const double r2 = x * x + y * y;
       const double radial = 1.0 + r2 * (k1 + r2 * k2);

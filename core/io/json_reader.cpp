@@ -218,6 +218,10 @@ const JsonReader& JsonReader::expectArray() const {
 }
 
 const JsonReader& JsonReader::allowKeys(std::initializer_list<std::string_view> keys) const {
+  return allowKeys(std::span<const std::string_view>(keys.begin(), keys.size()));
+}
+
+const JsonReader& JsonReader::allowKeys(std::span<const std::string_view> keys) const {
   expectObject();
   for (const auto& item : value_->items()) {
     bool known = false;

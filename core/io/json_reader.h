@@ -18,6 +18,7 @@
 #include <initializer_list>
 #include <optional>
 #include <string>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -80,6 +81,7 @@ class JsonReader {
   const JsonReader& expectArray() const;
   // Unknown keys are errors: "<path>: unknown key 'positon' (allowed: id, position, ...)".
   const JsonReader& allowKeys(std::initializer_list<std::string_view> keys) const;
+  const JsonReader& allowKeys(std::span<const std::string_view> keys) const;
   double asNumber() const;     // finite
   int asInt() const;           // integral value within int
   std::string asString() const;

@@ -13,6 +13,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/camera/camera_model_impl.h"
 #include "core/io/image_io.h"
 #include "core/io/json_reader.h"
 #include "core/util/atomic_file.h"
@@ -145,49 +146,28 @@ CameraModel cameraModelFromJson(const json& j, const std::string& key_path) {
 
   CameraModel m;
   m.type = *t;
-  switch (m.type) {
-    case ModelType::kEquidistant:
-    case ModelType::kEquisolid:
-    case ModelType::kStereographic:
-    case ModelType::kOrthographic:
-      r.allowKeys({"type", "fx", "fy", "cx", "cy", "max_fov_deg"});
-      break;
-    case ModelType::kPolynomial:
-      r.allowKeys({"type", "fx", "fy", "cx", "cy", "max_fov_deg", "coeffs"});
-      m.coeffs = r.numbers("coeffs");
-      if (m.coeffs.empty() || m.coeffs.size() > 9) {
-        r.member("coeffs").fail("polynomial needs 1 to 9 values [c1, ..., cn], got " +
-                                std::to_string(m.coeffs.size()));
+  // The model's own keys (its parameter list, camera_detail::Model::kParams), read in order.
+  camera_detail::dispatch(m.type, [&](auto tag) {
+    const auto& fields = decltype(tag)::Impl::kParams;
+    std::vector<std::string_view> keys = {"type", "fx", "fy", "cx", "cy", "max_fov_deg"};
+    for (const camera_detail::ParamField& f : fields) keys.push_back(f.key);
+    r.allowKeys(keys);
+    for (const camera_detail::ParamField& f : fields) {
+      if (f.number) {
+        m.*f.number = r.number(f.key);
+      } else if (f.min_count == f.max_count) {
+        m.*f.list = r.numbers(f.key, f.min_count);
+      } else {
+        m.*f.list = r.numbers(f.key);
+        const size_t n = (m.*f.list).size();
+        if (n < static_cast<size_t>(f.min_count) || n > static_cast<size_t>(f.max_count)) {
+          r.member(f.key).fail(std::string(modelTypeName(m.type)) + " needs " + std::to_string(f.min_count) +
+                               " to " + std::to_string(f.max_count) + " values " + f.form + ", got " +
+                               std::to_string(n));
+        }
       }
-      break;
-    case ModelType::kKannalaBrandt:
-      r.allowKeys({"type", "fx", "fy", "cx", "cy", "max_fov_deg", "coeffs"});
-      m.coeffs = r.numbers("coeffs", 4);  // [k1, k2, k3, k4]
-      break;
-    case ModelType::kDoubleSphere:
-      r.allowKeys({"type", "fx", "fy", "cx", "cy", "max_fov_deg", "xi", "alpha"});
-      m.xi = r.number("xi");
-      m.alpha = r.number("alpha");
-      break;
-    case ModelType::kEucm:
-      r.allowKeys({"type", "fx", "fy", "cx", "cy", "max_fov_deg", "alpha", "beta"});
-      m.alpha = r.number("alpha");
-      m.beta = r.number("beta");
-      break;
-    case ModelType::kMei:
-      r.allowKeys({"type", "fx", "fy", "cx", "cy", "max_fov_deg", "xi", "coeffs"});
-      m.xi = r.number("xi");
-      m.coeffs = r.numbers("coeffs", 4);  // [k1, k2, p1, p2]
-      break;
-    case ModelType::kOcam:
-      r.allowKeys({"type", "fx", "fy", "cx", "cy", "max_fov_deg", "pol", "invpol", "c", "d", "e"});
-      m.pol = r.numbers("pol");
-      m.invpol = r.numbers("invpol");
-      m.c = r.number("c");
-      m.d = r.number("d");
-      m.e = r.number("e");
-      break;
-  }
+    }
+  });
   m.fx = r.number("fx");
   m.fy = r.number("fy");
   m.cx = r.number("cx");
@@ -207,36 +187,15 @@ ordered_json cameraModelToOrderedJson(const CameraModel& m) {
   ordered_json j{{"type", std::string(modelTypeName(m.type))},
                  {"fx", m.fx}, {"fy", m.fy}, {"cx", m.cx}, {"cy", m.cy},
                  {"max_fov_deg", m.max_fov_deg}};
-  switch (m.type) {
-    case ModelType::kEquidistant:
-    case ModelType::kEquisolid:
-    case ModelType::kStereographic:
-    case ModelType::kOrthographic:
-      break;
-    case ModelType::kPolynomial:
-    case ModelType::kKannalaBrandt:
-      j["coeffs"] = m.coeffs;
-      break;
-    case ModelType::kDoubleSphere:
-      j["xi"] = m.xi;
-      j["alpha"] = m.alpha;
-      break;
-    case ModelType::kEucm:
-      j["alpha"] = m.alpha;
-      j["beta"] = m.beta;
-      break;
-    case ModelType::kMei:
-      j["xi"] = m.xi;
-      j["coeffs"] = m.coeffs;
-      break;
-    case ModelType::kOcam:
-      j["pol"] = m.pol;
-      j["invpol"] = m.invpol;
-      j["c"] = m.c;
-      j["d"] = m.d;
-      j["e"] = m.e;
-      break;
-  }
+  camera_detail::dispatch(m.type, [&](auto tag) {
+    for (const camera_detail::ParamField& f : decltype(tag)::Impl::kParams) {
+      if (f.number) {
+        j[f.key] = m.*f.number;
+      } else {
+        j[f.key] = m.*f.list;
+      }
+    }
+  });
   return j;
 }
 

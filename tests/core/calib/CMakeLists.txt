@@ -1,4 +1,4 @@
-fslab_add_test(model_params_test SOURCES model_params_test.cpp DEPS fslab_calib)
+fslab_add_test(bundle_test SOURCES bundle_test.cpp DEPS fslab_calib)
 fslab_add_test(calibrate_synthetic_test SOURCES calibrate_synthetic_test.cpp DEPS fslab_calib)
 fslab_add_test(calibrate_opencv_test SOURCES calibrate_opencv_test.cpp DEPS fslab_calib)
 fslab_add_test(calibrate_ros_test SOURCES calibrate_ros_test.cpp DEPS fslab_calib)

@@ -43,7 +43,12 @@ CameraModel model(ModelType t) {
     case ModelType::kEucm:
       m.alpha = 0.61, m.beta = 1.04;
       break;
-    default:
+    case ModelType::kEquidistant:  // no Kalibr form
+    case ModelType::kEquisolid:
+    case ModelType::kStereographic:
+    case ModelType::kOrthographic:
+    case ModelType::kPolynomial:
+    case ModelType::kOcam:
       break;
   }
   m.max_fov_deg = 359.0;

@@ -12,7 +12,7 @@
 
 #include "core/calib/bundle.h"
 #include "core/calib/calibrate.h"
-#include "core/calib/model_params.h"
+#include "core/calib/bundle.h"
 #include "core/calib/uncertainty.h"
 #include "tests/core/calib/synthetic_views.h"
 

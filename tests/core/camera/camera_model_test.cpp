@@ -308,7 +308,10 @@ TYPED_TEST(CameraModelTest, InvalidParametersRejected) {
       add([](CameraModel* m) { m->fx = 2; }, "fx: must be 1 for ocam");
       add([](CameraModel* m) { m->c = 0, m->d = 1, m->e = 1; }, "c: c - d * e must be > 0");
       break;
-    default:
+    case ModelType::kEquidistant:
+    case ModelType::kEquisolid:
+    case ModelType::kStereographic:
+    case ModelType::kOrthographic:  // no parameters of their own
       break;
   }
   for (const auto& [mutate, message] : cases) {

@@ -1,11 +1,10 @@
-// The calibration's parameter-templated projection must be the camera library's
+// The solver's projection on a parameter vector (bundle.h) must be the camera library's
 // projection: same pixel for every calibratable model, over the whole field of view.
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "core/calib/model_params.h"
-#include "core/camera/camera_model_impl.h"
+#include "core/calib/bundle.h"
 #include "core/util/error.h"
 
 namespace fslab::calib {
@@ -46,14 +45,20 @@ std::vector<CameraModel> models() {
   return out;
 }
 
-TEST(ModelParams, ProjectionEqualsCameraModel) {
+TEST(Bundle, ProjectionEqualsCameraModel) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (const CameraModel& m : models()) {
     SCOPED_TRACE(std::string(modelTypeName(m.type)));
     m.validate();
     const std::vector<double> p = paramsFromModel(m);
-    ASSERT_EQ(static_cast<int>(p.size()), numParams(m.type, static_cast<int>(m.coeffs.size())));
+    // The layout: 4 + polynomial's n, kannala_brandt 4, double_sphere and eucm 2, mei 5.
+    const size_t extra = m.type == ModelType::kPolynomial      ? m.coeffs.size()
+                         : m.type == ModelType::kKannalaBrandt ? 4
+                         : m.type == ModelType::kDoubleSphere || m.type == ModelType::kEucm ? 2
+                         : m.type == ModelType::kMei                                        ? 5
+                                                                                            : 0;
+    ASSERT_EQ(p.size(), 4 + extra);
     int compared = 0;
     for (int i = 0; i < 2000; ++i) {
       const Eigen::Vector3d X(u(rng), u(rng), u(rng));
@@ -70,7 +75,7 @@ TEST(ModelParams, ProjectionEqualsCameraModel) {
   }
 }
 
-TEST(ModelParams, OcamIsNotCalibrated) {
+TEST(Bundle, OcamIsNotCalibrated) {
   CameraModel m;
   m.type = ModelType::kOcam;
   EXPECT_THROW(paramsFromModel(m), InputError);
