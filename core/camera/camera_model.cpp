@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -45,25 +46,23 @@ std::vector<ModelType> allModelTypes() {
 namespace camera_detail {
 
 ParamVector::ParamVector(const CameraModel& m) {
-  dispatch(m.type, [&](auto tag) {
-    n_ = 4;
-    for (const ParamField& f : decltype(tag)::Impl::kParams) {
-      n_ += f.number ? 1 : static_cast<int>((m.*f.list).size());
+  small_[0] = m.fx, small_[1] = m.fy, small_[2] = m.cx, small_[3] = m.cy;
+  n_ = 4;
+  auto push = [&](double v) {
+    if (n_ < kSmall) {
+      small_[n_] = v;
+    } else {
+      if (heap_.empty()) heap_.assign(small_, small_ + kSmall);
+      heap_.push_back(v);
     }
-  });
-  double* out = small_;
-  if (n_ > kSmall) {
-    heap_.resize(n_);
-    out = heap_.data();
-  }
-  out[0] = m.fx, out[1] = m.fy, out[2] = m.cx, out[3] = m.cy;
-  int i = 4;
+    ++n_;
+  };
   dispatch(m.type, [&](auto tag) {
     for (const ParamField& f : decltype(tag)::Impl::kParams) {
       if (f.number) {
-        out[i++] = m.*f.number;
+        push(m.*f.number);
       } else {
-        for (double v : m.*f.list) out[i++] = v;
+        for (double v : m.*f.list) push(v);
       }
     }
   });
@@ -246,6 +245,9 @@ void ocamLimits(const CameraModel& m, double cap, Limits* lim) {
 }  // namespace
 
 Limits computeLimits(const CameraModel& m) {
+  // The polynomials' curves read the parameter vector.
+  std::optional<ParamVector> k;
+  if (m.type == ModelType::kPolynomial || m.type == ModelType::kKannalaBrandt) k.emplace(m);
   Limits lim;
   const double cap = std::min(0.5 * m.max_fov_deg * kPi / 180.0, kPi);
   double domain = kPi;
@@ -258,10 +260,10 @@ Limits computeLimits(const CameraModel& m) {
       domain = 0.5 * kPi;
       break;
     case ModelType::kPolynomial:
-      domain = increasingUpTo<Polynomial>(ParamVector(m), cap);
+      domain = increasingUpTo<Polynomial>(*k, cap);
       break;
     case ModelType::kKannalaBrandt:
-      domain = increasingUpTo<KannalaBrandt>(ParamVector(m), cap);
+      domain = increasingUpTo<KannalaBrandt>(*k, cap);
       break;
     case ModelType::kDoubleSphere: {  // Usenko et al. 2018: the valid set z > -w2 d1
       const double w1 = m.alpha <= 0.5 ? m.alpha / (1.0 - m.alpha) : (1.0 - m.alpha) / m.alpha;
@@ -304,11 +306,8 @@ Limits computeLimits(const CameraModel& m) {
   }
   lim.max_theta = std::min(cap, domain);
   lim.cos_max_theta = std::cos(lim.max_theta);
-  if (m.type == ModelType::kPolynomial || m.type == ModelType::kKannalaBrandt) {
-    const ParamVector k(m);
-    lim.max_r = m.type == ModelType::kPolynomial ? Polynomial::g(k.data(), k.size(), lim.max_theta)
-                                                 : KannalaBrandt::g(k.data(), k.size(), lim.max_theta);
-  }
+  if (m.type == ModelType::kPolynomial) lim.max_r = Polynomial::g(k->data(), k->size(), lim.max_theta);
+  if (m.type == ModelType::kKannalaBrandt) lim.max_r = KannalaBrandt::g(k->data(), k->size(), lim.max_theta);
   lim.pol_size = static_cast<int>(m.pol.size());
   if (m.type == ModelType::kMei) {
     const double den = lim.cos_max_theta + m.xi;
