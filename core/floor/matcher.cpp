@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
+#include "core/util/simd.h"
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -74,6 +75,30 @@ struct MatchContext {
            integral.at<double>(y0, x0);
   }
 };
+
+// The match decision at one left pixel, the same for every path (section IV.A): the
+// forward best disparity index `best` (-1: none) with cost c0 passes corr_thresh (a cost
+// below it; zncc's 1 - ncc at or below 1 - corr_thresh) and back_best(), the backward
+// best disparity index of its right pixel, is `best` too. With subpixel, the parabola
+// through the costs at best - 1, best, best + 1 (cost_at(index), infinite where absent)
+// moves the disparity by up to half a pixel. False where there is no match.
+template <class BackBest, class CostAt>
+bool decideMatch(const MatchContext& c, int best, float c0, BackBest back_best, CostAt cost_at,
+                 float* disparity) {
+  if (best < 0) return false;
+  const bool zncc = c.opt.cost == MatchCost::kZncc;
+  const double accept = zncc ? 1.0 - c.opt.corr_thresh : c.opt.corr_thresh;
+  if (!(zncc ? c0 <= accept : c0 < accept)) return false;
+  if (back_best() != best) return false;
+  double disp = best - c.range;
+  if (c.opt.subpixel && best > 0 && best < c.ndisp - 1) {
+    const double cm = cost_at(best - 1), cp = cost_at(best + 1);
+    const double denom = cm - 2.0 * c0 + cp;
+    if (std::isfinite(cm) && std::isfinite(cp) && denom > 0.0) disp += std::clamp(0.5 * (cm - cp) / denom, -0.5, 0.5);
+  }
+  *disparity = static_cast<float>(disp);
+  return true;
+}
 
 // Per-row sums of intensity over the patch's rows, for the brightness difference of a
 // left and a right patch (ssd's sigma, disparitySigma).
@@ -253,33 +278,20 @@ class RowMatcher {
     }
   }
 
-  // Decides the matches of row v at the given columns (section IV.A).
+  // Decides the matches of row v at the given columns (decideMatch).
   void decide(int v, int u_begin, int u_step, cv::Mat* disparity) {
-    const int w = c_.w, range = c_.range, ndisp = c_.ndisp;
+    const int w = c_.w, range = c_.range;
     const auto* tgt = c_.targets.ptr<unsigned char>(v);
     float* out = disparity->ptr<float>(v);
-    const double accept = c_.opt.cost == MatchCost::kZncc ? 1.0 - c_.opt.corr_thresh : c_.opt.corr_thresh;
-    auto cost_at = [&](int di, int u) { return cost_[static_cast<size_t>(di) * w + u]; };
     argmins();
     for (int u = u_begin; u < w; u += u_step) {
       if (!tgt[u]) continue;
-      // Forward: best right pixel for left pixel u.
+      // Forward: the best right pixel for left pixel u; backward: the best left pixel
+      // of that right pixel, r = u + d.
       const int best = fwd_di_[u];
-      const float best_cost = fwd_cost_[u];
-      if (best < 0) continue;
-      const bool pass = c_.opt.cost == MatchCost::kZncc ? best_cost <= accept : best_cost < accept;
-      if (!pass) continue;
-      // Backward: the best left pixel for the candidate right pixel r = u + d must be u.
-      const int r = u + best - range;
-      if (back_di_[r] != best) continue;
-      double disp = best - range;
-      if (c_.opt.subpixel && best > 0 && best < ndisp - 1) {
-        const double cm = cost_at(best - 1, u), c0 = best_cost, cp = cost_at(best + 1, u);
-        const double denom = cm - 2.0 * c0 + cp;
-        if (std::isfinite(cm) && std::isfinite(cp) && denom > 0.0)
-          disp += std::clamp(0.5 * (cm - cp) / denom, -0.5, 0.5);
-      }
-      out[u] = static_cast<float>(disp);
+      decideMatch(
+          c_, best, fwd_cost_[u], [&] { return back_di_[u + best - range]; },
+          [&](int di) { return cost_[static_cast<size_t>(di) * w + u]; }, &out[u]);
     }
     if (c_.sigma && v % c_.opt.sigma_step == 0) sigmaRow(v, *disparity);
   }
@@ -329,14 +341,9 @@ class RowMatcher {
   PatchSums sums_{c_};
 };
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#ifdef FSLAB_SIMD_X86
 #define FSLAB_SSD_AVX2 1
-#define FSLAB_TARGET_AVX2 __attribute__((target("avx2")))
-
-bool cpuHasAvx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
+using simd::cpuHasAvx2;
 
 // Number of low key bits that hold the disparity index.
 int keyBits(int ndisp) {
@@ -463,39 +470,30 @@ class SsdRowKernel {
   }
   float costOf(int32_t key) const { return key == kInvalid ? kNoCost : static_cast<float>(key >> bits_) * inv_n_; }
 
-  // decide at u = u_begin, u_begin + u_step, ... below u_end.
+  // Decides the matches of row v at u = u_begin, u_begin + u_step, ... (decideMatch).
   void decideRange(int v, int u_begin, int u_end, int u_step, cv::Mat* disparity) const {
-    const int w = c_.w, half = c_.half, range = c_.range, ndisp = c_.ndisp;
+    const int w = c_.w, half = c_.half, range = c_.range;
     const int32_t di_mask = (1 << bits_) - 1;
     const auto* tgt = c_.targets.ptr<unsigned char>(v);
     float* out = disparity->ptr<float>(v);
-    const double accept = c_.opt.corr_thresh;
-    auto cost_of = [&](int32_t key) {
-      return key == kInvalid ? kNoCost : static_cast<float>(key >> bits_) * inv_n_;
-    };
     for (int u = u_begin; u < u_end; u += u_step) {
       if (!tgt[u] || u < half || u >= w - half) continue;
       const int32_t fk = fwd_[u];
-      if (fk == kInvalid) continue;
-      const int best = fk & di_mask;
-      const float best_cost = cost_of(fk);
-      if (!(best_cost < accept)) continue;
-      const int r = u + best - range;
-      if ((back_[pad_ + r] & di_mask) != best || back_[pad_ + r] == kInvalid) continue;
-      double disp = best - range;
-      if (c_.opt.subpixel && best > 0 && best < ndisp - 1) {
-        const int32_t* k = keys_.data() + static_cast<size_t>(u) * kLanes;
-        const double cm = cost_of(k[best - 1]), c0 = best_cost, cp = cost_of(k[best + 1]);
-        const double denom = cm - 2.0 * c0 + cp;
-        if (std::isfinite(cm) && std::isfinite(cp) && denom > 0.0)
-          disp += std::clamp(0.5 * (cm - cp) / denom, -0.5, 0.5);
-      }
-      out[u] = static_cast<float>(disp);
+      const int best = fk == kInvalid ? -1 : fk & di_mask;
+      decideMatch(
+          c_, best, costOf(fk),
+          [&] {
+            const int32_t bk = back_[pad_ + u + best - range];
+            return bk == kInvalid ? -1 : bk & di_mask;
+          },
+          [&](int di) { return costOf(keys_[static_cast<size_t>(u) * kLanes + di]); }, &out[u]);
     }
   }
 
-  // decide for every column (u_step 1), eight columns at a time; the same decisions and
-  // the same double arithmetic as decide, lane by lane.
+  // decideRange for every column (u_step 1), eight columns at a time: decideMatch's
+  // decision and its double arithmetic lane by lane, in AVX2 (matcher_test compares the
+  // two paths' disparities; folding this into decideMatch per lane costs a third of the
+  // dense match's time).
   FSLAB_TARGET_AVX2 void decideDense(int v, cv::Mat* disparity) const {
     const int w = c_.w, half = c_.half, range = c_.range, ndisp = c_.ndisp;
     const auto* tgt = c_.targets.ptr<unsigned char>(v);

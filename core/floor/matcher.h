@@ -29,8 +29,8 @@
 // patch and the whole right patch are valid. Implementation: per row, per disparity,
 // running column sums of squared differences (exact integers), a horizontal running sum,
 // and box sums of intensities from integral images for the zero-mean costs. Rows are
-// split over the available cores. For ssd on a CPU with AVX2 (checked at run time; the
-// build stays baseline x86-64) a kernel keeps the column sums disparity-minor, slides the
+// split over the available cores. For ssd on a CPU with AVX2 (checked at run time,
+// core/util/simd.h; the build stays baseline x86-64) a kernel keeps the column sums disparity-minor, slides the
 // box sum along the row with all disparities in registers, and takes the forward and the
 // backward argmins of one cost volume in the same pass (keys cost << bits | disparity, so
 // one integer min gives the least cost and, on a tie, the first disparity).

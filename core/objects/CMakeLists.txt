@@ -6,6 +6,6 @@ fslab_add_library(objects
           background.cpp clustering.cpp object_model.cpp objects_pipeline.cpp objects_output.cpp
           objects_warnings.cpp
   DEPS fslab_io ${OpenCV_LIBS})
-# The row matcher is compiled for AVX-512 and AVX2 besides the baseline (target_clones);
+# The row matcher is compiled for AVX-512 and AVX2 besides the baseline (core/util/simd.h);
 # no fused multiply-adds, so that every clone gives bit-identical costs.
 set_source_files_properties(row_matcher.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

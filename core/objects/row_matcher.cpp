@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
+#include "core/util/simd.h"
 
 namespace fslab {
 namespace {
@@ -122,16 +123,35 @@ class BandMatcher : public cv::ParallelLoopBody {
       : left_(left), right_(right), sl_(sl), sr_(sr), o_(o), band_(band), out_(out) {}
 
   void operator()(const cv::Range& range) const override {
-    for (int b = range.start; b < range.end; ++b) matchBand(b);
+    // The band matcher for this CPU's instruction set (core/util/simd.h), chosen per range.
+    switch (simd::cpuLevel()) {
+#ifdef FSLAB_SIMD_X86_64_V4
+      case simd::Level::kX86_64_v4:
+        for (int b = range.start; b < range.end; ++b) matchBandV4(b);
+        return;
+#endif
+#ifdef FSLAB_SIMD_X86
+      case simd::Level::kAvx2:
+        for (int b = range.start; b < range.end; ++b) matchBandAvx2(b);
+        return;
+#endif
+      default:
+        for (int b = range.start; b < range.end; ++b) matchBand(b);
+        return;
+    }
   }
 
  private:
-  // Compiled twice, for AVX2 and for the baseline, with GCC choosing at load time (no
-  // FMA either way: the costs are bit-identical on both).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+  // matchBand compiled for AVX-512 (x86-64-v4) and AVX2 besides the baseline; no FMA on
+  // any (-ffp-contract=off), so the costs are bit-identical on all three.
+#ifdef FSLAB_SIMD_X86_64_V4
+  FSLAB_TARGET_X86_64_V4 void matchBandV4(int b) const { matchBand(b); }
 #endif
-  void matchBand(int b) const {
+#ifdef FSLAB_SIMD_X86
+  FSLAB_TARGET_AVX2 void matchBandAvx2(int b) const { matchBand(b); }
+#endif
+
+  __attribute__((always_inline)) inline void matchBand(int b) const {
     const int r = o_.patch_size / 2, n = o_.patch_size * o_.patch_size;
     const int W = left_.cols, H = left_.rows, D = o_.max_disparity;
     const int y0 = std::max(r, b * band_), y1 = std::min(H - r, (b + 1) * band_);

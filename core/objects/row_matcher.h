@@ -17,7 +17,7 @@
 // horizontal over the patch's taps, unrolled for patches 3..15); patch
 // sums of L and L^2 by box filters; the cost and winner-take-all loops are branch-free
 // so that they vectorise. The band matcher is compiled for AVX-512, AVX2 and the
-// baseline (GCC target_clones, chosen at load time; no FMA, so all give the same
+// baseline (core/util/simd.h, chosen at run time; no FMA, so all give the same
 // disparities). Row bands run in parallel on OpenCV's thread pool.
 #pragma once
 
