@@ -249,7 +249,7 @@ int runFloor(const FloorArgs& a) {
 }
 
 const bool registered = registerCommand(
-    "floor", "Floor heights in the target area from a fisheye stereo pair (seed 000)",
+    "floor", "Floor heights in the target area from a fisheye stereo pair (the floor-plane rectification paper)",
     [](CLI::App& sub) -> RunFn {
       auto a = std::make_shared<FloorArgs>();
       sub.add_option("--rig", a->rig, "rig file (fslab.rig.v1)")->required();

@@ -196,7 +196,7 @@ int runObjects(const ObjectsArgs& a) {
 }
 
 const bool registered = registerCommand(
-    "objects", "Objects above the background from a fisheye stereo pair or mixed frame (seed 001)",
+    "objects", "Objects above the background from a fisheye stereo pair or mixed frame (Yamaguchi's chapter)",
     [](CLI::App& sub) -> RunFn {
       auto a = std::make_shared<ObjectsArgs>();
       sub.add_option("--rig", a->rig, "rig file (fslab.rig.v1)")->required();

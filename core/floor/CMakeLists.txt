@@ -1,4 +1,4 @@
-# fslab_floor: seed 000's floor heights — floor-plane rectification, bidirectional
+# fslab_floor: the floor-plane rectification paper's floor heights — floor-plane rectification, bidirectional
 # matching, ray-intersection heights, height grids, profiles along a section and their
 # output files.
 fslab_add_library(floor SOURCES rectification.cpp matcher.cpp heights.cpp floor_pipeline.cpp

@@ -1,5 +1,5 @@
 // Floor pipeline speed beside its OpenCV peers on the same synthetic floor-scene pair
-// (seed 000's setup, 1536^2, 214 degrees):
+// (the floor-plane rectification paper's setup, 1536^2, 214 degrees):
 //   BM_FloorMatchDense   our bidirectional SSD, patch 31, +-10 px, every usable pixel
 //                        (/threads/vectorised: 0 threads = OpenCV's default, all cores)
 //   BM_StereoBM          cv::StereoBM, minDisparity -16, numDisparities 32, blockSize 31

@@ -50,7 +50,7 @@ if(TARGET fslab_capture)
   target_compile_definitions(live_capture_peer_test PRIVATE ARV_FAKE_GV_CAMERA="arv-fake-gv-camera-0.8")
 endif()
 
-# The objects (seed 001) controller, panel and exports on the road demo, against the CLI.
+# The objects (Yamaguchi's chapter) controller, panel and exports on the road demo, against the CLI.
 fslab_add_test(objects_gui_test SOURCES objects_gui_test.cpp qt_gtest_main.cpp
   DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
 add_dependencies(objects_gui_test fslab-cli)

@@ -1,4 +1,4 @@
-// The GUI's objects (seed 001) driven through the real controller and panel: the road demo
+// The GUI's objects (Yamaguchi's chapter) driven through the real controller and panel: the road demo
 // is rendered and measured on worker threads while the event loop keeps running, the
 // objects match the truth as the core accuracy test demands (objects_pipeline_test.cpp:
 // every object found and nothing else, height within 5 cm), the table shows them, the

@@ -329,7 +329,7 @@ fs::path writeMixedRecording(const fs::path& scene_dir, const fs::path& dir) {
                                              /*swap_fields=*/true, 2, parseJsonFile(stereo / "session.json"));
 }
 
-// Seed 001's one-channel capture in the app: a mixed recording opens as two fields shown
+// Yamaguchi's one-channel capture in the app: a mixed recording opens as two fields shown
 // at full size, and the floor heights come from the fields (true heights of the scene).
 TEST_F(SessionGuiTest, MixedRecordingShowsBothViewsAndMeasuresTheFloor) {
   const fs::path rec = writeMixedRecording(scene_dir, fs::path(dir->path().toStdString()) / "mixed-rec");
@@ -465,7 +465,7 @@ TEST_F(SessionGuiTest, ObjectsAreMeasuredOnOpenedImagesAgainstTheirBackground) {
   EXPECT_EQ(w->objectsBackgroundFrames(), 0);
 }
 
-// Objects from one camera's mixed frames (seed 001's one-channel capture): a mixed
+// Objects from one camera's mixed frames (Yamaguchi's one-channel capture): a mixed
 // recording of the empty road becomes the background, a mixed recording of the road with
 // its objects is measured from its fields — every true object found, at its true height
 // within the core test's bound for mixed frames (8 cm).

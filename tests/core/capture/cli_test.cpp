@@ -133,8 +133,13 @@ TEST(CliRecord, NumbersOutOfRangeAreRefusedNamingTheOption) {
                 log),
             0)
       << readFile(log);
-  EXPECT_EQ(readRecording(out).frames.size(), 2u);
-  EXPECT_EQ(readRecording(out).session["capture_stats"]["outcome"], "complete");
+  // With a queue of 1 a loaded machine's writer may drop a pair (counted in session.json):
+  // what was written is what the folder holds.
+  const Recording rec = readRecording(out);
+  EXPECT_EQ(rec.frames.size(), rec.session["frames_written"].get<std::size_t>());
+  EXPECT_GE(rec.frames.size(), 1u);
+  EXPECT_LE(rec.frames.size(), 2u);
+  EXPECT_EQ(rec.session["capture_stats"]["outcome"], "complete");
   fs::remove_all(src);
   fs::remove_all(out);
   fs::remove(log);

@@ -252,7 +252,7 @@ fs::path writeMixedRecording(const fs::path& dir, const fs::path& scene, bool sw
                                              swap, 2);
 }
 
-// Seed 001's mixed capture, measured as seed 000's floor: every frame of a mixed
+// Yamaguchi's mixed capture, measured as the floor-plane rectification paper's floor: every frame of a mixed
 // recording gives the heights of the pair it was made from, at half the rows.
 TEST_F(FloorCli, MixedRecordingGivesThePairsHeights) {
   const fs::path params = writeParams("params.json", kParams);

@@ -1,4 +1,4 @@
-// The bidirectional matcher against a direct transcription of seed 000 section IV.A
+// The bidirectional matcher against a direct transcription of the floor-plane rectification paper, section IV.A
 // (loops over patches, no running sums) and against known shifts.
 #include "core/floor/matcher.h"
 

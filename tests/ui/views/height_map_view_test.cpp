@@ -1,5 +1,5 @@
 // HeightMapView and ProfileView on the real floor pipeline's result for the built-in floor
-// scene (seed 000's setup, true poses, dense + grid): the widget <-> world mapping is the
+// scene (the floor-plane rectification paper's setup, true poses, dense + grid): the widget <-> world mapping is the
 // header's formula, a cell's drawn pixels are colorFor() of its mean height, a mouse drag
 // emits the section's ends in world (X, Z), and the connected ProfileView then holds
 // exactly what core sampleProfile() gives for that section (Figs. 11, 12: two poses
