@@ -1,4 +1,4 @@
-// Bidirectional block matching on the floor-rectified pair (seed 000, section IV.A).
+// Bidirectional block matching on the floor-rectified pair (the floor-plane rectification paper, section IV.A).
 //
 // For a left pixel (u, v) the forward match searches the right pixels (u + d, v),
 // d in [-D, D], D = round(max_height / height_resolution), for the least patch cost; if

@@ -50,7 +50,7 @@ struct Workspace {
 Workspace builtinSceneWorkspace(const std::string& name,
                                 const std::function<void(double)>& progress);
 
-// The scene's truth area as a target area (seed 000's, axis-aligned: width along X,
+// The scene's truth area as a target area (the floor-plane rectification paper's, axis-aligned: width along X,
 // length along Z).
 TargetArea sceneTargetArea(const synth::Scene& scene);
 

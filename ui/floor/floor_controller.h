@@ -61,7 +61,7 @@ class FloorController : public QObject {
   // Needs an input.
   void setImages(const cv::Mat& left, const cv::Mat& right);
 
-  // Pose tracking (seed 000, section II, as `fslab-cli floor --recording` with landmarks):
+  // Pose tracking (the floor-plane rectification paper, section II, as `fslab-cli floor --recording` with landmarks):
   // before each computation the rig's poses are refined from the landmarks' markers found
   // in the frame, starting from the last frame's poses. Off with empty landmarks. Setting
   // it restarts from the input's rig.

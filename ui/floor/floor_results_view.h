@@ -1,4 +1,4 @@
-// The floor pipeline's images (seed 000 Fig. 8): the rectified left and right images and
+// The floor pipeline's images (the floor-plane rectification paper, Fig. 8): the rectified left and right images and
 // the disparity image (core disparityImage(): grey 128 + d * 127 / D, black where no
 // match), side by side, each a zoomable ImageView under its title.
 #pragma once

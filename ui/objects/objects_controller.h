@@ -111,7 +111,7 @@ class ObjectsController : public QObject {
   Runner runner_;  // last: destroyed (its worker waited for) first
 };
 
-// The demo of seed 001: the built-in "road" scene (six objects and shadow patches) and
+// The demo of Yamaguchi's chapter: the built-in "road" scene (six objects and shadow patches) and
 // "road-background" (the empty road) rendered through the road rig, and the road's truth.
 struct ObjectsDemo {
   ObjectsInput input;

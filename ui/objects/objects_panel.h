@@ -1,4 +1,4 @@
-// The objects of seed 001 in the GUI: the key ObjectsParams (fslab.objects.v1) as spin
+// The objects of Yamaguchi's chapter in the GUI: the key ObjectsParams (fslab.objects.v1) as spin
 // boxes, a check box and a combo; a table of the measured objects; a status line with the
 // stage timings. Every edit emits paramsChanged() with the whole set when
 // ObjectsParams::check() accepts it; otherwise the panel shows check()'s message (it names

@@ -1,4 +1,4 @@
-// A height profile along a section of the floor, as seed 000 Figs. 11 and 12: x = the
+// A height profile along a section of the floor, as the floor-plane rectification paper, Figs. 11 and 12: x = the
 // distance along the section from its start A (m), y = height (mm). Each floor result
 // (one per pose) is a named source drawn in its own colour:
 //   "<name> measured"                 the samples' ray-intersection heights (IV.B), crosses

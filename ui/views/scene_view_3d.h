@@ -48,7 +48,7 @@ class SceneView3D : public QWidget {
   void clearFloorHeights();
   void setHeightExaggeration(double exaggeration);
   double heightExaggeration() const;
-  // Objects of seed 001 (cylindroids standing on Y = 0), labelled "#id 1.52 m".
+  // Objects of Yamaguchi's chapter (cylindroids standing on Y = 0), labelled "#id 1.52 m".
   void setObjects(const std::vector<ObjectModel>& objects, int selected_id = 0);
 
   // The 3D ruler: a line between two world points with its length and height difference.
