@@ -99,8 +99,13 @@ int runFloor(const FloorArgs& a) {
 
   std::vector<FramePaths> frames;
   bool mixed_swap = false;
+  // What the recording lost or where its clock stepped: said before measuring, kept for
+  // the report.
+  std::vector<Warning> recording_warnings;
   if (from_recording) {
     const Recording rec = readRecording(a.recording);
+    recording_warnings = recordingWarnings(rec);
+    for (const Warning& w : recording_warnings) std::cerr << warningLine(w) << "\n";
     report.addInput("recording", std::filesystem::path(a.recording) / "frames.csv");
     if (rec.frames.empty()) throw InputError(a.recording + ": the recording has no frames");
     if (rec.mixed) mixed_swap = recordingSwapFields(rec);
@@ -140,7 +145,7 @@ int runFloor(const FloorArgs& a) {
       (a.params.empty() ? std::string("the default parameters") : a.params) + " with " + a.rig + ": ";
   std::string csv = floorCsvHeader(from_recording);
   std::string frames_csv = floorFramesCsvHeader();
-  std::vector<Warning> warnings;
+  std::vector<Warning> warnings = recording_warnings;
   nlohmann::json per_frame = nlohmann::json::array();
   FloorResult result;
   double pose_ms = 0, total_ms = 0;

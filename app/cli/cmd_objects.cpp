@@ -121,7 +121,10 @@ int runObjects(const ObjectsArgs& a) {
   }
   task.setBackground(background);
   background.clear();
-  std::vector<Warning> warnings = task.backgroundWarnings();
+  // What the recording lost or where its clock stepped, then the background's.
+  std::vector<Warning> warnings = rec ? recordingWarnings(*rec) : std::vector<Warning>{};
+  const std::vector<Warning> background_warnings = task.backgroundWarnings();
+  warnings.insert(warnings.end(), background_warnings.begin(), background_warnings.end());
   for (const Warning& w : warnings) std::cerr << warningLine(w) << "\n";
   // Each frame's warnings: on stderr at once, kept for the report.
   auto frameWarnings = [&](const ObjectsFrameResult& r) {

@@ -367,6 +367,21 @@ TEST_F(FloorCli, FramesOutListsEachFramesWarnings) {
   EXPECT_NE(slurp("/tmp/fslab-floor-cli-stderr.txt").find("frame 1: warning low_match"), std::string::npos);
   // Not for a single pair.
   EXPECT_EQ(run("floor " + inputs() + " --out " + out.string() + " --frames-out " + frames.string()), 2);
+  // A clock set back between the two frames: both measured, the step named first.
+  std::ofstream(rec / "frames.csv") << "index,t_left_ns,t_right_ns,left,right\n"
+                                    << "0,5000,5001,left/000000.png,right/000000.png\n"
+                                    << "1,2000,2001,left/000001.png,right/000001.png\n";
+  ASSERT_EQ(run("floor --rig " + (s / "rig.json").string() + " --recording " + rec.string() + " --params " +
+                params.string() + " --out " + out.string() + " --report " + report.string()),
+            0)
+      << slurp("/tmp/fslab-floor-cli-stderr.txt");
+  EXPECT_NE(slurp("/tmp/fslab-floor-cli-stderr.txt").find("frame 1: warning clock_step: t_left_ns went back"),
+            std::string::npos)
+      << slurp("/tmp/fslab-floor-cli-stderr.txt");
+  const auto stepped = nlohmann::json::parse(slurp(report));
+  ASSERT_EQ(stepped["warnings"].size(), 3u);  // two clock steps (both columns), then low_match
+  EXPECT_EQ(stepped["warnings"][0]["code"], "clock_step");
+  EXPECT_EQ(stepped["warnings"][2]["code"], "low_match");
 }
 
 // Landmarks on a mixed recording: the markers are found in the fields shown at full size
