@@ -92,9 +92,9 @@ class MainWindow : public QMainWindow, public SessionHost {
 
   // Live cameras and recording (ui/capture/capture_feature.h).
   LiveSource* live() const { return capture_->live(); }
-  void openLiveSource(const capture::CaptureRequest& request) override { capture_->openLiveSource(request); }
+  void openLiveSource(const CaptureRequest& request) override { capture_->openLiveSource(request); }
   void openLiveSource(const QString& spec) {
-    capture::CaptureRequest request;
+    CaptureRequest request;
     request.source = spec.toStdString();
     openLiveSource(request);
   }

@@ -44,7 +44,7 @@ int runCalibrate(const CalibrateArgs& args) {
     throw InputError("give either --images-left (with --board) or --points-left (with --object-points "
                      "and --image-size); --images-right or --points-right alone calibrate the right camera");
   }
-  calib::CalibOptions opt;
+  CalibOptions opt;
   const auto type = modelTypeFromName(a.model);
   if (!type) throw InputError("--model: unknown camera model '" + a.model + "'");
   opt.model = *type;
@@ -60,16 +60,16 @@ int runCalibrate(const CalibrateArgs& args) {
   // files are read for the report before the board is looked for in them; point files are
   // read first.
   auto t0 = std::chrono::steady_clock::now();
-  calib::CalibData data;
-  std::optional<calib::DetectionReport> detection;
+  CalibData data;
+  std::optional<DetectionReport> detection;
   std::optional<Report> report;
   std::string stage;
   if (from_images) {
     if (a.board.empty()) throw InputError("--board is required with --images-left or --images-right");
-    const calib::BoardSpec board = calib::BoardSpec::parse(a.board);
-    const auto left = calib::expandImageArgs(a.images_left);
+    const BoardSpec board = BoardSpec::parse(a.board);
+    const auto left = expandImageArgs(a.images_left);
     const auto right = a.images_right.empty() ? std::vector<std::filesystem::path>{}
-                                              : calib::expandImageArgs(a.images_right);
+                                              : expandImageArgs(a.images_right);
     report = calibrationImagesReport(left, right, only_name, board, opt);
     CalibrationDetection d = detectCalibration(left, right, board, [](int done, int total) {
       std::cerr << "\rcalibrate: detecting " << done << "/" << total << std::flush;
@@ -88,7 +88,7 @@ int runCalibrate(const CalibrateArgs& args) {
     if (a.object_points.empty() || a.image_size.empty()) {
       throw InputError("--points-left needs --object-points and --image-size WxH");
     }
-    const Eigen::Vector2i size = calib::parseImageSize(a.image_size);
+    const Eigen::Vector2i size = parseImageSize(a.image_size);
     CalibrationPoints points = loadCalibrationPoints(a.points_left, a.points_right, a.object_points, size, only_name);
     report = calibrationPointsReport(points, opt);
     data = std::move(points.data);
@@ -97,7 +97,7 @@ int runCalibrate(const CalibrateArgs& args) {
   const double stage_ms = msSince(t0);
 
   std::string last_stage;
-  opt.progress = [&](const calib::CalibProgress& p) {
+  opt.progress = [&](const CalibProgress& p) {
     if (p.stage != last_stage) std::cerr << (last_stage.empty() ? "" : "\n");
     last_stage = p.stage;
     std::cerr << "\rcalibrate: " << p.stage << ": iteration " << p.iteration << ", rms " << std::fixed
@@ -105,7 +105,7 @@ int runCalibrate(const CalibrateArgs& args) {
   };
   const CalibrationSolve solve = solveCalibration(data, opt);
   std::cerr << "\n";
-  const calib::CalibResult& result = solve.result;
+  const CalibResult& result = solve.result;
 
   t0 = std::chrono::steady_clock::now();
   const Rig& rig = solve.rig;
@@ -118,7 +118,7 @@ int runCalibrate(const CalibrateArgs& args) {
 
   std::cerr << std::fixed << std::setprecision(4);
   for (size_t c = 0; c < result.cameras.size(); ++c) {
-    const calib::CameraCalibration& cc = result.cameras[c];
+    const CameraCalibration& cc = result.cameras[c];
     const CameraModel& m = cc.model;
     std::cerr << "calibrate: " << rig.cameras[c].name << " " << modelTypeName(m.type) << " fx " << m.fx
               << " fy " << m.fy << " cx " << m.cx << " cy " << m.cy << ", rms " << cc.rms_px << " px over "

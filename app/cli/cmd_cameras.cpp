@@ -13,8 +13,8 @@ namespace fslab::cli {
 namespace {
 
 int runCameras(bool as_json) {
-  const auto aravis = capture::listAravisCameras();
-  const auto v4l2 = capture::listV4l2Devices();
+  const auto aravis = listAravisCameras();
+  const auto v4l2 = listV4l2Devices();
   if (as_json) {
     nlohmann::json j = {{"aravis", nlohmann::json::array()}, {"v4l2", nlohmann::json::array()}};
     for (const auto& d : aravis)

@@ -16,20 +16,20 @@ struct ConvertArgs {
   std::string in, out, in_format, out_format;
 };
 
-calib::CalibFileFormat pick(const std::string& name, const char* option) {
-  const auto f = calib::formatFromName(name);
+CalibFileFormat pick(const std::string& name, const char* option) {
+  const auto f = formatFromName(name);
   if (!f) throw InputError(std::string(option) + ": unknown format '" + name + "' (rig, opencv, kalibr, ocam)");
   return *f;
 }
 
 int runConvert(const ConvertArgs& a) {
   OutputSet outputs({{"--out", a.out}}, {a.in});  // checked before the input is read
-  const auto in_format = a.in_format.empty() ? calib::detectInputFormat(a.in) : pick(a.in_format, "--in-format");
-  const auto out_format = a.out_format.empty() ? calib::outputFormatFor(a.out) : pick(a.out_format, "--out-format");
-  const Rig rig = calib::readCalibrationFile(a.in, in_format);
-  outputs.write("--out", [&](const std::filesystem::path& tmp) { calib::writeCalibrationFile(tmp, rig, out_format); });
+  const auto in_format = a.in_format.empty() ? detectInputFormat(a.in) : pick(a.in_format, "--in-format");
+  const auto out_format = a.out_format.empty() ? outputFormatFor(a.out) : pick(a.out_format, "--out-format");
+  const Rig rig = readCalibrationFile(a.in, in_format);
+  outputs.write("--out", [&](const std::filesystem::path& tmp) { writeCalibrationFile(tmp, rig, out_format); });
   outputs.commit();
-  std::cerr << "convert: " << calib::formatName(in_format) << " -> " << calib::formatName(out_format) << ", "
+  std::cerr << "convert: " << formatName(in_format) << " -> " << formatName(out_format) << ", "
             << rig.cameras.size() << " camera(s):";
   for (const RigCamera& c : rig.cameras) std::cerr << " " << c.name << " (" << modelTypeName(c.model.type) << ")";
   std::cerr << "\n";

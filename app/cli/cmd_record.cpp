@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "app/cli/command.h"
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/capture/loss_log.h"
 #include "core/capture/recording_writer.h"
 #include "core/capture/source_spec.h"
@@ -82,7 +82,7 @@ CLI::Validator realIn(double lo, double hi, bool lo_open = false) {
 }
 
 struct RecordArgs {
-  capture::CaptureRequest capture;
+  CaptureRequest capture;
   std::string rig, out, image_format = "png";
   long frames = 0;
   double seconds = 0;
@@ -99,25 +99,25 @@ int runRecord(const RecordArgs& a) {
   std::error_code ec;
   if (std::filesystem::is_directory(a.out, ec) && !std::filesystem::is_empty(a.out, ec))
     throw InputError("--out " + a.out + ": exists and is not empty (a recording needs a new folder)");
-  const capture::SourceSpec spec = a.capture.check();
+  const SourceSpec spec = a.capture.check();
   nlohmann::json session = {{"software_version", softwareVersion()}};
   if (!a.rig.empty()) {
     const Rig rig = readRig(a.rig);
     session["rig"] = rigToJson(rig);
     session["rig_path"] = a.rig;
   }
-  const capture::SourceOptions opt = a.capture.options();
-  auto src = capture::openSource(spec, opt);
+  const SourceOptions opt = a.capture.options();
+  auto src = openSource(spec, opt);
   src->start();
-  capture::RecordingOptions ropt;
+  RecordingOptions ropt;
   ropt.image_format = a.image_format;
   ropt.queue_capacity = static_cast<std::size_t>(a.queue);
-  capture::RecordingWriter writer(a.out, src->settings(), session, ropt);
+  RecordingWriter writer(a.out, src->settings(), session, ropt);
 
   g_interrupted = 0;
   auto previous = std::signal(SIGINT, onInterrupt);
   nlohmann::json events = nlohmann::json::array();
-  capture::LossLog losses(writer.startNs(), src->settings().frame_rate);
+  LossLog losses(writer.startNs(), src->settings().frame_rate);
   const auto t0 = SteadyClock::now();
   auto last_progress = t0;
   long accepted = 0;
@@ -128,21 +128,21 @@ int runRecord(const RecordArgs& a) {
     if (g_interrupted) ended_because = "interrupted";
     else if (a.frames > 0 && accepted >= a.frames) ended_because = "all frames recorded";
     else if (a.seconds > 0 && elapsed >= a.seconds) ended_because = "the time was up";
-    else if (a.lost_timeout_s > 0 && losses.awaySeconds(capture::epochNowNs()) > a.lost_timeout_s)
+    else if (a.lost_timeout_s > 0 && losses.awaySeconds(epochNowNs()) > a.lost_timeout_s)
       ended_because = "a camera was lost and not back within --lost-timeout";
     if (!ended_because.empty()) break;
-    capture::PopResult p = src->pop(100ms);
+    PopResult p = src->pop(100ms);
     for (const auto& e : src->takeEvents()) {
       std::cerr << "record: " << e.message << "\n";
-      events.push_back(capture::toJson(e));
+      events.push_back(toJson(e));
       losses.event(e);
     }
-    if (p.status == capture::PopStatus::End) {
+    if (p.status == PopStatus::End) {
       ended = true;
       ended_because = "the source ended";
       break;
     }
-    if (p.status == capture::PopStatus::Frame && writer.push(p.frame)) {
+    if (p.status == PopStatus::Frame && writer.push(p.frame)) {
       ++accepted;
       losses.pair(p.frame);
     }
@@ -158,8 +158,8 @@ int runRecord(const RecordArgs& a) {
   }
   std::signal(SIGINT, previous);
   src->stop();
-  const std::int64_t end_ns = capture::epochNowNs();
-  const capture::CaptureStats st = src->stats();
+  const std::int64_t end_ns = epochNowNs();
+  const CaptureStats st = src->stats();
   nlohmann::json stats = st.toJson();
   stats["events"] = events;
   stats["interrupted"] = g_interrupted != 0;
@@ -168,15 +168,15 @@ int runRecord(const RecordArgs& a) {
   stats.update(losses.toJson(end_ns));
   writer.finish(stats);
   // Cameras are released in the background; give them time before the process exits.
-  capture::waitForBackgroundJobs(20s);
+  waitForBackgroundJobs(20s);
 
   std::cerr << "record: " << a.out << ": " << writer.written() << " pairs written (" << writer.dropped()
             << " dropped by the writer); source: " << st.pairs << " pairs, incomplete " << st.incomplete_left
             << "/" << st.incomplete_right << ", unpaired " << st.unpaired_left << "/" << st.unpaired_right
             << ", missed " << st.missed_left << "/" << st.missed_right << ", skew max " << st.skew_max_ns / 1e6
             << " ms, mean " << st.skew_mean_ns / 1e6 << " ms; ended: " << ended_because << "\n";
-  const capture::RecordingOutcome outcome = losses.outcome();
-  const char* level = outcome == capture::RecordingOutcome::CameraLost ? "error: " : "warning: ";
+  const RecordingOutcome outcome = losses.outcome();
+  const char* level = outcome == RecordingOutcome::CameraLost ? "error: " : "warning: ";
   for (const std::string& line : losses.describe(end_ns, true)) std::cerr << level << line << "\n";
   if (!writer.error().empty()) {
     std::cerr << "error: " << writer.error() << "\n";
@@ -186,12 +186,12 @@ int runRecord(const RecordArgs& a) {
     std::cerr << "error: no frames were recorded\n";
     return 1;
   }
-  if (outcome == capture::RecordingOutcome::CameraLost) {
+  if (outcome == RecordingOutcome::CameraLost) {
     std::cerr << "error: the recording is incomplete (session.json: capture_stats.outcome \"camera_lost\"); the "
               << writer.written() << " pairs written are kept in " << a.out << "\n";
     return 1;
   }
-  if (outcome == capture::RecordingOutcome::Gaps)
+  if (outcome == RecordingOutcome::Gaps)
     std::cerr << "warning: the recording has gaps (session.json: capture_stats.outcome \"gaps\", "
                  "capture_stats.gaps)\n";
   return 0;

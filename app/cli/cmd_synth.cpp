@@ -18,21 +18,21 @@ namespace {
 namespace fs = std::filesystem;
 
 bool isBuiltinScene(const std::string& arg) {
-  for (const std::string& name : synth::builtinSceneNames())
+  for (const std::string& name : builtinSceneNames())
     if (arg == name) return true;
   return false;
 }
 
-synth::Scene loadScene(const std::string& arg) {
-  if (isBuiltinScene(arg)) return synth::builtinScene(arg);
+Scene loadScene(const std::string& arg) {
+  if (isBuiltinScene(arg)) return builtinScene(arg);
   if (!fs::exists(arg)) {
     std::string names;
-    for (const std::string& name : synth::builtinSceneNames()) names += (names.empty() ? "" : ", ") + name;
+    for (const std::string& name : builtinSceneNames()) names += (names.empty() ? "" : ", ") + name;
     throw InputError("--scene: unknown scene '" + arg + "' (built-in: " + names +
                      "; or a scene .json file)");
   }
   try {
-    return synth::sceneFromJson(parseJsonFile(arg));
+    return sceneFromJson(parseJsonFile(arg));
   } catch (const InputError& e) {
     const std::string what = e.what();
     // parseJsonFile's messages already start with the path.
@@ -56,14 +56,14 @@ RunFn setup(CLI::App& sub) {
     // The folder's files are staged beside it and moved in once all are written.
     OutputSet outputs({{"--out", opt->out, /*folder=*/true}},
                       {isBuiltinScene(opt->scene) ? fs::path() : fs::path(opt->scene)});
-    synth::Scene scene = loadScene(opt->scene);
+    Scene scene = loadScene(opt->scene);
     if (opt->supersample != 0) {
       scene.supersample = opt->supersample;
       scene.validate();
     }
     const auto t0 = std::chrono::steady_clock::now();
     int last_percent = -10;
-    const synth::RenderedScene rendered = synth::renderScene(scene, [&](double f) {
+    const RenderedScene rendered = renderScene(scene, [&](double f) {
       const int percent = static_cast<int>(f * 100);
       if (percent >= last_percent + 10) {
         last_percent = percent;
@@ -73,7 +73,7 @@ RunFn setup(CLI::App& sub) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cerr << "\rrendered " << scene.name << " in " << seconds << " s\n";
-    outputs.write("--out", [&](const fs::path& tmp) { synth::writeRenderedScene(tmp, scene, rendered); });
+    outputs.write("--out", [&](const fs::path& tmp) { writeRenderedScene(tmp, scene, rendered); });
     outputs.commit();
     std::size_t seen = 0;
     for (const auto& [cam, obs] : rendered.observations.cameras) seen += obs.size();

@@ -32,7 +32,7 @@
 #include <QTimer>
 #include <QWindow>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/io/report.h"
 #include "ui/common/app_setup.h"
 #include "ui/floor/floor_controller.h"
@@ -296,6 +296,6 @@ int main(int argc, char** argv) {
   // A recording still writing its queue, cameras still being released: finished before
   // the process exits, so that no frame taken is lost and no library call outlives main.
   window.stopLiveSource();
-  fslab::capture::waitForBackgroundJobs(std::chrono::seconds(20));
+  fslab::waitForBackgroundJobs(std::chrono::seconds(20));
   return rc;
 }

@@ -6,7 +6,7 @@
 #include "core/io/landmarks.h"
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -87,4 +87,4 @@ Eigen::Vector3d BoardSpec::cornerPoint(int id) const {
   return Eigen::Vector3d((id % c) * square_m, (id / c) * square_m, 0.0);
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

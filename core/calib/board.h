@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-namespace fslab::calib {
+namespace fslab {
 
 struct BoardSpec {
   enum class Kind { kCheckerboard, kCharuco };
@@ -31,4 +31,4 @@ struct BoardSpec {
   Eigen::Vector3d cornerPoint(int id) const;
 };
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -11,7 +11,7 @@
 
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 std::vector<double> paramsFromModel(const CameraModel& m) {
   if (m.type == ModelType::kOcam) {
@@ -336,4 +336,4 @@ PoseVec inverse(const PoseVec& a_from_b) {
   return out;
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

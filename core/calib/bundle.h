@@ -16,7 +16,7 @@
 #include "core/calib/calibrate.h"
 #include "core/camera/camera_model_impl.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 using PoseVec = std::array<double, 6>;  // angle-axis (rad), translation (m)
 
@@ -95,4 +95,4 @@ std::vector<Eigen::Vector2d> residuals(ModelType type, const std::vector<double>
 PoseVec compose(const PoseVec& b_from_a, const PoseVec& a_from_c);
 PoseVec inverse(const PoseVec& a_from_b);
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -12,7 +12,7 @@
 #include "core/calib/uncertainty.h"
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 double median(std::vector<double> v) {
@@ -539,4 +539,4 @@ Rig CalibResult::toRig() const {
   return rig;
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -31,7 +31,7 @@
 #include "core/camera/pose.h"
 #include "core/io/rig.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 // One camera's view of the board: corresponding board points (m, board frame, z = 0)
 // and pixels. Empty when the camera did not see the board in this view.
@@ -186,4 +186,4 @@ CalibResult calibrate(const CalibData& data, const CalibOptions& options);
 bool projectBoardPoint(const CameraModel& model, const std::array<double, 6>& cam_from_board,
                        const Eigen::Vector3d& board_point, Eigen::Vector2d* pixel);
 
-}  // namespace fslab::calib
+}  // namespace fslab

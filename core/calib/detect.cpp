@@ -11,7 +11,7 @@
 #include "core/io/landmarks.h"
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 cv::Mat toGrey(const cv::Mat& image) {
@@ -130,7 +130,7 @@ std::optional<ImageCircle> detectImageCircle(const cv::Mat& image, const ImageCi
 }
 
 std::string checkGrid(const std::vector<Eigen::Vector2d>& px, int cols, int rows,
-                      const DetectOptions& opt) {
+                      const BoardDetectOptions& opt) {
   if (static_cast<int>(px.size()) != cols * rows) return "wrong number of corners";
   const double cos_turn = std::cos(opt.max_step_turn_deg * M_PI / 180.0);
   auto at = [&](int x, int y) { return px[y * cols + x]; };
@@ -171,7 +171,7 @@ namespace {
 // Refines each corner with a window a fraction of its distance to the nearest neighbour
 // (corners shrink toward a fisheye's edge), and rejects the detection if a corner moves
 // further than its window.
-bool refineCorners(const cv::Mat& grey, const DetectOptions& opt, std::vector<cv::Point2f>* corners,
+bool refineCorners(const cv::Mat& grey, const BoardDetectOptions& opt, std::vector<cv::Point2f>* corners,
                    std::string* reason) {
   const int n = static_cast<int>(corners->size());
   for (int i = 0; i < n; ++i) {
@@ -193,7 +193,7 @@ bool refineCorners(const cv::Mat& grey, const DetectOptions& opt, std::vector<cv
   return true;
 }
 
-BoardDetection detectCheckerboard(const cv::Mat& grey, const BoardSpec& b, const DetectOptions& opt) {
+BoardDetection detectCheckerboard(const cv::Mat& grey, const BoardSpec& b, const BoardDetectOptions& opt) {
   BoardDetection d;
   const cv::Size pattern(b.cols, b.rows);
   std::vector<cv::Point2f> corners;
@@ -226,7 +226,7 @@ BoardDetection detectCheckerboard(const cv::Mat& grey, const BoardSpec& b, const
   return d;
 }
 
-BoardDetection detectCharuco(const cv::Mat& grey, const BoardSpec& b, const DetectOptions& opt) {
+BoardDetection detectCharuco(const cv::Mat& grey, const BoardSpec& b, const BoardDetectOptions& opt) {
   BoardDetection d;
   const auto dict_id = arucoDictionaryFromName(b.dictionary);
   if (!dict_id) throw InputError("board: unknown ArUco dictionary '" + b.dictionary + "'");
@@ -258,7 +258,7 @@ BoardDetection detectCharuco(const cv::Mat& grey, const BoardSpec& b, const Dete
   }
   // OpenCV refines with one window for all corners; refine again with per-corner windows
   // that stay inside the white margin around the markers (1/8 of a square on usual boards).
-  DetectOptions inner = opt;
+  BoardDetectOptions inner = opt;
   inner.subpix_window_fraction = std::min(opt.subpix_window_fraction, 0.5 * (b.square_m - b.marker_m) / b.square_m);
   if (!refineCorners(grey, inner, &corners, &d.reason)) return d;
   for (size_t i = 0; i < ids.size(); ++i) {
@@ -271,10 +271,10 @@ BoardDetection detectCharuco(const cv::Mat& grey, const BoardSpec& b, const Dete
 
 }  // namespace
 
-BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board, const DetectOptions& opt) {
+BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board, const BoardDetectOptions& opt) {
   const cv::Mat grey = toGrey(image);
   return board.kind == BoardSpec::Kind::kCheckerboard ? detectCheckerboard(grey, board, opt)
                                                       : detectCharuco(grey, board, opt);
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

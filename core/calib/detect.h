@@ -14,7 +14,7 @@
 
 #include "core/calib/board.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 struct ImageCircle {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
@@ -34,7 +34,7 @@ struct ImageCircleOptions {
 // whose circle covers the sensor).
 std::optional<ImageCircle> detectImageCircle(const cv::Mat& image, const ImageCircleOptions& opt = {});
 
-struct DetectOptions {
+struct BoardDetectOptions {
   int min_charuco_corners = 6;
   // Checkerboard sub-pixel refinement: each corner's half window is this fraction of its
   // distance to the nearest corner, clamped to [2, subpix_max_half_window] px.
@@ -54,11 +54,11 @@ struct BoardDetection {
   std::vector<Eigen::Vector2d> pixels;
 };
 
-BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board, const DetectOptions& opt = {});
+BoardDetection detectBoard(const cv::Mat& image, const BoardSpec& board, const BoardDetectOptions& opt = {});
 
 // The reason a full checkerboard grid (ids 0..cols*rows-1 in order) is implausible, or ""
 // if it is fine. Used by detectBoard; public for tests.
 std::string checkGrid(const std::vector<Eigen::Vector2d>& pixels, int cols, int rows,
-                      const DetectOptions& opt);
+                      const BoardDetectOptions& opt);
 
-}  // namespace fslab::calib
+}  // namespace fslab

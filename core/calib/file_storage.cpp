@@ -16,7 +16,7 @@
 #include "core/util/file_checks.h"
 #include "core/util/limits.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 namespace {
 
@@ -270,4 +270,4 @@ std::vector<double> matrixValues(const cv::FileNode& node, const std::string& wh
   return std::vector<double>(m.begin<double>(), m.end<double>());
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -20,7 +20,7 @@
 
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 // How openStorage tells the syntax: as FileStorage does, by the text's first bytes
 // (`%YAML`, `{`, `<?xml`), or YAML whatever it starts with (Kalibr writes no header).
@@ -69,4 +69,4 @@ auto readStorage(const std::filesystem::path& path, Read&& read) -> decltype(rea
 // InputError "<what>: ..." (`what` names the file and key).
 std::vector<double> matrixValues(const cv::FileNode& node, const std::string& what);
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -8,7 +8,7 @@
 
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 double median(std::vector<double> v) {
@@ -140,4 +140,4 @@ Eigen::Vector3d boardNormal(const PoseVec& pose) {
   return Eigen::Map<const Eigen::Matrix3d>(R).col(2);
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

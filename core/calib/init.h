@@ -10,7 +10,7 @@
 
 #include "core/calib/bundle.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 // cam_from_board of a planar board (z = 0) from unit rays towards its corners: the
 // homography H with ray ~ H (X, Y, 1), from the direct linear transform on
@@ -35,4 +35,4 @@ EquidistantStart initEquidistant(const std::vector<const BoardObservation*>& obs
 // The board normal of cam_from_board in the camera frame.
 Eigen::Vector3d boardNormal(const PoseVec& cam_from_board);
 
-}  // namespace fslab::calib
+}  // namespace fslab

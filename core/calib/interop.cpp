@@ -13,7 +13,7 @@
 #include "core/util/file_checks.h"
 #include "core/util/limits.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace fs = std::filesystem;
 namespace {
 
@@ -421,4 +421,4 @@ void writeCalibrationFile(const fs::path& path, const Rig& rig, CalibFileFormat 
   }
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

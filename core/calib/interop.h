@@ -25,7 +25,7 @@
 
 #include "core/io/rig.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 enum class CalibFileFormat { kRig, kOpenCv, kKalibr, kOcam };
 
@@ -47,4 +47,4 @@ void writeCalibrationFile(const std::filesystem::path& path, const Rig& rig, Cal
 // The field of view an imported model gets (see above); sets model->max_fov_deg.
 void setFovFromImage(CameraModel* model, int width, int height);
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -8,7 +8,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 // `what` names the file and node for messages.
@@ -80,4 +80,4 @@ void writeImagePointFile(const std::filesystem::path& path,
   });
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-namespace fslab::calib {
+namespace fslab {
 
 // Reads image_0, image_1, ... until the first missing node. Throws InputError naming the
 // file and node ("left.xml: image_4: 95 numbers, not a multiple of 2").
@@ -21,4 +21,4 @@ std::vector<std::vector<Eigen::Vector3d>> readObjectPointFile(const std::filesys
 void writeImagePointFile(const std::filesystem::path& path,
                          const std::vector<std::vector<Eigen::Vector2d>>& views);
 
-}  // namespace fslab::calib
+}  // namespace fslab

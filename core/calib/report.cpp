@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 nlohmann::json residualsJson(const ViewResidual& v) {
@@ -149,4 +149,4 @@ nlohmann::json calibResultsJson(const CalibData& data, const CalibResult& result
   return res;
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -11,7 +11,7 @@
 #include "core/calib/views.h"
 #include "core/io/rig.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 // The options after defaults; the board when the views came from images.
 nlohmann::json calibParametersJson(const CalibOptions& options, const BoardSpec* board);
@@ -21,4 +21,4 @@ nlohmann::json calibParametersJson(const CalibOptions& options, const BoardSpec*
 nlohmann::json calibResultsJson(const CalibData& data, const CalibResult& result, const Rig& rig,
                                 const DetectionReport* detection);
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -8,7 +8,7 @@
 
 #include "core/calib/bundle.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 constexpr int kMaxParams = 13;  // mei and the 9-term polynomial
@@ -115,4 +115,4 @@ std::optional<CrossValidation> crossValidate(ModelType type, const std::vector<d
   return cv;
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -21,7 +21,7 @@
 #include "core/calib/bundle.h"
 #include "core/calib/calibrate.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 // The 2x2 covariance (px^2) of the pixel of camera-frame direction `dir` under an
 // intrinsics covariance `cov` (the model's parameter vector, bundle.h); false where the direction does not
@@ -49,4 +49,4 @@ std::optional<CrossValidation> crossValidate(ModelType type, const std::vector<d
                                              const std::vector<const BoardObservation*>& obs,
                                              const SolveSettings& settings);
 
-}  // namespace fslab::calib
+}  // namespace fslab

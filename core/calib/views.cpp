@@ -9,7 +9,7 @@
 #include "core/io/image_io.h"
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace fs = std::filesystem;
 
 std::vector<fs::path> expandImageArgs(const std::vector<std::string>& args) {
@@ -66,7 +66,7 @@ bool alignRightGrid(const BoardObservation& left, BoardObservation* right, const
 }  // namespace
 
 CalibData detectCalibData(const std::vector<fs::path>& left, const std::vector<fs::path>& right,
-                          const BoardSpec& board, const DetectOptions& options,
+                          const BoardSpec& board, const BoardDetectOptions& options,
                           DetectionReport* report, const std::function<void(int, int)>& progress,
                           const std::atomic<bool>* cancel) {
   if (left.empty()) throw InputError("--images-left: no images");
@@ -151,4 +151,4 @@ CalibData loadPointFiles(const fs::path& left, const fs::path& right, const fs::
   return data;
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -14,7 +14,7 @@
 #include "core/calib/calibrate.h"
 #include "core/calib/detect.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 struct ImageReport {
   std::string path;
@@ -40,7 +40,7 @@ std::vector<std::filesystem::path> expandImageArgs(const std::vector<std::string
 // `progress(done, total)` after each image; `cancel` stops with fslab::Cancelled.
 CalibData detectCalibData(const std::vector<std::filesystem::path>& left,
                           const std::vector<std::filesystem::path>& right, const BoardSpec& board,
-                          const DetectOptions& options, DetectionReport* report,
+                          const BoardDetectOptions& options, DetectionReport* report,
                           const std::function<void(int, int)>& progress = {},
                           const std::atomic<bool>* cancel = nullptr);
 
@@ -52,4 +52,4 @@ CalibData loadPointFiles(const std::filesystem::path& left, const std::filesyste
 // "1280x800" -> (1280, 800); InputError otherwise.
 Eigen::Vector2i parseImageSize(const std::string& text);
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -4,7 +4,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ARAVIS REQUIRED IMPORTED_TARGET aravis-0.8)
 
-set(capture_sources frame_source.cpp pairing.cpp background.cpp camera_source.cpp
+set(capture_sources frame_source.cpp pairing.cpp detached_jobs.cpp camera_source.cpp
   aravis_camera.cpp v4l2_camera.cpp recording_writer.cpp replay_source.cpp synthetic_source.cpp
   source_spec.cpp loss_log.cpp)
 # The recording folder reader lives in core/io; build it here until fslab_io lists it.

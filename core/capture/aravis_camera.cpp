@@ -13,7 +13,7 @@
 
 #include "core/util/error.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 // Aravis's device list is process-global: discovery and opening are serialised.
@@ -278,4 +278,4 @@ StreamFactory aravisCamera(const std::string& id, AravisOptions options) {
   return [id, options]() -> std::unique_ptr<CameraStream> { return std::make_unique<AravisStream>(id, options); };
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

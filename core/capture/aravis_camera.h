@@ -10,7 +10,7 @@
 
 #include "core/capture/camera_stream.h"
 
-namespace fslab::capture {
+namespace fslab {
 
 struct AravisOptions {
   std::string pixel_format;       // "Mono8", "Mono16", "BayerRG8", ...; "" = leave the camera's
@@ -40,4 +40,4 @@ std::vector<AravisDeviceInfo> listAravisCameras();
 // that failed.
 StreamFactory aravisCamera(const std::string& id, AravisOptions options);
 
-}  // namespace fslab::capture
+}  // namespace fslab

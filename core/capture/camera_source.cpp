@@ -8,10 +8,10 @@
 #include <mutex>
 #include <thread>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/io/mixed_frame.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
@@ -341,4 +341,4 @@ std::unique_ptr<FrameSource> makeMixedCameraSource(StreamFactory camera, CameraS
   return std::make_unique<CameraSource>(std::move(cams), std::move(options), true);
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -16,7 +16,7 @@
 #include "core/capture/frame_source.h"
 #include "core/capture/pairing.h"
 
-namespace fslab::capture {
+namespace fslab {
 
 struct CameraSourceOptions {
   std::string source;                    // the SOURCE string, for settings()
@@ -38,4 +38,4 @@ std::unique_ptr<FrameSource> makeStereoCameraSource(StreamFactory left, StreamFa
                                                     CameraSourceOptions options);
 std::unique_ptr<FrameSource> makeMixedCameraSource(StreamFactory camera, CameraSourceOptions options);
 
-}  // namespace fslab::capture
+}  // namespace fslab

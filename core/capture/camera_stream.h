@@ -13,7 +13,7 @@
 
 #include "core/capture/pairing.h"
 
-namespace fslab::capture {
+namespace fslab {
 
 struct StreamPop {
   enum class Status { Frame, Timeout, Lost };
@@ -38,4 +38,4 @@ class CameraStream {
 // Opens (and configures) the camera; throws InputError naming it if it is not there.
 using StreamFactory = std::function<std::unique_ptr<CameraStream>()>;
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -1,6 +1,6 @@
 #include "core/capture/frame_source.h"
 
-namespace fslab::capture {
+namespace fslab {
 
 nlohmann::json CaptureStats::toJson() const {
   return {{"frames_left", frames_left},         {"frames_right", frames_right},
@@ -26,4 +26,4 @@ std::string toString(SourceEvent::Kind kind) {
   return "warning";
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

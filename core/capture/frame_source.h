@@ -22,7 +22,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
-namespace fslab::capture {
+namespace fslab {
 
 struct StereoFrame {
   long index = 0;                       // 0, 1, 2, ... per source (a recording: its own index)
@@ -98,4 +98,4 @@ std::string toString(SourceEvent::Kind kind);
 // The host's time, nanoseconds since the Unix epoch (the clock of events and start times).
 std::int64_t epochNowNs();
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -6,7 +6,7 @@
 
 #include "core/capture/recording_writer.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 std::string seconds(double s) {
@@ -141,4 +141,4 @@ std::vector<std::string> LossLog::describe(std::int64_t now_ns, bool ended) cons
   return out;
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -18,7 +18,7 @@
 
 #include "core/capture/frame_source.h"
 
-namespace fslab::capture {
+namespace fslab {
 
 // One loss of a camera, and the gap in the recording that it left.
 struct CameraGap {
@@ -74,4 +74,4 @@ class LossLog {
   std::vector<CameraGap> gaps_;  // in the order of the losses
 };
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-namespace fslab::capture {
+namespace fslab {
 
 void StereoPairer::push(Side side, MonoFrame frame) {
   auto& q = waiting_[static_cast<int>(side)];
@@ -79,4 +79,4 @@ std::uint64_t framesMissedBetween(std::uint64_t previous_id, std::uint64_t id, b
   return 0;
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

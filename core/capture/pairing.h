@@ -12,7 +12,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace fslab::capture {
+namespace fslab {
 
 // One camera's frame as a backend delivers it.
 struct MonoFrame {
@@ -76,4 +76,4 @@ inline constexpr std::uint64_t kLateFrameWindow = 64;
 inline constexpr std::uint64_t kGigeIdHalfRange = 0x7FFF;
 bool isLateFrame(std::uint64_t previous_id, std::uint64_t id, bool gige_16bit);
 
-}  // namespace fslab::capture
+}  // namespace fslab

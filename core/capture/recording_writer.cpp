@@ -14,7 +14,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace fs = std::filesystem;
 namespace {
 
@@ -194,4 +194,4 @@ void RecordingWriter::finish(const nlohmann::json& stats) {
   writeFileAtomic(dir_ / "session.json", session_.dump(2) + "\n");
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

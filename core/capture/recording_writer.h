@@ -19,7 +19,7 @@
 
 #include "core/capture/frame_source.h"
 
-namespace fslab::capture {
+namespace fslab {
 
 struct RecordingOptions {
   std::string image_format = "png";  // "png" or "pgm" (where PNG cannot keep up)
@@ -80,4 +80,4 @@ std::string isoTimeUtc(std::int64_t epoch_ns);
 // A source event as session.json's stats keep it: {"kind", "camera", "message", "time"}.
 nlohmann::json toJson(const SourceEvent& event);
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -9,7 +9,7 @@
 #include "core/util/error.h"
 #include "core/util/file_checks.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
@@ -120,4 +120,4 @@ std::unique_ptr<FrameSource> makeReplaySource(const std::filesystem::path& dir, 
   return std::make_unique<ReplaySource>(dir, options);
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -9,7 +9,7 @@
 
 #include "core/capture/frame_source.h"
 
-namespace fslab::capture {
+namespace fslab {
 
 struct ReplayOptions {
   bool realtime = false;
@@ -20,4 +20,4 @@ struct ReplayOptions {
 // Reads frames.csv at once (InputError naming the file and line); images on each pop.
 std::unique_ptr<FrameSource> makeReplaySource(const std::filesystem::path& dir, ReplayOptions options = {});
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -4,7 +4,7 @@
 
 #include "core/util/error.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 std::vector<std::string> splitComma(const std::string& s) {
@@ -178,4 +178,4 @@ CaptureRequest CaptureRequest::fromJson(const nlohmann::json& j) {
   return r;
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -15,7 +15,7 @@
 #include "core/capture/synthetic_source.h"
 #include "core/capture/v4l2_camera.h"
 
-namespace fslab::capture {
+namespace fslab {
 
 struct SourceSpec {
   enum class Kind { Aravis, AravisMixed, V4l2, V4l2Mixed, Recording, Synthetic };
@@ -67,4 +67,4 @@ struct CaptureRequest {
   static CaptureRequest fromJson(const nlohmann::json& j);
 };
 
-}  // namespace fslab::capture
+}  // namespace fslab

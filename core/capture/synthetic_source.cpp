@@ -6,26 +6,26 @@
 #include <numbers>
 #include <thread>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/io/json_reader.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
 #include "core/util/error.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
 
-synth::Scene loadScene(const std::string& name) {
-  for (const auto& b : synth::builtinSceneNames())
-    if (b == name) return synth::builtinScene(name);
-  return synth::sceneFromJson(parseJsonFile(name));
+Scene loadScene(const std::string& name) {
+  for (const auto& b : builtinSceneNames())
+    if (b == name) return builtinScene(name);
+  return sceneFromJson(parseJsonFile(name));
 }
 
 // Scales the rig's images: focal lengths in pixels scale with the image; centres too,
 // measured from the top-left pixel's outer corner (pixel centres are integers).
-void scaleRig(synth::Scene& scene, double s) {
+void scaleRig(Scene& scene, double s) {
   if (s == 1.0) return;
   if (!(s > 0) || s > 1) throw InputError("synthetic source: image_scale must be in (0, 1]");
   for (auto& cam : scene.rig.cameras) {
@@ -61,7 +61,7 @@ class SyntheticSource : public FrameSource {
     scene_ = loadScene(scene);
     scaleRig(scene_, options_.image_scale);
     if (scene_.boxes.empty()) {
-      synth::Box b;
+      Box b;
       b.x = scene_.truth_area.x;
       b.z = scene_.truth_area.z;
       b.width = b.length = 0.2;
@@ -81,12 +81,12 @@ class SyntheticSource : public FrameSource {
     runInBackground([frames, scene, steps, radius] {
       const double x0 = scene.boxes[0].x, z0 = scene.boxes[0].z;
       for (int k = 0; k < steps && !frames->stop; ++k) {
-        synth::Scene s = scene;
+        Scene s = scene;
         const double a = 2 * std::numbers::pi * k / steps;
         s.boxes[0].x = x0 + radius * std::cos(a);
         s.boxes[0].z = z0 + radius * std::sin(a);
         try {
-          auto r = synth::renderScene(s);
+          auto r = renderScene(s);
           std::lock_guard lock(frames->mutex);
           frames->steps.emplace_back(r.left, r.right);
         } catch (const std::exception& e) {
@@ -170,7 +170,7 @@ class SyntheticSource : public FrameSource {
  private:
   std::string name_;
   SyntheticOptions options_;
-  synth::Scene scene_;
+  Scene scene_;
   std::shared_ptr<Frames> frames_;
   bool stopped_ = false;
   long next_ = 0;
@@ -184,4 +184,4 @@ std::unique_ptr<FrameSource> makeSyntheticSource(const std::string& scene, Synth
   return std::make_unique<SyntheticSource>(scene, options);
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -10,7 +10,7 @@
 
 #include "core/capture/frame_source.h"
 
-namespace fslab::capture {
+namespace fslab {
 
 struct SyntheticOptions {
   double fps = 10;
@@ -24,4 +24,4 @@ struct SyntheticOptions {
 // `scene`: "floor", "road", "road-background" or a scene JSON file (docs/synthetic-scenes.md).
 std::unique_ptr<FrameSource> makeSyntheticSource(const std::string& scene, SyntheticOptions options = {});
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -18,7 +18,7 @@
 
 #include "core/util/error.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 std::string fourccString(std::uint32_t f) {
@@ -376,4 +376,4 @@ cv::Mat yuyvToGrey(const unsigned char* data, int width, int height, int bytes_p
   return grey;
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -15,7 +15,7 @@
 
 #include "core/capture/camera_stream.h"
 
-namespace fslab::capture {
+namespace fslab {
 
 struct V4l2Format {
   std::string fourcc;       // "GREY", "YUYV", "MJPG", ...
@@ -50,4 +50,4 @@ cv::Mat decodeMjpegFrame(const unsigned char* data, std::size_t size);
 // The luma of a YUYV (Y0 U Y1 V) image.
 cv::Mat yuyvToGrey(const unsigned char* data, int width, int height, int bytes_per_line);
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -34,7 +34,7 @@ std::vector<double> sectionDistances(const Eigen::Vector2d& a, const Eigen::Vect
 HeightProfile sampleProfile(const HeightGrid& grid, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                             double step);
 
-// A truth function height_at(X, Z) (e.g. synth::Scene::heightAt) at sectionDistances.
+// A truth function height_at(X, Z) (e.g. Scene::heightAt) at sectionDistances.
 HeightProfile sampleProfile(const std::function<double(double x, double z)>& height_at, const Eigen::Vector2d& a,
                             const Eigen::Vector2d& b, double step);
 

@@ -34,7 +34,7 @@ struct SessionSource {
   std::filesystem::path recording;          // kRecording: the folder, absolute after reading
   long frame = 0;                           // kRecording: frames.csv index shown
   std::string spec;                         // kLive: a SOURCE string (spec, "Command line")
-  // kLive: the camera settings as capture::CaptureRequest::toJson writes them (without
+  // kLive: the camera settings as CaptureRequest::toJson writes them (without
   // "source"); null: the cameras' own. Checked when the source is opened.
   nlohmann::json capture;
 };

@@ -16,7 +16,7 @@
 #include "core/synth/scene.h"
 #include "core/util/error.h"
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -144,4 +144,4 @@ Scene builtinScene(const std::string& name) {
   throw InputError("unknown scene '" + name + "' (built-in scenes: floor, road, road-background)");
 }
 
-}  // namespace fslab::synth
+}  // namespace fslab

@@ -6,7 +6,7 @@
 
 #include <opencv2/aruco.hpp>
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -265,4 +265,4 @@ double SceneRaycaster::radiance(const SurfaceHit& hit) const {
   return kSkyGrey;
 }
 
-}  // namespace fslab::synth
+}  // namespace fslab

@@ -18,7 +18,7 @@
 #include "core/synth/scene.h"
 #include "core/synth/texture.h"
 
-namespace fslab::synth {
+namespace fslab {
 
 enum class SurfaceKind { kFloor, kBox, kCylinder, kRamp, kMarker, kRigPart };
 
@@ -98,4 +98,4 @@ inline LocalXZ toFootprint(double x, double z, double cx, double cz, double sin_
   return {dx * sin_yaw + dz * cos_yaw, dx * cos_yaw - dz * sin_yaw};
 }
 
-}  // namespace fslab::synth
+}  // namespace fslab

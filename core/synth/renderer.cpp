@@ -20,7 +20,7 @@
 #include "core/synth/texture.h"
 #include "core/util/error.h"
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 struct CameraRender {
@@ -165,4 +165,4 @@ RenderedScene renderScene(const Scene& scene, const std::function<void(double)>&
   return out;
 }
 
-}  // namespace fslab::synth
+}  // namespace fslab

@@ -10,7 +10,7 @@
 #include "core/io/rig.h"
 #include "core/synth/scene.h"
 
-namespace fslab::synth {
+namespace fslab {
 
 struct RenderedScene {
   cv::Mat left, right;       // CV_8UC1, the rig's image size
@@ -28,4 +28,4 @@ RenderedScene renderScene(const Scene& scene,
 void writeRenderedScene(const std::filesystem::path& dir, const Scene& scene,
                         const RenderedScene& rendered);
 
-}  // namespace fslab::synth
+}  // namespace fslab

@@ -8,7 +8,7 @@
 #include "core/util/error.h"
 #include "core/util/limits.h"
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -168,4 +168,4 @@ std::vector<Cylinder> rigParts(const Scene& scene) {
   return {column};
 }
 
-}  // namespace fslab::synth
+}  // namespace fslab

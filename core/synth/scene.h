@@ -13,7 +13,7 @@
 #include "core/io/landmarks.h"
 #include "core/io/rig.h"
 
-namespace fslab::synth {
+namespace fslab {
 
 // A box standing on the base plane: footprint centre (x, z), size along its own length
 // axis (heading yaw_deg from +Z toward +X) and width axis, and height.
@@ -92,4 +92,4 @@ std::vector<std::string> builtinSceneNames();
 Scene sceneFromJson(const nlohmann::json& j);
 nlohmann::json sceneToJson(const Scene& scene);
 
-}  // namespace fslab::synth
+}  // namespace fslab

@@ -9,7 +9,7 @@
 #include "core/synth/scene.h"
 #include "core/util/error.h"
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 using nlohmann::json;
@@ -199,4 +199,4 @@ json sceneToJson(const Scene& s) {
   return j;
 }
 
-}  // namespace fslab::synth
+}  // namespace fslab

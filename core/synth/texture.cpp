@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 // Lattice value in [0, 1) for integer coordinates; a 64-bit mix of all of them, so the
@@ -93,4 +93,4 @@ double SurfaceTexture::solid(const Eigen::Vector3d& p) const {
   return toGrey(sum);
 }
 
-}  // namespace fslab::synth
+}  // namespace fslab

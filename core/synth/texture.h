@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-namespace fslab::synth {
+namespace fslab {
 
 constexpr int kTextureOctaves = 5;
 constexpr double kTextureGreyMin = 30.0, kTextureGreyMax = 225.0;
@@ -47,4 +47,4 @@ inline std::uint64_t mixHash(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-}  // namespace fslab::synth
+}  // namespace fslab

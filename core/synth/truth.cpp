@@ -10,7 +10,7 @@
 
 #include "core/synth/raycast.h"
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 using nlohmann::json;
@@ -177,4 +177,4 @@ json truthToJson(const Scene& s) {
   return j;
 }
 
-}  // namespace fslab::synth
+}  // namespace fslab

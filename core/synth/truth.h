@@ -11,7 +11,7 @@
 
 #include "core/synth/scene.h"
 
-namespace fslab::synth {
+namespace fslab {
 
 // One object as the objects pipeline should find it: the primitives sharing a label (or
 // one unlabelled primitive, named "box[2]", "cylinder[0]", ...). Footprint moments follow
@@ -29,4 +29,4 @@ std::vector<ObjectTruth> objectTruths(const Scene& scene);
 
 nlohmann::json truthToJson(const Scene& scene);
 
-}  // namespace fslab::synth
+}  // namespace fslab

@@ -12,7 +12,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 namespace fs = std::filesystem;
@@ -47,4 +47,4 @@ void writeRenderedScene(const fs::path& dir, const Scene& scene, const RenderedS
   writeJson(dir / "truth.json", truthToJson(scene));
 }
 
-}  // namespace fslab::synth
+}  // namespace fslab

@@ -10,14 +10,14 @@ namespace fslab {
 namespace fs = std::filesystem;
 
 CalibrationDetection detectCalibration(const std::vector<fs::path>& left, const std::vector<fs::path>& right,
-                                       const calib::BoardSpec& board, const std::function<void(int, int)>& progress,
+                                       const BoardSpec& board, const std::function<void(int, int)>& progress,
                                        const std::string& single_camera) {
   const auto t0 = std::chrono::steady_clock::now();
   CalibrationDetection d;
   d.left = left;
   d.right = right;
   d.board = board;
-  d.data = calib::detectCalibData(left, right, board, {}, &d.report, progress);
+  d.data = detectCalibData(left, right, board, {}, &d.report, progress);
   if (d.data.num_cameras == 1) d.data.camera_names[0] = single_camera;
   d.elapsed_ms = msSince(t0);
   return d;
@@ -47,16 +47,16 @@ CalibrationPoints loadCalibrationPoints(const fs::path& left, const fs::path& ri
   p.right = right;
   p.object = object;
   p.image_size = image_size;
-  p.data = calib::loadPointFiles(left, right, object, image_size);
+  p.data = loadPointFiles(left, right, object, image_size);
   if (p.data.num_cameras == 1) p.data.camera_names[0] = single_camera;
   p.elapsed_ms = msSince(t0);
   return p;
 }
 
-CalibrationSolve solveCalibration(const calib::CalibData& data, const calib::CalibOptions& options) {
+CalibrationSolve solveCalibration(const CalibData& data, const CalibOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   CalibrationSolve s;
-  s.result = calib::calibrate(data, options);
+  s.result = calibrate(data, options);
   s.options = options;
   s.options.progress = nullptr;
   s.options.cancel = nullptr;
@@ -66,18 +66,18 @@ CalibrationSolve solveCalibration(const calib::CalibData& data, const calib::Cal
 }
 
 Report calibrationImagesReport(const std::vector<fs::path>& left, const std::vector<fs::path>& right,
-                               const std::string& first_camera, const calib::BoardSpec& board,
-                               const calib::CalibOptions& options) {
+                               const std::string& first_camera, const BoardSpec& board,
+                               const CalibOptions& options) {
   Report report("calibrate");
   for (const fs::path& p : left) report.addInput(first_camera, p);
   for (const fs::path& p : right) report.addInput("right", p);
-  report.setParameters(calib::calibParametersJson(options, &board));
+  report.setParameters(calibParametersJson(options, &board));
   return report;
 }
 
-Report calibrationPointsReport(const CalibrationPoints& points, const calib::CalibOptions& options) {
+Report calibrationPointsReport(const CalibrationPoints& points, const CalibOptions& options) {
   Report report("calibrate");
-  nlohmann::json params = calib::calibParametersJson(options, nullptr);
+  nlohmann::json params = calibParametersJson(options, nullptr);
   params["image_size"] = {points.image_size.x(), points.image_size.y()};
   report.addInput("points_" + points.data.camera_names[0], points.left);
   report.addInput("points_right", points.right);
@@ -86,12 +86,12 @@ Report calibrationPointsReport(const CalibrationPoints& points, const calib::Cal
   return report;
 }
 
-void addCalibrationResults(Report* report, const calib::CalibData& data, const calib::DetectionReport* detection,
+void addCalibrationResults(Report* report, const CalibData& data, const DetectionReport* detection,
                            const std::string& stage, double stage_ms, const CalibrationSolve& solve) {
   report->addTiming(stage, stage_ms);
   report->addTiming("calibrate", solve.elapsed_ms);
   report->setPoses(solve.rig);
-  report->results() = calib::calibResultsJson(data, solve.result, solve.rig, detection);
+  report->results() = calibResultsJson(data, solve.result, solve.rig, detection);
 }
 
 }  // namespace fslab

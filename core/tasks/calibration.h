@@ -1,6 +1,6 @@
 // Calibration (detect, solve, report), as `fslab-cli calibrate` and the app's calibration
 // page both run it: the board detected in each camera's images, or the views read from
-// point files; calib::calibrate on them; the rig and the report (fslab.report.v1 with
+// point files; calibrate on them; the rig and the report (fslab.report.v1 with
 // the options, the fits, per-view errors and the detection), so that both write the same
 // document for the same input (core/calib/report.h gives its parameters and results).
 //
@@ -28,9 +28,9 @@ namespace fslab {
 // The board found in the images: CalibData for the solve plus what was found where.
 struct CalibrationDetection {
   std::vector<std::filesystem::path> left, right;  // right empty: one camera
-  calib::BoardSpec board;
-  calib::CalibData data;
-  calib::DetectionReport report;
+  BoardSpec board;
+  CalibData data;
+  DetectionReport report;
   double elapsed_ms = 0.0;
 };
 
@@ -40,7 +40,7 @@ struct CalibrationDetection {
 // image.
 CalibrationDetection detectCalibration(const std::vector<std::filesystem::path>& left,
                                        const std::vector<std::filesystem::path>& right,
-                                       const calib::BoardSpec& board,
+                                       const BoardSpec& board,
                                        const std::function<void(int, int)>& progress = {},
                                        const std::string& single_camera = "left");
 
@@ -48,12 +48,12 @@ CalibrationDetection detectCalibration(const std::vector<std::filesystem::path>&
 // shows the board in none of its images (the app checks this before it offers a solve).
 void requireBoardInEveryCamera(const CalibrationDetection& detection);
 
-// The views of point files (calib::loadPointFiles): the left (or only) camera's image
+// The views of point files (loadPointFiles): the left (or only) camera's image
 // points, the right's (may be empty), the board's points and the image size.
 struct CalibrationPoints {
   std::filesystem::path left, right, object;
   Eigen::Vector2i image_size{0, 0};
-  calib::CalibData data;
+  CalibData data;
   double elapsed_ms = 0.0;
 };
 CalibrationPoints loadCalibrationPoints(const std::filesystem::path& left, const std::filesystem::path& right,
@@ -61,29 +61,29 @@ CalibrationPoints loadCalibrationPoints(const std::filesystem::path& left, const
                                         const std::string& single_camera = "left");
 
 struct CalibrationSolve {
-  calib::CalibOptions options;  // as used, without the callbacks
-  calib::CalibResult result;
+  CalibOptions options;  // as used, without the callbacks
+  CalibResult result;
   Rig rig;  // result.toRig()
   double elapsed_ms = 0.0;
 };
 
-// calib::calibrate on the views with `options`, whose progress and cancel are used while
+// calibrate on the views with `options`, whose progress and cancel are used while
 // it runs (and left out of the returned options).
-CalibrationSolve solveCalibration(const calib::CalibData& data, const calib::CalibOptions& options);
+CalibrationSolve solveCalibration(const CalibData& data, const CalibOptions& options);
 
 // The report's start: its inputs (each image, role: its camera; read for their SHA-256,
 // so a missing file is named before anything is detected) and the parameters.
 // `first_camera` is data.camera_names[0]: the left images' role.
 Report calibrationImagesReport(const std::vector<std::filesystem::path>& left,
                                const std::vector<std::filesystem::path>& right, const std::string& first_camera,
-                               const calib::BoardSpec& board, const calib::CalibOptions& options);
+                               const BoardSpec& board, const CalibOptions& options);
 // The same for point files (roles points_<camera>, points_right, object_points; the
 // parameters with the image size).
-Report calibrationPointsReport(const CalibrationPoints& points, const calib::CalibOptions& options);
+Report calibrationPointsReport(const CalibrationPoints& points, const CalibOptions& options);
 
 // The rest: `stage`'s time ("detect" or "read") and the solve's ("calibrate"), the rig's
 // poses and the results. `detection` is given for views from images.
-void addCalibrationResults(Report* report, const calib::CalibData& data, const calib::DetectionReport* detection,
+void addCalibrationResults(Report* report, const CalibData& data, const DetectionReport* detection,
                            const std::string& stage, double stage_ms, const CalibrationSolve& solve);
 
 }  // namespace fslab

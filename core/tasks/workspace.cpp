@@ -12,7 +12,7 @@
 namespace fslab {
 namespace fs = std::filesystem;
 
-TargetArea sceneTargetArea(const synth::Scene& scene) {
+TargetArea sceneTargetArea(const Scene& scene) {
   TargetArea area;
   area.center = Eigen::Vector3d(scene.truth_area.x, 0.0, scene.truth_area.z);
   area.width = scene.truth_area.width;    // along X
@@ -22,8 +22,8 @@ TargetArea sceneTargetArea(const synth::Scene& scene) {
 
 Workspace builtinSceneWorkspace(const std::string& name,
                                 const std::function<void(double)>& progress) {
-  const synth::Scene scene = synth::builtinScene(name);
-  synth::RenderedScene rendered = synth::renderScene(scene, progress);
+  const Scene scene = builtinScene(name);
+  RenderedScene rendered = renderScene(scene, progress);
   Workspace w;
   w.title = "demo: " + name;
   w.left = rendered.left;
@@ -34,7 +34,7 @@ Workspace builtinSceneWorkspace(const std::string& name,
   w.target_area = sceneTargetArea(scene);
   w.source.kind = SessionSource::Kind::kBuiltin;
   w.source.scene = name;
-  w.scene = std::make_shared<const synth::Scene>(scene);
+  w.scene = std::make_shared<const Scene>(scene);
   return w;
 }
 

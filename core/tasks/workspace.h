@@ -19,7 +19,7 @@
 #include "core/objects/objects_params.h"
 #include "core/session/session.h"
 
-namespace fslab::synth {
+namespace fslab {
 struct Scene;
 }
 
@@ -41,7 +41,7 @@ struct Workspace {
   std::optional<FloorParams> floor_params;  // a session's parameters, applied on show
   std::optional<ObjectsParams> objects_params;
   long recording_frames = 0;               // a recording: its number of frames
-  std::shared_ptr<const synth::Scene> scene;  // a built-in scene: its truth (heightAt)
+  std::shared_ptr<const Scene> scene;  // a built-in scene: its truth (heightAt)
 };
 
 // Renders the built-in synthetic scene `name` (core/synth) into a workspace. Slow (a
@@ -52,7 +52,7 @@ Workspace builtinSceneWorkspace(const std::string& name,
 
 // The scene's truth area as a target area (the floor-plane rectification paper's, axis-aligned: width along X,
 // length along Z).
-TargetArea sceneTargetArea(const synth::Scene& scene);
+TargetArea sceneTargetArea(const Scene& scene);
 
 // A stereo pair of image files measured with `rig` (cameras "left" and "right"). Throws
 // InputError naming the file: unreadable, not an image, or not the rig camera's size.

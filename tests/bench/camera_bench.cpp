@@ -21,7 +21,7 @@ namespace {
 CameraModel benchModel(benchmark::State& state) {
   const ModelType type = allModelTypes().at(static_cast<size_t>(state.range(0)));
   state.SetLabel(std::string(modelTypeName(type)));
-  return test::realisticModels(type).front();
+  return testing::realisticModels(type).front();
 }
 
 Eigen::Matrix3Xd raysInView(const CameraModel& m, int n) {
@@ -31,7 +31,7 @@ Eigen::Matrix3Xd raysInView(const CameraModel& m, int n) {
     // Equal-area spiral over the cap up to max_theta.
     const double t = (i + 0.5) / n;
     const double theta = std::acos(1.0 - t * (1.0 - std::cos(max_theta)));
-    rays.col(i) = test::rayAt(theta, i * 2.399963229728653);
+    rays.col(i) = testing::rayAt(theta, i * 2.399963229728653);
   }
   return rays;
 }
@@ -85,13 +85,13 @@ void BM_Calibration(benchmark::State& state) {
   CameraModel truth = benchModel(state);
   const Eigen::Vector2i size(1280, 960);
   truth.fx *= 0.8, truth.fy *= 0.8, truth.cx = 641.3, truth.cy = 478.6;
-  const calib::CalibData data = calib::test::syntheticData(truth, size, 15, 80, 0.0, 11);
-  calib::CalibOptions opt;
+  const CalibData data = testing::syntheticData(truth, size, 15, 80, 0.0, 11);
+  CalibOptions opt;
   opt.model = truth.type;
   opt.uncertainty = false;
   opt.cross_validate = false;
   if (truth.type == ModelType::kPolynomial) opt.polynomial_terms = static_cast<int>(truth.coeffs.size());
-  for (auto _ : state) benchmark::DoNotOptimize(calib::calibrate(data, opt).cameras[0].rms_px);
+  for (auto _ : state) benchmark::DoNotOptimize(calibrate(data, opt).cameras[0].rms_px);
 }
 BENCHMARK(BM_Calibration)->DenseRange(0, 8)->Unit(benchmark::kMillisecond);
 

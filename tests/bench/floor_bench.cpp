@@ -30,13 +30,13 @@ namespace fslab {
 namespace {
 
 struct Fixture {
-  synth::Scene scene = synth::builtinScene("floor");
-  synth::RenderedScene r;
+  Scene scene = builtinScene("floor");
+  RenderedScene r;
   FloorParams params;
   FloorPipeline pipeline;
   FloorResult rectified;
   Fixture() {
-    r = synth::renderScene(scene);
+    r = renderScene(scene);
     params.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
     pipeline.configure(r.rig.left(), r.rig.right(), params);
     rectified = pipeline.process(r.left, r.right);

@@ -42,7 +42,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/capture/source_spec.h"
 #include "core/floor/floor_pipeline.h"
 #include "core/io/floor_params.h"
@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
 
   // Before any thread exists (OpenCV's pool, Aravis).
   std::string why;
-  if (!fslab::capture::testing::enterPrivateNetwork(&why)) {
+  if (!fslab::testing::enterPrivateNetwork(&why)) {
     std::cerr << "skipped: " << why << "\n";
     return 77;
   }
@@ -239,22 +239,22 @@ int main(int argc, char** argv) {
     const double off_cpu = selfCpuSeconds() - cpu_off0;
 
     const std::string self = fs::read_symlink("/proc/self/exe").string();
-    fslab::capture::testing::PeerProcess cameras(
+    fslab::testing::PeerProcess cameras(
         {self, "--serve-cameras", (work / "left.pgm").string(), (work / "right.pgm").string()},
         (work / "cameras.log").string());
     if (!cameras.running()) throw std::runtime_error("cannot start the cameras' process");
 
-    fslab::capture::SourceOptions o;
+    fslab::SourceOptions o;
     o.aravis.width = L.width;
     o.aravis.height = L.height;
     o.aravis.fps = fps;
     o.aravis.pixel_format = "Mono8";
     o.aravis.packet_size = packet_size;  // the fake camera does not negotiate
     const std::string spec = "aravis:Aravis-Fake-GV01,Aravis-Fake-GV02";
-    std::unique_ptr<fslab::capture::FrameSource> src;
+    std::unique_ptr<fslab::FrameSource> src;
     for (const auto until = SteadyClock::now() + 15s; !src;) {
       try {
-        auto s = fslab::capture::openSource(fslab::capture::parseSourceSpec(spec), o);
+        auto s = fslab::openSource(fslab::parseSourceSpec(spec), o);
         s->start();
         src = std::move(s);
       } catch (const fslab::InputError& e) {
@@ -267,21 +267,21 @@ int main(int argc, char** argv) {
     }
     // The first pair, then the measured window.
     for (const auto until = SteadyClock::now() + 10s;
-         SteadyClock::now() < until && src->pop(500ms).status != fslab::capture::PopStatus::Frame;) {
+         SteadyClock::now() < until && src->pop(500ms).status != fslab::PopStatus::Frame;) {
     }
-    const fslab::capture::CaptureStats st0 = src->stats();
+    const fslab::CaptureStats st0 = src->stats();
     const double cpu0 = selfCpuSeconds(), cam_cpu0 = processCpuSeconds(cameras.pid());
     const auto t0 = SteadyClock::now();
     long processed = 0, skipped = 0, mismatched = 0, result_differs = 0, timeouts = 0;
     double total_ms = 0, max_ms = 0, valid_sum = 0;
     while (std::chrono::duration<double>(SteadyClock::now() - t0).count() < seconds) {
-      fslab::capture::PopResult p = src->pop(200ms);
-      if (p.status != fslab::capture::PopStatus::Frame) {
+      fslab::PopResult p = src->pop(200ms);
+      if (p.status != fslab::PopStatus::Frame) {
         ++timeouts;
         continue;
       }
       // Latest wins: pairs that arrived while the pipeline was busy are skipped.
-      for (fslab::capture::PopResult q; (q = src->pop(0ms)).status == fslab::capture::PopStatus::Frame;) {
+      for (fslab::PopResult q; (q = src->pop(0ms)).status == fslab::PopStatus::Frame;) {
         p = std::move(q);
         ++skipped;
       }
@@ -298,10 +298,10 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(SteadyClock::now() - t0).count();
     const double cpu = selfCpuSeconds() - cpu0, cam_cpu = processCpuSeconds(cameras.pid()) - cam_cpu0;
-    const fslab::capture::CaptureStats st = src->stats();
+    const fslab::CaptureStats st = src->stats();
     src->stop();
     src.reset();
-    fslab::capture::waitForBackgroundJobs(20s);  // the cameras are released before they go
+    fslab::waitForBackgroundJobs(20s);  // the cameras are released before they go
     cameras.stop(SIGTERM);
     fs::remove_all(work);
 

@@ -70,13 +70,13 @@ MeiFit fitMei(double f, double max_theta) {
 }
 
 struct Fixture {
-  synth::Scene scene = synth::builtinScene("road");
-  synth::RenderedScene road, bg;
+  Scene scene = builtinScene("road");
+  RenderedScene road, bg;
   std::unique_ptr<ObjectsPipeline> pipeline;
   MeiFit mei;
   Fixture() {
-    road = synth::renderScene(scene);
-    bg = synth::renderScene(synth::builtinScene("road-background"));
+    road = renderScene(scene);
+    bg = renderScene(builtinScene("road-background"));
     pipeline = std::make_unique<ObjectsPipeline>(road.rig, ObjectsParams{});
     pipeline->setBackground(std::vector<FrameImages>{FrameImages::pair(bg.left, bg.right)});
     const CameraModel& m = road.rig.left().model;
@@ -95,7 +95,7 @@ struct HeightErrors {
   int points = 0;
 };
 
-HeightErrors heightErrors(const synth::Scene& scene, const std::vector<Eigen::Vector3d>& points) {
+HeightErrors heightErrors(const Scene& scene, const std::vector<Eigen::Vector3d>& points) {
   std::vector<double> all;
   int top = 0, top_good = 0;
   for (const Eigen::Vector3d& p : points) {

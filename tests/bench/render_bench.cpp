@@ -9,10 +9,10 @@
 namespace {
 
 void renderBuiltin(benchmark::State& state, const char* name) {
-  fslab::synth::Scene scene = fslab::synth::builtinScene(name);
+  fslab::Scene scene = fslab::builtinScene(name);
   scene.supersample = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    fslab::synth::RenderedScene r = fslab::synth::renderScene(scene);
+    fslab::RenderedScene r = fslab::renderScene(scene);
     benchmark::DoNotOptimize(r.left.data);
   }
 }

@@ -5,11 +5,11 @@
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using fslab::calib::CalibFileFormat;
+  using fslab::CalibFileFormat;
   const std::filesystem::path in = fslab::fuzz::writeInput(data, size, "calib_results.txt");
   fslab::Rig rig;
   try {
-    rig = fslab::calib::readCalibrationFile(in, CalibFileFormat::kOcam);
+    rig = fslab::readCalibrationFile(in, CalibFileFormat::kOcam);
   } catch (const fslab::InputError& e) {
     return fslab::fuzz::rejected(e);
   }

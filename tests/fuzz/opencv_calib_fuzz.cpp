@@ -5,18 +5,18 @@
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using fslab::calib::CalibFileFormat;
+  using fslab::CalibFileFormat;
   const char* ext = size > 0 && data[0] == '<' ? ".xml" : size > 0 && data[0] == '{' ? ".json" : ".yaml";
   const std::filesystem::path in = fslab::fuzz::writeInput(data, size, std::string("calib") + ext);
   fslab::Rig rig;
   try {
-    rig = fslab::calib::readCalibrationFile(in, CalibFileFormat::kOpenCv);
+    rig = fslab::readCalibrationFile(in, CalibFileFormat::kOpenCv);
   } catch (const fslab::InputError& e) {
     return fslab::fuzz::rejected(e);
   }
   const std::filesystem::path out = fslab::fuzz::workDir() / (std::string("written") + ext);
-  fslab::calib::writeCalibrationFile(out, rig, CalibFileFormat::kOpenCv);
+  fslab::writeCalibrationFile(out, rig, CalibFileFormat::kOpenCv);
   fslab::fuzz::expectSameRig("OpenCV calibration written and read back", rig,
-                             fslab::calib::readCalibrationFile(out, CalibFileFormat::kOpenCv), 1e-9);
+                             fslab::readCalibrationFile(out, CalibFileFormat::kOpenCv), 1e-9);
   return 0;
 }

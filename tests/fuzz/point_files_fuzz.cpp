@@ -23,19 +23,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const char* ext = size > 0 && data[0] == '<' ? ".xml" : size > 0 && data[0] == '{' ? ".json" : ".yaml";
   const std::filesystem::path in = fslab::fuzz::writeInput(data, size, std::string("points") + ext);
   try {
-    fslab::calib::readObjectPointFile(in);
+    fslab::readObjectPointFile(in);
   } catch (const fslab::InputError& e) {
     fslab::fuzz::rejected(e);
   }
   std::vector<std::vector<Eigen::Vector2d>> views;
   try {
-    views = fslab::calib::readImagePointFile(in);
+    views = fslab::readImagePointFile(in);
   } catch (const fslab::InputError& e) {
     return fslab::fuzz::rejected(e);
   }
   const std::filesystem::path out = fslab::fuzz::workDir() / (std::string("written") + ext);
-  fslab::calib::writeImagePointFile(out, views);
-  const auto back = fslab::calib::readImagePointFile(out);
+  fslab::writeImagePointFile(out, views);
+  const auto back = fslab::readImagePointFile(out);
   if (back != views) fslab::fuzz::fail("image points written and read back", dump(views), dump(back));
   return 0;
 }

@@ -7,18 +7,18 @@
 
 namespace {
 
-fslab::synth::Scene readScene(const std::filesystem::path& path) {
-  return fslab::readJsonFileAs(path, fslab::synth::sceneFromJson);
+fslab::Scene readScene(const std::filesystem::path& path) {
+  return fslab::readJsonFileAs(path, fslab::sceneFromJson);
 }
 
-void writeScene(const std::filesystem::path& path, const fslab::synth::Scene& scene) {
+void writeScene(const std::filesystem::path& path, const fslab::Scene& scene) {
   fslab::writeFileAtomic(path, fslab::dumpJsonPretty(nlohmann::ordered_json::parse(
-                                   fslab::synth::sceneToJson(scene).dump())));
+                                   fslab::sceneToJson(scene).dump())));
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   return fslab::fuzz::roundTripJsonFile(data, size, "scene.json", readScene, writeScene,
-                                        fslab::synth::sceneToJson);
+                                        fslab::sceneToJson);
 }

@@ -22,7 +22,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/io/recording.h"
 #include "ui/common/app_setup.h"
 #include "ui/floor/floor_controller.h"
@@ -80,7 +80,7 @@ int run(const QString& session, const QString& record_dir, long pairs) {
   const fslab::ui::LiveStats st = w.live()->stats();
   w.stopLiveSource();
   if (!QTest::qWaitFor([&] { return !w.busy(); }, 120000)) return fail("the floor computation did not settle");
-  fslab::capture::waitForBackgroundJobs(std::chrono::seconds(20));
+  fslab::waitForBackgroundJobs(std::chrono::seconds(20));
 
   const fslab::Recording rec = fslab::readRecording(record_dir.toStdString());
   std::fprintf(stderr,

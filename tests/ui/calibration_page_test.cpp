@@ -68,11 +68,11 @@ void waitIdle(const CalibrationPage& page) {
 }
 
 void setRosBoardAndModel(CalibrationPage* page) {
-  page->settings()->setBoard(calib::BoardSpec::parse("checkerboard:8x6:0.039"));
+  page->settings()->setBoard(BoardSpec::parse("checkerboard:8x6:0.039"));
   // Like with like (calibrate_ros_test): each camera's own intrinsics kept in the stereo
   // step, as the ROS calibrator did; outliers dropped (none of these 12 views is one in a
   // camera's own fit, one pair is a stereo outlier).
-  calib::CalibOptions opt;
+  CalibOptions opt;
   opt.model = ModelType::kKannalaBrandt;
   opt.drop_outliers = true;
   opt.stereo_fix_intrinsics = true;
@@ -137,7 +137,7 @@ TEST(CalibrationPage, RealStereoPairsCalibrateLikeTheCoreAndCancelLeavesNoResult
   waitIdle(page);
   ASSERT_NE(page.solve(), nullptr) << page.messageText().toStdString();
   ASSERT_EQ(calibrated.count(), 1);
-  const calib::CalibResult& r = page.solve()->result;
+  const CalibResult& r = page.solve()->result;
   ASSERT_EQ(r.cameras.size(), 2u);
   for (int c = 0; c < 2; ++c) {
     SCOPED_TRACE(c ? "right" : "left");
@@ -181,7 +181,7 @@ TEST(CalibrationPage, RealStereoPairsCalibrateLikeTheCoreAndCancelLeavesNoResult
   EXPECT_EQ(report["subcommand"], "calibrate");
   EXPECT_EQ(report["inputs"].size(), 2u * kViews);
   EXPECT_EQ(report["parameters"]["board"], "checkerboard:8x6:0.039");
-  EXPECT_EQ(report["results"], calib::calibResultsJson(page.detection()->data, r, page.solve()->rig,
+  EXPECT_EQ(report["results"], calibResultsJson(page.detection()->data, r, page.solve()->rig,
                                                        &page.detection()->report));
 
   // No view of these 12 is an outlier in a camera's own fit; left-0035.png fits the stereo
@@ -235,8 +235,8 @@ TEST(CalibrationPage, RealStereoPairsCalibrateLikeTheCoreAndCancelLeavesNoResult
   EXPECT_TRUE(page.uncertaintyLegend().isEmpty());
   page.setUncertaintyShown(true);
   EXPECT_GT(coloured(page.imageView(0)->image()), 1000);
-  calib::CalibResult marked = r;
-  for (calib::ViewResidual& v : marked.views) v.dropped = v.view == "left-0035.png";
+  CalibResult marked = r;
+  for (ViewResidual& v : marked.views) v.dropped = v.view == "left-0035.png";
   CalibrationViewTable table;
   table.setDetection(*page.detection());
   table.setResult(marked);

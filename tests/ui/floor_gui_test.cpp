@@ -108,8 +108,8 @@ TEST_F(FloorGuiTest, ExportsEqualTheCliOutputByteForByte) {
   QTemporaryDir dir;
   const std::string d = dir.path().toStdString();
   const Workspace& w = window->workspace();
-  synth::writeRenderedScene(d, synth::builtinScene("floor"),
-                            synth::RenderedScene{w.left, w.right, w.rig, w.landmarks, w.observations});
+  writeRenderedScene(d, builtinScene("floor"),
+                            RenderedScene{w.left, w.right, w.rig, w.landmarks, w.observations});
   writeFloorParams(d + "/floor.json", first->params);
   exportFloor("heights", *first, d + "/gui_heights.csv");
   exportFloor("grid", *first, d + "/gui_grid.csv");

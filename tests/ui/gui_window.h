@@ -13,13 +13,13 @@
 #include "ui/common/job_controller.h"
 #include "ui/main_window.h"
 
-namespace fslab::ui::testing {
+namespace fslab::testing {
 
 inline constexpr int kTimeoutMs = 300000;
 
 // Shown and exposed, at 1600x900 unless told otherwise.
-inline std::unique_ptr<MainWindow> newWindow(int width = 1600, int height = 900) {
-  auto w = std::make_unique<MainWindow>();
+inline std::unique_ptr<ui::MainWindow> newWindow(int width = 1600, int height = 900) {
+  auto w = std::make_unique<ui::MainWindow>();
   w->setSaveSettingsOnClose(false);
   w->setInteractive(false);
   w->resize(width, height);
@@ -29,20 +29,20 @@ inline std::unique_ptr<MainWindow> newWindow(int width = 1600, int height = 900)
 }
 
 // Waits until no job and no floor computation is running or pending; the latest result.
-inline std::shared_ptr<const FloorComputation> settle(MainWindow* w) {
+inline std::shared_ptr<const ui::FloorComputation> settle(ui::MainWindow* w) {
   EXPECT_TRUE(QTest::qWaitFor(
       [w]() { return !w->jobs()->busy() && !w->floor()->busy() && !w->floor()->hasPending(); }, kTimeoutMs));
   return w->floor()->latest();
 }
 
 // A window on the built-in "floor" scene with its first heights computed.
-inline std::unique_ptr<MainWindow> demoWindow() {
+inline std::unique_ptr<ui::MainWindow> demoWindow() {
   auto w = newWindow();
-  QSignalSpy loaded(w.get(), &MainWindow::workspaceChanged);
+  QSignalSpy loaded(w.get(), &ui::MainWindow::workspaceChanged);
   w->openDemoScene();
   EXPECT_TRUE(loaded.wait(kTimeoutMs));
   settle(w.get());
   return w;
 }
 
-}  // namespace fslab::ui::testing
+}  // namespace fslab::testing

@@ -86,7 +86,7 @@ TEST_F(Heights3dTest, SurfacePointsAndColourBarFollowTheResult) {
 
 TEST_F(Heights3dTest, PickedPointsAreTheWorldPointsDrawnThere) {
   SceneView3D* scene = window->sceneView();
-  const synth::Scene truth = synth::builtinScene("floor");
+  const Scene truth = builtinScene("floor");
   // A floor point beside the target area and a point on a measured box top.
   const Eigen::Vector3d floor_point(0.9, 0.0, -0.5);
   const auto c = window->floor()->latest();

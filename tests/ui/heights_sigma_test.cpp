@@ -35,7 +35,7 @@ void save(QWidget* w, const std::string& name) {
 
 // The floor scene measured as the app does (dense, with the grid), with its warnings;
 // `flat_right` replaces the right image by a flat grey one, which matches nowhere.
-std::shared_ptr<const FloorComputation> compute(const synth::RenderedScene& r, bool flat_right) {
+std::shared_ptr<const FloorComputation> compute(const RenderedScene& r, bool flat_right) {
   auto c = std::make_shared<FloorComputation>();
   c->params.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
   FloorPipeline pipeline;
@@ -50,9 +50,9 @@ class HeightsSigmaTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     // With sensor noise, as a camera has.
-    synth::Scene scene = synth::builtinScene("floor");
+    Scene scene = builtinScene("floor");
     scene.noise_sigma = 1.5;
-    rendered = new synth::RenderedScene(synth::renderScene(scene));
+    rendered = new RenderedScene(renderScene(scene));
     good = compute(*rendered, false);
     ASSERT_TRUE(good->result.grid);
   }
@@ -67,11 +67,11 @@ class HeightsSigmaTest : public ::testing::Test {
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&panel));
   }
 
-  static synth::RenderedScene* rendered;
+  static RenderedScene* rendered;
   static std::shared_ptr<const FloorComputation> good;
   HeightsPanel panel;
 };
-synth::RenderedScene* HeightsSigmaTest::rendered = nullptr;
+RenderedScene* HeightsSigmaTest::rendered = nullptr;
 std::shared_ptr<const FloorComputation> HeightsSigmaTest::good;
 
 TEST_F(HeightsSigmaTest, SigmaLayerColoursEachCellByItsSigma) {

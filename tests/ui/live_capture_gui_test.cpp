@@ -19,7 +19,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/capture/camera_source.h"
 #include "core/io/image_io.h"
 #include "core/io/recording.h"
@@ -44,7 +44,7 @@ const std::vector<FoundCamera> kCameras = {
     {FoundCamera::Backend::V4l2, "/dev/video0", "/dev/video0 (vivid, vivid)", "GREY: 640x480, 1280x720"}};
 
 TEST(LiveSourceDialog, CamerasMakeTheSourceAndSettingsReachTheRequest) {
-  capture::CaptureRequest initial;
+  CaptureRequest initial;
   initial.source = "synthetic:floor";
   LiveSourceDialog d(initial);
   d.setCameras(kCameras);
@@ -59,7 +59,7 @@ TEST(LiveSourceDialog, CamerasMakeTheSourceAndSettingsReachTheRequest) {
   EXPECT_EQ(sourceForCameras(kCameras[0], &kCameras[2]), "");  // two backends do not pair
 
   // Every setting in, the same request out (as the app remembers it between runs).
-  capture::CaptureRequest r;
+  CaptureRequest r;
   r.source = "aravis:Aravis-Fake-GV02,Aravis-Fake-GV01";  // the lists follow the text
   r.width = 1280, r.height = 1024, r.x = 16, r.y = 8, r.fps = 30, r.pixel_format = "Mono8";
   r.exposure_us = 8000, r.gain = 2.5, r.packet_size = 8192, r.trigger = "software", r.tolerance_ms = 4;
@@ -75,7 +75,7 @@ TEST(LiveSourceDialog, CamerasMakeTheSourceAndSettingsReachTheRequest) {
 
   // A SOURCE that names the same camera twice is refused by name; Open is disabled.
   d.setRequest([&] {
-    capture::CaptureRequest bad = r;
+    CaptureRequest bad = r;
     bad.source = "aravis:Aravis-Fake-GV01,Aravis-Fake-GV01";
     return bad;
   }());
@@ -98,7 +98,7 @@ TEST(LiveSourceDialog, CamerasMakeTheSourceAndSettingsReachTheRequest) {
 // the worker lists, and the lists then hold exactly what was found. The peer test checks
 // discovery against real GigE cameras.
 TEST(LiveSourceDialog, FindingCamerasFillsTheLists) {
-  LiveSourceDialog d(capture::CaptureRequest{});
+  LiveSourceDialog d(CaptureRequest{});
   auto* find = d.findChild<QPushButton*>("findCameras");
   auto* left_list = d.findChild<QComboBox*>("leftCamera");
   ASSERT_TRUE(find && left_list);
@@ -146,7 +146,7 @@ TEST(RecordLiveFrames, EveryPairOfTheSourceIsWrittenAsItCame) {
   auto w = newWindow();
   EXPECT_FALSE(w->startRecording(QString::fromStdString(out.string())));  // no live source yet
 
-  capture::CaptureRequest req;
+  CaptureRequest req;
   req.source = "recording:" + src.string();
   req.realtime = true;  // at its own timing: 1.5 s
   QSignalSpy finished(w->live(), &LiveSource::recordingFinished);
@@ -184,7 +184,7 @@ TEST(RecordLiveFrames, StoppedByTheUserKeepsEveryFrameAndTheRig) {
   QTemporaryDir tmp;
   const fs::path out = fs::path(tmp.path().toStdString()) / "rec";
   auto w = newWindow();
-  capture::CaptureRequest req;
+  CaptureRequest req;
   req.source = "synthetic:floor";
   req.fps = 20;
   w->openLiveSource(req);
@@ -225,15 +225,15 @@ TEST(RecordLiveFrames, StoppedByTheUserKeepsEveryFrameAndTheRig) {
 // recording started while the camera is still away begins with it lost; when it comes
 // back, the gap is in the summary and the recording goes on.
 TEST(RecordLiveFrames, ALostCameraIsNamedInTheStatusBarAndTheSummary) {
-  using capture::testing::fakeCamera;
+  using testing::fakeCamera;
   QTemporaryDir tmp;
   const fs::path out1 = fs::path(tmp.path().toStdString()) / "lost", out2 = fs::path(tmp.path().toStdString()) / "gap";
-  auto l = std::make_shared<capture::testing::Script>(), r = std::make_shared<capture::testing::Script>();
-  capture::CameraSourceOptions opt;
+  auto l = std::make_shared<testing::Script>(), r = std::make_shared<testing::Script>();
+  CameraSourceOptions opt;
   opt.lost_after = std::chrono::milliseconds(600);  // a loaded machine may stall a stream for 300 ms
   opt.reconnect_every = std::chrono::milliseconds(100);
   auto w = newWindow();
-  w->live()->openWith([=] { return capture::makeStereoCameraSource(fakeCamera("fake-L", l), fakeCamera("fake-R", r), opt); });
+  w->live()->openWith([=] { return makeStereoCameraSource(fakeCamera("fake-L", l), fakeCamera("fake-R", r), opt); });
   auto* label = w->findChild<QLabel*>("recordingState");
   ASSERT_TRUE(label);
   QSignalSpy finished(w->live(), &LiveSource::recordingFinished);
@@ -311,7 +311,7 @@ TEST(RecordLiveFrames, ClosingTheSourceFinishesTheRecording) {
   ASSERT_TRUE(QTest::qWaitFor([&]() { return w->live()->stats().recorded >= 3; }, kTimeoutMs));
   w->stopLiveSource();
   EXPECT_FALSE(w->isRecording());
-  ASSERT_TRUE(capture::waitForBackgroundJobs(std::chrono::seconds(60)));
+  ASSERT_TRUE(waitForBackgroundJobs(std::chrono::seconds(60)));
   const Recording rec = readRecording(out);
   EXPECT_GE(rec.frames.size(), 3u);
   EXPECT_TRUE(rec.session.contains("end_time"));
@@ -324,7 +324,7 @@ TEST(RecordLiveFrames, ClosingTheSourceFinishesTheRecording) {
 TEST(RecordLiveFrames, SessionsKeepTheCameraSettings) {
   QTemporaryDir tmp;
   const QString path = tmp.filePath("live.fslab.json");
-  capture::CaptureRequest req;
+  CaptureRequest req;
   req.source = "synthetic:floor";
   req.fps = 12.5;
   req.tolerance_ms = 3;

@@ -20,7 +20,7 @@
 #include <QTest>
 #include <gtest/gtest.h>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/io/image_io.h"
 #include "core/io/recording.h"
 #include "tests/core/capture/peer_support.h"
@@ -38,19 +38,19 @@ using namespace std::chrono_literals;
 
 std::string g_skip_reason;
 
-using capture::testing::fakePatternPhase;
+using testing::fakePatternPhase;
 
 TEST(LiveCapturePeer, TheDialogFindsTheCamerasAndTheWindowShowsAndRecordsThem) {
   if (!g_skip_reason.empty()) GTEST_SKIP() << g_skip_reason;
   QTemporaryDir tmp;
   const std::string log_dir = tmp.path().toStdString();
-  capture::testing::PeerProcess gv01({ARV_FAKE_GV_CAMERA, "-i", "127.0.0.1", "-s", "GV01"}, log_dir + "/gv01.log");
-  capture::testing::PeerProcess gv02({ARV_FAKE_GV_CAMERA, "-i", "127.0.0.2", "-s", "GV02"}, log_dir + "/gv02.log");
-  ASSERT_TRUE(capture::testing::cameraAnswers("Aravis-Fake-GV01", 10s));
-  ASSERT_TRUE(capture::testing::cameraAnswers("Aravis-Fake-GV02", 10s));
+  testing::PeerProcess gv01({ARV_FAKE_GV_CAMERA, "-i", "127.0.0.1", "-s", "GV01"}, log_dir + "/gv01.log");
+  testing::PeerProcess gv02({ARV_FAKE_GV_CAMERA, "-i", "127.0.0.2", "-s", "GV02"}, log_dir + "/gv02.log");
+  ASSERT_TRUE(testing::cameraAnswers("Aravis-Fake-GV01", 10s));
+  ASSERT_TRUE(testing::cameraAnswers("Aravis-Fake-GV02", 10s));
 
   // The dialog lists both cameras; choosing them as a stereo pair makes the SOURCE.
-  LiveSourceDialog dialog(capture::CaptureRequest{});
+  LiveSourceDialog dialog(CaptureRequest{});
   QSignalSpy listed(&dialog, &LiveSourceDialog::camerasListed);
   dialog.refresh();
   ASSERT_TRUE(listed.wait(60000));
@@ -69,7 +69,7 @@ TEST(LiveCapturePeer, TheDialogFindsTheCamerasAndTheWindowShowsAndRecordsThem) {
   left->setCurrentIndex(i01);
   right->setCurrentIndex(i02);
   emit right->activated(i02);  // as a user's choice does
-  capture::CaptureRequest request = dialog.request();
+  CaptureRequest request = dialog.request();
   EXPECT_EQ(request.source, "aravis:Aravis-Fake-GV01,Aravis-Fake-GV02");
   request.width = 320;
   request.height = 240;
@@ -115,7 +115,7 @@ TEST(LiveCapturePeer, TheDialogFindsTheCamerasAndTheWindowShowsAndRecordsThem) {
   }
   EXPECT_EQ(rec.session["source"], "aravis:Aravis-Fake-GV01,Aravis-Fake-GV02");
   EXPECT_EQ(rec.session["frames_dropped_by_writer"], 0);
-  fslab::capture::waitForBackgroundJobs(20s);
+  fslab::waitForBackgroundJobs(20s);
 }
 
 }  // namespace
@@ -124,10 +124,10 @@ TEST(LiveCapturePeer, TheDialogFindsTheCamerasAndTheWindowShowsAndRecordsThem) {
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   // Before Qt (or anything else) starts a thread.
-  if (!fslab::capture::testing::enterPrivateNetwork(&fslab::ui::g_skip_reason)) {
+  if (!fslab::testing::enterPrivateNetwork(&fslab::ui::g_skip_reason)) {
     // skipped: the reason is reported by the test
-  } else if (fslab::capture::testing::runCommand({ARV_FAKE_GV_CAMERA, "--help"}) != 0) {
+  } else if (fslab::testing::runCommand({ARV_FAKE_GV_CAMERA, "--help"}) != 0) {
     fslab::ui::g_skip_reason = ARV_FAKE_GV_CAMERA " not found (package aravis-tools)";
   }
-  return fslab::ui::testing::runTestsInApplication(argc, argv);
+  return fslab::testing::runTestsInApplication(argc, argv);
 }

@@ -63,7 +63,7 @@ class MainWindowTest : public ::testing::Test {
       const double f = args.at(0).toDouble();
       intermediate_progress |= f > 0.0 && f < 1.0;
     }
-    reference = new synth::RenderedScene(synth::renderScene(synth::builtinScene("floor")));
+    reference = new RenderedScene(renderScene(builtinScene("floor")));
   }
   static void TearDownTestSuite() {
     delete window;
@@ -73,12 +73,12 @@ class MainWindowTest : public ::testing::Test {
   }
 
   static MainWindow* window;
-  static synth::RenderedScene* reference;
+  static RenderedScene* reference;
   static bool intermediate_progress;
 };
 
 MainWindow* MainWindowTest::window = nullptr;
-synth::RenderedScene* MainWindowTest::reference = nullptr;
+RenderedScene* MainWindowTest::reference = nullptr;
 bool MainWindowTest::intermediate_progress = false;
 
 TEST_F(MainWindowTest, LoadsTheDemoSceneOffTheGuiThread) {

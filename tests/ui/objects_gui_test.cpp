@@ -46,10 +46,10 @@ std::shared_ptr<const ObjectsComputation> settle(ObjectsController* c) {
 }
 
 // The true object nearest to a measured one (within 0.5 m, as the core test), or null.
-const synth::ObjectTruth* nearestTruth(const ObjectModel& o, const std::vector<synth::ObjectTruth>& truths) {
-  const synth::ObjectTruth* best = nullptr;
+const ObjectTruth* nearestTruth(const ObjectModel& o, const std::vector<ObjectTruth>& truths) {
+  const ObjectTruth* best = nullptr;
   double best_d = 0.5;
-  for (const synth::ObjectTruth& t : truths) {
+  for (const ObjectTruth& t : truths) {
     const double d = std::hypot(o.x - t.x, o.z - t.z);
     if (d < best_d) best_d = d, best = &t;
   }
@@ -83,23 +83,23 @@ class ObjectsGuiTest : public ::testing::Test {
   static JobController* jobs;
   static ObjectsController* controller;
   static ObjectsPanel* panel;
-  static std::vector<synth::ObjectTruth> truths;
+  static std::vector<ObjectTruth> truths;
   static std::shared_ptr<const ObjectsComputation> first;
 };
 
 JobController* ObjectsGuiTest::jobs = nullptr;
 ObjectsController* ObjectsGuiTest::controller = nullptr;
 ObjectsPanel* ObjectsGuiTest::panel = nullptr;
-std::vector<synth::ObjectTruth> ObjectsGuiTest::truths;
+std::vector<ObjectTruth> ObjectsGuiTest::truths;
 std::shared_ptr<const ObjectsComputation> ObjectsGuiTest::first;
 
 TEST_F(ObjectsGuiTest, TheDemoFindsEveryObjectAtItsTrueHeight) {
   ASSERT_TRUE(first);
   ASSERT_EQ(truths.size(), 6u);
   ASSERT_EQ(first->result.objects.size(), truths.size()) << "every object found and nothing else";
-  std::vector<const synth::ObjectTruth*> matched;
+  std::vector<const ObjectTruth*> matched;
   for (const ObjectModel& o : first->result.objects) {
-    const synth::ObjectTruth* t = nearestTruth(o, truths);
+    const ObjectTruth* t = nearestTruth(o, truths);
     ASSERT_TRUE(t) << "object " << o.id << " at (" << o.x << ", " << o.z << ") is no true object";
     EXPECT_EQ(std::count(matched.begin(), matched.end(), t), 0) << t->label << " found twice";
     matched.push_back(t);
@@ -124,7 +124,7 @@ TEST_F(ObjectsGuiTest, TheTableHasOneRowPerObjectWithItsNumbers) {
     EXPECT_EQ(text(row, 5), QString::number(o.minor, 'f', 3));
     EXPECT_EQ(text(row, 6), QString::number(o.angle_deg, 'f', 1));
     EXPECT_EQ(text(row, 7), QString::number(o.points));
-    const synth::ObjectTruth* truth = nearestTruth(o, truths);
+    const ObjectTruth* truth = nearestTruth(o, truths);
     ASSERT_TRUE(truth);
     EXPECT_EQ(text(row, 8), QString::fromStdString(truth->label));
     EXPECT_EQ(text(row, 9), QString::number(truth->height, 'f', 3));

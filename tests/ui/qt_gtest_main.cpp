@@ -5,5 +5,5 @@
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  return fslab::ui::testing::runTestsInApplication(argc, argv);
+  return fslab::testing::runTestsInApplication(argc, argv);
 }

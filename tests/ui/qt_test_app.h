@@ -10,7 +10,7 @@
 
 #include "ui/common/app_setup.h"
 
-namespace fslab::ui::testing {
+namespace fslab::testing {
 
 inline int runTestsInApplication(int& argc, char** argv) {
   QTemporaryDir config;
@@ -22,4 +22,4 @@ inline int runTestsInApplication(int& argc, char** argv) {
   return RUN_ALL_TESTS();
 }
 
-}  // namespace fslab::ui::testing
+}  // namespace fslab::testing

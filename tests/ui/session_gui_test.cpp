@@ -68,10 +68,10 @@ class SessionGuiTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir = new QTemporaryDir;
-    const synth::Scene scene = synth::builtinScene("floor");
-    const synth::RenderedScene rendered = synth::renderScene(scene, nullptr);
+    const Scene scene = builtinScene("floor");
+    const RenderedScene rendered = renderScene(scene, nullptr);
     scene_dir = fs::path(dir->path().toStdString()) / "scene";
-    synth::writeRenderedScene(scene_dir, scene, rendered);
+    writeRenderedScene(scene_dir, scene, rendered);
   }
   static void TearDownTestSuite() {
     delete dir;
@@ -216,7 +216,7 @@ TEST_F(SessionGuiTest, DroppedFilesOpenAPairAndWrongSizesAreRefused) {
 
 // The median |measured - true| height of a result's matched samples (m); infinite with
 // fewer than 100 of them.
-double medianHeightError(const FloorResult& r, const synth::Scene& scene) {
+double medianHeightError(const FloorResult& r, const Scene& scene) {
   std::vector<double> errors;
   for (const FloorSample& s : r.samples) {
     if (s.valid) errors.push_back(std::abs(s.point.y() - scene.heightAt(s.point.x(), s.point.z())));
@@ -292,7 +292,7 @@ TEST_F(SessionGuiTest, LiveSourceFeedsTheFloorHeights) {
   drop(w.get(), {path(scene_dir / "left.png"), path(scene_dir / "right.png"), path(scene_dir / "rig.json")});
   ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
   FloorParams params = w->floorParamsPanel()->params();
-  params.target_area = sceneTargetArea(synth::builtinScene("floor"));
+  params.target_area = sceneTargetArea(builtinScene("floor"));
   w->applyFloorParams(params);
   settle(w.get());
   const int runs = w->floor()->completedRuns();
@@ -307,7 +307,7 @@ TEST_F(SessionGuiTest, LiveSourceFeedsTheFloorHeights) {
   // The last frame is the scene's pair again: its heights are the scene's.
   ASSERT_TRUE(c);
   EXPECT_GT(c->result.valid_fraction, 0.7);
-  EXPECT_LT(medianHeightError(c->result, synth::builtinScene("floor")), 0.002);
+  EXPECT_LT(medianHeightError(c->result, builtinScene("floor")), 0.002);
   const LiveStats st = w->live()->stats();
   EXPECT_EQ(st.pairs, 3);
   EXPECT_EQ(st.shown + st.skipped, st.pairs);
@@ -347,7 +347,7 @@ TEST_F(SessionGuiTest, MixedRecordingShowsBothViewsAndMeasuresTheFloor) {
   ASSERT_EQ(view.size(), l.size());
   for (int v = 1; v < l.rows; v += 2) ASSERT_EQ(cv::norm(view.row(v), l.row(v), cv::NORM_INF), 0.0) << v;
 
-  const synth::Scene scene = synth::builtinScene("floor");
+  const Scene scene = builtinScene("floor");
   FloorParams params = w->floorParamsPanel()->params();
   params.target_area = sceneTargetArea(scene);
   w->applyFloorParams(params);
@@ -394,7 +394,7 @@ TEST_F(SessionGuiTest, LiveFramesTrackThePoseFromLandmarks) {
   drop(w.get(), {path(scene_dir / "landmarks.json")});
   ASSERT_FALSE(w->workspace().landmarks.landmarks.empty());
   FloorParams params = w->floorParamsPanel()->params();
-  params.target_area = sceneTargetArea(synth::builtinScene("floor"));
+  params.target_area = sceneTargetArea(builtinScene("floor"));
   w->applyFloorParams(params);
   settle(w.get());
   w->setPoseTracking(true);
@@ -420,13 +420,13 @@ TEST_F(SessionGuiTest, LiveFramesTrackThePoseFromLandmarks) {
 
 // The window's latest objects: each true object found (within 0.5 m) at its true height
 // within height_tol, and nothing else.
-void expectTrueObjects(MainWindow* w, const std::vector<synth::ObjectTruth>& truths, double height_tol) {
+void expectTrueObjects(MainWindow* w, const std::vector<ObjectTruth>& truths, double height_tol) {
   const auto c = w->objects()->latest();
   ASSERT_TRUE(c) << "no objects result";
   ASSERT_EQ(c->result.objects.size(), truths.size()) << "every object found and nothing else";
   for (const ObjectModel& o : c->result.objects) {
-    const synth::ObjectTruth* best = nullptr;
-    for (const synth::ObjectTruth& t : truths)
+    const ObjectTruth* best = nullptr;
+    for (const ObjectTruth& t : truths)
       if (!best || std::hypot(o.x - t.x, o.z - t.z) < std::hypot(o.x - best->x, o.z - best->z)) best = &t;
     ASSERT_LT(std::hypot(o.x - best->x, o.z - best->z), 0.5) << "object " << o.id << " is no true object";
     EXPECT_NEAR(o.height, best->height, height_tol) << best->label;

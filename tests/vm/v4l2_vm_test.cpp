@@ -20,13 +20,13 @@
 
 #include <gtest/gtest.h>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/capture/camera_source.h"
 #include "core/capture/recording_writer.h"
 #include "core/capture/replay_source.h"
 #include "core/capture/v4l2_camera.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 using namespace std::chrono_literals;
@@ -360,4 +360,4 @@ TEST_F(Vivid, MixedSourceSplitsOneDevicesFrames) {
 }
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -16,7 +16,7 @@ QString CalibrationStatus::get() const {
 }
 
 CalibrationDetection detectCalibration(const std::vector<fs::path>& left, const std::vector<fs::path>& right,
-                                       const calib::BoardSpec& board, const JobContext& ctx) {
+                                       const BoardSpec& board, const JobContext& ctx) {
   const auto progress = ctx.progressCallback();  // throws Cancelled on request
   CalibrationDetection d = fslab::detectCalibration(left, right, board,
                                                     [&](int done, int total) { progress(double(done) / total); });
@@ -24,13 +24,13 @@ CalibrationDetection detectCalibration(const std::vector<fs::path>& left, const 
   return d;
 }
 
-CalibrationSolve solveCalibration(const CalibrationDetection& detection, calib::CalibOptions options,
+CalibrationSolve solveCalibration(const CalibrationDetection& detection, CalibOptions options,
                                   const JobContext& ctx, CalibrationStatus* status) {
   // The solver checks its own flag between iterations; it is raised from the job's cancel
   // request here rather than by throwing through Ceres.
   std::atomic<bool> cancel{false};
   options.cancel = &cancel;
-  options.progress = [&](const calib::CalibProgress& p) {
+  options.progress = [&](const CalibProgress& p) {
     if (ctx.cancelRequested()) cancel.store(true);
     if (status) {
       status->set(QString::fromStdString(p.stage) +

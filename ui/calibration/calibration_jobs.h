@@ -37,12 +37,12 @@ class CalibrationStatus {
 // images' reasons when a camera shows the board in no image; fslab::Cancelled on cancel.
 CalibrationDetection detectCalibration(const std::vector<std::filesystem::path>& left,
                                        const std::vector<std::filesystem::path>& right,
-                                       const calib::BoardSpec& board, const JobContext& ctx);
+                                       const BoardSpec& board, const JobContext& ctx);
 
 // calibrate() on the detection with `options` (its callbacks are replaced): each solver
 // iteration's stage and rms go to `status`; a cancel request stops the solver at its next
 // iteration (fslab::Cancelled).
-CalibrationSolve solveCalibration(const CalibrationDetection& detection, calib::CalibOptions options,
+CalibrationSolve solveCalibration(const CalibrationDetection& detection, CalibOptions options,
                                   const JobContext& ctx, CalibrationStatus* status);
 
 // Writes the rig (atomic) and, when `report_path` is not empty, the report document of

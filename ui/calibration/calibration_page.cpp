@@ -35,11 +35,11 @@ std::vector<fs::path> toPaths(const QStringList& files) {
 
 // Each camera's model, its rms beside the single-camera fit's, the projection uncertainty
 // and the cross-validation; the stereo rms and baseline; dropped views and stereo outliers.
-QStringList summaryLines(const calib::CalibResult& result, const Rig& rig) {
+QStringList summaryLines(const CalibResult& result, const Rig& rig) {
   QStringList lines;
   const bool stereo = result.T.has_value();
   for (size_t c = 0; c < result.cameras.size(); ++c) {
-    const calib::CameraCalibration& cam = result.cameras[c];
+    const CameraCalibration& cam = result.cameras[c];
     const CameraModel& m = cam.model;
     lines << QObject::tr("%1 %2\n  fx %3 fy %4\n  cx %5 cy %6\n  rms %7 px, %8 views")
                  .arg(QString::fromStdString(rig.cameras[c].name))
@@ -75,7 +75,7 @@ QStringList summaryLines(const calib::CalibResult& result, const Rig& rig) {
   return lines;
 }
 
-QString foundText(const calib::DetectionReport& report, int camera) {
+QString foundText(const DetectionReport& report, int camera) {
   int found = 0;
   for (const auto& im : report.cameras[camera]) found += im.found;
   return QObject::tr("%1 %2/%3").arg(camera ? "right" : "left").arg(found).arg(report.cameras[camera].size());
@@ -255,7 +255,7 @@ bool CalibrationPage::detect() {
   QStringList left = left_, right = right_;
   std::sort(left.begin(), left.end());  // as the CLI sorts its globs: left[i] pairs right[i]
   std::sort(right.begin(), right.end());
-  calib::BoardSpec board;
+  BoardSpec board;
   try {
     board = settings_->board();
   } catch (const InputError& e) {
@@ -290,7 +290,7 @@ bool CalibrationPage::calibrate() {
     showError(tr("Detect the board first."));
     return false;
   }
-  calib::CalibOptions options = settings_->options();
+  CalibOptions options = settings_->options();
   try {
     options.check();
   } catch (const InputError& e) {
@@ -364,7 +364,7 @@ void CalibrationPage::showView(int index) {
     const auto& files = c ? detection_->right : detection_->left;
     try {
       const QImage grey = qimageFromMat(readGreyImage(files[index]));
-      const calib::ProjectionUncertainty* u = shownUncertainty(c);
+      const ProjectionUncertainty* u = shownUncertainty(c);
       imageView(c)->setImage(u ? uncertaintyImage(grey, *u, uncertaintyScalePx(*u)) : grey);
     } catch (const std::exception& e) {
       imageView(c)->clearImage();
@@ -374,7 +374,7 @@ void CalibrationPage::showView(int index) {
   updateOverlays();
 }
 
-const calib::ProjectionUncertainty* CalibrationPage::shownUncertainty(int camera) const {
+const ProjectionUncertainty* CalibrationPage::shownUncertainty(int camera) const {
   if (!uncertainty_->isChecked() || !solve_ || camera >= int(solve_->result.cameras.size())) return nullptr;
   const auto& u = solve_->result.cameras[camera].uncertainty;
   return u ? &*u : nullptr;
@@ -387,7 +387,7 @@ QString CalibrationPage::uncertaintyLegend() const { return legend_->isHidden() 
 void CalibrationPage::updateLegend() {
   QStringList scales;
   for (int c = 0; c < 2; ++c) {
-    if (const calib::ProjectionUncertainty* u = shownUncertainty(c)) {
+    if (const ProjectionUncertainty* u = shownUncertainty(c)) {
       scales << tr("%1 %2 px").arg(QString::fromStdString(solve_->rig.cameras[c].name)).arg(uncertaintyScalePx(*u), 0, 'f', 2);
     }
   }
@@ -415,7 +415,7 @@ void CalibrationPage::updateOverlays() {
       view->setImageCircle({});
       continue;
     }
-    const calib::CalibData& data = detection_->data;
+    const CalibData& data = detection_->data;
     view->setMarkers(QStringLiteral("view"), cornerMarkers(data, current_view_, c));
     view->setOutlines(QStringLiteral("coverage"),
                       coverage_->isChecked() ? coverageOutlines(data, c) : std::vector<ImageOutline>{});

@@ -97,7 +97,7 @@ class CalibrationPage : public QWidget {
   void updateOverlays();
   void updateLegend();
   // The uncertainty to tint camera `camera`'s view with; nullptr when not shown.
-  const calib::ProjectionUncertainty* shownUncertainty(int camera) const;
+  const ProjectionUncertainty* shownUncertainty(int camera) const;
 
   QStringList left_, right_;
   std::shared_ptr<const CalibrationDetection> detection_;

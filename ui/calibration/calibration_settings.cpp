@@ -40,8 +40,8 @@ CalibrationSettings::CalibrationSettings(QWidget* parent)
       terms_(new QSpinBox),
       drop_outliers_(new QCheckBox(tr("Drop outlier views and stereo outlier pairs"))),
       fix_intrinsics_(new QCheckBox(tr("Stereo keeps each camera's intrinsics"))) {
-  kind_->addItem(tr("Checkerboard"), int(calib::BoardSpec::Kind::kCheckerboard));
-  kind_->addItem(tr("ChArUco"), int(calib::BoardSpec::Kind::kCharuco));
+  kind_->addItem(tr("Checkerboard"), int(BoardSpec::Kind::kCheckerboard));
+  kind_->addItem(tr("ChArUco"), int(BoardSpec::Kind::kCharuco));
   for (QSpinBox* s : {cols_, rows_}) s->setRange(2, 99);
   cols_->setValue(8);
   rows_->setValue(6);
@@ -57,7 +57,7 @@ CalibrationSettings::CalibrationSettings(QWidget* parent)
     model_->addItem(QString::fromUtf8(modelTypeName(t).data(), int(modelTypeName(t).size())), int(t));
   }
   terms_->setRange(1, 9);
-  setOptions(calib::CalibOptions{});
+  setOptions(CalibOptions{});
 
   auto* board_box = new QGroupBox(tr("Board"));
   auto* board_form = new QFormLayout(board_box);
@@ -97,26 +97,26 @@ CalibrationSettings::CalibrationSettings(QWidget* parent)
 }
 
 void CalibrationSettings::updateEnabled() {
-  const bool charuco = kind_->currentData().toInt() == int(calib::BoardSpec::Kind::kCharuco);
+  const bool charuco = kind_->currentData().toInt() == int(BoardSpec::Kind::kCharuco);
   size_label_->setText(charuco ? tr("Squares") : tr("Inner corners"));
   marker_m_->setEnabled(charuco);
   dictionary_->setEnabled(charuco);
   terms_->setEnabled(model_->currentData().toInt() == int(ModelType::kPolynomial));
 }
 
-calib::BoardSpec CalibrationSettings::board() const {
-  const bool charuco = kind_->currentData().toInt() == int(calib::BoardSpec::Kind::kCharuco);
+BoardSpec CalibrationSettings::board() const {
+  const bool charuco = kind_->currentData().toInt() == int(BoardSpec::Kind::kCharuco);
   QString text = QStringLiteral("%1:%2x%3:%4")
                      .arg(charuco ? "charuco" : "checkerboard")
                      .arg(cols_->value())
                      .arg(rows_->value())
                      .arg(square_m_->value(), 0, 'g', 10);
   if (charuco) text += QStringLiteral(":%1:%2").arg(marker_m_->value(), 0, 'g', 10).arg(dictionary_->currentText());
-  return calib::BoardSpec::parse(text.toStdString());
+  return BoardSpec::parse(text.toStdString());
 }
 
-void CalibrationSettings::setBoard(const calib::BoardSpec& board) {
-  const bool charuco = board.kind == calib::BoardSpec::Kind::kCharuco;
+void CalibrationSettings::setBoard(const BoardSpec& board) {
+  const bool charuco = board.kind == BoardSpec::Kind::kCharuco;
   kind_->setCurrentIndex(charuco ? 1 : 0);
   cols_->setValue(board.cols);
   rows_->setValue(board.rows);
@@ -127,8 +127,8 @@ void CalibrationSettings::setBoard(const calib::BoardSpec& board) {
   }
 }
 
-calib::CalibOptions CalibrationSettings::options() const {
-  calib::CalibOptions opt;
+CalibOptions CalibrationSettings::options() const {
+  CalibOptions opt;
   opt.model = static_cast<ModelType>(model_->currentData().toInt());
   opt.polynomial_terms = terms_->value();
   opt.drop_outliers = drop_outliers_->isChecked();
@@ -136,7 +136,7 @@ calib::CalibOptions CalibrationSettings::options() const {
   return opt;
 }
 
-void CalibrationSettings::setOptions(const calib::CalibOptions& options) {
+void CalibrationSettings::setOptions(const CalibOptions& options) {
   model_->setCurrentIndex(model_->findData(int(options.model)));
   terms_->setValue(options.polynomial_terms);
   drop_outliers_->setChecked(options.drop_outliers);

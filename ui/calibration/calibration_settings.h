@@ -25,11 +25,11 @@ class CalibrationSettings : public QWidget {
   explicit CalibrationSettings(QWidget* parent = nullptr);
 
   // Through BoardSpec::parse, so a bad board is the same InputError as on the CLI.
-  calib::BoardSpec board() const;
-  void setBoard(const calib::BoardSpec& board);
+  BoardSpec board() const;
+  void setBoard(const BoardSpec& board);
   // progress and cancel are left empty (the page fills them).
-  calib::CalibOptions options() const;
-  void setOptions(const calib::CalibOptions& options);
+  CalibOptions options() const;
+  void setOptions(const CalibOptions& options);
 
  signals:
   void boardChanged();

@@ -17,7 +17,7 @@ QTableWidgetItem* readOnlyItem(const QString& text) {
   return item;
 }
 
-const calib::BoardObservation* observation(const calib::CalibData& data, int view, int camera) {
+const BoardObservation* observation(const CalibData& data, int view, int camera) {
   if (view < 0 || view >= int(data.views.size()) || camera >= data.num_cameras) return nullptr;
   const auto& o = data.views[view].cameras[camera];
   return o.empty() ? nullptr : &o;
@@ -43,7 +43,7 @@ void CalibrationViewTable::setDetection(const CalibrationDetection& d) {
     QStringList missing;
     for (int c = 0; c < 2; ++c) {
       const bool have = c < d.data.num_cameras && i < int(d.report.cameras[c].size());
-      const calib::ImageReport* im = have ? &d.report.cameras[c][i] : nullptr;
+      const ImageReport* im = have ? &d.report.cameras[c][i] : nullptr;
       setItem(i, c ? kRightCorners : kLeftCorners, readOnlyItem(im ? QString::number(im->corners) : QString()));
       if (im && !im->found) {
         missing << (c ? tr("right: %1") : tr("left: %1")).arg(QString::fromStdString(im->reason));
@@ -57,8 +57,8 @@ void CalibrationViewTable::setDetection(const CalibrationDetection& d) {
   }
 }
 
-void CalibrationViewTable::setResult(const calib::CalibResult& result) {
-  for (const calib::ViewResidual& v : result.views) {
+void CalibrationViewTable::setResult(const CalibResult& result) {
+  for (const ViewResidual& v : result.views) {
     const auto hits = findItems(QString::fromStdString(v.view), Qt::MatchExactly);
     for (QTableWidgetItem* hit : hits) {
       if (hit->column() != kView) continue;
@@ -93,9 +93,9 @@ int CalibrationViewTable::selectedView() const {
   return rows.isEmpty() ? -1 : rows.front().row();
 }
 
-std::vector<ImageMarker> cornerMarkers(const calib::CalibData& data, int view, int camera) {
+std::vector<ImageMarker> cornerMarkers(const CalibData& data, int view, int camera) {
   std::vector<ImageMarker> markers;
-  const calib::BoardObservation* o = observation(data, view, camera);
+  const BoardObservation* o = observation(data, view, camera);
   if (!o) return markers;
   for (size_t k = 0; k < o->pixels.size(); ++k) {
     markers.push_back({QPointF(o->pixels[k].x(), o->pixels[k].y()), k == 0 ? QStringLiteral("0") : QString(),
@@ -104,10 +104,10 @@ std::vector<ImageMarker> cornerMarkers(const calib::CalibData& data, int view, i
   return markers;
 }
 
-std::vector<ImageOutline> coverageOutlines(const calib::CalibData& data, int camera) {
+std::vector<ImageOutline> coverageOutlines(const CalibData& data, int camera) {
   std::vector<ImageOutline> outlines;
   for (int i = 0; i < int(data.views.size()); ++i) {
-    const calib::BoardObservation* o = observation(data, i, camera);
+    const BoardObservation* o = observation(data, i, camera);
     if (!o || o->pixels.size() < 3) continue;
     std::vector<cv::Point2f> points, hull;
     for (const auto& p : o->pixels) points.emplace_back(float(p.x()), float(p.y()));
@@ -121,12 +121,12 @@ std::vector<ImageOutline> coverageOutlines(const calib::CalibData& data, int cam
   return outlines;
 }
 
-std::vector<ImageOutline> residualOutlines(const calib::CalibData& data, const calib::CalibResult& result,
+std::vector<ImageOutline> residualOutlines(const CalibData& data, const CalibResult& result,
                                            int view, int camera) {
   std::vector<ImageOutline> outlines;
-  const calib::BoardObservation* o = observation(data, view, camera);
+  const BoardObservation* o = observation(data, view, camera);
   if (!o) return outlines;
-  for (const calib::ViewResidual& v : result.views) {
+  for (const ViewResidual& v : result.views) {
     if (v.view != data.views[view].name || v.camera != camera || v.residuals.size() != o->pixels.size()) continue;
     for (size_t k = 0; k < v.residuals.size(); ++k) {
       if (!v.residuals[k].allFinite()) continue;
@@ -140,7 +140,7 @@ std::vector<ImageOutline> residualOutlines(const calib::CalibData& data, const c
   return outlines;
 }
 
-QImage uncertaintyImage(const QImage& grey, const calib::ProjectionUncertainty& u, double sigma_max_px) {
+QImage uncertaintyImage(const QImage& grey, const ProjectionUncertainty& u, double sigma_max_px) {
   QImage out = grey.convertToFormat(QImage::Format_RGB32);
   if (u.step_px <= 0 || u.grid.empty()) return out;
   for (int y = 0; y < out.height(); ++y) {
@@ -159,7 +159,7 @@ QImage uncertaintyImage(const QImage& grey, const calib::ProjectionUncertainty& 
   return out;
 }
 
-double uncertaintyScalePx(const calib::ProjectionUncertainty& u) {
+double uncertaintyScalePx(const ProjectionUncertainty& u) {
   double hi = 0.0;
   for (const auto& a : u.at_angles) {
     if (a.theta_deg <= u.max_theta_seen_deg + 1e-9) hi = std::max(hi, a.sigma_px);
@@ -167,7 +167,7 @@ double uncertaintyScalePx(const calib::ProjectionUncertainty& u) {
   return hi > 0.0 ? hi : 1.0;
 }
 
-QPolygonF circlePolygon(const calib::ImageCircle& circle, int samples) {
+QPolygonF circlePolygon(const ImageCircle& circle, int samples) {
   QPolygonF polygon;
   for (int i = 0; i < samples; ++i) {
     const double phi = 2.0 * std::numbers::pi * i / samples;

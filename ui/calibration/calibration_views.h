@@ -29,7 +29,7 @@ class CalibrationViewTable : public QTableWidget {
   void setDetection(const CalibrationDetection& detection);
   // Fills the rms columns and flags dropped views (red, "dropped: outlier") and stereo
   // outlier pairs (amber, "stereo outlier: ...", their rms tied by the stereo relation).
-  void setResult(const calib::CalibResult& result);
+  void setResult(const CalibResult& result);
   int selectedView() const;  // -1 when none
 };
 
@@ -37,22 +37,22 @@ constexpr double kResidualScale = 10.0;
 
 // The corners of `camera` in view `view` as crosses, the first labelled "0" (the board's
 // origin, so that the grid's numbering can be checked between the cameras).
-std::vector<ImageMarker> cornerMarkers(const calib::CalibData& data, int view, int camera);
+std::vector<ImageMarker> cornerMarkers(const CalibData& data, int view, int camera);
 // Each view's detected board as its corners' convex hull: together they show which part
 // of the image circle the calibration has seen.
-std::vector<ImageOutline> coverageOutlines(const calib::CalibData& data, int camera);
+std::vector<ImageOutline> coverageOutlines(const CalibData& data, int camera);
 // From each observed corner along kResidualScale x (projected - observed).
-std::vector<ImageOutline> residualOutlines(const calib::CalibData& data, const calib::CalibResult& result,
+std::vector<ImageOutline> residualOutlines(const CalibData& data, const CalibResult& result,
                                            int view, int camera);
 // The detected image circle as a polygon (image coordinates).
-QPolygonF circlePolygon(const calib::ImageCircle& circle, int samples = 180);
+QPolygonF circlePolygon(const ImageCircle& circle, int samples = 180);
 
 // The projection uncertainty over the image: the camera image (grey) tinted with the sigma
 // grid in the fslab colour map (colormap.h) from 0 to `sigma_max_px` (larger values are
 // the top colour); pixels outside the model's field of view stay grey.
-QImage uncertaintyImage(const QImage& grey, const calib::ProjectionUncertainty& u, double sigma_max_px);
+QImage uncertaintyImage(const QImage& grey, const ProjectionUncertainty& u, double sigma_max_px);
 // The top of the colour scale: the largest sigma over the directions the views covered
 // (theta up to the largest angle seen), so that the part beyond stands out as saturated.
-double uncertaintyScalePx(const calib::ProjectionUncertainty& u);
+double uncertaintyScalePx(const ProjectionUncertainty& u);
 
 }  // namespace fslab::ui

@@ -92,30 +92,30 @@ void CaptureFeature::addFileEntries(QMenu* file) {
 
 void CaptureFeature::openDialog() {
   QSettings settings;
-  capture::CaptureRequest initial;
+  CaptureRequest initial;
   initial.source = "synthetic:floor";
   initial.realtime = true;  // a recording opened as a live source plays as it was taken
   try {
     const QString saved = settings.value("live/request").toString();
-    if (!saved.isEmpty()) initial = capture::CaptureRequest::fromJson(nlohmann::json::parse(saved.toStdString()));
+    if (!saved.isEmpty()) initial = CaptureRequest::fromJson(nlohmann::json::parse(saved.toStdString()));
   } catch (const std::exception&) {
     // A damaged setting: start from the defaults.
   }
   LiveSourceDialog dialog(initial, ctx_.window);
   dialog.refresh();
   if (dialog.exec() != QDialog::Accepted) return;
-  const capture::CaptureRequest request = dialog.request();
+  const CaptureRequest request = dialog.request();
   settings.setValue("live/request", QString::fromStdString(request.toJson().dump()));
   openLiveSource(request);
 }
 
-void CaptureFeature::openLiveSource(const capture::CaptureRequest& request) {
+void CaptureFeature::openLiveSource(const CaptureRequest& request) {
   const std::string text = request.source;
   const QString spec = QString::fromStdString(text);
   if (ctx_.workspace->rig.cameras.empty() && spec.startsWith("synthetic:")) {
     // A built-in scene's own rig and landmarks: the demo needs nothing else.
     try {
-      const synth::Scene scene = synth::builtinScene(text.substr(10));
+      const Scene scene = builtinScene(text.substr(10));
       Workspace w;
       w.rig = scene.rig;
       w.landmarks = scene.landmarks();

@@ -40,7 +40,7 @@ class CaptureFeature : public QObject {
   // Opens live cameras (or any SOURCE of the spec) with the window's rig; for
   // "synthetic:floor|road" without a rig, the scene's rig and landmarks. The request's
   // settings are the camera settings `fslab-cli record` takes.
-  void openLiveSource(const capture::CaptureRequest& request);
+  void openLiveSource(const CaptureRequest& request);
   void stopLiveSource();
   // Every pair of the live source from now on into `dir` (a new or empty folder), as
   // `fslab-cli record` writes it, with the window's rig in its session.json; false (and a

@@ -4,7 +4,7 @@
 
 #include <QTimer>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/capture/source_spec.h"
 
 namespace fslab::ui {
@@ -26,11 +26,11 @@ QStringList toQStringList(const std::vector<std::string>& lines) {
 
 }  // namespace
 
-void LiveSource::open(const capture::CaptureRequest& request, int interval_ms) {
-  openWith([request] { return capture::openSource(request.check(), request.options()); }, request, interval_ms);
+void LiveSource::open(const CaptureRequest& request, int interval_ms) {
+  openWith([request] { return openSource(request.check(), request.options()); }, request, interval_ms);
 }
 
-void LiveSource::openWith(SourceMaker make, const capture::CaptureRequest& request, int interval_ms) {
+void LiveSource::openWith(SourceMaker make, const CaptureRequest& request, int interval_ms) {
   stop();
   request_ = request;
   shown_ = 0;
@@ -41,7 +41,7 @@ void LiveSource::openWith(SourceMaker make, const capture::CaptureRequest& reque
 }
 
 bool LiveSource::startRecording(const std::filesystem::path& dir, nlohmann::json session,
-                                capture::RecordingOptions options) {
+                                RecordingOptions options) {
   if (!running() || !shared_) return false;
   std::lock_guard lock(shared_->mutex);
   shared_->record_start = Shared::RecordStart{dir, std::move(session), options};
@@ -85,7 +85,7 @@ void LiveSource::run(SourceMaker make) {
     shared->error = error;
     shared->ended = true;
   };
-  std::unique_ptr<capture::FrameSource> source;
+  std::unique_ptr<FrameSource> source;
   try {
     source = make();
     source->start();
@@ -94,16 +94,16 @@ void LiveSource::run(SourceMaker make) {
     return;
   }
   // The recording, on this thread: the writer takes every popped pair.
-  std::shared_ptr<capture::RecordingWriter> writer;
+  std::shared_ptr<RecordingWriter> writer;
   QString writer_dir;
   nlohmann::json events = nlohmann::json::array();
-  std::optional<capture::LossLog> losses;  // the recording's
-  std::vector<capture::SourceEvent> away;  // cameras lost now: a recording started later begins without them
+  std::optional<LossLog> losses;  // the recording's
+  std::vector<SourceEvent> away;  // cameras lost now: a recording started later begins without them
   auto recordingStats = [&](const std::string& ended_because) {
     nlohmann::json stats = source->stats().toJson();
     stats["events"] = events;
     stats["ended_because"] = ended_because;
-    if (losses) stats.update(losses->toJson(capture::epochNowNs()));
+    if (losses) stats.update(losses->toJson(epochNowNs()));
     return stats;
   };
   // Finishes the recording here (its queue written, session.json completed) and reports it.
@@ -111,8 +111,8 @@ void LiveSource::run(SourceMaker make) {
     if (!writer) return;
     writer->finish(recordingStats(because));
     const QString e = !writer->error().empty() ? QString::fromStdString(writer->error()) : error;
-    const QStringList faults = toQStringList(losses->describe(capture::epochNowNs(), true));
-    const bool camera_lost = losses->outcome() == capture::RecordingOutcome::CameraLost;
+    const QStringList faults = toQStringList(losses->describe(epochNowNs(), true));
+    const bool camera_lost = losses->outcome() == RecordingOutcome::CameraLost;
     std::lock_guard lock(shared->mutex);
     shared->recording = false;
     shared->recorded = writer->written();
@@ -138,12 +138,12 @@ void LiveSource::run(SourceMaker make) {
       if (stop_recording || start) endRecording({}, "stopped by the user");
       if (start) {
         try {
-          writer = std::make_shared<capture::RecordingWriter>(start->dir, source->settings(), start->session,
+          writer = std::make_shared<RecordingWriter>(start->dir, source->settings(), start->session,
                                                               start->options);
           writer_dir = QString::fromStdString(start->dir.string());
           events = nlohmann::json::array();
           losses.emplace(writer->startNs(), source->settings().frame_rate);
-          for (const capture::SourceEvent& e : away) losses->event(e);
+          for (const SourceEvent& e : away) losses->event(e);
           std::lock_guard lock(shared->mutex);
           shared->recording = true;
           shared->recorded = shared->record_dropped = 0;
@@ -155,29 +155,29 @@ void LiveSource::run(SourceMaker make) {
           shared->record_failed = QString::fromStdString(e.what());
         }
       }
-      capture::PopResult r = source->pop(std::chrono::milliseconds(100));
-      std::vector<capture::SourceEvent> events_now = source->takeEvents();
-      for (const capture::SourceEvent& e : events_now) {
-        if (e.kind != capture::SourceEvent::Kind::CameraLost && e.kind != capture::SourceEvent::Kind::CameraBack)
+      PopResult r = source->pop(std::chrono::milliseconds(100));
+      std::vector<SourceEvent> events_now = source->takeEvents();
+      for (const SourceEvent& e : events_now) {
+        if (e.kind != SourceEvent::Kind::CameraLost && e.kind != SourceEvent::Kind::CameraBack)
           continue;
         away.erase(std::remove_if(away.begin(), away.end(), [&](const auto& a) { return a.role == e.role; }),
                    away.end());
-        if (e.kind == capture::SourceEvent::Kind::CameraLost) away.push_back(e);
+        if (e.kind == SourceEvent::Kind::CameraLost) away.push_back(e);
       }
       if (writer) {
-        for (const capture::SourceEvent& e : events_now) {
-          events.push_back(capture::toJson(e));
+        for (const SourceEvent& e : events_now) {
+          events.push_back(toJson(e));
           losses->event(e);
         }
-        if (r.status == capture::PopStatus::Frame && writer->push(r.frame)) losses->pair(r.frame);
+        if (r.status == PopStatus::Frame && writer->push(r.frame)) losses->pair(r.frame);
       }
       const QStringList faults =
-          losses && !losses->gaps().empty() ? toQStringList(losses->describe(capture::epochNowNs(), false))
+          losses && !losses->gaps().empty() ? toQStringList(losses->describe(epochNowNs(), false))
                                             : QStringList();
-      const capture::CaptureStats st = source->stats();
+      const CaptureStats st = source->stats();
       {
         std::lock_guard lock(shared->mutex);
-        for (const capture::SourceEvent& e : events_now) {
+        for (const SourceEvent& e : events_now) {
           shared->messages << QString::fromStdString(e.camera + ": " + e.message);
         }
         shared->dropped = st.incomplete_left + st.incomplete_right + st.missed_left + st.missed_right +
@@ -186,10 +186,10 @@ void LiveSource::run(SourceMaker make) {
           shared->recorded = writer->written();
           shared->record_dropped = writer->dropped();
           shared->record_faults = faults;
-          shared->record_camera_lost = losses->outcome() == capture::RecordingOutcome::CameraLost;
+          shared->record_camera_lost = losses->outcome() == RecordingOutcome::CameraLost;
         }
-        if (r.status == capture::PopStatus::End) break;
-        if (r.status == capture::PopStatus::Frame) {
+        if (r.status == PopStatus::End) break;
+        if (r.status == PopStatus::Frame) {
           if (shared->left) ++shared->skipped;
           shared->left = r.frame.left;
           shared->right = r.frame.right;
@@ -209,7 +209,7 @@ void LiveSource::run(SourceMaker make) {
     // is written in the background (the frames written so far are complete already).
     std::lock_guard lock(shared->mutex);
     shared->recording = false;
-    capture::runInBackground([writer, stats = recordingStats("source closed")]() { writer->finish(stats); });
+    runInBackground([writer, stats = recordingStats("source closed")]() { writer->finish(stats); });
     writer.reset();
   }
   endRecording(error, error.isEmpty() ? "the source ended" : "the source failed: " + error.toStdString());

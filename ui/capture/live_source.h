@@ -61,22 +61,22 @@ class LiveSource : public QObject {
   // Checks and opens `request` (its source: spec, "Command line": SOURCE; its settings as
   // `fslab-cli record` takes them) on the capture thread; a bad request or a camera that
   // cannot be opened gives failed(message).
-  void open(const capture::CaptureRequest& request, int interval_ms = 33);
+  void open(const CaptureRequest& request, int interval_ms = 33);
   // As open(), with the source made by `make` on the capture thread instead of from a
   // SOURCE string (tests: in-memory cameras whose faults they script); request() gives
   // back `request`.
-  using SourceMaker = std::function<std::unique_ptr<capture::FrameSource>()>;
-  void openWith(SourceMaker make, const capture::CaptureRequest& request = {}, int interval_ms = 33);
+  using SourceMaker = std::function<std::unique_ptr<FrameSource>()>;
+  void openWith(SourceMaker make, const CaptureRequest& request = {}, int interval_ms = 33);
   void stop();  // finishes a recording first
 
   // Records every pair from the next one on into `dir` (new or empty) with `session`
   // (rig, software version) in its session.json. recordingStarted() or recordingFailed()
   // follow; recordingFinished() when it ends. False if no source is running.
   bool startRecording(const std::filesystem::path& dir, nlohmann::json session,
-                      capture::RecordingOptions options = {});
+                      RecordingOptions options = {});
   void stopRecording();
   bool running() const { return thread_.joinable(); }
-  const capture::CaptureRequest& request() const { return request_; }  // the last opened
+  const CaptureRequest& request() const { return request_; }  // the last opened
   LiveStats stats() const;
 
  signals:
@@ -111,7 +111,7 @@ class LiveSource : public QObject {
     struct RecordStart {
       std::filesystem::path dir;
       nlohmann::json session;
-      capture::RecordingOptions options;
+      RecordingOptions options;
     };
     std::optional<RecordStart> record_start;
     bool record_stop = false;
@@ -132,7 +132,7 @@ class LiveSource : public QObject {
   std::atomic<bool> stop_{false};
   std::thread thread_;
   QTimer* timer_;
-  capture::CaptureRequest request_;
+  CaptureRequest request_;
   long shown_ = 0;
 };
 

@@ -19,7 +19,7 @@
 #include <QVBoxLayout>
 
 #include "core/capture/aravis_camera.h"
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/capture/v4l2_camera.h"
 
 namespace fslab::ui {
@@ -27,12 +27,12 @@ namespace {
 
 std::vector<FoundCamera> listCameras() {
   std::vector<FoundCamera> out;
-  for (const auto& d : capture::listAravisCameras()) {
+  for (const auto& d : listAravisCameras()) {
     out.push_back({FoundCamera::Backend::Aravis, QString::fromStdString(d.id),
                    QString::fromStdString(d.id + " (" + d.vendor + " " + d.model + ", " + d.protocol + " " +
                                           d.address + ")")});
   }
-  for (const auto& d : capture::listV4l2Devices()) {
+  for (const auto& d : listV4l2Devices()) {
     if (!d.capture) continue;
     QStringList formats;
     for (const auto& f : d.formats) {
@@ -76,7 +76,7 @@ QString sourceForCameras(const FoundCamera& left, const FoundCamera* right) {
   return kind + ":" + left.id + "," + right->id;
 }
 
-LiveSourceDialog::LiveSourceDialog(const capture::CaptureRequest& initial, QWidget* parent) : QDialog(parent) {
+LiveSourceDialog::LiveSourceDialog(const CaptureRequest& initial, QWidget* parent) : QDialog(parent) {
   setWindowTitle(tr("Open live cameras"));
   auto* layout = new QVBoxLayout(this);
 
@@ -173,7 +173,7 @@ LiveSourceDialog::LiveSourceDialog(const capture::CaptureRequest& initial, QWidg
   updateState();
 }
 
-void LiveSourceDialog::setRequest(const capture::CaptureRequest& r) {
+void LiveSourceDialog::setRequest(const CaptureRequest& r) {
   source_->setText(QString::fromStdString(r.source));
   const QString s = source_->text();
   mode_->setCurrentIndex(s.startsWith("aravis-mixed:") || s.startsWith("v4l2-mixed:") ? kMixed
@@ -196,8 +196,8 @@ void LiveSourceDialog::setRequest(const capture::CaptureRequest& r) {
   updateState();
 }
 
-capture::CaptureRequest LiveSourceDialog::request() const {
-  capture::CaptureRequest r;
+CaptureRequest LiveSourceDialog::request() const {
+  CaptureRequest r;
   r.source = source_->text().trimmed().toStdString();
   r.swap_fields = swap_fields_->isChecked();
   r.width = width_->value();
@@ -243,7 +243,7 @@ void LiveSourceDialog::refresh() {
     std::optional<std::vector<FoundCamera>> cameras;
   };
   auto result = std::make_shared<Result>();
-  capture::runInBackground([result]() {
+  runInBackground([result]() {
     std::vector<FoundCamera> found;
     try {
       found = listCameras();
@@ -274,7 +274,7 @@ void LiveSourceDialog::refresh() {
 void LiveSourceDialog::camerasFromSource() {
   std::vector<std::string> ids;
   try {
-    ids = capture::parseSourceSpec(source_->text().trimmed().toStdString()).ids;
+    ids = parseSourceSpec(source_->text().trimmed().toStdString()).ids;
   } catch (const std::exception&) {
     return;  // not a camera source (yet): the combos stay as they are
   }

@@ -1,6 +1,6 @@
 // File → Open live cameras: the cameras this machine sees (Aravis and V4L2, listed on a
 // worker as `fslab-cli cameras` lists them: GigE discovery can take a second) and the
-// settings `fslab-cli record` takes, as one capture::CaptureRequest. A stereo pair is two
+// settings `fslab-cli record` takes, as one CaptureRequest. A stereo pair is two
 // cameras of one backend; a mixed camera is one camera whose frames hold both views
 // (swap: the left camera in the odd rows). The SOURCE text stays editable for recordings,
 // synthetic scenes and cameras that are not listed. OK is refused, with the reason shown,
@@ -40,10 +40,10 @@ class LiveSourceDialog : public QDialog {
   Q_OBJECT
 
  public:
-  explicit LiveSourceDialog(const capture::CaptureRequest& initial, QWidget* parent = nullptr);
+  explicit LiveSourceDialog(const CaptureRequest& initial, QWidget* parent = nullptr);
 
-  capture::CaptureRequest request() const;
-  void setRequest(const capture::CaptureRequest& request);
+  CaptureRequest request() const;
+  void setRequest(const CaptureRequest& request);
   // The cameras listed (for tests: setCameras() instead of discovery).
   void setCameras(const std::vector<FoundCamera>& cameras);
   const std::vector<FoundCamera>& cameras() const { return cameras_; }

@@ -4,7 +4,7 @@
 // blocks and widgets are only touched on their own thread.
 //
 //   controller->start<RenderedScene>("Rendering", [](const JobContext& ctx) {
-//       return synth::renderScene(scene, ctx.progressCallback()); },
+//       return renderScene(scene, ctx.progressCallback()); },
 //     [this](RenderedScene& r) { showScene(r); });
 //
 // One job runs at a time per controller; the GUI decides whether to queue, refuse or

@@ -126,20 +126,20 @@ QString ObjectsController::statusLine(const ObjectsComputation& c) {
 }
 
 ObjectsDemo renderObjectsDemo(const std::function<void(double)>& progress) {
-  const synth::Scene road = synth::builtinScene("road");
-  const synth::Scene empty = synth::builtinScene("road-background");
+  const Scene road = builtinScene("road");
+  const Scene empty = builtinScene("road-background");
   // Each scene is half of the work.
   auto half = [&progress](double offset) -> std::function<void(double)> {
     if (!progress) return nullptr;
     return [&progress, offset](double f) { progress(offset + 0.5 * f); };
   };
-  const synth::RenderedScene bg = synth::renderScene(empty, half(0.0));
-  const synth::RenderedScene r = synth::renderScene(road, half(0.5));
+  const RenderedScene bg = renderScene(empty, half(0.0));
+  const RenderedScene r = renderScene(road, half(0.5));
   ObjectsDemo demo;
   demo.input.rig = r.rig;
   demo.input.background = {FrameImages::pair(bg.left, bg.right, "road-background")};
   demo.input.frame = FrameImages::pair(r.left, r.right, "road");
-  demo.truths = synth::objectTruths(road);
+  demo.truths = objectTruths(road);
   return demo;
 }
 

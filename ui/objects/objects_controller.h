@@ -115,7 +115,7 @@ class ObjectsController : public QObject {
 // "road-background" (the empty road) rendered through the road rig, and the road's truth.
 struct ObjectsDemo {
   ObjectsInput input;
-  std::vector<synth::ObjectTruth> truths;
+  std::vector<ObjectTruth> truths;
 };
 // Renders both scenes (a few seconds at 960²). `progress(fraction)` may be null.
 ObjectsDemo renderObjectsDemo(const std::function<void(double)>& progress = nullptr);

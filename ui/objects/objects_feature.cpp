@@ -117,7 +117,7 @@ void ObjectsFeature::openRoadDemo(bool keep_workspace) {
       w.rig = demo.input.rig;
       w.source.kind = SessionSource::Kind::kBuiltin;
       w.source.scene = "road";
-      w.scene = std::make_shared<const synth::Scene>(synth::builtinScene("road"));
+      w.scene = std::make_shared<const Scene>(builtinScene("road"));
       w.objects_params = panel_->params();
       show_workspace_(std::move(w));
     }

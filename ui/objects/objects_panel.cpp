@@ -174,7 +174,7 @@ void ObjectsPanel::setParams(const ObjectsParams& p) {
   error_->clear();
 }
 
-void ObjectsPanel::setTruths(std::vector<synth::ObjectTruth> truths) {
+void ObjectsPanel::setTruths(std::vector<ObjectTruth> truths) {
   truths_ = std::move(truths);
   for (int c : {kTruth, kTrueHeight, kError}) table_->setColumnHidden(c, truths_.empty());
   fillTable();
@@ -234,9 +234,9 @@ void ObjectsPanel::fillTable() {
     table_->setItem(row, kAngle, cell(QString::number(o.angle_deg, 'f', 1), o.angle_deg));
     table_->setItem(row, kPoints, cell(QString::number(o.points), o.points));
     // The true object whose centroid is nearest, within half a metre (as the accuracy test).
-    const synth::ObjectTruth* truth = nullptr;
+    const ObjectTruth* truth = nullptr;
     double best = 0.5;
-    for (const synth::ObjectTruth& t : truths_) {
+    for (const ObjectTruth& t : truths_) {
       const double d = std::hypot(t.x - o.x, t.z - o.z);
       if (d < best) best = d, truth = &t;
     }

@@ -44,8 +44,8 @@ class ObjectsPanel : public QWidget {
   ObjectsParams params() const;
   // Shows `params` without emitting paramsChanged().
   void setParams(const ObjectsParams& params);
-  // The true objects of a demo scene (synth::objectTruths); empty: no truth columns.
-  void setTruths(std::vector<synth::ObjectTruth> truths);
+  // The true objects of a demo scene (objectTruths); empty: no truth columns.
+  void setTruths(std::vector<ObjectTruth> truths);
 
   // The message shown for invalid values; empty while they are valid.
   QString errorText() const;
@@ -88,7 +88,7 @@ class ObjectsPanel : public QWidget {
   QLabel* warnings_;  // the shown frame's warnings, amber (hidden without)
   QTableWidget* table_;
   ObjectsParams base_;  // keys without a field
-  std::vector<synth::ObjectTruth> truths_;
+  std::vector<ObjectTruth> truths_;
   std::shared_ptr<const ObjectsComputation> shown_;
   bool silent_ = false;
 };

@@ -39,7 +39,7 @@ class SessionHost {
   virtual void setLandmarks(const Landmarks& landmarks) = 0;
   virtual void setObservations(const Observations& observations) = 0;
   virtual void applyFloorParams(const FloorParams& params) = 0;
-  virtual void openLiveSource(const capture::CaptureRequest& request) = 0;
+  virtual void openLiveSource(const CaptureRequest& request) = 0;
   virtual void openRoadDemo(bool keep_workspace) = 0;
 
   // Loading and messages.

@@ -152,8 +152,8 @@ void SessionManager::openSession(const QString& path) {
         addRecent(abs);
         if (live) {
           try {
-            capture::CaptureRequest request =
-                capture.is_object() ? capture::CaptureRequest::fromJson(capture) : capture::CaptureRequest{};
+            CaptureRequest request =
+                capture.is_object() ? CaptureRequest::fromJson(capture) : CaptureRequest{};
             request.source = spec;
             host_->openLiveSource(request);  // a setting it cannot use: failed(), named
           } catch (const std::exception& e) {

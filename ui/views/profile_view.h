@@ -6,7 +6,7 @@
 //   "<name> grid"                     the world-grid cell means under the section, a line
 //                                     (only when the result has a grid)
 //   "<name> disparity × <hr> mm"      the same samples' disparity × height_resolution, dots
-// and, when a truth function is set (demo scenes: synth::Scene::heightAt), "truth" as a
+// and, when a truth function is set (demo scenes: Scene::heightAt), "truth" as a
 // solid dark line. The values come from core sampleProfile() (core/floor/profile.h); the
 // view only draws them. setSeries() instead shows any series given as plain data.
 //

@@ -7,7 +7,7 @@
 #include "core/calib/bundle.h"
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 std::vector<CameraModel> models() {
@@ -82,4 +82,4 @@ TEST(Bundle, OcamIsNotCalibrated) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

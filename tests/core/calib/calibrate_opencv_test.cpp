@@ -19,7 +19,7 @@
 #include "core/calib/calibrate.h"
 #include "core/calib/point_files.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 const std::string kDir = std::string(FSLAB_TEST_DATA_DIR) + "/calib/opencv_fisheye_calib3_stereo_from_JY/";
@@ -188,4 +188,4 @@ TEST(CalibrateOpenCV, StereoMatchesFisheyeStereoCalibrate) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -24,7 +24,7 @@
 #include "core/io/image_io.h"
 #include "core/io/mixed_frame.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 
@@ -385,4 +385,4 @@ TEST(CalibrateRos, FieldsOfMixedFramesCalibrateLikeFullImages) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

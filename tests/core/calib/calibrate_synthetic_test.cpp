@@ -9,7 +9,7 @@
 #include "core/util/error.h"
 #include "tests/core/calib/synthetic_views.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 const Eigen::Vector2i kSize(1280, 960);
@@ -58,7 +58,7 @@ TEST(CalibrateSynthetic, RecoversEveryModel) {
   for (const Case& c : cases()) {
     const CameraModel& t = c.truth;
     SCOPED_TRACE(std::string(modelTypeName(t.type)));
-    const CalibData data = test::syntheticData(t, kSize, 15, c.max_theta_deg, 0.0, 11);
+    const CalibData data = testing::syntheticData(t, kSize, 15, c.max_theta_deg, 0.0, 11);
     ASSERT_GE(data.views.size(), 12u);
     CalibOptions opt;
     opt.model = t.type;
@@ -105,7 +105,7 @@ TEST(CalibrateSynthetic, RecoversEveryModel) {
 TEST(CalibrateSynthetic, DropsAndNamesOutlierViews) {
   CameraModel kb = base(ModelType::kKannalaBrandt);
   kb.coeffs = {-0.02, 0.003, -0.001, 0.0002};
-  CalibData data = test::syntheticData(kb, kSize, 15, 80, 0.2, 5);
+  CalibData data = testing::syntheticData(kb, kSize, 15, 80, 0.2, 5);
   // A wrong detection: view 4's corners shuffled by a few pixels each.
   auto& px = data.views[4].cameras[0].pixels;
   for (size_t k = 0; k < px.size(); ++k) px[k] += Eigen::Vector2d(((k * 7) % 5) - 2.0, ((k * 3) % 7) - 3.0) * 2.0;
@@ -130,7 +130,7 @@ TEST(CalibrateSynthetic, DegenerateInputIsAClearError) {
   CameraModel kb = base(ModelType::kKannalaBrandt);
   kb.coeffs = {-0.02, 0.003, -0.001, 0.0002};
   // One view.
-  CalibData one = test::syntheticData(kb, kSize, 1, 60, 0.1, 3);
+  CalibData one = testing::syntheticData(kb, kSize, 1, 60, 0.1, 3);
   try {
     calibrate(one, {});
     FAIL() << "one view accepted";
@@ -143,7 +143,7 @@ TEST(CalibrateSynthetic, DegenerateInputIsAClearError) {
   for (int i = 0; i < 10; ++i) {
     // Fronto-parallel boards at different positions and depths.
     const Eigen::Vector3d centre(-0.2 + 0.04 * i, 0.1 - 0.02 * i, 0.5 + 0.03 * i);
-    const auto pose = test::boardPose(centre, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.14, 0.1, 0));
+    const auto pose = testing::boardPose(centre, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.14, 0.1, 0));
     CalibView v;
     v.name = "flat_" + std::to_string(i);
     for (int k = 0; k < 48; ++k) {
@@ -166,7 +166,7 @@ TEST(CalibrateSynthetic, DegenerateInputIsAClearError) {
 TEST(CalibrateSynthetic, ReportsProgressAndCancels) {
   CameraModel kb = base(ModelType::kKannalaBrandt);
   kb.coeffs = {-0.02, 0.003, -0.001, 0.0002};
-  const CalibData data = test::syntheticData(kb, kSize, 10, 80, 0.2, 8);
+  const CalibData data = testing::syntheticData(kb, kSize, 10, 80, 0.2, 8);
   CalibOptions opt;
   std::atomic<bool> cancel{false};
   int calls = 0;
@@ -181,4 +181,4 @@ TEST(CalibrateSynthetic, ReportsProgressAndCancels) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -14,7 +14,7 @@
 #include "core/util/error.h"
 #include "tests/core/calib/synthetic_views.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 // Board drawing -> board plane: texture pixel = tex_from_board * (x, y, 1) (pixel-centre
@@ -100,7 +100,7 @@ std::array<double, 6> poseAt(double theta_deg, int cols, int rows, double square
   const Eigen::Vector3d dir(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
   const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir).toRotationMatrix() *
                             Eigen::AngleAxisd(0.35, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
-  return test::boardPose(dist * dir, R, Eigen::Vector3d(0.5 * (cols - 1) * square, 0.5 * (rows - 1) * square, 0));
+  return testing::boardPose(dist * dir, R, Eigen::Vector3d(0.5 * (cols - 1) * square, 0.5 * (rows - 1) * square, 0));
 }
 
 TEST(Detect, ImageCircleOfA200DegreeLens) {
@@ -190,4 +190,4 @@ TEST(Detect, ImplausibleGridsAreRejected) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -17,7 +17,7 @@
 #include "core/util/atomic_file.h"
 #include "tests/support/input_error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 
@@ -173,4 +173,4 @@ TEST(FileStorage, YamlErrorsNameTheFileAndLine) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -16,7 +16,7 @@
 #include "core/util/error.h"
 #include "tests/support/input_error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 
@@ -472,4 +472,4 @@ TEST(Interop, ConvertCommand) {
 #endif
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

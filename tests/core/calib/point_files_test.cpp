@@ -10,7 +10,7 @@
 #include "core/util/atomic_file.h"
 #include "tests/support/input_error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 
@@ -69,4 +69,4 @@ TEST(PointFiles, FilesFileStorageCannotParseNameTheFile) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

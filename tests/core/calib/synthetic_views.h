@@ -11,7 +11,7 @@
 
 #include "core/calib/calibrate.h"
 
-namespace fslab::calib::test {
+namespace fslab::testing {
 
 inline std::array<double, 6> boardPose(const Eigen::Vector3d& centre, const Eigen::Matrix3d& R,
                                        const Eigen::Vector3d& board_centre) {
@@ -79,4 +79,4 @@ inline CalibData syntheticData(const CameraModel& truth, const Eigen::Vector2i& 
   return d;
 }
 
-}  // namespace fslab::calib::test
+}  // namespace fslab::testing

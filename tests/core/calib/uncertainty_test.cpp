@@ -16,7 +16,7 @@
 #include "core/calib/uncertainty.h"
 #include "tests/core/calib/synthetic_views.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 
 const Eigen::Vector2i kSize(640, 480);
@@ -47,7 +47,7 @@ Eigen::Vector3d direction(double theta_deg, double phi_deg) {
 }
 
 TEST(ProjectionUncertainty, LinearisedSigmaMatchesMonteCarloSpread) {
-  const CalibData clean = test::syntheticData(truth(), kSize, 10, 70.0, 0.0, 7);
+  const CalibData clean = testing::syntheticData(truth(), kSize, 10, 70.0, 0.0, 7);
   ASSERT_EQ(clean.views.size(), 10u);
   CalibOptions opt;
   opt.model = ModelType::kKannalaBrandt;
@@ -106,7 +106,7 @@ TEST(ProjectionUncertainty, LinearisedSigmaMatchesMonteCarloSpread) {
 }
 
 TEST(ProjectionUncertainty, FiguresGridAndFewerViews) {
-  const CalibData clean = test::syntheticData(truth(), kSize, 12, 70.0, 0.0, 3);
+  const CalibData clean = testing::syntheticData(truth(), kSize, 12, 70.0, 0.0, 3);
   CalibOptions opt;
   opt.model = ModelType::kKannalaBrandt;
   const CalibResult r = calibrate(withNoise(clean, 2), opt);
@@ -166,4 +166,4 @@ TEST(ProjectionUncertainty, FiguresGridAndFewerViews) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -16,9 +16,9 @@
 namespace fslab {
 namespace {
 
-using test::angleBetween;
-using test::kDeg;
-using test::rayAt;
+using testing::angleBetween;
+using testing::kDeg;
+using testing::rayAt;
 
 std::vector<Eigen::Vector3d> rayGrid(double max_theta, int n_theta, int n_phi) {
   std::vector<Eigen::Vector3d> rays;
@@ -35,7 +35,7 @@ cv::Matx33d cameraMatrix(const CameraModel& m) {
 }
 
 TEST(KannalaBrandtReference, EqualsOpenCvFisheye) {
-  for (const CameraModel& m : test::realisticModels(ModelType::kKannalaBrandt)) {
+  for (const CameraModel& m : testing::realisticModels(ModelType::kKannalaBrandt)) {
     // cv::fisheye projects through x / z (theta < 90 deg) and undistorts only while the
     // distorted angle is below 90 deg.
     const auto rays = rayGrid(std::min(88 * kDeg, m.maxTheta()), 88, 36);
@@ -70,7 +70,7 @@ TEST(KannalaBrandtReference, EqualsOpenCvFisheye) {
 }
 
 TEST(MeiReference, EqualsOpenCvOmnidir) {
-  for (const CameraModel& m : test::realisticModels(ModelType::kMei)) {
+  for (const CameraModel& m : testing::realisticModels(ModelType::kMei)) {
     const auto rays = rayGrid(m.maxTheta() * (1 - 1e-9), 100, 36);  // past 90 deg: xi > 1
     cv::Mat object(1, static_cast<int>(rays.size()), CV_64FC3);
     for (size_t i = 0; i < rays.size(); ++i) {
@@ -144,7 +144,7 @@ Eigen::Vector3d eucmUnprojectPaper(const CameraModel& m, const Eigen::Vector2d& 
 
 template <class Project, class Unproject>
 void expectEqualsPaper(ModelType type, Project paper_project, Unproject paper_unproject) {
-  for (CameraModel m : test::realisticModels(type)) {
+  for (CameraModel m : testing::realisticModels(type)) {
     double worst_px = 0, worst_rad = 0;
     for (const auto& ray : rayGrid(m.maxTheta() * (1 - 1e-9), 120, 36)) {
       Eigen::Vector2d px;
@@ -223,7 +223,7 @@ Eigen::Vector2d ocamWorld2Cam(const OcamFile& o, const Eigen::Vector3d& p) {
 
 TEST(OcamReference, EqualsOcamCalibFormulas) {
   const OcamFile file;
-  const CameraModel m = readOcamCalibTxt(test::ocamSamplePath());
+  const CameraModel m = readOcamCalibTxt(testing::ocamSamplePath());
   double worst_rad = 0, worst_px = 0;
   int n = 0;
   for (int row = 0; row < file.height; row += 16) {

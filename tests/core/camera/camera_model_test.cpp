@@ -20,9 +20,9 @@
 namespace fslab {
 namespace {
 
-using test::angleBetween;
-using test::kDeg;
-using test::rayAt;
+using testing::angleBetween;
+using testing::kDeg;
+using testing::rayAt;
 
 template <ModelType kType>
 struct Tag {
@@ -54,7 +54,7 @@ TEST(CameraModelList, TypedTestCoversEveryModel) {
 template <class TagT>
 class CameraModelTest : public ::testing::Test {
  protected:
-  std::vector<CameraModel> models() const { return test::realisticModels(TagT::type); }
+  std::vector<CameraModel> models() const { return testing::realisticModels(TagT::type); }
 };
 TYPED_TEST_SUITE(CameraModelTest, AllModels, TagName);
 
@@ -323,7 +323,7 @@ TYPED_TEST(CameraModelTest, InvalidParametersRejected) {
 
 // Domain limits that do not come from max_fov_deg.
 TEST(CameraModelDomain, OrthographicStopsAt90Degrees) {
-  const CameraModel m = test::makeModel(ModelType::kOrthographic, 500, 500, 500, 500, 220);
+  const CameraModel m = testing::makeModel(ModelType::kOrthographic, 500, 500, 500, 500, 220);
   EXPECT_DOUBLE_EQ(m.maxTheta(), M_PI / 2);
   Eigen::Vector2d px;
   EXPECT_TRUE(m.project(rayAt(89.9 * kDeg, 1.0), &px));
@@ -331,7 +331,7 @@ TEST(CameraModelDomain, OrthographicStopsAt90Degrees) {
 }
 
 TEST(CameraModelDomain, KannalaBrandtStopsWhereCurveTurns) {
-  CameraModel m = test::realisticModels(ModelType::kKannalaBrandt)[1];  // OpenCV's JY
+  CameraModel m = testing::realisticModels(ModelType::kKannalaBrandt)[1];  // OpenCV's JY
   m.max_fov_deg = 359;
   const double t = m.maxTheta();
   const double* k = m.coeffs.data();
@@ -349,7 +349,7 @@ TEST(CameraModelDomain, KannalaBrandtStopsWhereCurveTurns) {
 }
 
 TEST(CameraModelDomain, MeiFoldsAtMinusOneOverXi) {
-  CameraModel m = test::realisticModels(ModelType::kMei)[0];
+  CameraModel m = testing::realisticModels(ModelType::kMei)[0];
   m.coeffs = {0, 0, 0, 0};
   m.max_fov_deg = 359;
   EXPECT_NEAR(m.maxTheta(), std::acos(-1 / m.xi), 1e-12);

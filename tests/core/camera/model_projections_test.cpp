@@ -18,9 +18,9 @@
 namespace fslab {
 namespace {
 
-using test::angleBetween;
-using test::kDeg;
-using test::rayAt;
+using testing::angleBetween;
+using testing::kDeg;
+using testing::rayAt;
 
 struct Projection {
   const char* model;
@@ -79,7 +79,7 @@ const OcamRay kOcamRays[] = {
 };
 
 CameraModel referenceModel(ModelType type) {
-  const std::vector<CameraModel> sets = test::realisticModels(type);
+  const std::vector<CameraModel> sets = testing::realisticModels(type);
   return type == ModelType::kKannalaBrandt ? sets.at(1) : sets.front();
 }
 

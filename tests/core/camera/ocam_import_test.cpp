@@ -15,7 +15,7 @@ namespace {
 
 TEST(OcamImport, ReadsSampleFile) {
   Eigen::Vector2i size;
-  const CameraModel m = readOcamCalibTxt(test::ocamSamplePath(), &size);
+  const CameraModel m = readOcamCalibTxt(testing::ocamSamplePath(), &size);
   EXPECT_EQ(m.type, ModelType::kOcam);
   EXPECT_EQ(size, Eigen::Vector2i(1024, 768));
   ASSERT_EQ(m.pol.size(), 5u);

@@ -9,7 +9,7 @@
 #include "core/camera/camera_model.h"
 #include "core/camera/ocam_import.h"
 
-namespace fslab::test {
+namespace fslab::testing {
 
 // A unit ray at incidence theta and azimuth phi (rad), and the angle between two rays.
 constexpr double kDeg = M_PI / 180.0;
@@ -109,4 +109,4 @@ inline std::vector<CameraModel> realisticModels(ModelType type) {
   return out;
 }
 
-}  // namespace fslab::test
+}  // namespace fslab::testing

@@ -14,14 +14,14 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/capture/recording_writer.h"
 #include "core/capture/source_spec.h"
 #include "core/io/recording.h"
 #include "core/util/atomic_file.h"
 #include "peer_support.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 namespace fs = std::filesystem;
@@ -378,4 +378,4 @@ TEST_F(AravisPeer, SoftwareTriggerFiresBothCamerasTogether) {
 }
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -7,13 +7,13 @@
 
 #include <gtest/gtest.h>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 #include "core/capture/camera_source.h"
 #include "core/capture/loss_log.h"
 #include "core/util/error.h"
 #include "tests/core/capture/fake_camera.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 using namespace std::chrono_literals;
@@ -169,4 +169,4 @@ TEST(CameraSource, ACameraThatIsNotThereIsAnInputError) {
 }
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -16,7 +16,7 @@
 #include "core/io/recording.h"
 #include "core/util/atomic_file.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 
@@ -156,4 +156,4 @@ TEST(CliCameras, ListsAsJson) {
 #endif
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

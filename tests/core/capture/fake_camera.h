@@ -12,7 +12,7 @@
 #include "core/capture/camera_stream.h"
 #include "core/util/error.h"
 
-namespace fslab::capture::testing {
+namespace fslab::testing {
 
 inline std::int64_t nowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -76,4 +76,4 @@ inline StreamFactory fakeCamera(const std::string& id, std::shared_ptr<Script> s
   };
 }
 
-}  // namespace fslab::capture::testing
+}  // namespace fslab::testing

@@ -8,7 +8,7 @@
 #include "core/capture/loss_log.h"
 #include "core/capture/recording_writer.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 constexpr std::int64_t kStart = 1'800'000'000'000'000'000;  // ns since the epoch
@@ -152,4 +152,4 @@ TEST(LossLog, LostBeforeAnyPairCountsFromTheStartAndAnUnknownRateGivesNoCount) {
 }
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 MonoFrame frameAt(std::int64_t t_ns, int tag) {
@@ -130,4 +130,4 @@ TEST(FramesMissedBetween, ALateFrameIsNoGapAcrossTheWrapEither) {
 }
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

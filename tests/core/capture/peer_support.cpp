@@ -16,7 +16,7 @@
 
 extern char** environ;
 
-namespace fslab::capture::testing {
+namespace fslab::testing {
 namespace {
 
 pid_t spawn(const std::vector<std::string>& argv, const std::string& log_path) {
@@ -136,4 +136,4 @@ int fakePatternPhase(const cv::Mat& img) {
   return v0;
 }
 
-}  // namespace fslab::capture::testing
+}  // namespace fslab::testing

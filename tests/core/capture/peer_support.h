@@ -11,7 +11,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace fslab::capture::testing {
+namespace fslab::testing {
 
 // Moves this process into a new network namespace with `lo` up and 127.0.0.2 added:
 // as root with unshare(CLONE_NEWNET), otherwise inside a new user namespace (like
@@ -48,4 +48,4 @@ bool cameraAnswers(const std::string& id, std::chrono::seconds limit);
 // phase (frame_id % 255), or -1 if the image is not 8-bit grey or any pixel differs.
 int fakePatternPhase(const cv::Mat& img);
 
-}  // namespace fslab::capture::testing
+}  // namespace fslab::testing

@@ -14,7 +14,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 
@@ -278,4 +278,4 @@ TEST(Recording, RefusesAFolderThatHoldsSomething) {
 }
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

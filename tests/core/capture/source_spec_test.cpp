@@ -6,7 +6,7 @@
 
 #include "core/util/error.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 TEST(SourceSpec, ParsesEverySpecForm) {
@@ -92,4 +92,4 @@ TEST(CaptureRequest, SettingsReachTheBackendsAndRoundTrip) {
 }
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 using namespace std::chrono_literals;
@@ -46,4 +46,4 @@ TEST(SyntheticSource, FloorSceneMovesAndKeepsItsPeriod) {
 }
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -7,7 +7,7 @@
 
 #include "core/capture/v4l2_camera.h"
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 // A grey test picture with structure at every scale.
@@ -89,4 +89,4 @@ TEST(Yuyv, LumaIsEveryOtherByteRespectingTheStride) {
 }
 
 }  // namespace
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -28,21 +28,21 @@ FloorParams paperParams() {
 }
 
 // Renders are cached per variant name: each 1536^2 pair takes a few seconds.
-const synth::RenderedScene& rendered(const std::string& variant, const synth::Scene& scene) {
-  static std::map<std::string, synth::RenderedScene> cache;
+const RenderedScene& rendered(const std::string& variant, const Scene& scene) {
+  static std::map<std::string, RenderedScene> cache;
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(variant);
-  if (it == cache.end()) it = cache.emplace(variant, synth::renderScene(scene)).first;
+  if (it == cache.end()) it = cache.emplace(variant, renderScene(scene)).first;
   return it->second;
 }
 
-synth::Scene floorScene() { return synth::builtinScene("floor"); }
+Scene floorScene() { return builtinScene("floor"); }
 
 enum class Region { kFloor, kTop, kEdge };
 
 // Flat floor, an object top, or within 2 cm of a height discontinuity.
-Region classify(const synth::Scene& scene, double x, double z) {
+Region classify(const Scene& scene, double x, double z) {
   const double h = scene.heightAt(x, z);
   for (int k = 0; k < 16; ++k) {
     const double a = k * M_PI / 8;
@@ -64,7 +64,7 @@ struct Stats {
   }
 };
 
-Stats evaluate(const synth::Scene& scene, const FloorResult& result) {
+Stats evaluate(const Scene& scene, const FloorResult& result) {
   Stats s;
   for (const FloorSample& fs : result.samples) {
     ++s.samples;
@@ -80,7 +80,7 @@ Stats evaluate(const synth::Scene& scene, const FloorResult& result) {
   return s;
 }
 
-FloorResult runPipeline(const synth::RenderedScene& r, const FloorParams& params, const Rig* rig = nullptr) {
+FloorResult runPipeline(const RenderedScene& r, const FloorParams& params, const Rig* rig = nullptr) {
   FloorPipeline pipeline;
   const Rig& use = rig ? *rig : r.rig;
   pipeline.configure(use.left(), use.right(), params);
@@ -103,7 +103,7 @@ void expectPaperFigures(const Stats& s, const std::string& what, const Limits& l
 }
 
 TEST(FloorPipeline, TruePosesSubpixel) {
-  const synth::Scene scene = floorScene();
+  const Scene scene = floorScene();
   const FloorResult result = runPipeline(rendered("floor", scene), paperParams());
   const Stats s = evaluate(scene, result);
   std::printf("subpixel: %zu top, %zu floor samples; top median %.2f mm p90 %.2f mm; floor p90 %.2f mm; matched %.1f%%\n",
@@ -114,7 +114,7 @@ TEST(FloorPipeline, TruePosesSubpixel) {
 }
 
 TEST(FloorPipeline, IntegerModeIsWithinHalfAResolution) {
-  const synth::Scene scene = floorScene();
+  const Scene scene = floorScene();
   FloorParams params = paperParams();
   params.subpixel = false;
   const FloorResult result = runPipeline(rendered("floor", scene), params);
@@ -126,9 +126,9 @@ TEST(FloorPipeline, IntegerModeIsWithinHalfAResolution) {
 }
 
 TEST(FloorPipeline, ZeroMeanCostsHoldWithGainDifference) {
-  synth::Scene scene = floorScene();
+  Scene scene = floorScene();
   scene.gain_right = 1.15;
-  const synth::RenderedScene& r = rendered("floor-gain", scene);
+  const RenderedScene& r = rendered("floor-gain", scene);
   for (MatchCost cost : {MatchCost::kZssd, MatchCost::kZncc}) {
     FloorParams params = paperParams();
     params.cost = cost;
@@ -142,8 +142,8 @@ TEST(FloorPipeline, ZeroMeanCostsHoldWithGainDifference) {
 }
 
 TEST(FloorPipeline, DenseAndSampledAgree) {
-  const synth::Scene scene = floorScene();
-  const synth::RenderedScene& r = rendered("floor", scene);
+  const Scene scene = floorScene();
+  const RenderedScene& r = rendered("floor", scene);
   FloorPipeline pipeline;
   pipeline.configure(r.rig.left(), r.rig.right(), paperParams());
   const FloorResult sampled = pipeline.process(r.left, r.right);
@@ -167,8 +167,8 @@ TEST(FloorPipeline, DenseAndSampledAgree) {
 }
 
 // A rig variant of the floor scene: Table 1 positions and a roll about the optical axis.
-synth::Scene posedScene(const Eigen::Vector3d& left, const Eigen::Vector3d& right, double roll_deg) {
-  synth::Scene scene = floorScene();
+Scene posedScene(const Eigen::Vector3d& left, const Eigen::Vector3d& right, double roll_deg) {
+  Scene scene = floorScene();
   for (RigCamera& cam : scene.rig.cameras) {
     cam.pose->position = cam.name == "left" ? left : right;
     cam.pose->orientation = cam.pose->orientation * Eigen::Quaterniond(Eigen::AngleAxisd(
@@ -179,14 +179,14 @@ synth::Scene posedScene(const Eigen::Vector3d& left, const Eigen::Vector3d& righ
 
 // Fig. 12: the same floor measured from three poses like Table 1 (the third rolled).
 TEST(FloorPipeline, ThreePosesAgree) {
-  const synth::Scene scenes[3] = {
+  const Scene scenes[3] = {
       floorScene(),
       posedScene({-0.240, 1.204, -1.626}, {-0.394, 1.212, -1.619}, 0.0),
       posedScene({-0.251, 1.209, -1.427}, {-0.404, 1.206, -1.422}, 3.0),
   };
   std::vector<HeightGrid> grids;
   for (int i = 0; i < 3; ++i) {
-    const synth::RenderedScene& r = rendered("floor-pose" + std::to_string(i + 1), scenes[i]);
+    const RenderedScene& r = rendered("floor-pose" + std::to_string(i + 1), scenes[i]);
     FloorPipeline pipeline;
     pipeline.configure(r.rig.left(), r.rig.right(), paperParams());
     grids.push_back(*pipeline.process(r.left, r.right, {.dense = true, .grid = true}).grid);
@@ -222,7 +222,7 @@ TEST(FloorPipeline, OtherLensModels) {
       {"equisolid", ModelType::kEquisolid, 477.0, {}},
   };
   for (const Lens& lens : lenses) {
-    synth::Scene scene = floorScene();
+    Scene scene = floorScene();
     for (RigCamera& cam : scene.rig.cameras) {
       cam.model.type = lens.type;
       cam.model.fx = cam.model.fy = lens.f;
@@ -237,8 +237,8 @@ TEST(FloorPipeline, OtherLensModels) {
 // Section II first: poses refined from the landmarks detected in the images, starting
 // 10 cm and 5 degrees off.
 TEST(FloorPipeline, PosesRefinedFromLandmarks) {
-  const synth::Scene scene = floorScene();
-  const synth::RenderedScene& r = rendered("floor", scene);
+  const Scene scene = floorScene();
+  const RenderedScene& r = rendered("floor", scene);
   // The whole rig moved rigidly: 10 cm, and 5 degrees about its left camera.
   Rig start = r.rig;
   const Eigen::Quaterniond delta(Eigen::AngleAxisd(5.0 * M_PI / 180.0, Eigen::Vector3d(1, 1, 0).normalized()));
@@ -261,8 +261,8 @@ TEST(FloorPipeline, PosesRefinedFromLandmarks) {
 }
 
 TEST(FloorPipeline, TargetAreaPartlyOutsideTheView) {
-  const synth::Scene scene = floorScene();
-  const synth::RenderedScene& r = rendered("floor", scene);
+  const Scene scene = floorScene();
+  const RenderedScene& r = rendered("floor", scene);
   FloorParams params = paperParams();
   // Stretching far behind the cameras: the part beyond 107 degrees is not seen.
   params.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -2.6), 1.6, 3.0, 0.0};
@@ -277,7 +277,7 @@ TEST(FloorPipeline, TargetAreaPartlyOutsideTheView) {
 }
 
 TEST(FloorPipeline, RejectsTargetAreaNeitherCameraSees) {
-  const synth::RenderedScene& r = rendered("floor", floorScene());
+  const RenderedScene& r = rendered("floor", floorScene());
   FloorParams params = paperParams();
   params.target_area.center = Eigen::Vector3d(-0.4, 0.0, -30.0);
   FloorPipeline pipeline;
@@ -285,7 +285,7 @@ TEST(FloorPipeline, RejectsTargetAreaNeitherCameraSees) {
 }
 
 TEST(FloorPipeline, RejectsImagesThatDoNotMatchTheRig) {
-  const synth::RenderedScene& r = rendered("floor", floorScene());
+  const RenderedScene& r = rendered("floor", floorScene());
   FloorPipeline pipeline;
   pipeline.configure(r.rig.left(), r.rig.right(), paperParams());
   cv::Mat small;
@@ -299,8 +299,8 @@ TEST(FloorPipeline, RejectsImagesThatDoNotMatchTheRig) {
 // Sampled through the floor maps with the rows converted, the heights are those of the
 // pair at half the vertical resolution: as accurate where matched, fewer matches.
 TEST(FloorPipeline, MixedFrameMeasuresLikeThePair) {
-  const synth::Scene scene = floorScene();
-  const synth::RenderedScene& r = rendered("floor", scene);
+  const Scene scene = floorScene();
+  const RenderedScene& r = rendered("floor", scene);
   FloorPipeline pipeline;
   pipeline.configure(r.rig.left(), r.rig.right(), paperParams());
   for (bool swap : {false, true}) {
@@ -327,7 +327,7 @@ TEST(FloorPipeline, MixedFrameMeasuresLikeThePair) {
 }
 
 TEST(FloorPipeline, RejectsMixedFramesThatDoNotMatchTheRig) {
-  const synth::RenderedScene& r = rendered("floor", floorScene());
+  const RenderedScene& r = rendered("floor", floorScene());
   FloorPipeline pipeline;
   pipeline.configure(r.rig.left(), r.rig.right(), paperParams());
   const cv::Mat mixed = makeMixedFrame(r.left, r.right);

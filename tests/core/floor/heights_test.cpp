@@ -25,7 +25,7 @@ FloorParams paperParams() {
 }
 
 // Flat floor or object top at least `margin` from a height step (false: near a step).
-bool awayFromSteps(const synth::Scene& scene, double x, double z, double margin) {
+bool awayFromSteps(const Scene& scene, double x, double z, double margin) {
   const double h = scene.heightAt(x, z);
   for (int k = 0; k < 16; ++k) {
     const double a = k * M_PI / 8;
@@ -42,7 +42,7 @@ struct Coverage {
 };
 
 // Samples within `band` sigma (scaled by 0.5, 1 and 2) of the truth.
-Coverage coverage(const synth::Scene& scene, const FloorResult& result, double margin, double band = 2.0) {
+Coverage coverage(const Scene& scene, const FloorResult& result, double margin, double band = 2.0) {
   Coverage c;
   for (const FloorSample& s : result.samples) {
     if (!s.valid || !awayFromSteps(scene, s.point.x(), s.point.z(), margin)) continue;
@@ -54,15 +54,15 @@ Coverage coverage(const synth::Scene& scene, const FloorResult& result, double m
   return c;
 }
 
-FloorResult run(const synth::Scene& scene, const FloorParams& params) {
-  const synth::RenderedScene r = synth::renderScene(scene);
+FloorResult run(const Scene& scene, const FloorParams& params) {
+  const RenderedScene r = renderScene(scene);
   FloorPipeline pipeline;
   pipeline.configure(r.rig.left(), r.rig.right(), params);
   return pipeline.process(r.left, r.right);
 }
 
 // The band is honest with the true sigma and fails with half or twice it.
-void expectHonest(const synth::Scene& scene, const FloorParams& params, const std::string& what) {
+void expectHonest(const Scene& scene, const FloorParams& params, const std::string& what) {
   SCOPED_TRACE(what);
   const FloorResult result = run(scene, params);
   // A patch is 31 px of 2.6 mm: samples within half a patch of a step see both levels.
@@ -77,8 +77,8 @@ void expectHonest(const synth::Scene& scene, const FloorParams& params, const st
   EXPECT_GT(c.share(2), 0.98);
 }
 
-synth::Scene floorOnly() {
-  synth::Scene s = synth::builtinScene("floor");
+Scene floorOnly() {
+  Scene s = builtinScene("floor");
   s.boxes.clear();
   s.cylinders.clear();
   s.ramps.clear();
@@ -86,21 +86,21 @@ synth::Scene floorOnly() {
 }
 
 TEST(HeightSigma, FloorWithNoiseAndDarkerRightCamera) {
-  synth::Scene scene = floorOnly();
+  Scene scene = floorOnly();
   scene.noise_sigma = 2.0;
   scene.gain_right = 0.97;
   expectHonest(scene, paperParams(), "floor, ssd, noise 2, right gain 0.97");
 }
 
 TEST(HeightSigma, BoxesWithNoiseAndDarkerRightCameraSsd) {
-  synth::Scene scene = synth::builtinScene("floor");
+  Scene scene = builtinScene("floor");
   scene.noise_sigma = 2.0;
   scene.gain_right = 0.97;
   expectHonest(scene, paperParams(), "boxes, ssd, noise 2, right gain 0.97");
 }
 
 TEST(HeightSigma, BoxesWithNoiseAndGainZssd) {
-  synth::Scene scene = synth::builtinScene("floor");
+  Scene scene = builtinScene("floor");
   scene.noise_sigma = 1.5;
   scene.gain_right = 0.85;
   FloorParams params = paperParams();
@@ -114,7 +114,7 @@ TEST(HeightSigma, BoxesWithNoiseAndGainZssd) {
 // disparity is 0, an integer, where rounding loses nothing: the band then over-covers,
 // and only its lower side is tested.
 TEST(HeightSigma, BoxesIntegerDisparitiesHoldTheRounding) {
-  synth::Scene scene = synth::builtinScene("floor");
+  Scene scene = builtinScene("floor");
   scene.noise_sigma = 2.0;
   scene.gain_right = 0.97;
   FloorParams params = paperParams();
@@ -138,7 +138,7 @@ TEST(HeightSigma, BoxesIntegerDisparitiesHoldTheRounding) {
 // 1.5 of the rms error. (On this rig the near floor's errors are the larger ones: 1.7 mm
 // rms against 1.1 mm at 2 m; the sigma goes from 1.9 to 0.8 mm with them.)
 TEST(HeightSigma, HonestNearAndFar) {
-  synth::Scene scene = floorOnly();
+  Scene scene = floorOnly();
   scene.noise_sigma = 2.0;
   scene.gain_right = 0.97;
   const FloorResult result = run(scene, paperParams());

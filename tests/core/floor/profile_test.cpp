@@ -19,19 +19,19 @@ namespace fslab {
 namespace {
 
 // One box on the floor: 0.4 m along X (its width axis at yaw 0), 0.2 m along Z, 0.1 m high.
-synth::Scene boxScene(double yaw_deg = 0) {
-  synth::Scene s;
+Scene boxScene(double yaw_deg = 0) {
+  Scene s;
   s.boxes = {{0.0, 0.0, 0.4, 0.2, 0.1, yaw_deg, "box"}};
   return s;
 }
 
-std::function<double(double, double)> truthOf(const synth::Scene& s) {
+std::function<double(double, double)> truthOf(const Scene& s) {
   return [&s](double x, double z) { return s.heightAt(x, z); };
 }
 
 // A grid laid out as buildHeightGrid lays it (width axis (-cos t, sin t), length axis
 // (sin t, cos t)), each cell holding the truth at its centre.
-HeightGrid gridOfTruth(const synth::Scene& s, const Eigen::Vector2d& center, double width, double length,
+HeightGrid gridOfTruth(const Scene& s, const Eigen::Vector2d& center, double width, double length,
                        double direction_deg, double cell) {
   const double t = direction_deg * M_PI / 180;
   const Eigen::Vector2d l(std::sin(t), std::cos(t)), w(-std::cos(t), std::sin(t));
@@ -62,7 +62,7 @@ TEST(Profile, SectionDistancesEndExactlyAtTheEnd) {
 }
 
 TEST(Profile, TruthAcrossABoxStepsAtItsFaces) {
-  const synth::Scene s = boxScene();
+  const Scene s = boxScene();
   // Along X through the box: top from X = -0.2 to 0.2, i.e. distance 0.3 .. 0.7.
   const HeightProfile p = sampleProfile(truthOf(s), {-0.5, 0.0}, {0.5, 0.0}, 0.001);
   ASSERT_EQ(p.size(), 1001u);
@@ -79,7 +79,7 @@ TEST(Profile, TruthAcrossABoxStepsAtItsFaces) {
 }
 
 TEST(Profile, GridProfileIsTheMeanOfTheCellUnderEachPoint) {
-  const synth::Scene s = boxScene(0);
+  const Scene s = boxScene(0);
   for (double direction : {0.0, 30.0}) {
     SCOPED_TRACE(direction);
     const HeightGrid g = gridOfTruth(s, {0.05, 0.02}, 1.2, 1.0, direction, 0.02);
@@ -146,7 +146,7 @@ double quantile(std::vector<double> v, double q) {
 }
 
 // Within 2 cm of a height discontinuity (floor_pipeline_test's rule).
-bool nearEdge(const synth::Scene& scene, double x, double z) {
+bool nearEdge(const Scene& scene, double x, double z) {
   const double h = scene.heightAt(x, z);
   for (int k = 0; k < 16; ++k)
     for (double r : {0.01, 0.02})
@@ -156,8 +156,8 @@ bool nearEdge(const synth::Scene& scene, double x, double z) {
 }
 
 TEST(Profile, MeasuredProfileOfTheFloorSceneMatchesTheTruth) {
-  const synth::Scene scene = synth::builtinScene("floor");
-  const synth::RenderedScene r = synth::renderScene(scene);
+  const Scene scene = builtinScene("floor");
+  const RenderedScene r = renderScene(scene);
   FloorParams params;
   params.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
   FloorPipeline pipeline;

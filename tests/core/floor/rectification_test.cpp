@@ -149,8 +149,8 @@ namespace {
 // border or of the edge of a masked pixel (so interpolation may flip it).
 TEST(RectificationMaps, InterpolatedMapsMatchExactMapsWithinTheBound) {
   const MapGrid grid;
-  for (const std::string& name : synth::builtinSceneNames()) {
-    const synth::Scene scene = synth::builtinScene(name);
+  for (const std::string& name : builtinSceneNames()) {
+    const Scene scene = builtinScene(name);
     RigCamera left = scene.rig.left(), right = scene.rig.right();
     left.mask = cv::Mat(left.height, left.width, CV_8U, cv::Scalar(255));
     cv::circle(left.mask, {left.width / 3, left.height / 2}, left.width / 9, cv::Scalar(0), cv::FILLED);

@@ -22,9 +22,9 @@ const fs::path& dir() {
     const fs::path p = fs::path(FSLAB_BINARY_DIR) / "objects_cli_test";
     fs::remove_all(p);
     fs::create_directories(p);
-    const synth::Scene road = synth::builtinScene("road"), bg = synth::builtinScene("road-background");
-    synth::writeRenderedScene(p / "road", road, synth::renderScene(road));
-    synth::writeRenderedScene(p / "bg", bg, synth::renderScene(bg));
+    const Scene road = builtinScene("road"), bg = builtinScene("road-background");
+    writeRenderedScene(p / "road", road, renderScene(road));
+    writeRenderedScene(p / "bg", bg, renderScene(bg));
     for (const char* s : {"road", "bg"}) {
       const cv::Mat l = cv::imread((p / s / "left.png").string(), cv::IMREAD_GRAYSCALE);
       const cv::Mat r = cv::imread((p / s / "right.png").string(), cv::IMREAD_GRAYSCALE);

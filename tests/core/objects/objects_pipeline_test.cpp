@@ -2,7 +2,7 @@
 // equidistant pair, 0.5 m baseline, 4 m above the road, 960 x 960 px, with a car, a
 // motorcycle, a bicycle, three pedestrians and darkened shadow patches. Truth: each
 // label's footprint (the union of its boxes / cylinders) sampled on a fine grid and its
-// equal-moment ellipse (synth::objectTruths; a rectangle's full major axis is 1.155 x its
+// equal-moment ellipse (objectTruths; a rectangle's full major axis is 1.155 x its
 // length), and the greatest top. The tolerances: every object found and nothing
 // else; height +-5 cm (mixed frames +-8 cm); centroid within 10 cm; axes within 15%.
 #include "core/objects/objects_pipeline.h"
@@ -24,39 +24,39 @@ namespace fslab {
 namespace {
 
 // Each 960^2 render takes seconds: once per scene per test binary.
-const synth::RenderedScene& rendered(const std::string& name) {
-  static std::map<std::string, synth::RenderedScene> cache;
+const RenderedScene& rendered(const std::string& name) {
+  static std::map<std::string, RenderedScene> cache;
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(name);
   if (it == cache.end()) {
-    synth::Scene scene = synth::builtinScene(name == "shadows-only" ? "road-background" : name);
+    Scene scene = builtinScene(name == "shadows-only" ? "road-background" : name);
     if (name == "shadows-only") {  // the road's shadow patches, darker still, and no objects
-      scene.shadows = synth::builtinScene("road").shadows;
+      scene.shadows = builtinScene("road").shadows;
       for (auto& s : scene.shadows) s.factor = 0.35;
     }
-    it = cache.emplace(name, synth::renderScene(scene)).first;
+    it = cache.emplace(name, renderScene(scene)).first;
   }
   return it->second;
 }
 
-FrameImages frameOf(const synth::RenderedScene& r, bool mixed) {
+FrameImages frameOf(const RenderedScene& r, bool mixed) {
   return mixed ? FrameImages::mixedFrame(makeMixedFrame(r.left, r.right)) : FrameImages::pair(r.left, r.right);
 }
 
 ObjectsResult run(const std::string& scene, bool mixed) {
-  const synth::RenderedScene& bg = rendered("road-background");
+  const RenderedScene& bg = rendered("road-background");
   ObjectsPipeline pipeline(bg.rig, ObjectsParams{});
   pipeline.setBackground(std::vector<FrameImages>{frameOf(bg, mixed)});
   return pipeline.process(frameOf(rendered(scene), mixed));
 }
 
 void expectEveryObjectFound(const ObjectsResult& r, double height_tol, double axis_tol = 0.15) {
-  const std::vector<synth::ObjectTruth> truths = synth::objectTruths(synth::builtinScene("road"));
+  const std::vector<ObjectTruth> truths = objectTruths(builtinScene("road"));
   ASSERT_EQ(truths.size(), 6u);
   EXPECT_EQ(r.objects.size(), truths.size()) << "every object found and nothing else";
   std::vector<bool> used(r.objects.size(), false);
-  for (const synth::ObjectTruth& t : truths) {
+  for (const ObjectTruth& t : truths) {
     int best = -1;
     double best_d = 0.5;  // a match lies within half a metre
     for (std::size_t i = 0; i < r.objects.size(); ++i) {
@@ -96,8 +96,8 @@ TEST(ObjectsPipeline, RoadSceneMixedFrames) { expectEveryObjectFound(run("road",
 // measure 0.58 m long, against 0.55 m from the pair and from unswapped mixed frames (the
 // same field sampling, the other rows): the axes are held to 17 % here, all else as above.
 TEST(ObjectsPipeline, RoadSceneMixedFieldsAsTheSourceSplitsThem) {
-  const synth::RenderedScene& bg = rendered("road-background");
-  const synth::RenderedScene& road = rendered("road");
+  const RenderedScene& bg = rendered("road-background");
+  const RenderedScene& road = rendered("road");
   ObjectsPipeline pipeline(bg.rig, ObjectsParams{}, /*swap_fields=*/true);
   pipeline.setBackground(std::vector<FrameImages>{FrameImages::mixedFrame(makeMixedFrame(bg.right, bg.left))});
   const Fields f = splitMixedFrame(makeMixedFrame(road.right, road.left), true);
@@ -118,7 +118,7 @@ TEST(ObjectsPipeline, ShadowsAreNotObjects) {
   // The road scene's shadow patches lie next to the car and a pedestrian: no object may
   // have its centroid in a patch away from the true objects.
   const ObjectsResult road = run("road", false);
-  const synth::Scene scene = synth::builtinScene("road");
+  const Scene scene = builtinScene("road");
   for (const ObjectModel& o : road.objects) {
     EXPECT_GT(scene.heightAt(o.x, o.z), 0.5) << "object " << o.id << " at (" << o.x << ", " << o.z
                                             << ") is not on a true object";
@@ -128,11 +128,11 @@ TEST(ObjectsPipeline, ShadowsAreNotObjects) {
   EXPECT_EQ(shadows.objects.size(), 0u);
   // And the patches' points all lie on the background: at most 0.2% of them stand above it
   // (stray matches, also found elsewhere on the road).
-  const std::vector<synth::Shadow> patches = synth::builtinScene("road").shadows;
+  const std::vector<Shadow> patches = builtinScene("road").shadows;
   int inside = 0, above = 0;
   for (std::size_t i = 0; i < shadows.labels.size(); ++i) {
     const Eigen::Vector3d& p = shadows.measurement.cloud.points[i];
-    for (const synth::Shadow& sh : patches) {
+    for (const Shadow& sh : patches) {
       const double yaw = sh.yaw_deg * M_PI / 180, dx = p.x() - sh.x, dz = p.z() - sh.z;
       const double along = dx * std::sin(yaw) + dz * std::cos(yaw), across = dx * std::cos(yaw) - dz * std::sin(yaw);
       if (std::abs(along) <= sh.length / 2 && std::abs(across) <= sh.width / 2) {
@@ -147,7 +147,7 @@ TEST(ObjectsPipeline, ShadowsAreNotObjects) {
 }
 
 TEST(ObjectsPipeline, BadInputIsAnInputError) {
-  const synth::RenderedScene& bg = rendered("road-background");
+  const RenderedScene& bg = rendered("road-background");
   ObjectsPipeline pipeline(bg.rig, ObjectsParams{});
   EXPECT_THROW(pipeline.process(FrameImages::pair(bg.left, bg.right)), InputError);  // no background
   EXPECT_THROW(pipeline.setBackground(std::vector<FrameImages>{}), InputError);

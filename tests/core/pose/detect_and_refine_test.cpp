@@ -25,8 +25,8 @@ double angleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
 class DetectAndRefineTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = new synth::Scene(synth::builtinScene("floor"));
-    rendered_ = new synth::RenderedScene(synth::renderScene(*scene_));
+    scene_ = new Scene(builtinScene("floor"));
+    rendered_ = new RenderedScene(renderScene(*scene_));
   }
   static void TearDownTestSuite() {
     delete rendered_;
@@ -75,12 +75,12 @@ class DetectAndRefineTest : public ::testing::Test {
     }
   }
 
-  static synth::Scene* scene_;
-  static synth::RenderedScene* rendered_;
+  static Scene* scene_;
+  static RenderedScene* rendered_;
 };
 
-synth::Scene* DetectAndRefineTest::scene_ = nullptr;
-synth::RenderedScene* DetectAndRefineTest::rendered_ = nullptr;
+Scene* DetectAndRefineTest::scene_ = nullptr;
+RenderedScene* DetectAndRefineTest::rendered_ = nullptr;
 
 // At the true pose, every visible marker is found where the renderer says its centre is.
 TEST_F(DetectAndRefineTest, MarkersAreFoundAtTheirTruePixels) {

@@ -45,9 +45,9 @@ class PoseCliTest : public ::testing::Test {
     dir_ = new fs::path(fs::path(FSLAB_BINARY_DIR) / "test-output" / "pose_cli");
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
-    const synth::Scene scene = synth::builtinScene("floor");
-    const synth::RenderedScene rendered = synth::renderScene(scene);
-    synth::writeRenderedScene(*dir_, scene, rendered);
+    const Scene scene = builtinScene("floor");
+    const RenderedScene rendered = renderScene(scene);
+    writeRenderedScene(*dir_, scene, rendered);
     truth_ = new Rig(readRig(*dir_ / "rig.json"));
     // The start: the whole rig 10 cm and 5 degrees off, written beside the masks.
     Rig start = *truth_;

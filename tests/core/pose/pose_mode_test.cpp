@@ -56,7 +56,7 @@ double median(std::vector<double> v) {
 }
 
 TEST(PoseMode, JointKeepsAStereoCalibrationsRelationBetterThanIndependentSolves) {
-  const synth::Scene scene = synth::builtinScene("floor");
+  const Scene scene = builtinScene("floor");
   const Rig& truth = scene.rig;
   const Landmarks true_landmarks = scene.landmarks();
   ASSERT_EQ(true_landmarks.landmarks.size(), 12u);

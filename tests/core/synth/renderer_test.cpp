@@ -15,7 +15,7 @@
 #include "core/synth/raycast.h"
 #include "core/synth/scene.h"
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 // The scene with every camera reduced by `factor` (same field of view).
@@ -374,4 +374,4 @@ TEST(Renderer, SeededNoiseIsReproducibleAndHasTheRequestedSigma) {
 }
 
 }  // namespace
-}  // namespace fslab::synth
+}  // namespace fslab

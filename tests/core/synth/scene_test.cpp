@@ -10,7 +10,7 @@
 #include "core/synth/truth.h"
 #include "core/util/error.h"
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -235,4 +235,4 @@ TEST(SceneJson, HugeImagesAreRefusedByTheirKey) {
 }
 
 }  // namespace
-}  // namespace fslab::synth
+}  // namespace fslab

@@ -16,7 +16,7 @@
 #include "core/io/rig.h"
 #include "core/synth/scene.h"
 
-namespace fslab::synth {
+namespace fslab {
 namespace {
 
 namespace fs = std::filesystem;
@@ -140,4 +140,4 @@ TEST_F(SynthCli, UnknownSceneOrBadFileExitsWith2) {
 }
 
 }  // namespace
-}  // namespace fslab::synth
+}  // namespace fslab

@@ -26,8 +26,8 @@ namespace fs = std::filesystem;
 const fs::path kData = fs::path(FSLAB_TEST_DATA_DIR) / "calib";
 const fs::path kJy = kData / "opencv_fisheye_calib3_stereo_from_JY";
 
-calib::CalibOptions kannalaBrandt() {
-  calib::CalibOptions o;
+CalibOptions kannalaBrandt() {
+  CalibOptions o;
   o.model = ModelType::kKannalaBrandt;
   o.check();
   return o;
@@ -78,7 +78,7 @@ TEST(Calibration, RightCameraAloneIsNamedRight) {
 TEST(Calibration, DetectsTheBoardInTheRosImages) {
   const fs::path ros = kData / "ros_image_pipeline_pr439_fisheye_stereo";
   const std::vector<fs::path> right{ros / "right-0002.png", ros / "right-0005.png", ros / "right-0008.png"};
-  const calib::BoardSpec board = calib::BoardSpec::parse("checkerboard:8x6:0.039");
+  const BoardSpec board = BoardSpec::parse("checkerboard:8x6:0.039");
   int calls = 0;
   const CalibrationDetection d = detectCalibration(right, {}, board, [&](int, int total) {
     ++calls;
@@ -97,7 +97,7 @@ TEST(Calibration, DetectsTheBoardInTheRosImages) {
   Report report = calibrationImagesReport(d.left, d.right, d.data.camera_names[0], board, kannalaBrandt());
   ASSERT_EQ(report.doc()["inputs"].size(), 3u);
   EXPECT_EQ(report.doc()["inputs"][2]["role"], "right");
-  EXPECT_EQ(report.doc()["parameters"], calib::calibParametersJson(kannalaBrandt(), &board));
+  EXPECT_EQ(report.doc()["parameters"], calibParametersJson(kannalaBrandt(), &board));
 
   // The same images where the board is not: named, with the images' reasons.
   CalibrationDetection none = d;

@@ -30,16 +30,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const synth::Scene& floorScene() {
-  static const synth::Scene scene = synth::builtinScene("floor");
+const Scene& floorScene() {
+  static const Scene scene = builtinScene("floor");
   return scene;
 }
 
 // One render per test binary (a few seconds at 1536^2).
-const synth::RenderedScene& rendered() {
+const RenderedScene& rendered() {
   static std::once_flag once;
-  static synth::RenderedScene r;
-  std::call_once(once, [] { r = synth::renderScene(floorScene()); });
+  static RenderedScene r;
+  std::call_once(once, [] { r = renderScene(floorScene()); });
   return r;
 }
 
@@ -93,7 +93,7 @@ double positionError(const Rig& a, const Rig& b) {
 }
 
 TEST(FloorFrame, PairGivesTheTrueHeights) {
-  const synth::RenderedScene& r = rendered();
+  const RenderedScene& r = rendered();
   FloorPipeline pipeline;
   const FloorFrameResult out =
       runFloorFrame(pipeline, nullptr, r.rig, pairOf(r.left, r.right), paperParams(), FloorFrameOptions{});
@@ -111,7 +111,7 @@ TEST(FloorFrame, PairGivesTheTrueHeights) {
 // Section II: from 6 cm and 3 degrees off, the exact observations give the true poses,
 // and the heights with them; the next frame starts where this one ended.
 TEST(FloorFrame, TracksThePoseFromObservations) {
-  const synth::RenderedScene& r = rendered();
+  const RenderedScene& r = rendered();
   const Rig start = displaced(r.rig);
   ASSERT_GT(positionError(start, r.rig), 0.04);
   PoseTracker tracker(start, r.landmarks);
@@ -142,7 +142,7 @@ TEST(FloorFrame, TracksThePoseFromObservations) {
 // Observations 4 px off in alternating directions: a fit at 0.5 px cannot hold them. The
 // CLI's frame throws; the app's keeps the last poses and says why.
 TEST(FloorFrame, RejectedPoseThrowsOrKeepsThePoses) {
-  const synth::RenderedScene& r = rendered();
+  const RenderedScene& r = rendered();
   ObservationSet noisy = r.observations.cameras;
   int k = 0;
   for (auto& [camera, obs] : noisy)
@@ -173,7 +173,7 @@ TEST(FloorFrame, RejectedPoseThrowsOrKeepsThePoses) {
 // One camera's mixed frame: the markers are found in the fields shown at full size, and
 // the heights are the pair's at half the rows.
 TEST(FloorFrame, MixedFieldsWithDetectedLandmarks) {
-  const synth::RenderedScene& r = rendered();
+  const RenderedScene& r = rendered();
   const Fields fields = splitMixedFrame(makeMixedFrame(r.left, r.right), false);
   ASSERT_EQ(fields.left.rows, r.left.rows / 2);
   const Rig start = displaced(r.rig);
@@ -192,7 +192,7 @@ TEST(FloorFrame, MixedFieldsWithDetectedLandmarks) {
 }
 
 TEST(FloorFrame, ConfigureErrorNamesTheInputs) {
-  const synth::RenderedScene& r = rendered();
+  const RenderedScene& r = rendered();
   FloorParams params = paperParams();
   params.target_area.center = Eigen::Vector3d(-0.4, 0.0, -30.0);  // neither camera sees it
   FloorPipeline pipeline;
@@ -209,11 +209,11 @@ TEST(FloorFrame, ConfigureErrorNamesTheInputs) {
 // `fslab-cli floor` on the same pair writes the files the task's result gives through
 // the exports table, byte for byte.
 TEST(FloorFrame, CliWritesTheTaskResult) {
-  const synth::RenderedScene& r = rendered();
+  const RenderedScene& r = rendered();
   const fs::path dir = fs::temp_directory_path() / ("fslab_floor_frame_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  synth::writeRenderedScene(dir / "scene", floorScene(), r);
+  writeRenderedScene(dir / "scene", floorScene(), r);
   // The images as the CLI reads them back (PNG is lossless).
   const cv::Mat left = cv::imread((dir / "scene/left.png").string(), cv::IMREAD_GRAYSCALE);
   const cv::Mat right = cv::imread((dir / "scene/right.png").string(), cv::IMREAD_GRAYSCALE);

@@ -31,25 +31,25 @@ namespace {
 namespace fs = std::filesystem;
 
 // One render per scene per test binary (seconds at 960^2).
-const synth::RenderedScene& rendered(const std::string& name) {
-  static std::map<std::string, synth::RenderedScene> cache;
+const RenderedScene& rendered(const std::string& name) {
+  static std::map<std::string, RenderedScene> cache;
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(name);
-  if (it == cache.end()) it = cache.emplace(name, synth::renderScene(synth::builtinScene(name))).first;
+  if (it == cache.end()) it = cache.emplace(name, renderScene(builtinScene(name))).first;
   return it->second;
 }
 
-FrameImages frameOf(const synth::RenderedScene& r, bool mixed) {
+FrameImages frameOf(const RenderedScene& r, bool mixed) {
   return mixed ? FrameImages::mixedFrame(makeMixedFrame(r.left, r.right)) : FrameImages::pair(r.left, r.right);
 }
 
 // Each true object has one measured object within 10 cm, of its height within `height_tol`.
 void expectTheTruth(const std::vector<ObjectModel>& objects, double height_tol) {
-  const std::vector<synth::ObjectTruth> truths = synth::objectTruths(synth::builtinScene("road"));
+  const std::vector<ObjectTruth> truths = objectTruths(builtinScene("road"));
   ASSERT_EQ(truths.size(), 6u);
   EXPECT_EQ(objects.size(), truths.size());
-  for (const synth::ObjectTruth& t : truths) {
+  for (const ObjectTruth& t : truths) {
     const ObjectModel* best = nullptr;
     double best_d = 0.10;
     for (const ObjectModel& o : objects) {
@@ -63,7 +63,7 @@ void expectTheTruth(const std::vector<ObjectModel>& objects, double height_tol) 
 }
 
 TEST(ObjectsFrame, PairGivesTheTrueObjects) {
-  const synth::RenderedScene& bg = rendered("road-background");
+  const RenderedScene& bg = rendered("road-background");
   ObjectsFrameTask task(bg.rig, ObjectsParams{}, false);
   task.setBackground({frameOf(bg, false)});
   EXPECT_TRUE(task.backgroundWarnings().empty());
@@ -79,14 +79,14 @@ TEST(ObjectsFrame, PairGivesTheTrueObjects) {
 }
 
 TEST(ObjectsFrame, MixedFrameGivesTheTrueObjects) {
-  const synth::RenderedScene& bg = rendered("road-background");
+  const RenderedScene& bg = rendered("road-background");
   ObjectsFrameTask task(bg.rig, ObjectsParams{}, false);
   task.setBackground({frameOf(bg, true)});
   expectTheTruth(task.run(frameOf(rendered("road"), true), std::nullopt).result.objects, 0.08);
 }
 
 TEST(ObjectsFrame, NeedsABackground) {
-  const synth::RenderedScene& bg = rendered("road-background");
+  const RenderedScene& bg = rendered("road-background");
   ObjectsFrameTask task(bg.rig, ObjectsParams{}, false);
   EXPECT_THROW(task.run(frameOf(bg, false), std::nullopt), InputError);
 }
@@ -98,7 +98,7 @@ TEST(ObjectsFrame, CliWritesTheTaskResult) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   for (const char* name : {"road", "road-background"})
-    synth::writeRenderedScene(dir / name, synth::builtinScene(name), rendered(name));
+    writeRenderedScene(dir / name, builtinScene(name), rendered(name));
   const std::string cmd = std::string(FSLAB_CLI) + " objects --rig " + (dir / "road/rig.json").string() + " --left " +
                           (dir / "road/left.png").string() + " --right " + (dir / "road/right.png").string() +
                           " --background-left " + (dir / "road-background/left.png").string() +

@@ -11,8 +11,8 @@
 #include "core/synth/scene.h"
 
 int main() {
-  const fslab::synth::Scene scene = fslab::synth::builtinScene("floor");
-  const fslab::synth::RenderedScene r = fslab::synth::renderScene(scene);
+  const fslab::Scene scene = fslab::builtinScene("floor");
+  const fslab::RenderedScene r = fslab::renderScene(scene);
   fslab::FloorParams params;
   params.target_area = fslab::TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
   fslab::FloorPipeline pipeline;

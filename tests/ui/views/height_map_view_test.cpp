@@ -26,8 +26,8 @@ namespace fslab::ui {
 namespace {
 
 // The floor scene measured with the rig at `left`, `right` (Table 1 positions).
-std::shared_ptr<const FloorResult> measure(const synth::Scene& scene) {
-  const synth::RenderedScene r = synth::renderScene(scene);
+std::shared_ptr<const FloorResult> measure(const Scene& scene) {
+  const RenderedScene r = renderScene(scene);
   FloorParams params;
   params.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
   FloorPipeline pipeline;
@@ -62,7 +62,7 @@ void expectSameProfile(const HeightProfile& got, const HeightProfile& want, cons
 class HeightMapViewTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene = new synth::Scene(synth::builtinScene("floor"));
+    scene = new Scene(builtinScene("floor"));
     result = measure(*scene);
     ASSERT_TRUE(result->grid);
   }
@@ -78,12 +78,12 @@ class HeightMapViewTest : public ::testing::Test {
     ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
   }
 
-  static synth::Scene* scene;
+  static Scene* scene;
   static std::shared_ptr<const FloorResult> result;
   HeightMapView view;
 };
 
-synth::Scene* HeightMapViewTest::scene = nullptr;
+Scene* HeightMapViewTest::scene = nullptr;
 std::shared_ptr<const FloorResult> HeightMapViewTest::result;
 
 // The target area is X in [-1.2, 0.4], Z in [-2.0, 0.0]: 1.6 m x 2.0 m.
@@ -218,7 +218,7 @@ TEST_F(HeightMapViewTest, DragEmitsTheSectionInWorldCoordinatesAndDrivesTheProfi
   save(&profile, "profile_view.png");
 
   // Fig. 12: a second pose (Table 1, pose 2) overlaid, in its own colour.
-  synth::Scene moved = *scene;
+  Scene moved = *scene;
   moved.rig.cameras[0].pose->position = {-0.240, 1.204, -1.626};
   moved.rig.cameras[1].pose->position = {-0.394, 1.212, -1.619};
   const auto pose2 = measure(moved);

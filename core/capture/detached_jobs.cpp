@@ -1,10 +1,10 @@
-#include "core/capture/background.h"
+#include "core/capture/detached_jobs.h"
 
 #include <condition_variable>
 #include <mutex>
 #include <thread>
 
-namespace fslab::capture {
+namespace fslab {
 namespace {
 
 struct Jobs {
@@ -51,4 +51,4 @@ int backgroundJobCount() {
   return j.running;
 }
 
-}  // namespace fslab::capture
+}  // namespace fslab

@@ -7,7 +7,7 @@
 #include <chrono>
 #include <functional>
 
-namespace fslab::capture {
+namespace fslab {
 
 // Runs `job` on a new detached thread.
 void runInBackground(std::function<void()> job);
@@ -15,4 +15,4 @@ void runInBackground(std::function<void()> job);
 bool waitForBackgroundJobs(std::chrono::milliseconds limit);
 int backgroundJobCount();
 
-}  // namespace fslab::capture
+}  // namespace fslab
