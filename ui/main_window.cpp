@@ -239,7 +239,7 @@ void MainWindow::setWorkspace(Workspace workspace) {
   pose_->panel()->setWorkspace(workspace_);
   floor_->showWorkspace(poseTracking() ? workspace_.landmarks : Landmarks{});
   frame_bar_->showRecording(workspace_.source.kind == SessionSource::Kind::kRecording, workspace_.recording_frames,
-                            workspace_.source.frame);
+                            workspace_.source.frame, workspace_.source_warnings);
   emit workspaceChanged();
 }
 

@@ -134,6 +134,7 @@ Workspace recordingWorkspace(const fs::path& dir, long frame, const std::optiona
   w.source.recording = fs::absolute(dir);
   w.source.frame = frame;
   w.recording_frames = static_cast<long>(rec.frames.size());
+  w.source_warnings = recordingWarnings(rec);
   return w;
 }
 

@@ -15,6 +15,7 @@
 
 #include "core/io/floor_params.h"
 #include "core/io/landmarks.h"
+#include "core/io/report.h"
 #include "core/io/rig.h"
 #include "core/objects/objects_params.h"
 #include "core/session/session.h"
@@ -41,6 +42,9 @@ struct Workspace {
   std::optional<FloorParams> floor_params;  // a session's parameters, applied on show
   std::optional<ObjectsParams> objects_params;
   long recording_frames = 0;               // a recording: its number of frames
+  // What the source says of itself: a recording's recordingWarnings (a camera lost, a
+  // gap, a clock step; core/io/recording.h), as `fslab-cli floor --recording` prints them.
+  std::vector<Warning> source_warnings;
   std::shared_ptr<const Scene> scene;  // a built-in scene: its truth (heightAt)
 };
 

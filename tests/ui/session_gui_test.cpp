@@ -12,6 +12,7 @@
 #include <QDropEvent>
 #include <QMimeData>
 #include <QSignalSpy>
+#include <QLabel>
 #include <QSpinBox>
 #include <QTemporaryDir>
 #include <QTest>
@@ -26,6 +27,7 @@
 #include "core/io/floor_params.h"
 #include "core/io/json_reader.h"
 #include "core/io/mixed_frame.h"
+#include "core/io/recording.h"
 #include "core/io/rig.h"
 #include "core/session/session.h"
 #include "core/synth/renderer.h"
@@ -284,6 +286,51 @@ TEST_F(SessionGuiTest, RecordingOpensWithItsRigAndStepsThroughFrames) {
   ASSERT_TRUE(w->sessions()->saveSession(file));
   EXPECT_EQ(readSession(file.toStdString()).source.frame, 1);
   EXPECT_EQ(parseJsonFile(file.toStdString())["source"]["path"], "rec");
+}
+
+// A recording that says something of itself (here a clock set back between frames 1 and
+// 2, and a right camera lost for good) shows it in amber on the recording's bar, as
+// `fslab-cli floor --recording` prints it.
+TEST_F(SessionGuiTest, RecordingShowsItsOwnWarnings) {
+  const fs::path rec = writeRecording(scene_dir, fs::path(dir->path().toStdString()) / "stepped-rec");
+  {
+    std::ofstream csv(rec / "frames.csv");
+    csv << "index,t_left_ns,t_right_ns,left,right\n";
+    const long t[] = {2'000'000'000L, 2'100'000'000L, 1'000'000'000L};
+    for (int i = 0; i < 3; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%06d.png", i);
+      csv << i << "," << t[i] << "," << t[i] << ",left/" << name << ",right/" << name << "\n";
+    }
+    nlohmann::json session = parseJsonFile(rec / "session.json");
+    session["capture_stats"] = {
+        {"outcome", "camera_lost"},
+        {"gaps", {{{"camera", "right"}, {"lost_at", "2026-12-18T12:00:02.150Z"}, {"lost_after_s", 0.15},
+                   {"pairs_before", 3}}}}};
+    std::ofstream(rec / "session.json") << session.dump(2);
+  }
+  const std::vector<Warning> expected = recordingWarnings(readRecording(rec));
+  ASSERT_EQ(expected.size(), 3u);  // camera_lost; clock_step in t_left_ns and in t_right_ns
+
+  auto w = newWindow();
+  drop(w.get(), {path(rec)});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return !w->workspace().left.empty(); }, kTimeoutMs));
+  ASSERT_EQ(w->workspace().source_warnings.size(), expected.size());
+  auto* label = w->findChild<QLabel*>("recordingWarnings");
+  ASSERT_NE(label, nullptr);
+  // A toolbar lays its widgets out (and shows them) on its next event.
+  EXPECT_TRUE(QTest::qWaitFor([&]() { return label->isVisible(); }, 5000));
+  for (const Warning& e : expected) {
+    EXPECT_TRUE(label->text().contains(QString::fromStdString(e.code))) << label->text().toStdString();
+    EXPECT_TRUE(label->toolTip().contains(QString::fromStdString(e.message))) << e.message;
+  }
+
+  // A clean recording hides it again.
+  const fs::path clean = writeRecording(scene_dir, fs::path(dir->path().toStdString()) / "clean-rec");
+  drop(w.get(), {path(clean)});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return w->workspace().source.recording.filename() == "clean-rec"; }, kTimeoutMs));
+  EXPECT_TRUE(w->workspace().source_warnings.empty());
+  EXPECT_TRUE(QTest::qWaitFor([&]() { return !label->isVisible(); }, 5000));
 }
 
 TEST_F(SessionGuiTest, LiveSourceFeedsTheFloorHeights) {

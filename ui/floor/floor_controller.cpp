@@ -88,7 +88,7 @@ FloorController::Runner::Job FloorController::prepare(const FloorParams& params)
         if (tracker) c.tracked_rig = std::move(r.rig);
         c.pose_rms_px = r.pose ? r.pose->rms_px : 0.0;
         c.pose_error = std::move(r.pose_error);
-        c.warnings = std::move(r.floor_warnings);
+        c.warnings = r.warnings();  // the pose's, then the floor's: as the CLI's report
         return c;
       },
       // Only for the current rig (runner_.reset() in setInput). A newer frame of the same

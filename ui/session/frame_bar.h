@@ -2,8 +2,14 @@
 // or PgUp/PgDown; shown only while a recording is open.
 #pragma once
 
+#include <vector>
+
 #include <QToolBar>
 
+#include "core/io/report.h"
+
+class QAction;
+class QLabel;
 class QSpinBox;
 
 namespace fslab::ui {
@@ -14,15 +20,18 @@ class FrameBar : public QToolBar {
  public:
   explicit FrameBar(QWidget* parent = nullptr);
 
-  // Shown with `frames` frames and `frame` selected when `recording`, hidden otherwise.
-  // Emits nothing.
-  void showRecording(bool recording, long frames, long frame);
+  // Shown with `frames` frames and `frame` selected when `recording`, hidden otherwise;
+  // the recording's own warnings (Workspace::source_warnings) in amber beside the frame,
+  // each in the tooltip. Emits nothing.
+  void showRecording(bool recording, long frames, long frame, const std::vector<Warning>& warnings = {});
 
  signals:
   void frameChosen(int frame);
 
  private:
   QSpinBox* spin_;
+  QLabel* warnings_;
+  QAction* warnings_action_ = nullptr;
 };
 
 }  // namespace fslab::ui
