@@ -5,9 +5,11 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <optional>
 
 #include "app/cli/command.h"
+#include "app/cli/console.h"
 #include "core/io/report.h"
 #include "core/calib/calibrate.h"
 #include "core/calib/views.h"
@@ -71,14 +73,15 @@ int runCalibrate(const CalibrateArgs& args) {
     const auto right = a.images_right.empty() ? std::vector<std::filesystem::path>{}
                                               : expandImageArgs(a.images_right);
     report = calibrationImagesReport(left, right, only_name, board, opt);
-    CalibrationDetection d = detectCalibration(left, right, board, [](int done, int total) {
-      std::cerr << "\rcalibrate: detecting " << done << "/" << total << std::flush;
+    Progress detecting;
+    CalibrationDetection d = detectCalibration(left, right, board, [&](int done, int total) {
+      detecting.update("calibrate: detecting " + std::to_string(done) + "/" + std::to_string(total));
     }, only_name);
-    std::cerr << "\n";
+    detecting.finish();
     for (int c = 0; c < d.data.num_cameras; ++c) {
       int found = 0;
       for (const auto& im : d.report.cameras[c]) found += im.found;
-      std::cerr << "calibrate: " << (c == 0 ? only_name : "right") << ": board found in " << found << "/"
+      info() << "calibrate: " << (c == 0 ? only_name : "right") << ": board found in " << found << "/"
                 << d.report.cameras[c].size() << " images\n";
     }
     data = std::move(d.data);
@@ -97,14 +100,17 @@ int runCalibrate(const CalibrateArgs& args) {
   const double stage_ms = msSince(t0);
 
   std::string last_stage;
+  Progress solving;
   opt.progress = [&](const CalibProgress& p) {
-    if (p.stage != last_stage) std::cerr << (last_stage.empty() ? "" : "\n");
+    if (p.stage != last_stage && !last_stage.empty()) solving.finish();
     last_stage = p.stage;
-    std::cerr << "\rcalibrate: " << p.stage << ": iteration " << p.iteration << ", rms " << std::fixed
-              << std::setprecision(4) << p.rms_px << " px   " << std::flush;
+    std::ostringstream line;
+    line << "calibrate: " << p.stage << ": iteration " << p.iteration << ", rms " << std::fixed << std::setprecision(4)
+         << p.rms_px << " px";
+    solving.update(line.str());
   };
   const CalibrationSolve solve = solveCalibration(data, opt);
-  std::cerr << "\n";
+  solving.finish();
   const CalibResult& result = solve.result;
 
   t0 = std::chrono::steady_clock::now();
@@ -116,31 +122,31 @@ int runCalibrate(const CalibrateArgs& args) {
   report->write(outputs, "--report");
   outputs.commit();
 
-  std::cerr << std::fixed << std::setprecision(4);
+  info() << std::fixed << std::setprecision(4);
   for (size_t c = 0; c < result.cameras.size(); ++c) {
     const CameraCalibration& cc = result.cameras[c];
     const CameraModel& m = cc.model;
-    std::cerr << "calibrate: " << rig.cameras[c].name << " " << modelTypeName(m.type) << " fx " << m.fx
+    info() << "calibrate: " << rig.cameras[c].name << " " << modelTypeName(m.type) << " fx " << m.fx
               << " fy " << m.fy << " cx " << m.cx << " cy " << m.cy << ", rms " << cc.rms_px << " px over "
               << cc.views_used << " views";
-    if (result.R) std::cerr << " (single-camera fit: rms " << cc.single_rms_px << " px)";
-    std::cerr << "\n";
+    if (result.R) info() << " (single-camera fit: rms " << cc.single_rms_px << " px)";
+    info() << "\n";
     if (cc.uncertainty) {
-      std::cerr << "calibrate: " << rig.cameras[c].name << " projection sigma (noise " << cc.uncertainty->noise_px
+      info() << "calibrate: " << rig.cameras[c].name << " projection sigma (noise " << cc.uncertainty->noise_px
                 << " px):";
       for (const auto& at : cc.uncertainty->at_angles) {
-        std::cerr << " " << std::setprecision(0) << at.theta_deg << " deg " << std::setprecision(3) << at.sigma_px
+        info() << " " << std::setprecision(0) << at.theta_deg << " deg " << std::setprecision(3) << at.sigma_px
                   << " px";
       }
-      std::cerr << std::setprecision(4) << "\n";
+      info() << std::setprecision(4) << "\n";
     }
     if (cc.cross_validation) {
-      std::cerr << "calibrate: " << rig.cameras[c].name << " cross-validation: held-out rms "
+      info() << "calibrate: " << rig.cameras[c].name << " cross-validation: held-out rms "
                 << cc.cross_validation->even_on_odd_rms_px << " px (even views' model on the odd), "
                 << cc.cross_validation->odd_on_even_rms_px << " px (odd on even)\n";
     }
   }
-  if (result.R) std::cerr << "calibrate: stereo rms " << result.stereo_rms_px << " px, baseline "
+  if (result.R) info() << "calibrate: stereo rms " << result.stereo_rms_px << " px, baseline "
                           << result.T->norm() << " m\n";
   for (const auto& d : result.dropped_views) std::cerr << "calibrate: dropped outlier view " << d << "\n";
   for (const auto& w : result.warnings) std::cerr << "calibrate: warning: " << w << "\n";
@@ -148,6 +154,7 @@ int runCalibrate(const CalibrateArgs& args) {
     std::cerr << "calibrate: stereo outlier pair " << d << " (not exposed at the same instant?): not used for the "
               << "stereo relation\n";
   }
+  printReportDetail(*report, "calibrate: ");
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "app/cli/command.h"
+#include "app/cli/console.h"
 #include "core/io/report.h"
 #include "core/floor/floor_output.h"
 #include "core/floor/floor_pipeline.h"
@@ -178,12 +179,12 @@ int runFloor(const FloorArgs& a) {
     }
     // A refined pose's fits go to stderr at once (with its warnings); a rejected one's
     // too, and the message names the frame.
-    options.on_pose = [&](const PoseResult& pose) { std::cerr << poseFitsText(pose, framePrefix(f.index)); };
+    options.on_pose = [&](const PoseResult& pose) { std::cerr << poseText(pose, framePrefix(f.index)); };
     FloorFrameResult r;
     try {
       r = runFloorFrame(pipeline, tracker ? &*tracker : nullptr, rig, frame, params, options);
     } catch (const PoseRejected& e) {
-      std::cerr << poseFitsText(e.result(), framePrefix(f.index));
+      std::cerr << poseText(e.result(), framePrefix(f.index));
       if (!f.index) throw;
       throw InputError("frame " + std::to_string(*f.index) + ": " + e.what());
     }
@@ -211,7 +212,7 @@ int runFloor(const FloorArgs& a) {
     if (from_recording) {
       appendFloorFramesCsvRow(&frames_csv, *f.index, f.t_ns, result.valid_fraction, r.poseRmsPx(), frame_warnings);
       per_frame.push_back(frame_report);
-      std::cerr << "frame " << *f.index << ": " << frame_valid << "/" << result.samples.size() << " matched\n";
+      info() << "frame " << *f.index << ": " << frame_valid << "/" << result.samples.size() << " matched\n";
     } else {
       for (auto& [k, v] : frame_report.items()) report.results()[k] = v;
     }
@@ -226,7 +227,7 @@ int runFloor(const FloorArgs& a) {
   outputs.write("--frames-out", frames_csv);
 
   const double valid_fraction = samples ? double(valid) / samples : 0.0;
-  std::cerr << "floor: psize " << rect.psize() * 1000.0 << " mm, rectified " << rect.width() << "x"
+  info() << "floor: psize " << rect.psize() * 1000.0 << " mm, rectified " << rect.width() << "x"
             << rect.height() << " px, search +-" << params.searchRangePx() << " px, " << valid << "/" << samples
             << " samples matched (" << valid_fraction * 100.0 << "%) over " << frames.size() << " frame(s)\n";
 
@@ -250,6 +251,7 @@ int runFloor(const FloorArgs& a) {
   if (from_recording) res["per_frame"] = per_frame;
   report.write(outputs, "--report");
   outputs.commit();
+  printReportDetail(report, "floor: ");
   return 0;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/cli/command.h"
+#include "app/cli/console.h"
 #include "core/io/report.h"
 #include "core/io/image_io.h"
 #include "core/io/json_reader.h"
@@ -153,7 +154,7 @@ int runObjects(const ObjectsArgs& a) {
       per_frame.push_back({{"frame", rf.index}, {"objects", r.objects.size()},
                            {"points", r.measurement.cloud.size()},
                            {"matched_fraction", r.measurement.matched_fraction}, {"total_ms", r.timings.total_ms}});
-      std::cerr << "objects: frame " << rf.index << ": " << r.objects.size() << " objects, "
+      info() << "objects: frame " << rf.index << ": " << r.objects.size() << " objects, "
                 << r.timings.total_ms << " ms\n";
       last = std::make_unique<ObjectsFrameResult>(std::move(fr));
       ++frames;
@@ -173,12 +174,12 @@ int runObjects(const ObjectsArgs& a) {
   outputs.write("--frames-out", frames_csv);
 
   const ObjectsResult& r = last->result;
-  std::cerr << "objects: " << r.objects.size() << " objects";
+  info() << "objects: " << r.objects.size() << " objects";
   for (const ObjectModel& o : r.objects) {
-    std::cerr << "\n  " << o.id << ": X " << o.x << " Z " << o.z << ", " << o.major << " x " << o.minor
+    info() << "\n  " << o.id << ": X " << o.x << " Z " << o.z << ", " << o.major << " x " << o.minor
               << " m at " << o.angle_deg << " deg, height " << o.height << " m, " << o.points << " points";
   }
-  std::cerr << "\n  rectified " << last->rectified_width << "x" << last->rectified_height << " px, " << r.measurement.cloud.size() << " points, " << r.timings.total_ms << " ms\n";
+  info() << "\n  rectified " << last->rectified_width << "x" << last->rectified_height << " px, " << r.measurement.cloud.size() << " points, " << r.timings.total_ms << " ms\n";
 
   report.setParameters(objectsParamsToJson(params));
   report.setPoses(rig);
@@ -195,6 +196,7 @@ int runObjects(const ObjectsArgs& a) {
   if (!per_frame.empty()) res["per_frame"] = per_frame;
   report.write(outputs, "--report");
   outputs.commit();
+  printReportDetail(report, "objects: ");
   return 0;
 }
 

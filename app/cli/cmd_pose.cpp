@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "app/cli/command.h"
+#include "app/cli/console.h"
 #include "core/io/report.h"
 #include "core/io/image_io.h"
 #include "core/io/landmarks.h"
@@ -35,21 +36,21 @@ nlohmann::json posesOf(const Rig& rig) {
 }
 
 void printSummary(const PoseResult& r) {
-  std::cerr << std::fixed;
+  info() << std::fixed;
   for (const RigCamera& cam : r.rig.cameras) {
-    std::cerr << "pose: " << cam.name << " position " << std::setprecision(4) << cam.pose->position.transpose()
+    info() << "pose: " << cam.name << " position " << std::setprecision(4) << cam.pose->position.transpose()
               << " m\n";
   }
   for (const LandmarkResidual& res : r.residuals) {
     if (!res.outlier) continue;
-    std::cerr << "pose: outlier " << res.camera << " " << res.landmark_id;
+    info() << "pose: outlier " << res.camera << " " << res.landmark_id;
     if (res.projects) {
-      std::cerr << " (" << std::setprecision(1) << res.norm_px << " px)\n";
+      info() << " (" << std::setprecision(1) << res.norm_px << " px)\n";
     } else {
-      std::cerr << " (outside the view)\n";
+      info() << " (outside the view)\n";
     }
   }
-  std::cerr << poseFitsText(r, "pose: ");
+  std::cerr << poseText(r, "pose: ");
 }
 
 int runPose(const PoseArgs& a) {
@@ -118,7 +119,7 @@ int runPose(const PoseArgs& a) {
     detection = {{"loop_iterations", detected.loop_iterations},
                  {"converged", detected.converged},
                  {"observations", observationsToJson(found)}};
-    std::cerr << "pose: " << detected.loop_iterations << " detection rounds"
+    info() << "pose: " << detected.loop_iterations << " detection rounds"
               << (detected.converged ? "" : " (not converged)") << "\n";
   }
 
@@ -135,9 +136,10 @@ int runPose(const PoseArgs& a) {
   report.write(outputs, "--report");
   outputs.commit();
   printSummary(result);
-  std::cerr << "pose: " << (options.pose.joint ? "joint" : "independent") << ", rms " << std::setprecision(3)
+  info() << "pose: " << (options.pose.joint ? "joint" : "independent") << ", rms " << std::setprecision(3)
             << result.rms_px << " px over inliers, " << result.rms_all_px << " px over all"
             << (result.converged ? "" : " (solver did not converge)") << "\n";
+  printReportDetail(report, "pose: ");
   return 0;
 }
 

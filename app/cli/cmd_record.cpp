@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/cli/command.h"
+#include "app/cli/console.h"
 #include "core/capture/detached_jobs.h"
 #include "core/capture/loss_log.h"
 #include "core/capture/recording_writer.h"
@@ -148,7 +149,7 @@ int runRecord(const RecordArgs& a) {
     }
     if (SteadyClock::now() - last_progress > 2s) {
       last_progress = SteadyClock::now();
-      std::cerr << "record: " << writer.written() << " pairs written, " << writer.dropped()
+      info() << "record: " << writer.written() << " pairs written, " << writer.dropped()
                 << " dropped by the writer\n";
     }
     if (!writer.error().empty()) {
@@ -170,7 +171,7 @@ int runRecord(const RecordArgs& a) {
   // Cameras are released in the background; give them time before the process exits.
   waitForBackgroundJobs(20s);
 
-  std::cerr << "record: " << a.out << ": " << writer.written() << " pairs written (" << writer.dropped()
+  info() << "record: " << a.out << ": " << writer.written() << " pairs written (" << writer.dropped()
             << " dropped by the writer); source: " << st.pairs << " pairs, incomplete " << st.incomplete_left
             << "/" << st.incomplete_right << ", unpaired " << st.unpaired_left << "/" << st.unpaired_right
             << ", missed " << st.missed_left << "/" << st.missed_right << ", skew max " << st.skew_max_ns / 1e6

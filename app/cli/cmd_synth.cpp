@@ -3,9 +3,11 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "app/cli/command.h"
+#include "app/cli/console.h"
 #include "core/io/json_reader.h"
 #include "core/synth/renderer.h"
 #include "core/synth/scene.h"
@@ -63,21 +65,24 @@ RunFn setup(CLI::App& sub) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     int last_percent = -10;
+    Progress rendering;
     const RenderedScene rendered = renderScene(scene, [&](double f) {
       const int percent = static_cast<int>(f * 100);
       if (percent >= last_percent + 10) {
         last_percent = percent;
-        std::cerr << "\rrendering " << scene.name << ": " << percent << "%" << std::flush;
+        rendering.update("rendering " + scene.name + ": " + std::to_string(percent) + "%");
       }
     });
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cerr << "\rrendered " << scene.name << " in " << seconds << " s\n";
+    std::ostringstream done;
+    done << "rendered " << scene.name << " in " << seconds << " s";
+    rendering.finish(done.str());
     outputs.write("--out", [&](const fs::path& tmp) { writeRenderedScene(tmp, scene, rendered); });
     outputs.commit();
     std::size_t seen = 0;
     for (const auto& [cam, obs] : rendered.observations.cameras) seen += obs.size();
-    std::cerr << "wrote " << opt->out << " (" << rendered.rig.cameras.size() << " cameras, "
+    info() << "wrote " << opt->out << " (" << rendered.rig.cameras.size() << " cameras, "
               << rendered.landmarks.landmarks.size() << " landmarks, " << seen
               << " observations)\n";
     return 0;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/cli/command.h"
+#include "app/cli/console.h"
 #include "core/io/report.h"
 #include "core/util/error.h"
 
@@ -48,6 +49,14 @@ int main(int argc, char** argv) {
   CLI::App app{"fslab-cli — fisheye stereo floor heights and 3D measurement"};
   app.require_subcommand(1);
   app.set_version_flag("--version", fslab::versionText("fslab-cli"));
+  // Before or after the subcommand (fallthrough): `fslab-cli --quiet floor ...` or
+  // `fslab-cli floor ... --quiet`.
+  app.fallthrough();
+  bool quiet = false, verbose = false;
+  CLI::Option* quiet_opt =
+      app.add_flag("-q,--quiet", quiet, "Only warnings and errors on stderr: no progress, no summaries");
+  app.add_flag("-v,--verbose", verbose, "Also each stage's time and the parameters used after defaults")
+      ->excludes(quiet_opt);
   std::map<CLI::App*, RunFn> runs;
   std::string names;
   for (auto& [name, entry] : registry()) {
@@ -67,6 +76,7 @@ int main(int argc, char** argv) {
     int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
+  setVerbosity(quiet ? Verbosity::kQuiet : verbose ? Verbosity::kVerbose : Verbosity::kNormal);
   try {
     for (auto& [sub, run] : runs) {
       if (sub->parsed()) return run();

@@ -53,6 +53,7 @@ class Report {
   void addWarnings(const std::vector<Warning>& warnings);
   nlohmann::json& results() { return doc_["results"]; }
   nlohmann::json& doc() { return doc_; }
+  const nlohmann::json& doc() const { return doc_; }
   // Atomic write; no-op for an empty path.
   void write(const std::filesystem::path& path) const;
   // Stages the report as `option`'s output of a run (no-op if it was not asked for).

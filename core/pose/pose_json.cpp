@@ -121,8 +121,13 @@ std::string poseFitsText(const PoseResult& r, const std::string& prefix) {
       << std::setprecision(2) << c.translation_sigma_m * 1000.0 << " mm, " << std::setprecision(4)
       << c.rotation_sigma_deg << " deg)\n";
   }
-  for (const PoseWarning& w : r.warnings) s << prefix << "warning " << w.code << ": " << w.message << "\n";
-  return s.str();
+  return s.str() + poseWarningsText(r, prefix);
+}
+
+std::string poseWarningsText(const PoseResult& r, const std::string& prefix) {
+  std::string s;
+  for (const PoseWarning& w : r.warnings) s += prefix + "warning " + w.code + ": " + w.message + "\n";
+  return s;
 }
 
 }  // namespace fslab

@@ -27,5 +27,7 @@ nlohmann::json poseResultToJson(const PoseResult& result);
 nlohmann::json poseWarningsToJson(const std::vector<PoseWarning>& warnings);
 // One line per camera fit, relation change and warning, each starting with `prefix`.
 std::string poseFitsText(const PoseResult& result, const std::string& prefix);
+// Its warnings alone ("<prefix>warning CODE: message" lines), the last part of poseFitsText.
+std::string poseWarningsText(const PoseResult& result, const std::string& prefix);
 
 }  // namespace fslab

@@ -18,7 +18,8 @@
 # input paths agree. Normalised before comparing, because they are run-dependent:
 #   - report JSON: `created` (the wall-clock time) and every number whose key ends in
 #     `_ms` (`timings_ms` and the objects' `per_frame[].total_ms`);
-#   - stderr: "\r" progress updates (only the last of each line is kept) and a number
+#   - stderr: "\r" progress updates (only the last of each line is kept, without the blanks
+#     that padded it over a longer update) and a number
 #     followed by " ms" or " s" (timings: "rendered floor in 4.5 s", "objects ... 12 ms").
 # Nothing else is normalised. Set KEEP=1 to keep the work folder (its path is printed).
 set -u
@@ -215,7 +216,7 @@ for side in sys.argv[1:]:
             path = os.path.join(folder, name)
             if name == 'stderr.raw':
                 text = open(path, 'rb').read().decode('utf-8', 'replace')
-                text = '\n'.join(line.split('\r')[-1] for line in text.split('\n'))
+                text = '\n'.join(line.split('\r')[-1].rstrip(' ') for line in text.split('\n'))
                 text = re.sub(r'[-+0-9.e]+ (ms|s)\b', r'<t> \1', text)
                 open(os.path.join(folder, 'stderr.txt'), 'w').write(text)
                 os.remove(path)
