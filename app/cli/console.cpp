@@ -33,7 +33,6 @@ void setVerbosity(Verbosity v) { g_verbosity = v; }
 Verbosity verbosity() { return g_verbosity; }
 
 std::ostream& info() { return g_verbosity == Verbosity::kQuiet ? nullStream() : std::cerr; }
-std::ostream& detail() { return g_verbosity == Verbosity::kVerbose ? std::cerr : nullStream(); }
 
 void printReportDetail(const Report& report, const std::string& prefix) {
   if (g_verbosity != Verbosity::kVerbose) return;

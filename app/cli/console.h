@@ -23,8 +23,6 @@ Verbosity verbosity();
 
 // std::cerr unless --quiet (then a stream that drops everything).
 std::ostream& info();
-// std::cerr with --verbose only.
-std::ostream& detail();
 
 // With --verbose: the report's parameters (one JSON line) and its stage timings, each
 // line starting with `prefix` ("floor: "). Nothing otherwise.
