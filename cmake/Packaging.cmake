@@ -58,6 +58,9 @@ else()
   message(STATUS "help2man not found: no man pages (installers/install-deps.sh --test installs it)")
 endif()
 install(FILES ${_res}/completion/fslab-cli DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+# Scale-out (docs/scale-out.md): the shard tool on PATH, the Slurm array script as an example.
+install(PROGRAMS ${_res}/scale-out/fslab-shards DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS ${_res}/scale-out/fslab-array.sbatch DESTINATION ${CMAKE_INSTALL_DATADIR}/fslab/scale-out)
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME fslab)

@@ -37,6 +37,8 @@ test_packages=(
   # packaging checks (tests/installer), help2man for the man pages, and rsvg-convert for
   # the icon's PNGs (resources/icons/render.sh)
   dpkg-dev file appstream desktop-file-utils help2man man-db librsvg2-bin
+  # scale-out: the GNU parallel recipe of docs/scale-out.md (tests/app/cli/shards_test.sh)
+  parallel
 )
 [ "$with_tests" -eq 1 ] && packages+=("${test_packages[@]}")
 

@@ -32,7 +32,7 @@ namespace {
 
 struct FloorArgs {
   std::string rig, left, right, recording, params, landmarks, observations;
-  std::string rig_out, report, frames_out;
+  std::string rig_out, report, frames_out, frames;
   std::map<std::string, std::string> exports;  // floorExports()' CLI flag -> path
   bool joint = false, independent = false;
   double max_rms_px = PoseOptions().max_rms_px;
@@ -59,6 +59,7 @@ int runFloor(const FloorArgs& a) {
     throw InputError("give --left and --right (or --recording)");
   if (!a.observations.empty() && a.landmarks.empty())
     throw InputError("--observations needs --landmarks");
+  const std::optional<FrameRange> range = frameRangeOption(a.frames, a.recording);
   if (from_recording) {
     std::string single;  // "--grid-out/--rectified-left/--rectified-right/--disparity"
     bool asked = false;
@@ -104,11 +105,12 @@ int runFloor(const FloorArgs& a) {
   // the report.
   std::vector<Warning> recording_warnings;
   if (from_recording) {
-    const Recording rec = readRecording(a.recording);
+    Recording rec = readRecording(a.recording);
     recording_warnings = recordingWarnings(rec);
     for (const Warning& w : recording_warnings) std::cerr << warningLine(w) << "\n";
     report.addInput("recording", std::filesystem::path(a.recording) / "frames.csv");
     if (rec.frames.empty()) throw InputError(a.recording + ": the recording has no frames");
+    if (range) selectFrames(&rec, *range, "--frames");
     if (rec.mixed) mixed_swap = recordingSwapFields(rec);
     for (const RecordingFrame& f : rec.frames) {
       if (rec.mixed) frames.push_back({f.index, f.t_ns, {}, {}, f.mixed});
@@ -249,6 +251,7 @@ int runFloor(const FloorArgs& a) {
   res["valid_samples"] = valid;
   res["frames"] = frames.size();
   if (from_recording) res["per_frame"] = per_frame;
+  if (range) res["frame_range"] = range->text();
   report.write(outputs, "--report");
   outputs.commit();
   printReportDetail(report, "floor: ");
@@ -263,6 +266,7 @@ const bool registered = registerCommand(
       sub.add_option("--left", a->left, "left fisheye image");
       sub.add_option("--right", a->right, "right fisheye image");
       sub.add_option("--recording", a->recording, "recording folder instead of --left/--right");
+      addFrameRangeOption(sub, &a->frames);
       sub.add_option("--params", a->params, "floor parameters (fslab.floor.v1)");
       sub.add_option("--landmarks", a->landmarks, "landmarks: refine the rig's poses first");
       sub.add_option("--observations", a->observations, "landmark observations (else detected)");

@@ -27,7 +27,7 @@ namespace fslab::cli {
 namespace {
 
 struct ObjectsArgs {
-  std::string rig, left, right, mixed, recording, params, report, frames_out;
+  std::string rig, left, right, mixed, recording, params, report, frames_out, frames;
   std::map<std::string, std::string> exports;  // objectsExports()' CLI flag -> path
   std::vector<std::string> background_left, background_right, background_mixed;
   bool swap_fields = false;
@@ -73,6 +73,7 @@ int runObjects(const ObjectsArgs& a) {
   }
   if (a.left.empty() != a.right.empty()) throw InputError("--left and --right go together");
   if (!a.frames_out.empty() && a.recording.empty()) throw InputError("--frames-out is for --recording");
+  const std::optional<FrameRange> range = frameRangeOption(a.frames, a.recording);
   if (a.background_left.size() != a.background_right.size()) {
     throw InputError("--background-left and --background-right must be given the same number of times (" +
                      std::to_string(a.background_left.size()) + " vs " + std::to_string(a.background_right.size()) + ")");
@@ -142,6 +143,7 @@ int runObjects(const ObjectsArgs& a) {
   if (rec) {
     report.addInput("recording_frames", rec->dir / "frames.csv");
     if (rec->frames.empty()) throw InputError(a.recording + ": the recording holds no frames");
+    if (range) selectFrames(&*rec, *range, "--frames");
     csv = objectsCsvHeader(true);
     for (const RecordingFrame& rf : rec->frames) {
       const FrameImages f = rec->mixed ? FrameImages::mixedFrame(readImage(rf.mixed, rig.left()), rf.mixed.string())
@@ -194,6 +196,7 @@ int runObjects(const ObjectsArgs& a) {
   res["matched_fraction"] = r.measurement.matched_fraction;
   res["objects"] = objectsJson(r.objects);
   if (!per_frame.empty()) res["per_frame"] = per_frame;
+  if (range) res["frame_range"] = range->text();
   report.write(outputs, "--report");
   outputs.commit();
   printReportDetail(report, "objects: ");
@@ -209,6 +212,7 @@ const bool registered = registerCommand(
       sub.add_option("--right", a->right, "right fisheye image");
       sub.add_option("--mixed", a->mixed, "mixed frame: left camera in even rows, right in odd rows");
       sub.add_option("--recording", a->recording, "recording folder: objects per frame");
+      addFrameRangeOption(sub, &a->frames);
       sub.add_option("--background-left", a->background_left, "empty-scene left image (repeatable)");
       sub.add_option("--background-right", a->background_right, "empty-scene right image (repeatable)");
       sub.add_option("--background-mixed", a->background_mixed, "empty-scene mixed frame (repeatable)");

@@ -5,10 +5,13 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "core/io/recording.h"
 
 namespace fslab::cli {
 
@@ -25,5 +28,12 @@ const CLI::Validator& outputPath();
 // The files of a recording folder a run reads (none for an empty path): inputs that no
 // output may replace (fslab::OutputSet).
 std::vector<std::filesystem::path> recordingInputs(const std::string& dir);
+
+// `--frames A:B` of a --recording command (parseFrameRange), or none when not given;
+// InputError when given without --recording.
+std::optional<FrameRange> frameRangeOption(const std::string& frames, const std::string& recording);
+
+// Adds `--frames A:B` to a --recording command's options.
+void addFrameRangeOption(CLI::App& sub, std::string* frames);
 
 }  // namespace fslab::cli

@@ -42,6 +42,18 @@ std::vector<std::filesystem::path> recordingInputs(const std::string& dir) {
   return {std::filesystem::path(dir) / "frames.csv", std::filesystem::path(dir) / "session.json"};
 }
 
+std::optional<FrameRange> frameRangeOption(const std::string& frames, const std::string& recording) {
+  if (frames.empty()) return std::nullopt;
+  if (recording.empty()) throw InputError("--frames is for --recording");
+  return parseFrameRange(frames, "--frames");
+}
+
+void addFrameRangeOption(CLI::App& sub, std::string* frames) {
+  sub.add_option("--frames", *frames,
+                 "with --recording: only the frames whose index is in A:B (B not included, either end may be "
+                 "left out), to run a long recording in shards (docs/scale-out.md)");
+}
+
 }  // namespace fslab::cli
 
 int main(int argc, char** argv) {

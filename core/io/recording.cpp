@@ -192,4 +192,44 @@ bool recordingSwapFields(const Recording& recording) {
   return s["swap_fields"].get<bool>();
 }
 
+std::string FrameRange::text() const {
+  return (begin ? std::to_string(*begin) : std::string()) + ":" + (end ? std::to_string(*end) : std::string());
+}
+
+FrameRange parseFrameRange(const std::string& text, const std::string& option) {
+  const std::string what = option + " " + text + ": ";
+  const std::size_t colon = text.find(':');
+  if (colon == std::string::npos || text.find(':', colon + 1) != std::string::npos) {
+    throw InputError(what + "expected A:B (frames.csv indices, B not included; either may be left out)");
+  }
+  auto index = [&](const std::string& part, const char* name) -> std::optional<long> {
+    if (part.empty()) return std::nullopt;
+    long v = 0;
+    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+    if (ec != std::errc() || end != part.data() + part.size() || part[0] == '-' || part[0] == '+' || v < 0 ||
+        v > limits::kMaxFrameIndex) {
+      throw InputError(what + name + " must be a whole number from 0 to " + std::to_string(limits::kMaxFrameIndex));
+    }
+    return v;
+  };
+  FrameRange r{index(text.substr(0, colon), "A"), index(text.substr(colon + 1), "B")};
+  if (r.begin && r.end && *r.end <= *r.begin) throw InputError(what + "B must be after A (B is not included)");
+  return r;
+}
+
+void selectFrames(Recording* recording, const FrameRange& range, const std::string& option) {
+  std::vector<RecordingFrame>& frames = recording->frames;
+  if (frames.empty()) return;  // the callers name an empty recording themselves
+  const long first = frames.front().index, last = frames.back().index;
+  std::vector<RecordingFrame> kept;
+  for (RecordingFrame& f : frames)
+    if (range.contains(f.index)) kept.push_back(std::move(f));
+  if (kept.empty()) {
+    throw InputError(option + " " + range.text() + ": " + (recording->dir / "frames.csv").string() +
+                     " has no frame in it (its frames are " + std::to_string(first) + " to " + std::to_string(last) +
+                     ")");
+  }
+  frames = std::move(kept);
+}
+
 }  // namespace fslab

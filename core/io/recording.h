@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,23 @@ Recording readRecording(const std::filesystem::path& dir);
 // the recording is incomplete) or came back ("camera_gap": no pairs for a while), then
 // each clock step ("clock_step", the frame's index: times are not comparable across it).
 std::vector<Warning> recordingWarnings(const Recording& recording);
+
+// A part of a recording by frames.csv index, [begin, end) with either end open: "A:B",
+// "A:", ":B" as `floor`/`objects --frames` take it, so that a long recording can run in
+// shards whose outputs, put one after the other, are the whole run's (docs/scale-out.md).
+struct FrameRange {
+  std::optional<long> begin, end;
+  bool contains(long index) const { return (!begin || index >= *begin) && (!end || index < *end); }
+  std::string text() const;  // "A:B", "A:", ":B"
+};
+
+// Throws InputError naming `option` ("--frames 5:x: ...") for anything but whole numbers
+// 0..limits::kMaxFrameIndex around one ':', or an end not after the start.
+FrameRange parseFrameRange(const std::string& text, const std::string& option);
+
+// Keeps the recording's frames in `range` (clock_steps stay: they describe the recording).
+// InputError naming `option` and the recording's first and last index if none is left.
+void selectFrames(Recording* recording, const FrameRange& range, const std::string& option);
 
 // Whether a mixed recording's frames hold the left camera in the odd rows: the source's
 // `--swap-fields` at recording time, kept in session.json ("swap_fields"; false if absent).

@@ -9,3 +9,10 @@ if(TARGET fslab-cli)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/completion_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:fslab-cli>)
   set_tests_properties(cli_completion_test PROPERTIES TIMEOUT 120)
 endif()
+
+# Scale-out: shards (Slurm array script run locally, GNU parallel) merged = one run.
+if(TARGET fslab-cli)
+  add_test(NAME cli_shards_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shards_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:fslab-cli>)
+  set_tests_properties(cli_shards_test PROPERTIES TIMEOUT 900 LABELS slow)
+endif()

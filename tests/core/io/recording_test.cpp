@@ -119,5 +119,55 @@ TEST_F(RecordingReader, RefusesImagePathsOutsideTheFolder) {
   EXPECT_EQ(readWith("0,1,1,left/..hidden.png,r.png\n"), "");
 }
 
+// --frames A:B for shards: frames.csv indices, B not included, either end open.
+TEST(FrameRange, ParsesHalfOpenRangesOfIndices) {
+  const FrameRange r = parseFrameRange("10:20", "--frames");
+  EXPECT_FALSE(r.contains(9));
+  EXPECT_TRUE(r.contains(10));
+  EXPECT_TRUE(r.contains(19));
+  EXPECT_FALSE(r.contains(20));
+  EXPECT_EQ(r.text(), "10:20");
+  EXPECT_TRUE(parseFrameRange("5:", "--frames").contains(999'999));
+  EXPECT_FALSE(parseFrameRange(":5", "--frames").contains(5));
+  EXPECT_TRUE(parseFrameRange(":", "--frames").contains(0));
+}
+
+TEST(FrameRange, RefusesWhatIsNotARange) {
+  EXPECT_EQ(errorOf([] { parseFrameRange("10", "--frames"); }),
+            "--frames 10: expected A:B (frames.csv indices, B not included; either may be left out)");
+  EXPECT_EQ(errorOf([] { parseFrameRange("1:2:3", "--frames"); }),
+            "--frames 1:2:3: expected A:B (frames.csv indices, B not included; either may be left out)");
+  for (const char* bad : {"-1:5", "+1:5", "a:5", "1.5:5", " 1:5", "1e3:5"}) {
+    EXPECT_EQ(errorOf([&] { parseFrameRange(bad, "--frames"); }),
+              std::string("--frames ") + bad + ": A must be a whole number from 0 to 999999999999999")
+        << bad;
+  }
+  EXPECT_EQ(errorOf([] { parseFrameRange("0:99999999999999999999", "--frames"); }),
+            "--frames 0:99999999999999999999: B must be a whole number from 0 to 999999999999999");
+  EXPECT_EQ(errorOf([] { parseFrameRange("7:7", "--frames"); }), "--frames 7:7: B must be after A (B is not included)");
+  EXPECT_EQ(errorOf([] { parseFrameRange("8:7", "--frames"); }), "--frames 8:7: B must be after A (B is not included)");
+}
+
+TEST_F(RecordingReader, SelectsTheFramesOfARangeAndNamesAnEmptyOne) {
+  ASSERT_EQ(readWith(kGood), "");  // indices 0, 1, 5
+  Recording rec = readRecording(dir_);
+  selectFrames(&rec, parseFrameRange("1:6", "--frames"), "--frames");
+  ASSERT_EQ(rec.frames.size(), 2u);
+  EXPECT_EQ(rec.frames[0].index, 1);
+  EXPECT_EQ(rec.frames[1].index, 5);
+  // Shards that cover the indices once, put together, are the whole recording.
+  std::vector<long> together;
+  for (const char* shard : {":1", "1:5", "5:"}) {
+    Recording part = readRecording(dir_);
+    selectFrames(&part, parseFrameRange(shard, "--frames"), "--frames");
+    for (const RecordingFrame& f : part.frames) together.push_back(f.index);
+  }
+  EXPECT_EQ(together, (std::vector<long>{0, 1, 5}));
+
+  Recording gap = readRecording(dir_);
+  EXPECT_EQ(errorOf([&] { selectFrames(&gap, parseFrameRange("2:5", "--frames"), "--frames"); }),
+            "--frames 2:5: " + csv() + " has no frame in it (its frames are 0 to 5)");
+}
+
 }  // namespace
 }  // namespace fslab
