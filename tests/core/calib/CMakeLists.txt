@@ -8,3 +8,8 @@ fslab_add_test(point_files_test SOURCES point_files_test.cpp DEPS fslab_calib)
 fslab_add_test(file_storage_test SOURCES file_storage_test.cpp DEPS fslab_calib)
 fslab_add_test(calibrate_cli_test SOURCES calibrate_cli_test.cpp DEPS fslab_calib)
 fslab_add_test(uncertainty_test SOURCES uncertainty_test.cpp DEPS fslab_calib)
+# Not a test: writes tests/data/calib/ros_fisheye_corners from the 46 ROS pairs (README.md there).
+add_executable(make_ros_corners make_ros_corners.cpp)
+target_link_libraries(make_ros_corners PRIVATE fslab_calib)
+target_include_directories(make_ros_corners PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(make_ros_corners PRIVATE FSLAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
