@@ -200,6 +200,7 @@ class Calibrator {
       tied_rms_[c].assign(data_.views.size(), 0.0);
     }
     split_.assign(data_.views.size(), false);
+    keep_intrinsics_ = opt_.stereo_fix_intrinsics;
     for (int round = 0;; ++round) {
       fits = single;
       solvePairs(fits);
@@ -228,8 +229,16 @@ class Calibrator {
         }
       }
       if (!more) break;
+      keep_intrinsics_ |= opt_.keep_intrinsics_if_unsynchronised;
     }
     result->stereo_rms_px = stereo_.rms;
+    result->stereo_intrinsics_refined = !keep_intrinsics_;
+    if (keep_intrinsics_ && !opt_.stereo_fix_intrinsics) {
+      result->warnings.push_back(
+          "stereo: each camera keeps its own intrinsics (" + std::to_string(result->stereo_outliers.size()) +
+          " pair(s) were not exposed at the same instant, so the pairs kept are not exact either; the stereo "
+          "solve found the relation and the board poses only)");
+    }
     double R[9];
     ceres::AngleAxisToRotationMatrix(stereo_.right_from_left.data(), R);
     result->R = Eigen::Map<const Eigen::Matrix3d>(R);
@@ -239,15 +248,16 @@ class Calibrator {
   bool stereoOutlier(int view) const { return view < static_cast<int>(split_.size()) && split_[view]; }
   double tiedRms(int camera, int view) const { return tied_rms_[camera][view]; }
 
-  // The covariance of each camera's intrinsics in the final solution.
-  IntrinsicsCovariance covariance(int cam, const std::array<CameraFit, 2>& fits) const {
-    if (data_.num_cameras == 2 && !opt_.stereo_fix_intrinsics) {
+  // The covariance of each camera's intrinsics in the final solution: the stereo problem's
+  // where it refined them, else the camera's own fit's (`single`).
+  IntrinsicsCovariance covariance(int cam, const std::array<CameraFit, 2>& single) const {
+    if (data_.num_cameras == 2 && !keep_intrinsics_) {
       IntrinsicsCovariance c = stereoCovariance(opt_.model, stereo_.intr, stereo_.left_from_board,
                                                 stereo_.right_from_left, stereo_.obs_left, stereo_.obs_right);
       c.cameras = {c.cameras[cam]};
       return c;
     }
-    return monoCovariance(opt_.model, fits[cam].intr, fits[cam].poses, observations(cam, fits[cam].used));
+    return monoCovariance(opt_.model, single[cam].intr, single[cam].poses, observations(cam, single[cam].used));
   }
 
   std::vector<const BoardObservation*> observations(int cam, const std::vector<int>& views) const {
@@ -322,7 +332,7 @@ class Calibrator {
     }
     sol.intr = {fits[0].intr, fits[1].intr};
     sol.rms = solveStereo(opt_.model, &sol.intr, &sol.left_from_board, &sol.right_from_left, sol.obs_left,
-                          sol.obs_right, settings("stereo"), opt_.stereo_fix_intrinsics);
+                          sol.obs_right, settings("stereo"), keep_intrinsics_);
     for (int c = 0; c < 2; ++c) {
       fits[c].intr = sol.intr[c];
       for (size_t i = 0; i < entries.size(); ++i) {
@@ -385,6 +395,7 @@ class Calibrator {
   const CalibOptions& opt_;
   std::array<std::vector<int>, 2> slot_;        // view -> index into the fit's used views, or -1
   std::vector<bool> split_;                     // stereo outlier pairs
+  bool keep_intrinsics_ = false;                // the stereo solve keeps the single-camera intrinsics
   std::array<std::vector<double>, 2> tied_rms_; // their rms when found, per camera
   StereoSolution stereo_;
 };
@@ -505,7 +516,7 @@ CalibResult calibrate(const CalibData& data, const CalibOptions& opt) {
     const std::vector<const BoardObservation*> obs = cal.observations(c, fits[c].used);
     if (opt.uncertainty) {
       try {
-        const IntrinsicsCovariance cov = cal.covariance(c, fits);
+        const IntrinsicsCovariance cov = cal.covariance(c, single);
         cc.uncertainty = projectionUncertainty(cc.model, cc.image_size, cov.cameras[0], cov.noise_px,
                                                maxObservedTheta(fits[c].poses, obs));
       } catch (const InputError& e) {

@@ -93,6 +93,14 @@ struct CalibOptions {
   // Stereo: solve both cameras' intrinsics with the relation (as stereoCalibrate without
   // CALIB_FIX_INTRINSIC), or keep the single-camera results fixed.
   bool stereo_fix_intrinsics = false;
+  // Stereo outlier pairs show that the cameras were not exposed at the same instant; the
+  // pairs kept then carry the same error, only smaller, and a joint solve turns it into
+  // intrinsics errors. With this on, once a pair is split off, the stereo solve keeps each
+  // camera's own intrinsics (as stereo_fix_intrinsics) and solves the relation and the
+  // board poses only; CalibResult::stereo_intrinsics_refined and a warning say so. On the
+  // 46 ROS pairs the refined intrinsics predicted each camera's held-out views worse than
+  // its own fit in all four half-splits (docs/calibration.md, "Stereo intrinsics").
+  bool keep_intrinsics_if_unsynchronised = true;
   // Solver: Levenberg-Marquardt until the relative cost change is below this.
   int max_iterations = 200;
   double function_tolerance = 1e-15;
@@ -169,6 +177,9 @@ struct CalibResult {
   std::optional<Eigen::Matrix3d> R;
   std::optional<Eigen::Vector3d> T;
   double stereo_rms_px = 0.0;
+  // Stereo only: whether the stereo solve refined the intrinsics (false with
+  // stereo_fix_intrinsics, or keep_intrinsics_if_unsynchronised and stereo outlier pairs).
+  bool stereo_intrinsics_refined = false;
   std::vector<ViewResidual> views;          // every (view, camera) observation
   std::vector<std::string> dropped_views;   // names of outlier views
   std::vector<std::string> stereo_outliers; // names of stereo outlier pairs
