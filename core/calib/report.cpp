@@ -94,6 +94,7 @@ nlohmann::json calibParametersJson(const CalibOptions& opt, const BoardSpec* boa
                            {"stereo_outlier_factor", opt.stereo_outlier_factor},
                            {"stereo_outlier_min_px", opt.stereo_outlier_min_px}};
   if (opt.stereo_fix_intrinsics) params["stereo_fix_intrinsics"] = true;
+  if (!opt.keep_intrinsics_if_unsynchronised) params["keep_intrinsics_if_unsynchronised"] = false;
   if (board) params["board"] = board->toString();
   return params;
 }
@@ -125,6 +126,7 @@ nlohmann::json calibResultsJson(const CalibData& data, const CalibResult& result
                      {"T", {result.T->x(), result.T->y(), result.T->z()}},
                      {"baseline_m", result.T->norm()},
                      {"outlier_pairs", result.stereo_outliers},
+                     {"intrinsics_refined", result.stereo_intrinsics_refined},
                      {"convention", "X_right = R X_left + T (cv::fisheye::stereoCalibrate)"}};
   }
   nlohmann::json views = nlohmann::json::array();

@@ -57,6 +57,7 @@ TEST(CalibrateCli, StereoFromPointFiles) {
   EXPECT_EQ(left["uncertainty"]["grid"]["sigma_px"].size(), 40u);  // 800 rows / 20 px
   EXPECT_GT(left["cross_validation"]["even_on_odd_rms_px"].get<double>(), 0.2);
   EXPECT_TRUE(rep["results"]["stereo"]["outlier_pairs"].empty());  // OpenCV's test views are synchronised
+  EXPECT_EQ(rep["results"]["stereo"]["intrinsics_refined"], true);  // so the stereo solve refines K1, K2
   EXPECT_EQ(rep["results"]["views"].size(), 68u);
   EXPECT_EQ(rep["results"]["views"][0]["residuals_px"].size(), 48u);
   EXPECT_TRUE(rep["results"]["dropped_views"].empty());
