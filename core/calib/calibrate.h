@@ -14,7 +14,7 @@
 // requested model (polynomial through a kannala_brandt fit), dropping outlier views, and
 // for two cameras a joint solve of both cameras' intrinsics, every board pose and the
 // stereo relation, started from the median of the per-view relative poses, with stereo
-// outlier pairs split off. Then each camera's projection uncertainty and cross-validation
+// outlier pairs split off (and then each camera's own intrinsics kept). Then each camera's projection uncertainty and cross-validation
 // (uncertainty.h).
 #pragma once
 
@@ -98,8 +98,9 @@ struct CalibOptions {
   // intrinsics errors. With this on, once a pair is split off, the stereo solve keeps each
   // camera's own intrinsics (as stereo_fix_intrinsics) and solves the relation and the
   // board poses only; CalibResult::stereo_intrinsics_refined and a warning say so. On the
-  // 46 ROS pairs the refined intrinsics predicted each camera's held-out views worse than
-  // its own fit in all four half-splits (docs/calibration.md, "Stereo intrinsics").
+  // 46 ROS pairs a joint solve moves the intrinsics by up to 0.65 px (OpenCV's the same),
+  // yet each camera's own fit predicts held-out views as well, within 0.0035 px
+  // (docs/calibration.md, "Stereo intrinsics and the baseline").
   bool keep_intrinsics_if_unsynchronised = true;
   // Solver: Levenberg-Marquardt until the relative cost change is below this.
   int max_iterations = 200;
