@@ -58,6 +58,7 @@ TEST(CalibrateRos46, DetectorStillFindsTheStoredCorners) {
   const CalibData saved = stored();
   ASSERT_EQ(saved.views.size(), 46u);
   ASSERT_EQ(now.views.size(), 15u);
+  double worst_all = 0.0;
   for (const CalibView& v : now.views) {
     const int i = ros_corners::pairIndex(v.name);
     ASSERT_LT(i, 46) << v.name;
@@ -71,9 +72,11 @@ TEST(CalibrateRos46, DetectorStillFindsTheStoredCorners) {
         worst_board = std::max(worst_board, (v.cameras[c].board_points[k] - saved.views[i].cameras[c].board_points[k]).norm());
       }
       EXPECT_LE(worst, 0.01) << v.name << " camera " << c;
+      worst_all = std::max(worst_all, worst);
       EXPECT_LE(worst_board, 1e-9) << v.name << " camera " << c;
     }
   }
+  std::printf("15 pairs detected again: the stored corners within %.5f px\n", worst_all);
 }
 
 TEST(CalibrateRos46, UnsynchronisedPairsNamedAndIntrinsicsKept) {
