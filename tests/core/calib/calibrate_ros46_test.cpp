@@ -23,7 +23,7 @@
 #include "core/calib/point_files.h"
 #include "tests/core/calib/ros_corners.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 
@@ -31,8 +31,8 @@ const fs::path kImageDir =
     fs::path(FSLAB_TEST_DATA_DIR) / "calib" / "ros_image_pipeline_pr439_fisheye_stereo";
 
 CalibData stored() {
-  const fs::path d = ros_corners::cornerDir();
-  return loadPointFiles(d / "left.yaml", d / "right.yaml", d / "object.yaml", ros_corners::kImageSize);
+  const fs::path d = testing::rosCornerDir();
+  return loadPointFiles(d / "left.yaml", d / "right.yaml", d / "object.yaml", testing::kRosImageSize);
 }
 
 CalibOptions kannalaBrandt() {
@@ -54,13 +54,13 @@ const std::vector<std::string> kUnsynchronised = {"image_2",  "image_4",  "image
                                                   "image_35", "image_37", "image_42", "image_44", "image_45"};
 
 TEST(CalibrateRos46, DetectorStillFindsTheStoredCorners) {
-  const CalibData now = ros_corners::detectPairs(kImageDir);
+  const CalibData now = testing::detectRosPairs(kImageDir);
   const CalibData saved = stored();
   ASSERT_EQ(saved.views.size(), 46u);
   ASSERT_EQ(now.views.size(), 15u);
   double worst_all = 0.0;
   for (const CalibView& v : now.views) {
-    const int i = ros_corners::pairIndex(v.name);
+    const int i = testing::rosPairIndex(v.name);
     ASSERT_LT(i, 46) << v.name;
     for (int c = 0; c < 2; ++c) {
       const auto& px = v.cameras[c].pixels;
@@ -217,4 +217,4 @@ TEST(CalibrateRos46, OwnIntrinsicsPredictHeldOutViewsAsWellAsRefined) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

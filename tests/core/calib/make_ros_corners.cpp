@@ -13,20 +13,20 @@
 #include "tests/core/calib/ros_corners.h"
 
 int main(int argc, char** argv) {
-  namespace rc = fslab::calib::ros_corners;
+  namespace rc = fslab::testing;
   if (argc < 2 || argc > 3) {
     std::fprintf(stderr, "usage: %s IMAGE_DIR [OUT_DIR]\n", argv[0]);
     return 2;
   }
-  const std::filesystem::path out_dir = argc == 3 ? std::filesystem::path(argv[2]) : rc::cornerDir();
+  const std::filesystem::path out_dir = argc == 3 ? std::filesystem::path(argv[2]) : rc::rosCornerDir();
   try {
-    const fslab::calib::CalibData data = rc::detectPairs(argv[1]);
-    const fslab::calib::BoardSpec board = fslab::calib::BoardSpec::parse(rc::kBoard);
+    const fslab::CalibData data = rc::detectRosPairs(argv[1]);
+    const fslab::BoardSpec board = fslab::BoardSpec::parse(rc::kRosBoard);
     const size_t corners = static_cast<size_t>(board.cols * board.rows);
     std::vector<std::vector<Eigen::Vector2d>> px[2];
     for (size_t i = 0; i < data.views.size(); ++i) {
-      const fslab::calib::CalibView& v = data.views[i];
-      if (rc::pairIndex(v.name) != static_cast<int>(i)) {
+      const fslab::CalibView& v = data.views[i];
+      if (rc::rosPairIndex(v.name) != static_cast<int>(i)) {
         std::fprintf(stderr, "%s: view %zu is %s; pairs must be numbered 0000 on without gaps\n", argv[1], i,
                      v.name.c_str());
         return 2;

@@ -16,26 +16,26 @@
 #include "core/calib/views.h"
 #include "core/util/error.h"
 
-namespace fslab::calib::ros_corners {
+namespace fslab::testing {
 
 // The board: 8 x 6 inner corners; 39 mm squares is an inference (PROVENANCE.md).
-inline const char* const kBoard = "checkerboard:8x6:0.039";
-inline const Eigen::Vector2i kImageSize(800, 503);
+inline const char* const kRosBoard = "checkerboard:8x6:0.039";
+inline const Eigen::Vector2i kRosImageSize(800, 503);
 
-inline std::filesystem::path cornerDir() {
+inline std::filesystem::path rosCornerDir() {
   return std::filesystem::path(FSLAB_TEST_DATA_DIR) / "calib" / "ros_fisheye_corners";
 }
 
 // Every left-*.png / right-*.png pair in `dir`, detected as `fslab-cli calibrate --images-left
 // --images-right --board` detects them (the right grid aligned with the left one).
-inline CalibData detectPairs(const std::filesystem::path& dir, DetectionReport* report = nullptr) {
+inline CalibData detectRosPairs(const std::filesystem::path& dir, DetectionReport* report = nullptr) {
   return detectCalibData(expandImageArgs({(dir / "left-*.png").string()}),
-                         expandImageArgs({(dir / "right-*.png").string()}), BoardSpec::parse(kBoard), {},
+                         expandImageArgs({(dir / "right-*.png").string()}), BoardSpec::parse(kRosBoard), {},
                          report);
 }
 
 // The pair index of a view named left-NNNN.png.
-inline int pairIndex(const std::string& view_name) {
+inline int rosPairIndex(const std::string& view_name) {
   return std::stoi(view_name.substr(view_name.find('-') + 1, 4));
 }
 
@@ -62,4 +62,4 @@ void writeCompactPointFile(const std::filesystem::path& path,
   if (!out) throw InputError(path.string() + ": cannot write");
 }
 
-}  // namespace fslab::calib::ros_corners
+}  // namespace fslab::testing
