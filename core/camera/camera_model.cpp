@@ -196,13 +196,13 @@ double bisect(F f, double x0, double x1) {
 // Where g' first reaches 0 on (0, cap], or cap. A scan at cap/256 steps: a dip of g'
 // below 0 narrower than that would be missed, which no lens curve has.
 template <class G>
-double increasingUpTo(const ParamVector& k, double cap) {
+double increasingUpTo(const double* k, int n, double cap) {
   constexpr int kSteps = 256;
   double prev = 0.0;
   for (int i = 1; i <= kSteps; ++i) {
     const double t = cap * i / kSteps;
-    if (!(G::dg(k.data(), k.size(), t) > 0.0)) {
-      return bisect([&](double x) { return G::dg(k.data(), k.size(), x); }, prev, t);
+    if (!(G::dg(k, n, t) > 0.0)) {
+      return bisect([&](double x) { return G::dg(k, n, x); }, prev, t);
     }
     prev = t;
   }
@@ -245,9 +245,13 @@ void ocamLimits(const CameraModel& m, double cap, Limits* lim) {
 }  // namespace
 
 Limits computeLimits(const CameraModel& m) {
-  // The polynomials' curves read the parameter vector.
-  std::optional<ParamVector> k;
-  if (m.type == ModelType::kPolynomial || m.type == ModelType::kKannalaBrandt) k.emplace(m);
+  // Only the polynomials' curves read the parameter vector.
+  if (m.type != ModelType::kPolynomial && m.type != ModelType::kKannalaBrandt) return computeLimits(m, nullptr, 0);
+  const ParamVector k(m);
+  return computeLimits(m, k.data(), k.size());
+}
+
+Limits computeLimits(const CameraModel& m, const double* k, int n) {
   Limits lim;
   const double cap = std::min(0.5 * m.max_fov_deg * kPi / 180.0, kPi);
   double domain = kPi;
@@ -260,10 +264,10 @@ Limits computeLimits(const CameraModel& m) {
       domain = 0.5 * kPi;
       break;
     case ModelType::kPolynomial:
-      domain = increasingUpTo<Polynomial>(*k, cap);
+      domain = increasingUpTo<Polynomial>(k, n, cap);
       break;
     case ModelType::kKannalaBrandt:
-      domain = increasingUpTo<KannalaBrandt>(*k, cap);
+      domain = increasingUpTo<KannalaBrandt>(k, n, cap);
       break;
     case ModelType::kDoubleSphere: {  // Usenko et al. 2018: the valid set z > -w2 d1
       const double w1 = m.alpha <= 0.5 ? m.alpha / (1.0 - m.alpha) : (1.0 - m.alpha) / m.alpha;
@@ -306,8 +310,8 @@ Limits computeLimits(const CameraModel& m) {
   }
   lim.max_theta = std::min(cap, domain);
   lim.cos_max_theta = std::cos(lim.max_theta);
-  if (m.type == ModelType::kPolynomial) lim.max_r = Polynomial::g(k->data(), k->size(), lim.max_theta);
-  if (m.type == ModelType::kKannalaBrandt) lim.max_r = KannalaBrandt::g(k->data(), k->size(), lim.max_theta);
+  if (m.type == ModelType::kPolynomial) lim.max_r = Polynomial::g(k, n, lim.max_theta);
+  if (m.type == ModelType::kKannalaBrandt) lim.max_r = KannalaBrandt::g(k, n, lim.max_theta);
   lim.pol_size = static_cast<int>(m.pol.size());
   if (m.type == ModelType::kMei) {
     const double den = lim.cos_max_theta + m.xi;
@@ -330,7 +334,11 @@ bool CameraModel::project(const Eigen::Vector3d& point_in_cam, Eigen::Vector2d* 
   const Jet p[3] = {Jet(point_in_cam.x(), 0), Jet(point_in_cam.y(), 1),
                     Jet(point_in_cam.z(), 2)};
   Jet px[2];
-  if (!projectT(*this, p, px)) return false;
+  const camera_detail::ParamVector k(*this);
+  const auto lim = camera_detail::computeLimits(*this, k.data(), k.size());
+  if (!camera_detail::projectWithParams<camera_detail::Assoc::kProjection>(type, k.data(), k.size(), lim, p, px)) {
+    return false;
+  }
   *pixel = Eigen::Vector2d(px[0].a, px[1].a);
   if (d_pixel_d_point) {
     d_pixel_d_point->row(0) = px[0].v.transpose();
@@ -340,8 +348,8 @@ bool CameraModel::project(const Eigen::Vector3d& point_in_cam, Eigen::Vector2d* 
 }
 
 bool CameraModel::unproject(const Eigen::Vector2d& pixel, Eigen::Vector3d* ray_in_cam) const {
-  const auto lim = camera_detail::computeLimits(*this);
   const camera_detail::ParamVector k(*this);
+  const auto lim = camera_detail::computeLimits(*this, k.data(), k.size());
   return camera_detail::dispatch(type, [&](auto tag) {
     return decltype(tag)::Impl::unproject(k.data(), k.size(), lim, pixel.data(), ray_in_cam->data());
   });
@@ -350,8 +358,8 @@ bool CameraModel::unproject(const Eigen::Vector2d& pixel, Eigen::Vector3d* ray_i
 void CameraModel::projectMany(const Eigen::Matrix3Xd& points_in_cam, Eigen::Matrix2Xd* pixels,
                               std::vector<unsigned char>* ok) const {
   using camera_detail::Assoc;
-  const auto lim = camera_detail::computeLimits(*this);
   const camera_detail::ParamVector k(*this);
+  const auto lim = camera_detail::computeLimits(*this, k.data(), k.size());
   const Eigen::Index n = points_in_cam.cols();
   pixels->resize(2, n);
   ok->assign(n, 0);
@@ -368,8 +376,8 @@ void CameraModel::projectMany(const Eigen::Matrix3Xd& points_in_cam, Eigen::Matr
 
 void CameraModel::unprojectMany(const Eigen::Matrix2Xd& pixels, Eigen::Matrix3Xd* rays_in_cam,
                                 std::vector<unsigned char>* ok) const {
-  const auto lim = camera_detail::computeLimits(*this);
   const camera_detail::ParamVector k(*this);
+  const auto lim = camera_detail::computeLimits(*this, k.data(), k.size());
   const Eigen::Index n = pixels.cols();
   rays_in_cam->resize(3, n);
   ok->assign(n, 0);

@@ -89,7 +89,10 @@ inline bool projectT(const CameraModel& model, const camera_detail::Limits& limi
 
 template <typename T>
 inline bool projectT(const CameraModel& model, const T point_in_cam[3], T pixel[2]) {
-  return projectT(model, camera_detail::computeLimits(model), point_in_cam, pixel);
+  const camera_detail::ParamVector k(model);
+  return camera_detail::projectWithParams<camera_detail::Assoc::kProjection>(
+      model.type, k.data(), k.size(), camera_detail::computeLimits(model, k.data(), k.size()), point_in_cam,
+      pixel);
 }
 
 }  // namespace fslab

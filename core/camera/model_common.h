@@ -65,6 +65,9 @@ struct Limits {
 };
 
 Limits computeLimits(const CameraModel& model);
+// The same from the model's parameter vector k of n values (modelParams' layout), where
+// the caller has it already.
+Limits computeLimits(const CameraModel& model, const double* k, int n);
 
 // The real part of a double, float or (nested) ceres::Jet, without including ceres.
 template <typename T>
@@ -133,6 +136,16 @@ inline T focalOver(const T& f, const T& x, const T& den, const T& c) {
     return f * (x / den) + c;
   }
 }
+
+// On every model's `project`: the whole formula inlined into it (Jet arithmetic, ceres'
+// atan2, focalTimes), which GCC's inliner otherwise stops short of once the per-model
+// layers nest (the Jacobian's per-point call ran at half speed, docs/performance.md).
+// Inlining changes no rounding: the build is baseline x86-64, without FMA contraction.
+#if defined(__GNUC__)
+#define FSLAB_FLATTEN [[gnu::flatten]]
+#else
+#define FSLAB_FLATTEN
+#endif
 
 template <ModelType>
 struct Model;

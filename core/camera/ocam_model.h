@@ -56,7 +56,7 @@ struct Model<ModelType::kOcam> {
   }
 
   template <Assoc, typename P, typename T>
-  static bool project(const P* k, int n, const Limits& lim, const T p[3], T px[2]) {
+  FSLAB_FLATTEN static bool project(const P* k, int n, const Limits& lim, const T p[3], T px[2]) {
     using std::sqrt;
     const P* a = k + 4;
     const int np = lim.pol_size;

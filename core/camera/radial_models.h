@@ -191,7 +191,7 @@ struct KannalaBrandt {
     using Curve = G;                                                                         \
     static constexpr auto kParams = G::kParams;                                              \
     template <Assoc A, typename P, typename T>                                               \
-    static bool project(const P* k, int n, const Limits& l, const T p[3], T px[2]) {         \
+    FSLAB_FLATTEN static bool project(const P* k, int n, const Limits& l, const T p[3], T px[2]) { \
       return projectRadial<G, A>(k, n, l, p, px);                                            \
     }                                                                                        \
     static bool unproject(const double* k, int n, const Limits& l, const double px[2],       \

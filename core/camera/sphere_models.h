@@ -40,7 +40,7 @@ struct Model<ModelType::kDoubleSphere> {
   static constexpr std::array<ParamField, 2> kParams{numberParam("xi", &CameraModel::xi),
                                                      numberParam("alpha", &CameraModel::alpha)};
   template <Assoc A, typename P, typename T>
-  static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
+  FSLAB_FLATTEN static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
     using std::sqrt;
     const T r2 = p[0] * p[0] + p[1] * p[1];
     const T d1 = sqrt(r2 + p[2] * p[2]);
@@ -78,7 +78,7 @@ struct Model<ModelType::kEucm> {
   static constexpr std::array<ParamField, 2> kParams{numberParam("alpha", &CameraModel::alpha),
                                                      numberParam("beta", &CameraModel::beta)};
   template <Assoc A, typename P, typename T>
-  static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
+  FSLAB_FLATTEN static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
     using std::sqrt;
     const T r2 = p[0] * p[0] + p[1] * p[1];
     const double zv = value(p[2]);
@@ -111,7 +111,7 @@ struct Model<ModelType::kMei> {
       numberParam("xi", &CameraModel::xi),
       listParam("coeffs", &CameraModel::coeffs, 4, 4, "[k1, k2, p1, p2]")};
   template <Assoc A, typename P, typename T>
-  static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
+  FSLAB_FLATTEN static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
     using std::sqrt;
     const T norm = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     if (!insideFov(lim, value(p[2]), value(norm))) return false;
