@@ -76,28 +76,70 @@ struct MatchContext {
   }
 };
 
-// The match decision at one left pixel, the same for every path (section IV.A): the
-// forward best disparity index `best` (-1: none) with cost c0 passes corr_thresh (a cost
-// below it; zncc's 1 - ncc at or below 1 - corr_thresh) and back_best(), the backward
-// best disparity index of its right pixel, is `best` too. With subpixel, the parabola
-// through the costs at best - 1, best, best + 1 (cost_at(index), infinite where absent)
-// moves the disparity by up to half a pixel. False where there is no match.
-template <class BackBest, class CostAt>
-bool decideMatch(const MatchContext& c, int best, float c0, BackBest back_best, CostAt cost_at,
-                 float* disparity) {
-  if (best < 0) return false;
-  const bool zncc = c.opt.cost == MatchCost::kZncc;
-  const double accept = zncc ? 1.0 - c.opt.corr_thresh : c.opt.corr_thresh;
-  if (!(zncc ? c0 <= accept : c0 < accept)) return false;
-  if (back_best() != best) return false;
-  double disp = best - c.range;
-  if (c.opt.subpixel && best > 0 && best < c.ndisp - 1) {
-    const double cm = cost_at(best - 1), cp = cost_at(best + 1);
-    const double denom = cm - 2.0 * c0 + cp;
-    if (std::isfinite(cm) && std::isfinite(cp) && denom > 0.0) disp += std::clamp(0.5 * (cm - cp) / denom, -0.5, 0.5);
+// The rule's constants, taken once per row from the options.
+struct MatchRule {
+  explicit MatchRule(const MatchContext& c)
+      : zncc(c.opt.cost == MatchCost::kZncc), accept(zncc ? 1.0 - c.opt.corr_thresh : c.opt.corr_thresh),
+        subpixel(c.opt.subpixel), range(c.range), ndisp(c.ndisp) {}
+  bool zncc;      // accept costs at or below `accept` (1 - ncc), else below it
+  double accept;
+  bool subpixel;
+  int range, ndisp;
+};
+
+// The decision's arithmetic on one column: plain scalars (L in decideMatch). Costs are
+// float, the decision's arithmetic is double.
+struct OneColumn {
+  using Mask = bool;
+  using Int = int;
+  using Cost = float;
+  using Real = double;
+  static bool any(bool m) { return m; }
+  static double real(float x) { return x; }
+  static double real(int x) { return x; }
+  static bool isFinite(float x) { return std::isfinite(x); }
+  static double select(bool m, double a, double b) { return m ? a : b; }
+  static double clamp(double x, double lo, double hi) { return std::clamp(x, lo, hi); }
+  static void store(bool m, float* out, double x) {
+    if (m) *out = static_cast<float>(x);
   }
-  *disparity = static_cast<float>(disp);
-  return true;
+};
+
+// The match decision (section IV.A), one source for every path: the portable matcher and
+// the AVX2 kernel's sampled columns decide one column at a time (L = OneColumn), its dense
+// rows eight (L = EightColumns, AVX2). Per lane: a candidate (a target with a forward
+// best disparity index `best` of cost c0) is a match if c0 passes corr_thresh (a
+// cost below it; zncc's 1 - ncc at or below 1 - corr_thresh) and back_best(), the
+// backward best disparity index of its right pixel, is `best` too. With subpixel, the
+// parabola through the costs at best - 1, best, best + 1 (neighbour(side, lanes): the
+// cost at best + side in those lanes, infinite where absent) moves the disparity by up
+// to half a pixel. Writes the disparity of the matched lanes to `out`, leaves the others.
+// Always inline, so that the AVX2 caller's target reaches the lanes' operations.
+// (Lane values by reference: an AVX2 value passed by value to a function compiled for the
+// baseline would change its calling convention.)
+template <class L, class BackBest, class Neighbour>
+FSLAB_ALWAYS_INLINE void decideMatch(const MatchRule& rule, const typename L::Mask& candidate,
+                                     const typename L::Int& best, const typename L::Cost& c0,
+                                     const BackBest& back_best, const Neighbour& neighbour, float* out) {
+  using Mask = typename L::Mask;
+  using Real = typename L::Real;
+  const Real c0r = L::real(c0), accept(rule.accept);
+  Mask ok = rule.zncc ? candidate & (c0r <= accept) : candidate & (c0r < accept);
+  if (!L::any(ok)) return;
+  ok = ok & (back_best() == best);
+  Real disp = L::real(best - rule.range);
+  if (rule.subpixel) {
+    Mask sub = ok & (best > 0) & (best < rule.ndisp - 1);
+    if (L::any(sub)) {
+      const typename L::Cost cm = neighbour(-1, sub), cp = neighbour(+1, sub);
+      sub = sub & L::isFinite(cm) & L::isFinite(cp);
+      const Real cmr = L::real(cm), cpr = L::real(cp);
+      const Real denom = cmr - Real(2.0) * c0r + cpr;
+      const Real offset = L::clamp(Real(0.5) * (cmr - cpr) / denom, Real(-0.5), Real(0.5));
+      disp = disp + L::select(sub & (denom > Real(0.0)), offset, Real(0.0));
+    }
+  }
+  L::store(ok, out, disp);
 }
 
 // Per-row sums of intensity over the patch's rows, for the brightness difference of a
@@ -284,14 +326,15 @@ class RowMatcher {
     const auto* tgt = c_.targets.ptr<unsigned char>(v);
     float* out = disparity->ptr<float>(v);
     argmins();
+    const MatchRule rule(c_);
     for (int u = u_begin; u < w; u += u_step) {
       if (!tgt[u]) continue;
       // Forward: the best right pixel for left pixel u; backward: the best left pixel
       // of that right pixel, r = u + d.
       const int best = fwd_di_[u];
-      decideMatch(
-          c_, best, fwd_cost_[u], [&] { return back_di_[u + best - range]; },
-          [&](int di) { return cost_[static_cast<size_t>(di) * w + u]; }, &out[u]);
+      decideMatch<OneColumn>(
+          rule, best >= 0, best, fwd_cost_[u], [&] { return back_di_[u + best - range]; },
+          [&](int side, bool) { return cost_[static_cast<size_t>(best + side) * w + u]; }, &out[u]);
     }
     if (c_.sigma && v % c_.opt.sigma_step == 0) sigmaRow(v, *disparity);
   }
@@ -351,6 +394,91 @@ int keyBits(int ndisp) {
   while ((1 << bits) < ndisp) ++bits;
   return bits;
 }
+
+// The decision's arithmetic on eight columns (L = EightColumns in decideMatch): int and
+// float lanes in one AVX2 register, double lanes in two (columns 0-3, 4-7), masks as
+// 32-bit lanes of all ones; the operators keep the one-column arithmetic's operations
+// and rounding lane by lane.
+struct Mask8 {
+  __m256i m;
+};
+struct Int8 {
+  FSLAB_TARGET_AVX2 Int8(int x) : v(_mm256_set1_epi32(x)) {}  // implicit: a constant in every lane
+  FSLAB_TARGET_AVX2 explicit Int8(__m256i x) : v(x) {}
+  __m256i v;
+};
+// Costs with their absent lanes (keys of no cost) flagged: those stand for infinity.
+struct Cost8 {
+  __m256 v;
+  __m256i absent;
+};
+// isFinite's answer on Cost8 lanes: a mask kept negated, for one andnot.
+struct Finite8 {
+  __m256i absent;
+};
+struct Real8 {
+  FSLAB_TARGET_AVX2 explicit Real8(double x) : lo(_mm256_set1_pd(x)), hi(lo) {}
+  FSLAB_TARGET_AVX2 Real8(__m256d l, __m256d h) : lo(l), hi(h) {}
+  __m256d lo, hi;
+};
+
+FSLAB_TARGET_AVX2 inline Mask8 operator&(const Mask8& a, const Mask8& b) { return {_mm256_and_si256(a.m, b.m)}; }
+FSLAB_TARGET_AVX2 inline Mask8 operator&(const Mask8& a, const Finite8& b) { return {_mm256_andnot_si256(b.absent, a.m)}; }
+FSLAB_TARGET_AVX2 inline Mask8 operator==(const Int8& a, const Int8& b) { return {_mm256_cmpeq_epi32(a.v, b.v)}; }
+FSLAB_TARGET_AVX2 inline Mask8 operator>(const Int8& a, const Int8& b) { return {_mm256_cmpgt_epi32(a.v, b.v)}; }
+FSLAB_TARGET_AVX2 inline Mask8 operator<(const Int8& a, const Int8& b) { return {_mm256_cmpgt_epi32(b.v, a.v)}; }
+FSLAB_TARGET_AVX2 inline Int8 operator-(const Int8& a, const Int8& b) { return Int8(_mm256_sub_epi32(a.v, b.v)); }
+#define FSLAB_REAL8_OP(op, intrinsic)                                               \
+  FSLAB_TARGET_AVX2 inline Real8 operator op(const Real8& a, const Real8& b) {      \
+    return {intrinsic(a.lo, b.lo), intrinsic(a.hi, b.hi)};                          \
+  }
+FSLAB_REAL8_OP(+, _mm256_add_pd)
+FSLAB_REAL8_OP(-, _mm256_sub_pd)
+FSLAB_REAL8_OP(*, _mm256_mul_pd)
+FSLAB_REAL8_OP(/, _mm256_div_pd)
+#undef FSLAB_REAL8_OP
+// Two 4 x 64-bit masks as one 8 x 32-bit mask (lanes in order after permute 0xD8).
+FSLAB_TARGET_AVX2 inline Mask8 packMasks(__m256d lo, __m256d hi) {
+  const __m256i packed = _mm256_packs_epi32(_mm256_castpd_si256(lo), _mm256_castpd_si256(hi));
+  return {_mm256_permute4x64_epi64(packed, 0xD8)};
+}
+FSLAB_TARGET_AVX2 inline Mask8 operator<(const Real8& a, const Real8& b) {
+  return packMasks(_mm256_cmp_pd(a.lo, b.lo, _CMP_LT_OQ), _mm256_cmp_pd(a.hi, b.hi, _CMP_LT_OQ));
+}
+FSLAB_TARGET_AVX2 inline Mask8 operator<=(const Real8& a, const Real8& b) {
+  return packMasks(_mm256_cmp_pd(a.lo, b.lo, _CMP_LE_OQ), _mm256_cmp_pd(a.hi, b.hi, _CMP_LE_OQ));
+}
+FSLAB_TARGET_AVX2 inline Mask8 operator>(const Real8& a, const Real8& b) {
+  return packMasks(_mm256_cmp_pd(a.lo, b.lo, _CMP_GT_OQ), _mm256_cmp_pd(a.hi, b.hi, _CMP_GT_OQ));
+}
+
+struct EightColumns {
+  using Mask = Mask8;
+  using Int = Int8;
+  using Cost = Cost8;
+  using Real = Real8;
+  FSLAB_TARGET_AVX2 static bool any(const Mask8& x) { return !_mm256_testz_si256(x.m, x.m); }
+  FSLAB_TARGET_AVX2 static Real8 real(const Cost8& x) {
+    return {_mm256_cvtps_pd(_mm256_castps256_ps128(x.v)), _mm256_cvtps_pd(_mm256_extractf128_ps(x.v, 1))};
+  }
+  FSLAB_TARGET_AVX2 static Real8 real(const Int8& x) {
+    return {_mm256_cvtepi32_pd(_mm256_castsi256_si128(x.v)), _mm256_cvtepi32_pd(_mm256_extracti128_si256(x.v, 1))};
+  }
+  static Finite8 isFinite(const Cost8& x) { return {x.absent}; }
+  FSLAB_TARGET_AVX2 static Real8 select(const Mask8& x, const Real8& a, const Real8& b) {
+    const __m256d lo = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm256_castsi256_si128(x.m)));
+    const __m256d hi = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm256_extracti128_si256(x.m, 1)));
+    return {_mm256_blendv_pd(b.lo, a.lo, lo), _mm256_blendv_pd(b.hi, a.hi, hi)};
+  }
+  // std::clamp's value wherever x is a number (the decision clamps finite offsets only).
+  FSLAB_TARGET_AVX2 static Real8 clamp(const Real8& x, const Real8& lo, const Real8& hi) {
+    return {_mm256_min_pd(_mm256_max_pd(x.lo, lo.lo), hi.lo), _mm256_min_pd(_mm256_max_pd(x.hi, lo.hi), hi.hi)};
+  }
+  FSLAB_TARGET_AVX2 static void store(const Mask8& x, float* out, const Real8& value) {
+    const __m256 f = _mm256_set_m128(_mm256_cvtpd_ps(value.hi), _mm256_cvtpd_ps(value.lo));
+    _mm256_storeu_ps(out, _mm256_blendv_ps(_mm256_loadu_ps(out), f, _mm256_castsi256_ps(x.m)));
+  }
+};
 
 // The ssd matcher on AVX2 for up to 8 * NV disparities. Column sums are stored
 // disparity-minor ([u][8 NV] int32), so a column's update and the box sum's slide along
@@ -476,107 +604,68 @@ class SsdRowKernel {
     const int32_t di_mask = (1 << bits_) - 1;
     const auto* tgt = c_.targets.ptr<unsigned char>(v);
     float* out = disparity->ptr<float>(v);
+    const MatchRule rule(c_);
     for (int u = u_begin; u < u_end; u += u_step) {
       if (!tgt[u] || u < half || u >= w - half) continue;
       const int32_t fk = fwd_[u];
       const int best = fk == kInvalid ? -1 : fk & di_mask;
-      decideMatch(
-          c_, best, costOf(fk),
+      decideMatch<OneColumn>(
+          rule, best >= 0, best, costOf(fk),
           [&] {
             const int32_t bk = back_[pad_ + u + best - range];
             return bk == kInvalid ? -1 : bk & di_mask;
           },
-          [&](int di) { return costOf(keys_[static_cast<size_t>(u) * kLanes + di]); }, &out[u]);
+          [&](int side, bool) { return costOf(keys_[static_cast<size_t>(u) * kLanes + best + side]); }, &out[u]);
     }
   }
 
-  // decideRange for every column (u_step 1), eight columns at a time: decideMatch's
-  // decision and its double arithmetic lane by lane, in AVX2 (matcher_test compares the
-  // two paths' disparities; folding this into decideMatch per lane costs a third of the
-  // dense match's time).
+  // decideRange for every column (u_step 1), eight columns at a time (decideMatch on
+  // EightColumns; matcher_test compares the paths' disparities).
   FSLAB_TARGET_AVX2 void decideDense(int v, cv::Mat* disparity) const {
-    const int w = c_.w, half = c_.half, range = c_.range, ndisp = c_.ndisp;
+    const int w = c_.w, half = c_.half, range = c_.range;
     const auto* tgt = c_.targets.ptr<unsigned char>(v);
     float* out = disparity->ptr<float>(v);
+    MatchRule rule(c_);
+    rule.zncc = false;  // the kernel runs for ssd only (avx2Vectors), which the compiler then knows
     const __m256i invalid = _mm256_set1_epi32(kInvalid), di_mask = _mm256_set1_epi32((1 << bits_) - 1);
-    const __m256i zero = _mm256_setzero_si256();
-    const __m256i last = _mm256_set1_epi32(ndisp - 1);
+    const __m256i last = _mm256_set1_epi32(c_.ndisp - 1);
+    const int32_t* back = back_.data() + pad_ - range;
+    // costOf on eight keys, absent ones flagged (constants in registers: `out` may alias
+    // the members).
     const __m128i bits = _mm_cvtsi32_si128(bits_);
     const __m256 inv_n = _mm256_set1_ps(inv_n_);
-    const __m256d accept = _mm256_set1_pd(c_.opt.corr_thresh);
-    const __m256d half_d = _mm256_set1_pd(0.5), neg_half_d = _mm256_set1_pd(-0.5), zero_d = _mm256_setzero_pd();
-    const int32_t* back = back_.data() + pad_ - range;
-    const bool subpixel = c_.opt.subpixel;
+    auto costs = [=](__m256i keys) FSLAB_TARGET_AVX2 {
+      return Cost8{_mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sra_epi32(keys, bits)), inv_n),
+                   _mm256_cmpeq_epi32(keys, invalid)};
+    };
     int u = half;
     for (; u + 8 <= w - half; u += 8) {
       const __m256i fk = load(fwd_.data() + u);
-      const __m256i best = _mm256_and_si256(fk, di_mask);
-      const __m256 cost = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sra_epi32(fk, bits)), inv_n);
-      // Targets, a valid forward cost, the threshold (in double, as decide compares).
-      __m256i ok = _mm256_cmpgt_epi32(_mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(tgt + u))), zero);
-      ok = _mm256_andnot_si256(_mm256_cmpeq_epi32(fk, invalid), ok);
-      const __m256d c0_lo = _mm256_cvtps_pd(_mm256_castps256_ps128(cost));
-      const __m256d c0_hi = _mm256_cvtps_pd(_mm256_extractf128_ps(cost, 1));
-      const __m256i pass = _mm256_castpd_si256(_mm256_permute4x64_pd(
-          _mm256_castsi256_pd(packMasks(_mm256_cmp_pd(c0_lo, accept, _CMP_LT_OQ), _mm256_cmp_pd(c0_hi, accept, _CMP_LT_OQ))), 0xD8));
-      ok = _mm256_and_si256(ok, pass);
-      if (_mm256_testz_si256(ok, ok)) continue;
-      // Backward: the best left pixel of right pixel u + best - range must be u. Scalar
-      // loads (faster here than gathers) at best clamped to a disparity, so that lanes
-      // without a match read inside the row too.
-      alignas(32) int32_t best_of[8], bk_of[8];
-      store(best_of, _mm256_min_epi32(best, last));
-      for (int i = 0; i < 8; ++i) bk_of[i] = back[u + i + best_of[i]];
-      ok = _mm256_and_si256(ok, _mm256_cmpeq_epi32(_mm256_and_si256(load(bk_of), di_mask), best));
-      const __m256i base = _mm256_sub_epi32(best, _mm256_set1_epi32(range));
-      __m256d disp_lo = _mm256_cvtepi32_pd(_mm256_castsi256_si128(base));
-      __m256d disp_hi = _mm256_cvtepi32_pd(_mm256_extracti128_si256(base, 1));
-      if (subpixel) {
-        __m256i sub = _mm256_and_si256(ok, _mm256_and_si256(_mm256_cmpgt_epi32(best, zero), _mm256_cmpgt_epi32(last, best)));
-        // The neighbours' keys, likewise.
-        alignas(32) int32_t km_of[8], kp_of[8];
-        for (int i = 0; i < 8; ++i) {
-          const int32_t* k = keys_.data() + static_cast<size_t>(u + i) * kLanes + best_of[i];
-          km_of[i] = k[-1];
-          kp_of[i] = k[1];
-        }
-        const __m256i km = _mm256_or_si256(load(km_of), _mm256_andnot_si256(sub, invalid));
-        const __m256i kp = _mm256_or_si256(load(kp_of), _mm256_andnot_si256(sub, invalid));
-        sub = _mm256_andnot_si256(_mm256_or_si256(_mm256_cmpeq_epi32(km, invalid), _mm256_cmpeq_epi32(kp, invalid)), sub);
-        if (!_mm256_testz_si256(sub, sub)) {
-          const __m256 cm = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sra_epi32(km, bits)), inv_n);
-          const __m256 cp = _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_sra_epi32(kp, bits)), inv_n);
-          disp_lo = _mm256_add_pd(disp_lo, subpixelOffset(_mm256_cvtps_pd(_mm256_castps256_ps128(cm)), c0_lo,
-                                                          _mm256_cvtps_pd(_mm256_castps256_ps128(cp)),
-                                                          widen(_mm256_castsi256_si128(sub)), half_d, neg_half_d, zero_d));
-          disp_hi = _mm256_add_pd(disp_hi, subpixelOffset(_mm256_cvtps_pd(_mm256_extractf128_ps(cm, 1)), c0_hi,
-                                                          _mm256_cvtps_pd(_mm256_extractf128_ps(cp, 1)),
-                                                          widen(_mm256_extracti128_si256(sub, 1)), half_d, neg_half_d, zero_d));
-        }
-      }
-      const __m256 disp = _mm256_set_m128(_mm256_cvtpd_ps(disp_hi), _mm256_cvtpd_ps(disp_lo));
-      _mm256_storeu_ps(out + u, _mm256_blendv_ps(_mm256_loadu_ps(out + u), disp, _mm256_castsi256_ps(ok)));
+      // Targets with a forward cost.
+      const Mask8 candidate{_mm256_andnot_si256(_mm256_cmpeq_epi32(fk, invalid),
+                                                _mm256_cmpgt_epi32(load8(tgt + u), _mm256_setzero_si256()))};
+      // The backward best and the neighbours' keys by scalar loads (faster here than
+      // gathers), at best clamped to a disparity, so that lanes without a match read
+      // inside the row too.
+      alignas(32) int32_t best_of[8];
+      store(best_of, _mm256_min_epi32(_mm256_and_si256(fk, di_mask), last));
+      auto back_best = [&]() FSLAB_TARGET_AVX2 {
+        alignas(32) int32_t bk[8];
+        for (int i = 0; i < 8; ++i) bk[i] = back[u + i + best_of[i]];
+        return Int8(_mm256_and_si256(load(bk), di_mask));
+      };
+      auto neighbour = [&](int side, const Mask8& lanes) FSLAB_TARGET_AVX2 {
+        alignas(32) int32_t k[8];
+        for (int i = 0; i < 8; ++i) k[i] = keys_[static_cast<size_t>(u + i) * kLanes + best_of[i] + side];
+        return costs(_mm256_or_si256(load(k), _mm256_andnot_si256(lanes.m, invalid)));
+      };
+      decideMatch<EightColumns>(rule, candidate, Int8(_mm256_and_si256(fk, di_mask)), costs(fk), back_best, neighbour,
+                                out + u);
     }
     decideRange(v, u, w - half, 1, disparity);
   }
 
   static constexpr int32_t kInvalid = std::numeric_limits<int32_t>::max();
-
-  // Two 4 x 64-bit masks as one 8 x 32-bit mask (lanes in order after permute 0xD8).
-  FSLAB_TARGET_AVX2 static __m256i packMasks(__m256d lo, __m256d hi) {
-    return _mm256_packs_epi32(_mm256_castpd_si256(lo), _mm256_castpd_si256(hi));
-  }
-  // Four 32-bit mask lanes as 64-bit mask lanes.
-  FSLAB_TARGET_AVX2 static __m256d widen(__m128i mask) { return _mm256_castsi256_pd(_mm256_cvtepi32_epi64(mask)); }
-  // The parabola's vertex offset clamp(0.5 (cm - cp) / denom, -0.5, 0.5) where `use` and
-  // denom = cm - 2 c0 + cp > 0, else 0.
-  FSLAB_TARGET_AVX2 static __m256d subpixelOffset(__m256d cm, __m256d c0, __m256d cp, __m256d use, __m256d half,
-                                                  __m256d neg_half, __m256d zero) {
-    const __m256d denom = _mm256_add_pd(_mm256_sub_pd(cm, _mm256_add_pd(c0, c0)), cp);
-    const __m256d x = _mm256_div_pd(_mm256_mul_pd(half, _mm256_sub_pd(cm, cp)), denom);
-    const __m256d clamped = _mm256_min_pd(_mm256_max_pd(x, neg_half), half);
-    return _mm256_blendv_pd(zero, clamped, _mm256_and_pd(use, _mm256_cmp_pd(denom, zero, _CMP_GT_OQ)));
-  }
 
   FSLAB_TARGET_AVX2 static __m256i load(const int32_t* p) {
     return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));

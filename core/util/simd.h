@@ -23,6 +23,14 @@ namespace fslab::simd {
 #endif
 #endif
 
+// A body written once for every level (or for scalars and vectors alike), inlined into
+// each caller so that the caller's target compiles it.
+#if defined(__GNUC__)
+#define FSLAB_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define FSLAB_ALWAYS_INLINE inline
+#endif
+
 enum class Level {
   kBaseline,  // x86-64 (SSE2), or not x86
   kAvx2,      // AVX2
