@@ -128,7 +128,8 @@ void setIntrinsicsBlock(ceres::Problem* problem, ModelType type, std::vector<dou
     problem->SetManifold(intr->data(),
                          new ceres::SubsetManifold(static_cast<int>(intr->size()), constant));
   }
-  // Keep the solution inside the domains CameraModel::validate accepts.
+  // Keep the solution inside the domains CameraModel::validate accepts: fx, fy > 0 and
+  // the intervals of the model's numbers (kParams), open ends moved in by 1e-9.
   double* p = intr->data();
   auto bound = [&](int i, double lo, double hi) {
     problem->SetParameterLowerBound(p, i, lo);
@@ -136,9 +137,22 @@ void setIntrinsicsBlock(ceres::Problem* problem, ModelType type, std::vector<dou
   };
   constexpr double kInf = std::numeric_limits<double>::max();
   bound(0, 1e-6, kInf), bound(1, 1e-6, kInf);
-  if (type == ModelType::kDoubleSphere) bound(4, -1.0 + 1e-9, 1.0), bound(5, 0.0, 1.0);
-  if (type == ModelType::kEucm) bound(4, 0.0, 1.0), bound(5, 1e-9, kInf);
-  if (type == ModelType::kMei) bound(4, 0.0, kInf);
+  const CameraModel m = modelFromParams(type, *intr);  // the lists' lengths
+  camera_detail::dispatch(type, [&](auto tag) {
+    int i = 4;
+    for (const camera_detail::ParamField& f : decltype(tag)::Impl::kParams) {
+      if (f.list) {
+        i += static_cast<int>((m.*f.list).size());
+        continue;
+      }
+      const camera_detail::Interval& v = f.valid;
+      if (v.bounded()) {
+        bound(i, v.lo == -HUGE_VAL ? -kInf : v.lo_open ? v.lo + 1e-9 : v.lo,
+              v.hi == HUGE_VAL ? kInf : v.hi_open ? v.hi - 1e-9 : v.hi);
+      }
+      ++i;
+    }
+  });
 }
 
 double run(ceres::Problem* problem, const SolveSettings& s, int num_points) {

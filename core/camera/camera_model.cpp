@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -122,12 +123,17 @@ void checkFinite(const std::string& field, const std::vector<double>& v) {
   for (size_t i = 0; i < v.size(); ++i) checkFinite(field + "[" + std::to_string(i) + "]", v[i]);
 }
 
-void checkCount(const CameraModel& m, const char* field, const std::vector<double>& v,
-                size_t n) {
-  if (v.size() != n) {
-    fail(field, std::string(modelTypeName(m.type)) + " needs " + std::to_string(n) +
-                    " values, got " + std::to_string(v.size()));
-  }
+// "in (-1, 1]", "> 0", ">= 0": what a number outside `valid` must be.
+std::string intervalText(const camera_detail::Interval& valid) {
+  auto number = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return std::string(buf);
+  };
+  if (valid.hi == HUGE_VAL) return (valid.lo_open ? "> " : ">= ") + number(valid.lo);
+  if (valid.lo == -HUGE_VAL) return (valid.hi_open ? "< " : "<= ") + number(valid.hi);
+  return std::string("in ") + (valid.lo_open ? "(" : "[") + number(valid.lo) + ", " + number(valid.hi) +
+         (valid.hi_open ? ")" : "]");
 }
 
 }  // namespace
@@ -141,41 +147,24 @@ void CameraModel::validate() const {
   if (!(fx > 0.0)) fail("fx", "must be > 0");
   if (!(fy > 0.0)) fail("fy", "must be > 0");
   if (!(max_fov_deg > 0.0 && max_fov_deg < 360.0)) fail("max_fov_deg", "must be in (0, 360)");
-  switch (type) {
-    case ModelType::kEquidistant:
-    case ModelType::kEquisolid:
-    case ModelType::kStereographic:
-    case ModelType::kOrthographic:
-      break;
-    case ModelType::kPolynomial:
-      if (coeffs.empty() || coeffs.size() > 9) {
-        fail("coeffs", "polynomial needs 1 to 9 values, got " + std::to_string(coeffs.size()));
+  // The model's own parameters: kParams' intervals and counts, then its check().
+  camera_detail::dispatch(type, [&](auto tag) {
+    using Impl = typename decltype(tag)::Impl;
+    for (const camera_detail::ParamField& f : Impl::kParams) {
+      if (f.number) {
+        if (f.valid.bounded() && !f.valid.contains(this->*f.number)) fail(f.key, "must be " + intervalText(f.valid));
+        continue;
       }
-      if (!(coeffs[0] > 0.0)) fail("coeffs[0]", "c1 must be > 0");
-      break;
-    case ModelType::kKannalaBrandt:
-      checkCount(*this, "coeffs", coeffs, 4);
-      break;
-    case ModelType::kDoubleSphere:
-      if (!(xi > -1.0 && xi <= 1.0)) fail("xi", "must be in (-1, 1]");
-      if (!(alpha >= 0.0 && alpha <= 1.0)) fail("alpha", "must be in [0, 1]");
-      break;
-    case ModelType::kEucm:
-      if (!(alpha >= 0.0 && alpha <= 1.0)) fail("alpha", "must be in [0, 1]");
-      if (!(beta > 0.0)) fail("beta", "must be > 0");
-      break;
-    case ModelType::kMei:
-      if (!(xi >= 0.0)) fail("xi", "must be >= 0");
-      checkCount(*this, "coeffs", coeffs, 4);
-      break;
-    case ModelType::kOcam:
-      if (fx != 1.0 || fy != 1.0) fail(fx != 1.0 ? "fx" : "fy", "must be 1 for ocam");
-      if (pol.empty()) fail("pol", "must not be empty");
-      if (!(pol[0] < 0.0)) fail("pol[0]", "must be < 0 (OCamCalib's optical axis is -z)");
-      if (invpol.empty()) fail("invpol", "must not be empty");
-      if (!(c - d * e > 0.0)) fail("c", "c - d * e must be > 0 (invertible affine part)");
-      break;
-  }
+      const auto count = static_cast<long long>((this->*f.list).size());
+      if (count < f.min_count || count > f.max_count) {
+        const std::string needs = f.min_count == f.max_count
+                                      ? std::to_string(f.min_count)
+                                      : std::to_string(f.min_count) + " to " + std::to_string(f.max_count);
+        fail(f.key, std::string(modelTypeName(type)) + " needs " + needs + " values, got " + std::to_string(count));
+      }
+    }
+    if constexpr (requires { Impl::check(*this, fail); }) Impl::check(*this, fail);
+  });
 }
 
 namespace camera_detail {

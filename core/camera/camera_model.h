@@ -22,11 +22,13 @@
 //     field needs a line in validate()'s finite checks too).
 //  2. Its formula: template <> struct camera_detail::Model<ModelType::kNew> in the header
 //     of its family (or a new one included by camera_model_impl.h) with kParams (the
-//     parameters after fx, fy, cx, cy: rig keys, CameraModel fields, counts), project<A,
-//     P, T> on any scalar and unproject in double, the formula and its valid set in the
-//     comment, and a cited source. Everything written in T(k[i]) terms (model_common.h).
-//  3. camera_model.cpp: its parameter ranges in CameraModel::validate() and its domain
-//     (the largest theta where the mapping is one to one) in computeLimits().
+//     parameters after fx, fy, cx, cy: rig keys, CameraModel fields, counts, the numbers'
+//     valid intervals, which validate() checks and the calibration solver keeps to),
+//     check() where a parameter has other conditions, project<A, P, T> on any scalar and
+//     unproject in double, the formula and its valid set in the comment, and a cited
+//     source. Everything written in T(k[i]) terms (model_common.h).
+//  3. camera_model.cpp: its domain (the largest theta where the mapping is one to one)
+//     in computeLimits().
 //  4. core/calib/calibrate.cpp: its start from the equidistant fit (startFromEquidistant);
 //     a model that is not calibrated is refused in CalibOptions::check (as ocam).
 //     core/calib/bundle.cpp: parameters the solver keeps constant (constantParams).

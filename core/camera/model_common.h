@@ -4,6 +4,8 @@
 //
 // Each model is a struct camera_detail::Model<ModelType::k...> with
 //   static constexpr std::array<ParamField, N> kParams;  // its parameters after fx..cy
+//   static void check(const CameraModel&, Fail);  // optional: conditions beyond kParams'
+//                                                 // intervals and counts; fail(key, what)
 //   template <Assoc A, typename P, typename T>
 //   static bool project(const P* k, int n, const Limits&, const T p[3], T px[2]);
 //   static bool unproject(const double* k, int n, const Limits&, const double px[2], double ray[3]);
@@ -28,23 +30,37 @@
 
 namespace fslab::camera_detail {
 
+// The values a number may take, from lo to hi, each end open or closed; an infinite end
+// bounds nothing. CameraModel::validate refuses a number outside it and the calibration
+// solver keeps the number inside (an open end moved in by 1e-9).
+struct Interval {
+  double lo = -HUGE_VAL, hi = HUGE_VAL;
+  bool lo_open = false, hi_open = false;
+
+  constexpr bool contains(double x) const {
+    return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
+  }
+  constexpr bool bounded() const { return lo != -HUGE_VAL || hi != HUGE_VAL; }
+};
+
 // One parameter of a model after fx, fy, cx, cy: its key in a rig file, where
-// CameraModel holds it (a number, or a list of min_count..max_count numbers) and, for a
-// list whose length may vary, its form in messages.
+// CameraModel holds it (a number, or a list of min_count..max_count numbers), for a list
+// whose length may vary its form in messages, and for a number its valid values.
 struct ParamField {
   const char* key;
   double CameraModel::*number = nullptr;
   std::vector<double> CameraModel::*list = nullptr;
   int min_count = 1, max_count = 1;
   const char* form = "";
+  Interval valid = {};
 };
 
-inline constexpr ParamField numberParam(const char* key, double CameraModel::*field) {
-  return {key, field, nullptr, 1, 1, ""};
+inline constexpr ParamField numberParam(const char* key, double CameraModel::*field, Interval valid = {}) {
+  return {key, field, nullptr, 1, 1, "", valid};
 }
 inline constexpr ParamField listParam(const char* key, std::vector<double> CameraModel::*field,
                                       int min_count, int max_count, const char* form = "") {
-  return {key, nullptr, field, min_count, max_count, form};
+  return {key, nullptr, field, min_count, max_count, form, {}};
 }
 
 // Constants of one model that every point needs; computed once per call of

@@ -31,6 +31,15 @@ struct Model<ModelType::kOcam> {
       listParam("pol", &CameraModel::pol, 0, INT_MAX), listParam("invpol", &CameraModel::invpol, 0, INT_MAX),
       numberParam("c", &CameraModel::c), numberParam("d", &CameraModel::d), numberParam("e", &CameraModel::e)};
 
+  template <class Fail>
+  static void check(const CameraModel& m, Fail fail) {
+    if (m.fx != 1.0 || m.fy != 1.0) fail(m.fx != 1.0 ? "fx" : "fy", "must be 1 for ocam");
+    if (m.pol.empty()) fail("pol", "must not be empty");
+    if (!(m.pol[0] < 0.0)) fail("pol[0]", "must be < 0 (OCamCalib's optical axis is -z)");
+    if (m.invpol.empty()) fail("invpol", "must not be empty");
+    if (!(m.c - m.d * m.e > 0.0)) fail("c", "c - d * e must be > 0 (invertible affine part)");
+  }
+
   // rho in [0, lim.max_r] whose ray has incidence theta (<= lim.max_theta).
   template <typename P>
   static bool solveRho(const P* k, int n, const Limits& lim, double theta, double* rho) {

@@ -161,6 +161,10 @@ struct Polynomial {
   static bool invert(const double* k, int n, const Limits& lim, double r, double* t) {
     return invertByNewton<Polynomial>(k, n, lim, r, t);
   }
+  template <class Fail>
+  static void check(const CameraModel& m, Fail fail) {
+    if (!(m.coeffs[0] > 0.0)) fail("coeffs[0]", "c1 must be > 0");
+  }
 };
 
 // k[4..8) = [k1, k2, k3, k4], as cv::fisheye.
@@ -190,6 +194,10 @@ struct KannalaBrandt {
   struct Model<ModelType::kType> {                                                           \
     using Curve = G;                                                                         \
     static constexpr auto kParams = G::kParams;                                              \
+    template <class Fail, class C = G> /* C: G, dependent for the requires */               \
+    static void check(const CameraModel& m, Fail fail) {                                     \
+      if constexpr (requires { C::check(m, fail); }) C::check(m, fail);                      \
+    }                                                                                        \
     template <Assoc A, typename P, typename T>                                               \
     FSLAB_FLATTEN static bool project(const P* k, int n, const Limits& l, const T p[3], T px[2]) { \
       return projectRadial<G, A>(k, n, l, p, px);                                            \

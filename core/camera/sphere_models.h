@@ -37,8 +37,9 @@ inline bool insideFov(const Limits& lim, double zv, double normv) {
 
 template <>
 struct Model<ModelType::kDoubleSphere> {
-  static constexpr std::array<ParamField, 2> kParams{numberParam("xi", &CameraModel::xi),
-                                                     numberParam("alpha", &CameraModel::alpha)};
+  static constexpr std::array<ParamField, 2> kParams{
+      numberParam("xi", &CameraModel::xi, {-1.0, 1.0, true, false}),
+      numberParam("alpha", &CameraModel::alpha, {0.0, 1.0})};
   template <Assoc A, typename P, typename T>
   FSLAB_FLATTEN static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
     using std::sqrt;
@@ -75,8 +76,9 @@ struct Model<ModelType::kDoubleSphere> {
 
 template <>
 struct Model<ModelType::kEucm> {
-  static constexpr std::array<ParamField, 2> kParams{numberParam("alpha", &CameraModel::alpha),
-                                                     numberParam("beta", &CameraModel::beta)};
+  static constexpr std::array<ParamField, 2> kParams{
+      numberParam("alpha", &CameraModel::alpha, {0.0, 1.0}),
+      numberParam("beta", &CameraModel::beta, {0.0, HUGE_VAL, true, false})};
   template <Assoc A, typename P, typename T>
   FSLAB_FLATTEN static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
     using std::sqrt;
@@ -108,7 +110,7 @@ struct Model<ModelType::kEucm> {
 template <>
 struct Model<ModelType::kMei> {
   static constexpr std::array<ParamField, 2> kParams{
-      numberParam("xi", &CameraModel::xi),
+      numberParam("xi", &CameraModel::xi, {0.0, HUGE_VAL}),
       listParam("coeffs", &CameraModel::coeffs, 4, 4, "[k1, k2, p1, p2]")};
   template <Assoc A, typename P, typename T>
   FSLAB_FLATTEN static bool project(const P* k, int, const Limits& lim, const T p[3], T px[2]) {
