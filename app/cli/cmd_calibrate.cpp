@@ -27,6 +27,7 @@ struct CalibrateArgs {
   std::vector<std::string> images_left, images_right;
   int polynomial_terms = 9;
   bool keep_outliers = false;
+  bool refine_stereo_intrinsics = false;
 };
 
 int runCalibrate(const CalibrateArgs& args) {
@@ -52,6 +53,7 @@ int runCalibrate(const CalibrateArgs& args) {
   opt.model = *type;
   opt.polynomial_terms = a.polynomial_terms;
   opt.drop_outliers = !a.keep_outliers;
+  opt.keep_intrinsics_if_unsynchronised = !a.refine_stereo_intrinsics;
   opt.check();
   // Every output is checked before anything is read, and all are written together at the end.
   std::vector<std::filesystem::path> inputs{a.points_left, a.points_right, a.object_points};
@@ -178,6 +180,9 @@ const bool registered = registerCommand(
       sub.add_option("--polynomial-terms", a->polynomial_terms, "terms of the polynomial model (1..9)")
           ->capture_default_str();
       sub.add_flag("--keep-outliers", a->keep_outliers, "do not drop outlier views nor stereo outlier pairs");
+      sub.add_flag("--refine-stereo-intrinsics", a->refine_stereo_intrinsics,
+                   "refine the intrinsics in the stereo solve even when stereo outlier pairs were split off "
+                   "(by default each camera then keeps its own fit: docs/calibration.md, step 8)");
       return [a] { return runCalibrate(*a); };
     });
 

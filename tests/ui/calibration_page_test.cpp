@@ -213,6 +213,10 @@ TEST(CalibrationPage, RealStereoPairsCalibrateLikeTheCoreAndCancelLeavesNoResult
   EXPECT_EQ(summary.count("held-out rms"), 2) << summary.toStdString();
   EXPECT_TRUE(summary.contains("stereo outliers (not used for R, T): ")) << summary.toStdString();
   EXPECT_TRUE(summary.contains("left-0035.png")) << summary.toStdString();
+  // The result's warnings in amber, as the CLI prints them; none here (the stereo step was
+  // asked to keep each camera's intrinsics: nothing to warn about).
+  EXPECT_TRUE(r.warnings.empty());
+  EXPECT_TRUE(page.warningsText().isEmpty()) << page.warningsText().toStdString();
   // The uncertainty beside the coverage: the view images tinted by sigma, the coverage
   // outlines still drawn over them, a colour scale; grey again when switched off.
   auto coloured = [](const QImage& im) {
@@ -251,6 +255,22 @@ TEST(CalibrationPage, RealStereoPairsCalibrateLikeTheCoreAndCancelLeavesNoResult
   QCoreApplication::processEvents();
   const QString shot = QString::fromStdString((fs::path(FSLAB_BINARY_DIR) / "calibration_page.png").string());
   ASSERT_TRUE(page.grab().save(shot));
+
+  // Solved again with the stereo step free to refine: the stereo outlier pair makes it keep
+  // each camera's own fit after all (docs/calibration.md, step 8), and the page says so in
+  // amber, as `fslab-cli calibrate` does.
+  CalibOptions free_opt = page.settings()->options();
+  free_opt.stereo_fix_intrinsics = false;
+  page.settings()->setOptions(free_opt);
+  QTest::mouseClick(button(page, "calibrate"), Qt::LeftButton);
+  waitIdle(page);
+  ASSERT_NE(page.solve(), nullptr) << page.messageText().toStdString();
+  const CalibResult& again = page.solve()->result;
+  ASSERT_FALSE(again.warnings.empty());
+  EXPECT_FALSE(again.stereo_intrinsics_refined);
+  for (const std::string& w : again.warnings)
+    EXPECT_TRUE(page.warningsText().contains(QString::fromStdString(w))) << w;
+  EXPECT_TRUE(page.warningsText().contains("keeps its own intrinsics")) << page.warningsText().toStdString();
 }
 
 // A folder of copies with one corrupt image; a folder of blank images; one view only.

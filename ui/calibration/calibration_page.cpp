@@ -19,6 +19,7 @@
 #include "ui/views/colormap.h"
 #include "ui/views/image_view.h"
 #include "ui/common/job_controller.h"
+#include "ui/common/warnings_label.h"
 #include "ui/views/overlays.h"
 
 namespace fslab::ui {
@@ -96,6 +97,7 @@ CalibrationPage::CalibrationPage(QWidget* parent)
       status_(new QLabel),
       message_(new QLabel),
       summary_(new QLabel),
+      warnings_(new QLabel),
       legend_(new QLabel),
       progress_(new QProgressBar),
       detect_button_(new QPushButton(tr("Detect board"))),
@@ -141,6 +143,10 @@ CalibrationPage::CalibrationPage(QWidget* parent)
   controls_layout->addWidget(status_);
   controls_layout->addWidget(message_);
   controls_layout->addWidget(summary_);
+  warnings_->setObjectName("calibrationWarnings");
+  warnings_->setWordWrap(true);
+  warnings_->hide();
+  controls_layout->addWidget(warnings_);
   controls_layout->addStretch(1);
   controls_layout->addWidget(save_button_);
   controls->setFixedWidth(360);
@@ -299,6 +305,7 @@ bool CalibrationPage::calibrate() {
   }
   solve_.reset();
   summary_->clear();
+  showWarnings(warnings_, {});
   table_->setDetection(*detection_);
   updateOverlays();
   solve_status_->set({});
@@ -311,6 +318,10 @@ bool CalibrationPage::calibrate() {
         solve_ = std::move(s);
         table_->setResult(solve_->result);
         summary_->setText(summaryLines(solve_->result, solve_->rig).join(QLatin1Char('\n')));
+        // As `fslab-cli calibrate` prints them ("calibrate: warning: ...").
+        std::vector<Warning> warnings;
+        for (const std::string& w : solve_->result.warnings) warnings.push_back({"calibration", w, std::nullopt});
+        showWarnings(warnings_, warnings);
         showView(current_view_);
         status_->setText(tr("Calibrated"));
         updateOverlays();
@@ -438,6 +449,7 @@ void CalibrationPage::clearResults() {
   solve_.reset();
   table_->setRowCount(0);
   summary_->clear();
+  showWarnings(warnings_, {});
   showView(-1);
   updateControls();
 }
@@ -460,5 +472,6 @@ void CalibrationPage::updateControls() {
 QString CalibrationPage::statusText() const { return status_->text(); }
 QString CalibrationPage::messageText() const { return message_->text(); }
 QString CalibrationPage::summaryText() const { return summary_->text(); }
+QString CalibrationPage::warningsText() const { return warnings_->isHidden() ? QString() : warnings_->text(); }
 
 }  // namespace fslab::ui

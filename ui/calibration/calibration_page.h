@@ -76,6 +76,8 @@ class CalibrationPage : public QWidget {
   QString statusText() const;   // the job's stage and progress
   QString messageText() const;  // the last error, empty when the last action succeeded
   QString summaryText() const;  // the result: each camera's model and rms
+  // The result's warnings (amber, one per line; empty when none or hidden).
+  QString warningsText() const;
   QString uncertaintyLegend() const;  // the sigma colour scale shown, empty when none
   // Shows the view images tinted by the projection uncertainty (after a solve).
   void setUncertaintyShown(bool shown);
@@ -115,6 +117,7 @@ class CalibrationPage : public QWidget {
   QLabel* status_;
   QLabel* message_;
   QLabel* summary_;
+  QLabel* warnings_;  // CalibResult::warnings, in amber
   QLabel* legend_;
   QProgressBar* progress_;
   QPushButton* detect_button_;

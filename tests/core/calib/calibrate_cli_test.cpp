@@ -1,6 +1,7 @@
 // `fslab-cli calibrate` end to end: OpenCV's fisheye point files in, a rig (world = left
 // camera) and a report with the rms as OpenCV returns it and per-view errors out; images
 // with --board; bad input exits 2 and writes nothing.
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
@@ -62,6 +63,30 @@ TEST(CalibrateCli, StereoFromPointFiles) {
   EXPECT_EQ(rep["results"]["views"][0]["residuals_px"].size(), 48u);
   EXPECT_TRUE(rep["results"]["dropped_views"].empty());
   EXPECT_TRUE(rep["poses"].contains("right"));
+}
+
+// The 46 ROS pairs (stored corners): stereo outlier pairs are split off, so by default each
+// camera keeps its own fit (docs/calibration.md, step 8) and the report says so;
+// --refine-stereo-intrinsics refines them anyway, and they move off the own fit.
+TEST(CalibrateCli, StereoIntrinsicsKeptUnlessAskedToRefine) {
+  const std::string c = (kData / "ros_fisheye_corners").string();
+  const std::string args = "calibrate --model kannala_brandt --points-left " + c + "/left.yaml --points-right " + c +
+                           "/right.yaml --object-points " + c + "/object.yaml --image-size 800x503 --out ";
+  nlohmann::json kept, refined;
+  for (const bool refine : {false, true}) {
+    const fs::path rig = tmpDir() / (refine ? "ros_refined.json" : "ros_kept.json");
+    const fs::path rep = tmpDir() / (refine ? "ros_refined_report.json" : "ros_kept_report.json");
+    ASSERT_EQ(run(args + rig.string() + " --report " + rep.string() + (refine ? " --refine-stereo-intrinsics" : "")), 0);
+    (refine ? refined : kept) = nlohmann::json::parse(readFile(rep));
+  }
+  EXPECT_EQ(kept["results"]["stereo"]["intrinsics_refined"], false);
+  EXPECT_EQ(refined["results"]["stereo"]["intrinsics_refined"], true);
+  EXPECT_FALSE(kept["results"]["stereo"]["outlier_pairs"].empty());
+  const nlohmann::json& k = kept["results"]["cameras"][0];
+  const nlohmann::json& r = refined["results"]["cameras"][0];
+  EXPECT_NEAR(k["model"]["cy"].get<double>(), k["single_camera"]["model"]["cy"].get<double>(), 1e-9);
+  // Measured: the joint solve moves the left cy by 0.63 px.
+  EXPECT_GT(std::abs(r["model"]["cy"].get<double>() - r["single_camera"]["model"]["cy"].get<double>()), 0.3);
 }
 
 TEST(CalibrateCli, MonoFromImages) {
