@@ -1,11 +1,12 @@
-// fslab-cli convert: between our rig JSON, OpenCV FileStorage YAML/XML, Kalibr
-// camchain.yaml and (import only) OCamCalib calib_results.txt. The formats are chosen
-// from the file names (core/calib/interop.h) unless given.
+// fslab-cli convert: calibration files between fslab's rig JSON and other tools' formats
+// (core/calib/interop.h; docs/formats.md, "convert"). The formats are chosen from the file
+// names and contents unless given; --camera picks one camera of a rig.
 #include <iostream>
 #include <memory>
 
 #include "app/cli/command.h"
 #include "core/calib/interop.h"
+#include "core/io/report.h"
 #include "core/util/error.h"
 #include "core/util/output_set.h"
 
@@ -13,22 +14,41 @@ namespace fslab::cli {
 namespace {
 
 struct ConvertArgs {
-  std::string in, out, in_format, out_format;
+  std::vector<std::string> in;
+  std::string out, in_format, out_format, camera;
 };
 
-CalibFileFormat pick(const std::string& name, const char* option) {
+CalibFileFormat pick(const std::string& name, const char* option, bool writable) {
   const auto f = formatFromName(name);
-  if (!f) throw InputError(std::string(option) + ": unknown format '" + name + "' (rig, opencv, kalibr, ocam)");
+  if (!f || (writable ? !canWrite(*f) : !canRead(*f))) {
+    throw InputError(std::string(option) + ": " + (f ? "fslab does not " + std::string(writable ? "write" : "read") +
+                                                           " '" + name + "'"
+                                                     : "unknown format '" + name + "'") +
+                     " (" + formatNames(writable) + ")");
+  }
   return *f;
 }
 
 int runConvert(const ConvertArgs& a) {
-  OutputSet outputs({{"--out", a.out}}, {a.in});  // checked before the input is read
-  const auto in_format = a.in_format.empty() ? detectInputFormat(a.in) : pick(a.in_format, "--in-format");
-  const auto out_format = a.out_format.empty() ? outputFormatFor(a.out) : pick(a.out_format, "--out-format");
-  const Rig rig = readCalibrationFile(a.in, in_format);
-  outputs.write("--out", [&](const std::filesystem::path& tmp) { writeCalibrationFile(tmp, rig, out_format); });
+  const std::vector<std::filesystem::path> inputs(a.in.begin(), a.in.end());
+  OutputSet outputs({{"--out", a.out}}, inputs);  // checked before the input is read
+  const auto in_format = a.in_format.empty() ? detectInputFormat(inputs[0]) : pick(a.in_format, "--in-format", false);
+  if (inputs.size() == 2) {
+    const auto second = a.in_format.empty() ? detectInputFormat(inputs[1]) : in_format;
+    if (second != in_format) {
+      throw InputError("--in: " + a.in[0] + " is " + formatName(in_format) + ", " + a.in[1] + " is " +
+                       formatName(second) + ": a pair is two ROS camera_info files");
+    }
+  }
+  const auto out_format = a.out_format.empty() ? outputFormatFor(a.out) : pick(a.out_format, "--out-format", true);
+  std::vector<Warning> warnings;
+  const Rig read = readCalibrationFiles(inputs, in_format, &warnings);
+  const Rig rig = selectCameras(read, a.camera, out_format);
+  outputs.write("--out", [&](const std::filesystem::path& tmp) {
+    writeCalibrationFile(tmp, rig, out_format, &warnings);
+  });
   outputs.commit();
+  for (const Warning& w : warnings) std::cerr << "convert: " << warningLine(w) << "\n";
   std::cerr << "convert: " << formatName(in_format) << " -> " << formatName(out_format) << ", "
             << rig.cameras.size() << " camera(s):";
   for (const RigCamera& c : rig.cameras) std::cerr << " " << c.name << " (" << modelTypeName(c.model.type) << ")";
@@ -37,13 +57,21 @@ int runConvert(const ConvertArgs& a) {
 }
 
 const bool registered = registerCommand(
-    "convert", "Convert calibration files: rig JSON, OpenCV YAML/XML, Kalibr camchain, OCamCalib (import)",
+    "convert",
+    "Convert calibration files: rig JSON, OpenCV YAML/XML, Kalibr camchain, ROS camera_info, mrcal .cameramodel, "
+    "OCamCalib (import); ORB-SLAM3, basalt, COLMAP (export)",
     [](CLI::App& sub) -> RunFn {
       auto a = std::make_shared<ConvertArgs>();
-      sub.add_option("--in", a->in, "input file")->required();
+      sub.add_option("--in", a->in, "input file; twice for a ROS camera_info pair (left, then right)")
+          ->required()
+          ->expected(1, 2)
+          ->take_all();
       sub.add_option("--out", a->out, "output file")->check(outputPath())->required();
-      sub.add_option("--in-format", a->in_format, "rig, opencv, kalibr or ocam (default: from the name)");
-      sub.add_option("--out-format", a->out_format, "rig, opencv or kalibr (default: from the name)");
+      sub.add_option("--in-format", a->in_format,
+                     "rig, opencv, kalibr, ocam, ros or mrcal (default: from the name and the content)");
+      sub.add_option("--out-format", a->out_format,
+                     "rig, opencv, kalibr, ros, mrcal, orbslam3, basalt or colmap (default: from the name)");
+      sub.add_option("--camera", a->camera, "the rig's camera to write (needed for one-camera formats and a rig of two)");
       return [a] { return runConvert(*a); };
     });
 

@@ -2,11 +2,18 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include <opencv2/core.hpp>
 
 #include "core/calib/file_storage.h"
+#include "core/calib/basalt_format.h"
+#include "core/calib/colmap_format.h"
+#include "core/calib/interop_detail.h"
+#include "core/calib/mrcal_format.h"
+#include "core/calib/orbslam3_format.h"
+#include "core/calib/ros_format.h"
 #include "core/camera/ocam_import.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -15,7 +22,8 @@
 
 namespace fslab {
 namespace fs = std::filesystem;
-namespace {
+
+namespace interop_detail {
 
 std::string cameraName(size_t i, size_t n) {
   if (i == 0) return "left";
@@ -23,7 +31,6 @@ std::string cameraName(size_t i, size_t n) {
   return i == 1 ? "right" : "cam" + std::to_string(i);
 }
 
-// right_from_left of two rig cameras (world_from_camera poses; absent = identity).
 Eigen::Isometry3d camFromWorld(const RigCamera& c) {
   Eigen::Isometry3d w = Eigen::Isometry3d::Identity();
   if (c.pose) {
@@ -33,6 +40,10 @@ Eigen::Isometry3d camFromWorld(const RigCamera& c) {
   return w.inverse();
 }
 
+Eigen::Isometry3d bFromA(const RigCamera& a, const RigCamera& b) {
+  return camFromWorld(b) * camFromWorld(a).inverse();
+}
+
 Pose poseFromWorldFromCam(const Eigen::Isometry3d& w) {
   Pose p;
   p.orientation = Eigen::Quaterniond(w.linear()).normalized();
@@ -40,8 +51,12 @@ Pose poseFromWorldFromCam(const Eigen::Isometry3d& w) {
   return p;
 }
 
-// The numbers of a node: a number, a sequence (nested), or an opencv-matrix. `what` names
-// the file and key for messages.
+void checkRotation(const Eigen::Matrix3d& R, const std::string& what) {
+  if (!R.allFinite() || (R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-5 || R.determinant() < 0) {
+    throw InputError(what + ": not a rotation matrix");
+  }
+}
+
 std::vector<double> flatNumbers(const cv::FileNode& n, const std::string& what) {
   std::vector<double> v;
   if (n.isMap()) {
@@ -71,7 +86,7 @@ std::vector<double> numbers(const cv::FileNode& n, const std::string& where, con
   return v;
 }
 
-void finish(RigCamera* cam, const std::string& where) {
+void finishImportedCamera(RigCamera* cam, const std::string& where) {
   try {
     cam->model.max_fov_deg = 359.0;
     cam->model.validate();
@@ -80,6 +95,53 @@ void finish(RigCamera* cam, const std::string& where) {
   }
   setFovFromImage(&cam->model, cam->width, cam->height);
 }
+
+std::string numberText(double x) {
+  char buf[40];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+std::string listText(const std::vector<double>& v) {
+  std::string s = "[";
+  char buf[40];
+  for (size_t i = 0; i < v.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%.17g", v[i]);
+    s += (i ? ", " : "") + std::string(buf);
+  }
+  return s + "]";
+}
+
+std::string shortListText(const std::vector<double>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + numberText(v[i]);
+  return s + "]";
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string cameraNames(const Rig& rig) {
+  std::string s;
+  for (const RigCamera& c : rig.cameras) s += (s.empty() ? "" : ", ") + c.name;
+  return s;
+}
+
+void throwNoForm(const Rig& rig, size_t i, const std::string& format, const std::string& what) {
+  throw InputError("cameras[" + std::to_string(i) + "].model (" + rig.cameras[i].name + "): " +
+                   std::string(modelTypeName(rig.cameras[i].model.type)) + " has no " + format + " form (" + what +
+                   ")");
+}
+
+}  // namespace interop_detail
+
+namespace {
+using namespace interop_detail;
 
 // ---- OpenCV FileStorage -------------------------------------------------------------
 
@@ -133,7 +195,7 @@ Rig readOpenCv(const fs::path& path) {
       throw InputError(where + "model: '" + std::string(model) + "' does not match the keys (" +
                        std::string(modelTypeName(cam.model.type)) + ")");
     }
-    finish(&cam, where);
+    finishImportedCamera(&cam, where);
     cam.pose = Pose();
     rig.cameras.push_back(std::move(cam));
   }
@@ -245,7 +307,7 @@ Rig readKalibr(const fs::path& path) {
       throw InputError(where + "camera_model: " + cm + "-" + dm +
                        " is not supported (pinhole-equidistant, omni-radtan, ds-none, eucm-none)");
     }
-    finish(&cam, where);
+    finishImportedCamera(&cam, where);
     if (i > 0) {
       const auto T = numbers(n["T_cn_cnm1"], where, "T_cn_cnm1", 16);
       Eigen::Matrix4d M = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(T.data());
@@ -260,16 +322,6 @@ Rig readKalibr(const fs::path& path) {
     rig.cameras.push_back(std::move(cam));
   }
   return rig;
-}
-
-std::string list(const std::vector<double>& v) {
-  std::string s = "[";
-  char buf[40];
-  for (size_t i = 0; i < v.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%.17g", v[i]);
-    s += (i ? ", " : "") + std::string(buf);
-  }
-  return s + "]";
 }
 
 void writeKalibr(const fs::path& path, const Rig& rig) {
@@ -310,22 +362,17 @@ void writeKalibr(const fs::path& path, const Rig& rig) {
       const Eigen::Matrix4d T =
           (camFromWorld(cam) * camFromWorld(rig.cameras[i - 1]).inverse()).matrix();
       out << "  T_cn_cnm1:\n";
-      for (int r = 0; r < 4; ++r) out << "  - " << list({T(r, 0), T(r, 1), T(r, 2), T(r, 3)}) << "\n";
+      for (int r = 0; r < 4; ++r) out << "  - " << listText({T(r, 0), T(r, 1), T(r, 2), T(r, 3)}) << "\n";
     }
     out << "  cam_overlaps: []\n";
     out << "  camera_model: " << cm << "\n";
-    out << "  distortion_coeffs: " << list(dist) << "\n";
+    out << "  distortion_coeffs: " << listText(dist) << "\n";
     out << "  distortion_model: " << dm << "\n";
-    out << "  intrinsics: " << list(intr) << "\n";
+    out << "  intrinsics: " << listText(intr) << "\n";
     out << "  resolution: [" << cam.width << ", " << cam.height << "]\n";
     out << "  rostopic: /" << cam.name << "/image_raw\n";
   }
   writeFileAtomic(path, out.str());
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
 }
 
 }  // namespace
@@ -335,54 +382,163 @@ void setFovFromImage(CameraModel* model, int width, int height) {
   model->max_fov_deg = std::min(359.0, 2.0 * maxThetaInImage(*model, width, height) * 180.0 / M_PI);
 }
 
-std::string formatName(CalibFileFormat f) {
-  switch (f) {
-    case CalibFileFormat::kRig: return "rig";
-    case CalibFileFormat::kOpenCv: return "opencv";
-    case CalibFileFormat::kKalibr: return "kalibr";
-    case CalibFileFormat::kOcam: return "ocam";
+namespace {
+
+// What each format is and can do. max_cameras 0: no limit.
+struct FormatInfo {
+  CalibFileFormat format;
+  const char* name;
+  const char* title;  // for messages: "a ros file holds one camera"
+  bool reads, writes;
+  size_t max_cameras;
+};
+
+constexpr FormatInfo kFormats[] = {
+    {CalibFileFormat::kRig, "rig", "fslab rig JSON", true, true, 0},
+    {CalibFileFormat::kOpenCv, "opencv", "OpenCV FileStorage", true, true, 2},
+    {CalibFileFormat::kKalibr, "kalibr", "Kalibr camchain", true, true, 0},
+    {CalibFileFormat::kOcam, "ocam", "OCamCalib calib_results.txt", true, false, 1},
+    {CalibFileFormat::kRos, "ros", "ROS camera_info", true, true, 1},
+    {CalibFileFormat::kMrcal, "mrcal", "mrcal .cameramodel", true, true, 1},
+    {CalibFileFormat::kOrbSlam3, "orbslam3", "ORB-SLAM3 settings", false, true, 2},
+    {CalibFileFormat::kBasalt, "basalt", "basalt calibration", false, true, 0},
+    {CalibFileFormat::kColmap, "colmap", "COLMAP cameras.txt", false, true, 0},
+};
+
+const FormatInfo& info(CalibFileFormat f) {
+  for (const FormatInfo& i : kFormats) {
+    if (i.format == f) return i;
   }
-  return "?";
+  throw std::logic_error("calibration file format without an entry");
 }
 
+// Export-only formats named when such a file is given as input.
+[[noreturn]] void throwExportOnly(const fs::path& path, CalibFileFormat f) {
+  throw InputError(path.string() + ": is " + info(f).title + " (" + info(f).name +
+                   "), which fslab writes but does not read (read: " + formatNames(false) + ")");
+}
+
+bool hasLineStarting(const std::string& text, const std::vector<std::string>& prefixes) {
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    for (const std::string& p : prefixes) {
+      if (line.rfind(p, 0) == 0) return true;
+    }
+  }
+  return false;
+}
+
+// YAML of the tools we know, told apart by their top-level keys.
+CalibFileFormat yamlFormat(const fs::path& path, const std::string& text) {
+  if (hasLineStarting(text, {"cam0:"})) return CalibFileFormat::kKalibr;
+  if (hasLineStarting(text, {"camera_matrix:"}) && hasLineStarting(text, {"distortion_model:"})) {
+    return CalibFileFormat::kRos;
+  }
+  if (hasLineStarting(text, {"Camera.type:", "Camera1.fx:"})) throwExportOnly(path, CalibFileFormat::kOrbSlam3);
+  return CalibFileFormat::kOpenCv;
+}
+
+// A COLMAP camera list: comment lines, then "ID MODEL W H params" lines.
+bool looksLikeColmap(const std::string& text) {
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("# Camera list", 0) == 0) return true;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    long id = 0;
+    std::string model;
+    return static_cast<bool>(words >> id >> model) && !model.empty() && std::isupper(static_cast<unsigned char>(model[0]));
+  }
+  return false;
+}
+
+}  // namespace
+
+std::string formatName(CalibFileFormat f) { return info(f).name; }
+
 std::optional<CalibFileFormat> formatFromName(const std::string& name) {
-  for (auto f : {CalibFileFormat::kRig, CalibFileFormat::kOpenCv, CalibFileFormat::kKalibr, CalibFileFormat::kOcam}) {
-    if (formatName(f) == name) return f;
+  for (const FormatInfo& i : kFormats) {
+    if (i.name == name) return i.format;
   }
   return std::nullopt;
 }
 
+std::string formatNames(bool writable) {
+  std::string s;
+  for (const FormatInfo& i : kFormats) {
+    if (writable ? i.writes : i.reads) s += (s.empty() ? "" : ", ") + std::string(i.name);
+  }
+  return s;
+}
+
+bool canRead(CalibFileFormat f) { return info(f).reads; }
+bool canWrite(CalibFileFormat f) { return info(f).writes; }
+size_t maxCameras(CalibFileFormat f) { return info(f).max_cameras; }
+
 CalibFileFormat detectInputFormat(const fs::path& path) {
   const std::string ext = lower(path.extension().string());
-  if (ext == ".json") return CalibFileFormat::kRig;
-  if (ext == ".txt") return CalibFileFormat::kOcam;
   if (ext == ".xml") return CalibFileFormat::kOpenCv;
-  if (ext == ".yaml" || ext == ".yml") {
-    const std::string text = readFile(path);
-    if (text.rfind("%YAML", 0) == 0) return CalibFileFormat::kOpenCv;
-    std::istringstream lines(text);
-    for (std::string line; std::getline(lines, line);) {
-      if (line.rfind("cam0:", 0) == 0) return CalibFileFormat::kKalibr;
+  if (ext == ".cameramodel") return CalibFileFormat::kMrcal;
+  const bool known = ext == ".json" || ext == ".txt" || ext == ".yaml" || ext == ".yml";
+  limits::checkFileSize(path, limits::kMaxTextFileBytes);
+  const std::string text = readFile(path);
+  if (ext == ".json") {
+    if (text.find("\"value0\"") != std::string::npos && text.find("\"fslab.rig.v1\"") == std::string::npos) {
+      throwExportOnly(path, CalibFileFormat::kBasalt);
     }
-    return CalibFileFormat::kOpenCv;
+    return CalibFileFormat::kRig;
+  }
+  if (ext == ".txt") {
+    if (looksLikeColmap(text)) throwExportOnly(path, CalibFileFormat::kColmap);
+    return CalibFileFormat::kOcam;
+  }
+  if (ext == ".yaml" || ext == ".yml") {
+    if (text.rfind("%YAML", 0) == 0 && !hasLineStarting(text, {"Camera.type:", "Camera1.fx:"})) {
+      return CalibFileFormat::kOpenCv;
+    }
+    return yamlFormat(path, text);
+  }
+  // No extension that says: the first characters that are not blank or a comment.
+  size_t at = 0;
+  while (at < text.size()) {
+    if (std::isspace(static_cast<unsigned char>(text[at]))) {
+      ++at;
+    } else if (text[at] == '#') {
+      at = text.find('\n', at);
+      if (at == std::string::npos) break;
+    } else {
+      break;
+    }
+  }
+  if (!known && at < text.size()) {
+    if (text[at] == '{' && text.find("'lensmodel'") != std::string::npos) return CalibFileFormat::kMrcal;
+    if (text[at] == '{' && text.find("\"fslab.rig.v1\"") != std::string::npos) return CalibFileFormat::kRig;
+    if (text.compare(at, 5, "%YAML") == 0 || text.compare(at, 5, "<?xml") == 0) {
+      return text.compare(at, 5, "<?xml") == 0 ? CalibFileFormat::kOpenCv : yamlFormat(path, text);
+    }
+    if (hasLineStarting(text, {"cam0:", "camera_matrix:"})) return yamlFormat(path, text);
   }
   throw InputError(path.string() + ": unknown calibration file type (.json rig, .xml/.yaml OpenCV, "
-                   "camchain .yaml Kalibr, .txt OCamCalib)");
+                   "camchain .yaml Kalibr, camera_info .yaml ROS, .cameramodel mrcal, .txt OCamCalib; "
+                   "or name it with --in-format)");
 }
 
 CalibFileFormat outputFormatFor(const fs::path& path) {
   const std::string ext = lower(path.extension().string());
   if (ext == ".json") return CalibFileFormat::kRig;
   if (ext == ".xml") return CalibFileFormat::kOpenCv;
+  if (ext == ".cameramodel") return CalibFileFormat::kMrcal;
   if (ext == ".yaml" || ext == ".yml") {
     return lower(path.filename().string()).find("camchain") != std::string::npos ? CalibFileFormat::kKalibr
                                                                                  : CalibFileFormat::kOpenCv;
   }
+  if (lower(path.filename().string()) == "cameras.txt") return CalibFileFormat::kColmap;
   if (ext == ".txt") throw InputError(path.string() + ": OCamCalib files are import-only");
-  throw InputError(path.string() + ": unknown output type (.json rig, .xml/.yaml OpenCV, *camchain*.yaml Kalibr)");
+  throw InputError(path.string() + ": unknown output type (.json rig, .xml/.yaml OpenCV, *camchain*.yaml Kalibr, "
+                   ".cameramodel mrcal, cameras.txt COLMAP; ros, orbslam3 and basalt with --out-format)");
 }
 
-Rig readCalibrationFile(const fs::path& path, CalibFileFormat format) {
+Rig readCalibrationFile(const fs::path& path, CalibFileFormat format, std::vector<Warning>* warnings) {
   switch (format) {
     case CalibFileFormat::kRig:
       return readRig(path);
@@ -401,11 +557,27 @@ Rig readCalibrationFile(const fs::path& path, CalibFileFormat format) {
       rig.cameras.push_back(std::move(cam));
       return rig;
     }
+    case CalibFileFormat::kRos:
+      return readRosCameraInfo({path}, warnings);
+    case CalibFileFormat::kMrcal:
+      return readMrcalCameraModel(path);
+    case CalibFileFormat::kOrbSlam3:
+    case CalibFileFormat::kBasalt:
+    case CalibFileFormat::kColmap:
+      throwExportOnly(path, format);
   }
   throw InputError(path.string() + ": unknown format");
 }
 
-void writeCalibrationFile(const fs::path& path, const Rig& rig, CalibFileFormat format) {
+Rig readCalibrationFiles(const std::vector<fs::path>& paths, CalibFileFormat format, std::vector<Warning>* warnings) {
+  if (paths.size() == 1) return readCalibrationFile(paths[0], format, warnings);
+  if (format == CalibFileFormat::kRos && paths.size() == 2) return readRosCameraInfo(paths, warnings);
+  throw InputError("--in: " + std::to_string(paths.size()) + " files; two are read only as a ROS camera_info "
+                   "pair (left, right), one otherwise");
+}
+
+void writeCalibrationFile(const fs::path& path, const Rig& rig, CalibFileFormat format,
+                          std::vector<Warning>* warnings) {
   switch (format) {
     case CalibFileFormat::kRig:
       writeRig(path, rig);
@@ -418,7 +590,40 @@ void writeCalibrationFile(const fs::path& path, const Rig& rig, CalibFileFormat 
       return;
     case CalibFileFormat::kOcam:
       throw InputError(path.string() + ": OCamCalib files are import-only");
+    case CalibFileFormat::kRos:
+      writeRosCameraInfo(path, rig);
+      return;
+    case CalibFileFormat::kMrcal:
+      writeMrcalCameraModel(path, rig);
+      return;
+    case CalibFileFormat::kOrbSlam3:
+      writeOrbSlam3Settings(path, rig, warnings);
+      return;
+    case CalibFileFormat::kBasalt:
+      writeBasaltCalibration(path, rig);
+      return;
+    case CalibFileFormat::kColmap:
+      writeColmapCameras(path, rig);
+      return;
   }
+}
+
+Rig selectCameras(const Rig& rig, const std::string& camera, CalibFileFormat format) {
+  if (!camera.empty()) {
+    const RigCamera* c = rig.find(camera);
+    if (!c) throw InputError("--camera: no camera '" + camera + "' in the rig (" + cameraNames(rig) + ")");
+    Rig one;
+    one.cameras.push_back(*c);
+    return one;
+  }
+  const size_t max = maxCameras(format);
+  if (max != 0 && rig.cameras.size() > max) {
+    const std::string holds = max == 1 ? "one camera" : std::to_string(max) + " cameras";
+    throw InputError("--camera: a " + formatName(format) + " file (" + info(format).title + ") holds " + holds +
+                     ", the rig has " + std::to_string(rig.cameras.size()) + " (" + cameraNames(rig) +
+                     "): name one with --camera");
+  }
+  return rig;
 }
 
 }  // namespace fslab

@@ -16,6 +16,8 @@
 #include "core/util/error.h"
 #include "tests/support/input_error.h"
 
+using fslab::testing::errorOf;
+
 namespace fslab {
 namespace {
 namespace fs = std::filesystem;
@@ -446,7 +448,102 @@ TEST(Interop, OcamImportMatchesOcamCalibFormulas) {
   expectSameRig(rig, readCalibrationFile(out, CalibFileFormat::kRig), 1e-15);
 }
 
+TEST(Interop, FormatNamesAndDetection) {
+  for (const char* name : {"rig", "opencv", "kalibr", "ocam", "ros", "mrcal", "orbslam3", "basalt", "colmap"}) {
+    const auto f = formatFromName(name);
+    ASSERT_TRUE(f) << name;
+    EXPECT_EQ(formatName(*f), name);
+  }
+  EXPECT_FALSE(formatFromName("camchain"));
+  EXPECT_EQ(formatNames(false), "rig, opencv, kalibr, ocam, ros, mrcal");
+  EXPECT_EQ(formatNames(true), "rig, opencv, kalibr, ros, mrcal, orbslam3, basalt, colmap");
+  const fs::path d = tmpDir();
+  const fs::path ros = fs::path(FSLAB_TEST_DATA_DIR) / "calib" / "ros_image_pipeline_pr439_fisheye_stereo" / "left.yaml";
+  // By content where the extension does not say.
+  writeFileAtomic(d / "camera_info", readFile(ros));
+  EXPECT_EQ(detectInputFormat(d / "camera_info"), CalibFileFormat::kRos);
+  writeFileAtomic(d / "model", "# a model\n{\n 'lensmodel': 'LENSMODEL_STEREOGRAPHIC',\n 'intrinsics': [1, 1, 0, 0],\n}\n");
+  EXPECT_EQ(detectInputFormat(d / "model"), CalibFileFormat::kMrcal);
+  writeCalibrationFile(d / "rig_no_ext", stereoRig(ModelType::kKannalaBrandt), CalibFileFormat::kRig);
+  EXPECT_EQ(detectInputFormat(d / "rig_no_ext"), CalibFileFormat::kRig);
+  writeCalibrationFile(d / "chain_no_ext", stereoRig(ModelType::kKannalaBrandt), CalibFileFormat::kKalibr);
+  EXPECT_EQ(detectInputFormat(d / "chain_no_ext"), CalibFileFormat::kKalibr);
+  writeFileAtomic(d / "mystery", "hello\n");
+  EXPECT_NE(errorOf([&] { detectInputFormat(d / "mystery"); }).find("--in-format"), std::string::npos);
+  // Export-only formats are named, not misread as their neighbours.
+  const Rig rig = stereoRig(ModelType::kKannalaBrandt);
+  writeCalibrationFile(d / "orb.yaml", rig, CalibFileFormat::kOrbSlam3);
+  writeCalibrationFile(d / "basalt.json", rig, CalibFileFormat::kBasalt);
+  writeCalibrationFile(d / "cameras.txt", rig, CalibFileFormat::kColmap);
+  EXPECT_EQ(outputFormatFor(d / "cameras.txt"), CalibFileFormat::kColmap);
+  EXPECT_EQ(outputFormatFor(d / "x.cameramodel"), CalibFileFormat::kMrcal);
+  for (auto [file, name] : {std::pair{"orb.yaml", "(orbslam3)"}, {"basalt.json", "(basalt)"}, {"cameras.txt", "(colmap)"}}) {
+    const std::string e = errorOf([&] { detectInputFormat(d / file); });
+    EXPECT_NE(e.find(name), std::string::npos) << e;
+    EXPECT_NE(e.find("writes but does not read"), std::string::npos) << e;
+  }
+}
+
+TEST(Interop, SelectCamerasNamesTheChoices) {
+  const Rig rig = stereoRig(ModelType::kKannalaBrandt);
+  EXPECT_EQ(selectCameras(rig, "", CalibFileFormat::kKalibr).cameras.size(), 2u);
+  EXPECT_EQ(selectCameras(rig, "right", CalibFileFormat::kRos).cameras[0].name, "right");
+  EXPECT_EQ(selectCameras(rig, "right", CalibFileFormat::kRos).cameras[0].pose->position, rig.cameras[1].pose->position);
+  std::string e = errorOf([&] { selectCameras(rig, "", CalibFileFormat::kMrcal); });
+  EXPECT_NE(e.find("--camera: a mrcal file"), std::string::npos) << e;
+  EXPECT_NE(e.find("holds one camera, the rig has 2 (left, right)"), std::string::npos) << e;
+  e = errorOf([&] { selectCameras(rig, "middle", CalibFileFormat::kColmap); });
+  EXPECT_EQ(e, "--camera: no camera 'middle' in the rig (left, right)");
+  Rig three = rig;
+  three.cameras.push_back(rig.cameras[1]);
+  three.cameras[2].name = "cam2";
+  e = errorOf([&] { selectCameras(three, "", CalibFileFormat::kOrbSlam3); });
+  EXPECT_NE(e.find("holds 2 cameras, the rig has 3 (left, right, cam2)"), std::string::npos) << e;
+}
+
 #ifdef FSLAB_CLI
+// Exit code, with stderr in *err.
+int runCapture(const std::string& args, std::string* err) {
+  const fs::path log = tmpDir() / "stderr.txt";
+  const int rc = std::system((std::string(FSLAB_CLI) + " " + args + " 2>" + log.string()).c_str());
+  *err = readFile(log);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(Interop, ConvertFormatsAndCamera) {
+  const fs::path d = tmpDir();
+  const fs::path ros = fs::path(FSLAB_TEST_DATA_DIR) / "calib" / "ros_image_pipeline_pr439_fisheye_stereo";
+  const std::string pair = (d / "ros_pair.json").string();
+  std::string err;
+  ASSERT_EQ(runCapture("convert --in " + (ros / "left.yaml").string() + " --in " + (ros / "right.yaml").string() +
+                           " --out " + pair, &err), 0) << err;
+  EXPECT_NE(err.find("warning ros_plumb_bob_fisheye: " + (ros / "left.yaml").string()), std::string::npos) << err;
+  EXPECT_NE(err.find("ros -> rig, 2 camera(s): left (kannala_brandt) right (kannala_brandt)"), std::string::npos) << err;
+  // A one-camera format and a rig of two: exit 2 naming the choices, nothing written.
+  const fs::path out = d / "one.yaml";
+  fs::remove(out);
+  EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --out-format ros", &err), 2);
+  EXPECT_NE(err.find("the rig has 2 (left, right): name one with --camera"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --out-format ros --camera middle", &err), 2);
+  EXPECT_NE(err.find("no camera 'middle' in the rig (left, right)"), std::string::npos) << err;
+  ASSERT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --out-format ros --camera right", &err), 0)
+      << err;
+  const Rig back = readCalibrationFile(out, detectInputFormat(out));
+  EXPECT_EQ(back.cameras[0].model.fx, readRig(pair).cameras[1].model.fx);
+  EXPECT_EQ(back.cameras[0].model.coeffs, readRig(pair).cameras[1].model.coeffs);
+  // Names that are not formats, or not of that direction.
+  EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --out-format ocam", &err), 2);
+  EXPECT_NE(err.find("--out-format: fslab does not write 'ocam'"), std::string::npos) << err;
+  EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --in-format basalt", &err), 2);
+  EXPECT_NE(err.find("--in-format: fslab does not read 'basalt'"), std::string::npos) << err;
+  EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --out-format cahvor", &err), 2);
+  EXPECT_NE(err.find("unknown format 'cahvor'"), std::string::npos) << err;
+  // Two inputs are a ROS pair only.
+  EXPECT_EQ(runCapture("convert --in " + pair + " --in " + pair + " --out " + (d / "x.json").string(), &err), 2);
+  EXPECT_NE(err.find("two are read only as a ROS camera_info pair (left, right)"), std::string::npos) << err;
+}
+
 int run(const std::string& args) {
   const int rc = std::system((std::string(FSLAB_CLI) + " " + args + " 2>/dev/null").c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
