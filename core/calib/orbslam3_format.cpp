@@ -41,6 +41,14 @@ std::string floatText(double x) {
   return buf;
 }
 
+// A real as YAML types it (with a point or an exponent: 423.0, not 423, which
+// cv::FileStorage reads as an int).
+std::string realText(double x) {
+  std::string s = numberText(x);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
 }  // namespace
 
 void writeOrbSlam3Settings(const fs::path& path, const Rig& rig, std::vector<Warning>* warnings) {
@@ -62,9 +70,9 @@ void writeOrbSlam3Settings(const fs::path& path, const Rig& rig, std::vector<War
     k.push_back(kb8Coeffs(rig, i));
     const std::string c = "Camera" + std::to_string(i + 1) + ".";
     out << "\n# " << rig.cameras[i].name << " (cv::fisheye K and D)\n";
-    out << c << "fx: " << numberText(m.fx) << "\n" << c << "fy: " << numberText(m.fy) << "\n";
-    out << c << "cx: " << numberText(m.cx) << "\n" << c << "cy: " << numberText(m.cy) << "\n";
-    for (int j = 0; j < 4; ++j) out << c << "k" << j + 1 << ": " << numberText(k[i][j]) << "\n";
+    out << c << "fx: " << realText(m.fx) << "\n" << c << "fy: " << realText(m.fy) << "\n";
+    out << c << "cx: " << realText(m.cx) << "\n" << c << "cy: " << realText(m.cy) << "\n";
+    for (int j = 0; j < 4; ++j) out << c << "k" << j + 1 << ": " << realText(k[i][j]) << "\n";
   }
   const int w = rig.cameras[0].width, h = rig.cameras[0].height;
   if (stereo) {

@@ -9,9 +9,11 @@
 #include <limits>
 #include <vector>
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
+#include "core/calib/interop.h"
 #include "core/camera/camera_model.h"
+#include "core/io/rig.h"
 
 namespace fslab::testing {
 
@@ -47,6 +49,52 @@ inline double worstPixelDistance(const CameraModel& a,
 
 inline double worstPixelDistance(const CameraModel& a, const CameraModel& b, const std::vector<Eigen::Vector3d>& dirs) {
   return worstPixelDistance(a, [&](const Eigen::Vector3d& d, Eigen::Vector2d* p) { return b.project(d, p); }, dirs);
+}
+
+// A rig of `n` cameras ("left", "right", "cam2") of model `type` at 1280 x 800, the right
+// camera 0.1 m toward +x and turned by a few degrees, with parameters of the size a
+// fisheye calibration gives (the right camera's differ a little from the left's).
+inline Rig formatTestRig(ModelType type, int n = 2) {
+  Rig rig;
+  for (int c = 0; c < n; ++c) {
+    RigCamera cam;
+    cam.name = c == 0 ? "left" : c == 1 ? "right" : "cam" + std::to_string(c);
+    cam.width = 1280, cam.height = 800;
+    CameraModel& m = cam.model;
+    m.type = type;
+    m.fx = 421.7 + 1.3 * c, m.fy = 422.9 - 0.7 * c, m.cx = 641.3 - 2.1 * c, m.cy = 398.2 + 1.7 * c;
+    switch (type) {
+      case ModelType::kKannalaBrandt:
+        m.coeffs = {-0.0123 + 0.001 * c, 0.0045, -0.0011, 0.00023};
+        break;
+      case ModelType::kMei:
+        m.coeffs = {-0.31, 0.09 + 0.01 * c, 0.0012, -0.0007};
+        m.fx *= 0.8, m.fy *= 0.8;
+        break;
+      case ModelType::kDoubleSphere:
+        m.xi = -0.18 + 0.01 * c, m.alpha = 0.59;
+        m.fx *= 0.6, m.fy *= 0.6;
+        break;
+      case ModelType::kEucm:
+        m.alpha = 0.61, m.beta = 1.04 + 0.02 * c;
+        m.fx *= 0.6, m.fy *= 0.6;
+        break;
+      case ModelType::kEquidistant:
+      case ModelType::kEquisolid:
+      case ModelType::kStereographic:
+      case ModelType::kOrthographic:
+      case ModelType::kPolynomial:
+      case ModelType::kOcam:
+        break;
+    }
+    calib::setFovFromImage(&m, cam.width, cam.height);
+    Pose pose;
+    pose.position = Eigen::Vector3d(0.1 * c, 0.002 * c, -0.001 * c);
+    pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.04 * c, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()));
+    cam.pose = pose;
+    rig.cameras.push_back(cam);
+  }
+  return rig;
 }
 
 }  // namespace fslab::testing

@@ -1,0 +1,146 @@
+// ORB-SLAM3 settings export (core/calib/orbslam3_format.h): the file read as ORB-SLAM3's
+// src/Settings.cc reads it (cv::FileStorage; every key it requires, of the type it
+// requires; Stereo.T_c1_c2 as CV_32F), the cameras it describes projected through
+// cv::fisheye (ORB-SLAM3's KannalaBrandt8 is cv::fisheye's model) against the rig's, and
+// the relation against the rig's.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+
+#include "core/calib/interop.h"
+#include "core/util/atomic_file.h"
+#include "tests/core/calib/projection_checks.h"
+#include "tests/support/input_error.h"
+
+namespace fslab::calib {
+namespace {
+namespace fs = std::filesystem;
+using testing::errorOf;
+using testing::formatTestRig;
+using testing::spreadOfDirections;
+using testing::worstPixelDistance;
+
+fs::path tmpDir() {
+  const fs::path d = fs::path(FSLAB_BINARY_DIR) / "tmp" / "orbslam3_format_test";
+  fs::create_directories(d);
+  return d;
+}
+
+// What ORB-SLAM3 reads for camera i (1 or 2), as float as it holds it (Settings.cc:
+// readCamera1 / readCamera2, which takes camera 2's k1..k4 from the Camera1 keys).
+struct OrbCamera {
+  std::vector<float> K, D;
+};
+
+OrbCamera readOrbCamera(const cv::FileStorage& f, int i) {
+  const std::string c = "Camera" + std::to_string(i) + ".";
+  OrbCamera o;
+  for (const char* k : {"fx", "fy", "cx", "cy"}) {
+    EXPECT_TRUE(f[c + k].isReal()) << c << k;
+    o.K.push_back(static_cast<float>(f[c + k].real()));
+  }
+  for (const char* k : {"k1", "k2", "k3", "k4"}) o.D.push_back(static_cast<float>(f["Camera1." + std::string(k)].real()));
+  return o;
+}
+
+bool orbProject(const OrbCamera& o, const Eigen::Vector3d& d, Eigen::Vector2d* px) {
+  std::vector<cv::Point3d> in = {{d.x(), d.y(), d.z()}};
+  std::vector<cv::Point2d> out;
+  const cv::Matx33d K(o.K[0], 0, o.K[2], 0, o.K[1], o.K[3], 0, 0, 1);
+  cv::fisheye::projectPoints(in, out, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, cv::Vec4d(o.D[0], o.D[1], o.D[2], o.D[3]));
+  *px = Eigen::Vector2d(out[0].x, out[0].y);
+  return true;
+}
+
+TEST(OrbSlam3Format, StereoSettingsAsOrbSlam3ReadsThem) {
+  Rig rig = formatTestRig(ModelType::kKannalaBrandt);
+  rig.cameras[1].model.coeffs = rig.cameras[0].model.coeffs;  // ORB-SLAM3 reads one set (see above)
+  const fs::path p = tmpDir() / "stereo.yaml";
+  std::vector<Warning> warnings;
+  writeCalibrationFile(p, rig, CalibFileFormat::kOrbSlam3, &warnings);
+  EXPECT_TRUE(warnings.empty());
+  cv::FileStorage f(p.string(), cv::FileStorage::READ);
+  ASSERT_TRUE(f.isOpened());
+  EXPECT_EQ(f["Camera.type"].string(), "KannalaBrandt8");
+  EXPECT_EQ(f["File.version"].string(), "1.0");
+  // Settings.cc's required keys for a KannalaBrandt8 stereo run, with the types it asks for.
+  for (const char* k : {"Camera1.overlappingBegin", "Camera1.overlappingEnd", "Camera2.overlappingBegin",
+                        "Camera2.overlappingEnd", "Camera.width", "Camera.height", "Camera.fps", "Camera.RGB",
+                        "ORBextractor.nFeatures", "ORBextractor.nLevels", "ORBextractor.iniThFAST",
+                        "ORBextractor.minThFAST"}) {
+    EXPECT_TRUE(f[k].isInt()) << k;
+  }
+  for (const char* k : {"Stereo.ThDepth", "ORBextractor.scaleFactor", "Viewer.KeyFrameSize", "Viewer.KeyFrameLineWidth",
+                        "Viewer.GraphLineWidth", "Viewer.PointSize", "Viewer.CameraSize", "Viewer.CameraLineWidth",
+                        "Viewer.ViewpointX", "Viewer.ViewpointY", "Viewer.ViewpointZ", "Viewer.ViewpointF"}) {
+    EXPECT_TRUE(f[k].isReal()) << k;
+  }
+  EXPECT_EQ(static_cast<int>(f["Camera.width"]), 1280);
+  EXPECT_EQ(static_cast<int>(f["Camera1.overlappingEnd"]), 1279);
+  // Each camera: ORB-SLAM3's floats through cv::fisheye against the rig's model, in front
+  // of the camera (cv::fisheye divides by z). Float rounding of fx ~ 420 is ~2e-5 px.
+  for (int i = 1; i <= 2; ++i) {
+    const CameraModel& m = rig.cameras[i - 1].model;
+    const OrbCamera o = readOrbCamera(f, i);
+    const double worst = worstPixelDistance(
+        m, [&](const Eigen::Vector3d& d, Eigen::Vector2d* px) { return orbProject(o, d, px); },
+        spreadOfDirections(m, 0.98, 89.0 * M_PI / 180.0));
+    EXPECT_LT(worst, 1e-3) << "Camera" << i;
+    RecordProperty("worst_camera" + std::to_string(i) + "_px", std::to_string(worst));
+    // The doubles in the file are the rig's exactly.
+    EXPECT_EQ(f["Camera" + std::to_string(i) + ".fx"].real(), m.fx);
+    EXPECT_EQ(f["Camera" + std::to_string(i) + ".k3"].real(), m.coeffs[2]);
+  }
+  // T_c1_c2 = left_from_right, a 4x4 CV_32F as Converter::toSophus reads it.
+  const cv::Mat T = f["Stereo.T_c1_c2"].mat();
+  ASSERT_EQ(T.type(), CV_32F);
+  ASSERT_EQ(T.rows, 4);
+  ASSERT_EQ(T.cols, 4);
+  const Eigen::Matrix3d world_from_right = rig.cameras[1].pose->orientation.toRotationMatrix();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(T.at<float>(r, c), world_from_right(r, c), 1e-7);
+    EXPECT_NEAR(T.at<float>(r, 3), rig.cameras[1].pose->position(r), 1e-8);
+  }
+  EXPECT_EQ(T.at<float>(3, 3), 1.0f);
+}
+
+TEST(OrbSlam3Format, DifferentDistortionsAreAWarning) {
+  const Rig rig = formatTestRig(ModelType::kKannalaBrandt);
+  std::vector<Warning> warnings;
+  writeCalibrationFile(tmpDir() / "differ.yaml", rig, CalibFileFormat::kOrbSlam3, &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].code, "orbslam3_camera2_distortion");
+  EXPECT_NE(warnings[0].message.find("left's distortion for right"), std::string::npos) << warnings[0].message;
+  // The file still holds each camera's own.
+  cv::FileStorage f((tmpDir() / "differ.yaml").string(), cv::FileStorage::READ);
+  EXPECT_EQ(f["Camera2.k1"].real(), rig.cameras[1].model.coeffs[0]);
+}
+
+TEST(OrbSlam3Format, MonoEquidistantAndRefusals) {
+  Rig mono = formatTestRig(ModelType::kEquidistant, 1);
+  const fs::path p = tmpDir() / "mono.yaml";
+  writeCalibrationFile(p, mono, CalibFileFormat::kOrbSlam3);
+  cv::FileStorage f(p.string(), cv::FileStorage::READ);
+  EXPECT_TRUE(f["Camera2.fx"].empty());
+  EXPECT_TRUE(f["Stereo.T_c1_c2"].empty());
+  const OrbCamera o = readOrbCamera(f, 1);
+  EXPECT_EQ(o.D, (std::vector<float>{0, 0, 0, 0}));
+  const double worst = worstPixelDistance(
+      mono.cameras[0].model, [&](const Eigen::Vector3d& d, Eigen::Vector2d* px) { return orbProject(o, d, px); },
+      spreadOfDirections(mono.cameras[0].model, 0.98, 89.0 * M_PI / 180.0));
+  EXPECT_LT(worst, 1e-3);
+  const Rig ds = formatTestRig(ModelType::kDoubleSphere);
+  const std::string e = errorOf([&] { writeCalibrationFile(tmpDir() / "ds.yaml", ds, CalibFileFormat::kOrbSlam3); });
+  EXPECT_NE(e.find("cameras[0].model (left): double_sphere has no ORB-SLAM3 KannalaBrandt8 form"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(tmpDir() / "ds.yaml"));
+  Rig sizes = formatTestRig(ModelType::kKannalaBrandt);
+  sizes.cameras[1].width = 640;
+  EXPECT_NE(errorOf([&] { writeCalibrationFile(tmpDir() / "s.yaml", sizes, CalibFileFormat::kOrbSlam3); })
+                .find("one Camera.width"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace fslab::calib
