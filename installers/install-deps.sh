@@ -30,8 +30,8 @@ test_packages=(
   # capture tests: fake GigE Vision camera processes in a network namespace, and the
   # V4L2 vivid driver in a qemu VM (tests/vm/; the kernel package is fetched by the harness)
   aravis-tools iproute2 qemu-system-x86 busybox-static time
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth libgl1-mesa-dri
+  # tests and benchmarks; mrcal itself for the .cameramodel checks (mrcal_format_test)
+  libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth libgl1-mesa-dri python3-mrcal
   # fuzzing (tests/fuzz, ctest label fuzz): clang with libFuzzer and the sanitizer runtimes
   clang libclang-rt-14-dev
   # packaging checks (tests/installer), help2man for the man pages, and rsvg-convert for

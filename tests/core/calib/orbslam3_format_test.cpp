@@ -88,7 +88,7 @@ TEST(OrbSlam3Format, StereoSettingsAsOrbSlam3ReadsThem) {
         m, [&](const Eigen::Vector3d& d, Eigen::Vector2d* px) { return orbProject(o, d, px); },
         spreadOfDirections(m, 0.98, 89.0 * M_PI / 180.0));
     EXPECT_LT(worst, 1e-3) << "Camera" << i;
-    RecordProperty("worst_camera" + std::to_string(i) + "_px", std::to_string(worst));
+    RecordProperty("worst_camera" + std::to_string(i) + "_px", testing::pixelText(worst));
     // The doubles in the file are the rig's exactly.
     EXPECT_EQ(f["Camera" + std::to_string(i) + ".fx"].real(), m.fx);
     EXPECT_EQ(f["Camera" + std::to_string(i) + ".k3"].real(), m.coeffs[2]);

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <functional>
 #include <limits>
 #include <vector>
@@ -49,6 +51,13 @@ inline double worstPixelDistance(const CameraModel& a,
 
 inline double worstPixelDistance(const CameraModel& a, const CameraModel& b, const std::vector<Eigen::Vector3d>& dirs) {
   return worstPixelDistance(a, [&](const Eigen::Vector3d& d, Eigen::Vector2d* p) { return b.project(d, p); }, dirs);
+}
+
+// A pixel distance for RecordProperty ("3.2e-11").
+inline std::string pixelText(double px) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2g", px);
+  return buf;
 }
 
 // A rig of `n` cameras ("left", "right", "cam2") of model `type` at 1280 x 800, the right

@@ -78,7 +78,7 @@ TEST(RosFormat, ReadsTheRosFisheyeCalibratorsFilesWithAWarning) {
       m, [&](const Eigen::Vector3d& d, Eigen::Vector2d* p) { return fisheyeProject(K, m.coeffs, d, p); },
       spreadOfDirections(m, 0.98, 89.0 * M_PI / 180.0));
   EXPECT_LT(worst, 1e-6);
-  RecordProperty("worst_vs_cv_fisheye_px", std::to_string(worst));
+  RecordProperty("worst_vs_cv_fisheye_px", testing::pixelText(worst));
 }
 
 TEST(RosFormat, APairIsARigWithTheRelationOfItsRAndP) {
@@ -113,7 +113,7 @@ TEST(RosFormat, APairIsARigWithTheRelationOfItsRAndP) {
   }
   // R's six printed decimals make it orthonormal to ~1e-6 only.
   EXPECT_LT(worst, 1e-3);
-  RecordProperty("worst_rectified_px", std::to_string(worst));
+  RecordProperty("worst_rectified_px", testing::pixelText(worst));
 }
 
 Rig modelRig(ModelType type) {
