@@ -32,17 +32,16 @@ CalibFileFormat pick(const std::string& name, const char* option, bool writable)
 int runConvert(const ConvertArgs& a) {
   const std::vector<std::filesystem::path> inputs(a.in.begin(), a.in.end());
   OutputSet outputs({{"--out", a.out}}, inputs);  // checked before the input is read
-  const auto in_format = a.in_format.empty() ? detectInputFormat(inputs[0]) : pick(a.in_format, "--in-format", false);
-  if (inputs.size() == 2) {
-    const auto second = a.in_format.empty() ? detectInputFormat(inputs[1]) : in_format;
-    if (second != in_format) {
-      throw InputError("--in: " + a.in[0] + " is " + formatName(in_format) + ", " + a.in[1] + " is " +
-                       formatName(second) + ": a pair is two ROS camera_info files");
-    }
-  }
   const auto out_format = a.out_format.empty() ? outputFormatFor(a.out) : pick(a.out_format, "--out-format", true);
   std::vector<Warning> warnings;
-  const Rig read = readCalibrationFiles(inputs, in_format, &warnings);
+  CalibFileFormat in_format;
+  Rig read;
+  if (a.in_format.empty()) {
+    read = readDetectedFiles(inputs, &warnings, &in_format);
+  } else {
+    in_format = pick(a.in_format, "--in-format", false);
+    read = readCalibrationFiles(inputs, in_format, &warnings);
+  }
   const Rig rig = selectCameras(read, a.camera, out_format);
   outputs.write("--out", [&](const std::filesystem::path& tmp) {
     writeCalibrationFile(tmp, rig, out_format, &warnings);

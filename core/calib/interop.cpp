@@ -576,6 +576,20 @@ Rig readCalibrationFiles(const std::vector<fs::path>& paths, CalibFileFormat for
                    "pair (left, right), one otherwise");
 }
 
+Rig readDetectedFiles(const std::vector<fs::path>& paths, std::vector<Warning>* warnings, CalibFileFormat* format) {
+  if (paths.empty()) throw InputError("no calibration file given");
+  const CalibFileFormat first = detectInputFormat(paths[0]);
+  for (size_t i = 1; i < paths.size(); ++i) {
+    const CalibFileFormat f = detectInputFormat(paths[i]);
+    if (f != first) {
+      throw InputError(paths[0].string() + " is " + formatName(first) + ", " + paths[i].string() + " is " +
+                       formatName(f) + ": two files are read only as a ROS camera_info pair (left, right)");
+    }
+  }
+  if (format) *format = first;
+  return readCalibrationFiles(paths, first, warnings);
+}
+
 void writeCalibrationFile(const fs::path& path, const Rig& rig, CalibFileFormat format,
                           std::vector<Warning>* warnings) {
   switch (format) {

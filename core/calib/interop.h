@@ -70,6 +70,11 @@ Rig readCalibrationFile(const std::filesystem::path& path, CalibFileFormat forma
 // One file, or two of a format that describes one camera a file (ros: left, right).
 Rig readCalibrationFiles(const std::vector<std::filesystem::path>& paths, CalibFileFormat format,
                          std::vector<Warning>* warnings = nullptr);
+// Each file's format detected (detectInputFormat), then read: one file, or two ROS
+// camera_info files as a pair (InputError when two files are not that). The app's Open rig
+// and dropped files, and convert without --in-format. *format (if given) is what was read.
+Rig readDetectedFiles(const std::vector<std::filesystem::path>& paths, std::vector<Warning>* warnings,
+                      CalibFileFormat* format = nullptr);
 // Atomic write. InputError naming the camera when its model has no form in the format,
 // or when the rig has more cameras than the format holds. What the peer tool will read
 // differently from the rig (ORB-SLAM3's second camera's distortion) goes to `warnings`.

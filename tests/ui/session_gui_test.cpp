@@ -14,6 +14,7 @@
 #include <QSignalSpy>
 #include <QLabel>
 #include <QSpinBox>
+#include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUrl>
@@ -214,6 +215,29 @@ TEST_F(SessionGuiTest, DroppedFilesOpenAPairAndWrongSizesAreRefused) {
   drop(w.get(), {path(text)});
   ASSERT_EQ(errors.count(), 1);
   EXPECT_TRUE(errors[0][0].toString().contains("notes.txt"));
+}
+
+// Other tools' calibration files open as the rig (core/calib/interop.h): the ROS fisheye
+// calibrator's pair, with its plumb_bob warning in the status bar, and a Kalibr camchain.
+TEST_F(SessionGuiTest, CalibrationFilesOfOtherToolsOpenAsTheRig) {
+  auto w = newWindow();
+  const fs::path ros = fs::path(FSLAB_TEST_DATA_DIR) / "calib" / "ros_image_pipeline_pr439_fisheye_stereo";
+  drop(w.get(), {path(ros / "left.yaml"), path(ros / "right.yaml")});
+  ASSERT_EQ(w->workspace().rig.cameras.size(), 2u);
+  EXPECT_EQ(w->workspace().rig.right().model.type, ModelType::kKannalaBrandt);
+  EXPECT_EQ(w->workspace().rig.right().model.fx, 290.519306);
+  EXPECT_NEAR(w->workspace().rig.right().pose->position.norm(), 11.405056 / 97.442957, 1e-15);
+  const QString status = w->statusBar()->currentMessage();
+  EXPECT_TRUE(status.contains("ros_plumb_bob_fisheye")) << status.toStdString();
+  EXPECT_TRUE(status.contains("right.yaml")) << status.toStdString();
+  drop(w.get(), {path(fs::path(FSLAB_TEST_DATA_DIR) / "kalibr" / "camchain-imucam-pinhole-equidistant.yaml")});
+  EXPECT_EQ(w->workspace().rig.left().model.type, ModelType::kKannalaBrandt);
+  EXPECT_NE(w->workspace().rig.right().model.fx, 290.519306);
+  // A text file that is no OCamCalib calibration stays an unknown file.
+  EXPECT_EQ(SessionManager::classify(path(fs::path(FSLAB_TEST_DATA_DIR) / "kalibr" / "PROVENANCE.md")),
+            SessionManager::FileKind::kUnknown);
+  EXPECT_EQ(SessionManager::classify(path(ros / "ost.txt")), SessionManager::FileKind::kUnknown);
+  EXPECT_EQ(SessionManager::classify(path(ros / "left.yaml")), SessionManager::FileKind::kRig);
 }
 
 // The median |measured - true| height of a result's matched samples (m); infinite with

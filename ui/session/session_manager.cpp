@@ -9,10 +9,12 @@
 #include <QMessageBox>
 #include <QSettings>
 
+#include "core/calib/interop.h"
 #include "core/capture/source_spec.h"
 #include "core/io/image_io.h"
 #include "core/io/json_reader.h"
 #include "core/io/landmarks.h"
+#include "core/io/report.h"
 #include "core/util/error.h"
 #include "core/tasks/workspace.h"
 #include "ui/common/job_controller.h"
@@ -30,6 +32,9 @@ const char* kRecentKey = "session/recent";
 const char* kSessionFilter = "fslab sessions (*.fslab.json *.json);;All files (*)";
 const char* kImageFilter = "Images (*.png *.pgm *.ppm *.tif *.tiff *.bmp *.jpg *.jpeg);;All files (*)";
 const char* kJsonFilter = "JSON files (*.json);;All files (*)";
+// Rig files and the calibration files of other tools (core/calib/interop.h).
+const char* kRigFilter =
+    "Rigs and calibration files (*.json *.yaml *.yml *.xml *.cameramodel *.txt);;All files (*)";
 
 fs::path toPath(const QString& s) { return fs::path(s.toStdString()); }
 
@@ -60,6 +65,15 @@ SessionManager::FileKind SessionManager::classify(const QString& path) {
   }
   static const QStringList kImageSuffixes{"png", "pgm", "ppm", "pnm", "tif", "tiff", "bmp", "jpg", "jpeg"};
   if (kImageSuffixes.contains(suffix)) return FileKind::kImage;
+  // Other tools' calibration files, by content (a .txt only when it reads as OCamCalib's).
+  try {
+    if (suffix == "txt") {
+      calib::readCalibrationFile(toPath(path), calib::CalibFileFormat::kOcam);
+      return FileKind::kRig;
+    }
+    if (calib::canRead(calib::detectInputFormat(toPath(path)))) return FileKind::kRig;
+  } catch (const std::exception&) {
+  }
   return FileKind::kUnknown;
 }
 
@@ -212,27 +226,35 @@ void SessionManager::openImagesDialog() {
   }
   QString rig;
   if (host_->workspace().rig.cameras.empty()) {
-    rig = QFileDialog::getOpenFileName(host_->dialogParent(), tr("The rig of these images"), lastFolder("rig"), tr(kJsonFilter));
+    rig = QFileDialog::getOpenFileName(host_->dialogParent(), tr("The rig of these images"), lastFolder("rig"), tr(kRigFilter));
     if (rig.isEmpty()) return;
     rememberFolder("rig", rig);
   }
   openFiles(rig.isEmpty() ? paths : QStringList{paths[0], paths[1], rig});
 }
 
-void SessionManager::openImages(const QString& left, const QString& right, const QString& rig_path) {
+Rig SessionManager::loadRig(const QStringList& paths) {
+  std::vector<fs::path> files;
+  for (const QString& p : paths) files.push_back(toPath(p));
+  std::vector<Warning> warnings;
+  Rig rig = calib::readDetectedFiles(files, &warnings);
+  // Masks are kept by absolute path: a session saved elsewhere still finds them.
+  resolveMaskPaths(rig, files[0].parent_path());
+  QStringList lines;
+  for (const Warning& w : warnings) lines << QString::fromStdString(warningLine(w));
+  if (!lines.isEmpty()) host_->showStatus(tr("Open rig: ") + lines.join("; "), 30000);
+  return rig;
+}
+
+void SessionManager::openImages(const QString& left, const QString& right, const QStringList& rig_paths) {
   Rig rig;
   Landmarks landmarks = host_->workspace().landmarks;
   try {
-    if (rig_path.isEmpty()) {
-      rig = host_->workspace().rig;
-    } else {
-      rig = readRig(toPath(rig_path));
-      resolveMaskPaths(rig, toPath(rig_path).parent_path());
-    }
+    rig = rig_paths.isEmpty() ? host_->workspace().rig : loadRig(rig_paths);
     rig.left();  // a stereo rig, or a message naming what is missing
     rig.right();
   } catch (const std::exception& e) {
-    showError(tr("Open images"), rig_path.isEmpty() ? tr("open a rig file first (%1)").arg(e.what())
+    showError(tr("Open images"), rig_paths.isEmpty() ? tr("open a rig file first (%1)").arg(e.what())
                                                     : QString::fromStdString(e.what()));
     return;
   }
@@ -287,10 +309,12 @@ void SessionManager::showRecordingFrame(long frame) {
 }
 
 void SessionManager::openRigDialog() {
-  const QString path = QFileDialog::getOpenFileName(host_->dialogParent(), tr("Open rig"), lastFolder("rig"), tr(kJsonFilter));
-  if (path.isEmpty()) return;
-  rememberFolder("rig", path);
-  applyRig(path);
+  // Two files: a ROS camera_info pair (left, right).
+  const QStringList paths =
+      QFileDialog::getOpenFileNames(host_->dialogParent(), tr("Open rig"), lastFolder("rig"), tr(kRigFilter));
+  if (paths.isEmpty()) return;
+  rememberFolder("rig", paths.front());
+  applyRig(paths);
 }
 
 void SessionManager::openLandmarksDialog() {
@@ -300,11 +324,9 @@ void SessionManager::openLandmarksDialog() {
   applyLandmarks(path);
 }
 
-void SessionManager::applyRig(const QString& path) {
+void SessionManager::applyRig(const QStringList& paths) {
   try {
-    Rig rig = readRig(toPath(path));
-    // Masks are kept by absolute path: a session saved elsewhere still finds them.
-    resolveMaskPaths(rig, toPath(path).parent_path());
+    const Rig rig = loadRig(paths);
     const Workspace& w = host_->workspace();
     if (!w.left.empty()) checkFrameMatchesRig(w.left, w.right, w.fields, w.swap_fields, rig);
     host_->applyRig(rig);
@@ -338,13 +360,12 @@ void SessionManager::applyFloorParams(const QString& path) {
 }
 
 void SessionManager::openFiles(const QStringList& paths) {
-  QStringList images;
-  QString rig;
+  QStringList images, rigs;
   for (const QString& path : paths) {
     switch (classify(path)) {
       case FileKind::kSession: openSession(path); return;
       case FileKind::kRecording: openRecording(path); return;
-      case FileKind::kRig: rig = path; break;
+      case FileKind::kRig: rigs << path; break;
       case FileKind::kLandmarks: applyLandmarks(path); break;
       case FileKind::kObservations: applyObservations(path); break;
       case FileKind::kFloorParams: applyFloorParams(path); break;
@@ -360,11 +381,11 @@ void SessionManager::openFiles(const QStringList& paths) {
     const bool swap = QFileInfo(images[0]).fileName().contains("right", Qt::CaseInsensitive) &&
                       !QFileInfo(images[1]).fileName().contains("right", Qt::CaseInsensitive);
     if (swap) std::swap(images[0], images[1]);
-    openImages(images[0], images[1], rig);
+    openImages(images[0], images[1], rigs);
   } else if (!images.isEmpty()) {
     showError(tr("Open images"), tr("drop two images, the left and the right one (got %1)").arg(images.size()));
-  } else if (!rig.isEmpty()) {
-    applyRig(rig);
+  } else if (!rigs.isEmpty()) {
+    applyRig(rigs);
   }
 }
 

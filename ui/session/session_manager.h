@@ -44,7 +44,8 @@ class SessionManager : public QObject {
   void attachRecentMenu(QMenu* menu);
 
   // What a dropped or opened file is: a session, rig, landmarks, observations or floor
-  // parameters file (by its "format"), an image, or a recording folder.
+  // parameters file (by its "format"), another tool's calibration file (a rig, by its
+  // content: core/calib/interop.h), an image, or a recording folder.
   enum class FileKind { kSession, kRig, kLandmarks, kObservations, kFloorParams, kImage, kRecording, kUnknown };
   static FileKind classify(const QString& path);
 
@@ -62,8 +63,10 @@ class SessionManager : public QObject {
   void openRecordingDialog();
   void openRigDialog();
   void openLandmarksDialog();
-  // Opens a pair of images with the current rig, a recording folder with its own rig.
-  void openImages(const QString& left, const QString& right, const QString& rig_path = {});
+  // Opens a pair of images with the current rig (or the rig read from `rig_paths`: a rig
+  // or another tool's calibration file, or a ROS camera_info pair), a recording folder with
+  // its own rig.
+  void openImages(const QString& left, const QString& right, const QStringList& rig_paths = {});
   void openRecording(const QString& dir);
   // Shows another frame of the open recording (the rig, landmarks and picks stay).
   void showRecordingFrame(long frame);
@@ -85,7 +88,10 @@ class SessionManager : public QObject {
   void showError(const QString& title, const QString& message);
   QString lastFolder(const char* key) const;
   void rememberFolder(const char* key, const QString& path);
-  void applyRig(const QString& path);
+  // A rig file, another tool's calibration file or a ROS pair (core/calib/interop.h);
+  // what was read by an assumption is shown in the status bar.
+  Rig loadRig(const QStringList& paths);
+  void applyRig(const QStringList& paths);
   void applyLandmarks(const QString& path);
   void applyObservations(const QString& path);
   void applyFloorParams(const QString& path);

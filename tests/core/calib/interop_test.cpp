@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/ccalib/omnidir.hpp>
 #include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -14,6 +16,7 @@
 #include "core/camera/ocam_import.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "tests/core/calib/projection_checks.h"
 #include "tests/support/input_error.h"
 
 using fslab::testing::errorOf;
@@ -446,6 +449,52 @@ TEST(Interop, OcamImportMatchesOcamCalibFormulas) {
   const fs::path out = tmpDir() / "ocam_rig.json";
   writeCalibrationFile(out, rig, CalibFileFormat::kRig);
   expectSameRig(rig, readCalibrationFile(out, CalibFileFormat::kRig), 1e-15);
+}
+
+// The OpenCV file's K, D (and xi) through OpenCV's own projection, cv::fisheye or
+// cv::omnidir, against the rig that was written, both cameras; and the Kalibr file read
+// back projects as the rig.
+TEST(Interop, OpenCvAndKalibrFilesProjectAsTheirPeers) {
+  for (ModelType t : {ModelType::kKannalaBrandt, ModelType::kMei}) {
+    SCOPED_TRACE(std::string(modelTypeName(t)));
+    const Rig rig = stereoRig(t);
+    const fs::path p = tmpDir() / (std::string("peer_") + std::string(modelTypeName(t)) + ".xml");
+    writeCalibrationFile(p, rig, CalibFileFormat::kOpenCv);
+    cv::FileStorage f(p.string(), cv::FileStorage::READ);
+    for (int c = 0; c < 2; ++c) {
+      cv::Matx33d K;
+      cv::Mat D;
+      f[c == 0 ? "K1" : "K2"] >> K;
+      f[c == 0 ? "D1" : "D2"] >> D;
+      const double xi = t == ModelType::kMei ? static_cast<double>(f[c == 0 ? "xi1" : "xi2"]) : 0.0;
+      const CameraModel& m = rig.cameras[c].model;
+      auto opencv = [&](const Eigen::Vector3d& d, Eigen::Vector2d* px) {
+        std::vector<cv::Point3d> in = {{d.x(), d.y(), d.z()}};
+        std::vector<cv::Point2d> out;
+        if (t == ModelType::kKannalaBrandt) {
+          cv::fisheye::projectPoints(in, out, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D);
+        } else {
+          cv::omnidir::projectPoints(in, out, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, xi, D);
+        }
+        *px = Eigen::Vector2d(out[0].x, out[0].y);
+        return true;
+      };
+      // cv::fisheye divides by z: in front of the camera only.
+      const double max_theta = t == ModelType::kKannalaBrandt ? 89.0 * M_PI / 180.0 : M_PI;
+      EXPECT_LT(fslab::testing::worstPixelDistance(m, opencv, fslab::testing::spreadOfDirections(m, 0.98, max_theta)),
+                1e-9) << c;
+    }
+  }
+  for (ModelType t : {ModelType::kKannalaBrandt, ModelType::kMei, ModelType::kDoubleSphere, ModelType::kEucm}) {
+    const Rig rig = stereoRig(t);
+    const fs::path p = tmpDir() / (std::string("peer_") + std::string(modelTypeName(t)) + "-camchain.yaml");
+    writeCalibrationFile(p, rig, CalibFileFormat::kKalibr);
+    const Rig back = readCalibrationFile(p, CalibFileFormat::kKalibr);
+    for (int c = 0; c < 2; ++c) {
+      const CameraModel& m = rig.cameras[c].model;
+      EXPECT_LT(fslab::testing::worstPixelDistance(m, back.cameras[c].model, fslab::testing::spreadOfDirections(m)), 1e-9);
+    }
+  }
 }
 
 TEST(Interop, FormatNamesAndDetection) {
