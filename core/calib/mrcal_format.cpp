@@ -19,8 +19,9 @@ using namespace interop_detail;
 
 namespace {
 
-// The Python literals a .cameramodel holds: dicts, lists, tuples, strings ('' or ""),
-// numbers, True/False/None, and # comments. Anything else is an InputError naming the line.
+// The Python literals a .cameramodel holds (mrcal reads it with ast.literal_eval): dicts,
+// lists, tuples, strings ('' or "", with a b/r/u prefix), numbers, True/False/None, and #
+// comments. Anything else is an InputError naming the line.
 class PyLiteral {
  public:
   PyLiteral(const std::string& text, const std::string& where) : s_(text), where_(where) {}
@@ -58,6 +59,13 @@ class PyLiteral {
     if (c == '{') return container(depth, '}', true);
     if (c == '[' || c == '(') return container(depth, c == '[' ? ']' : ')', false);
     if (c == '\'' || c == '"') return string();
+    // A bytes or raw literal (b'...', rb'...'): mrcal writes optimization_inputs as bytes.
+    size_t prefix = 0;
+    while (prefix < 2 && at_ + prefix < s_.size() && std::strchr("bBrRuU", s_[at_ + prefix])) ++prefix;
+    if (prefix > 0 && at_ + prefix < s_.size() && (s_[at_ + prefix] == '\'' || s_[at_ + prefix] == '"')) {
+      at_ += prefix;
+      return string();
+    }
     return scalar();
   }
 

@@ -192,6 +192,17 @@ TEST(MrcalFormat, ModelsWithoutAnExactFormAreRefused) {
     EXPECT_NE(e.find(p.string()), std::string::npos) << e;
     EXPECT_NE(e.find(c.message), std::string::npos) << e;
   }
+  // A calibrated model as mrcal-calibrate-cameras writes it: the region, the camera's index
+  // and the optimization inputs as a bytes literal (numpy's npz, escapes and all).
+  writeFileAtomic(d / "calibrated.cameramodel",
+                  "# generated on 2026-12-18 with mrcal-calibrate-cameras\n{\n"
+                  "    'lensmodel':  'LENSMODEL_OPENCV8',\n"
+                  "    'intrinsics': [ 610.5, 611.25, 639.5, 401.75, -0.21, 0.043, 0.0012, -0.0009, 0, 0, 0, 0,],\n"
+                  "    'valid_intrinsics_region': [\n    [ 10, 20 ],\n    [ 1200, 20 ],\n    [ 10, 20 ],\n],\n\n"
+                  "    'extrinsics': [ 0, 0, 0, 0, 0, 0,],\n    'imagersize': [ 1280, 800,],\n"
+                  "    'icam_intrinsics': 0,\n"
+                  "    'optimization_inputs': b'PK\\x03\\x04\\x14\\x00\\\'descr\\\': \\'<f8\\' ]}\\n',\n\n}\n");
+  EXPECT_EQ(readCalibrationFile(d / "calibrated.cameramodel", CalibFileFormat::kMrcal).cameras[0].model.fx, 610.5);
   // Text that is not a Python dict literal: the line named.
   writeFileAtomic(d / "broken.cameramodel", "{\n    'lensmodel':  'LENSMODEL_OPENCV4',\n    'intrinsics': [ 1, 2 3],\n}\n");
   const std::string e = errorOf([&] { readCalibrationFile(d / "broken.cameramodel", CalibFileFormat::kMrcal); });
