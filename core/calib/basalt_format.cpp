@@ -17,28 +17,17 @@ nlohmann::ordered_json basaltIntrinsics(const Rig& rig, size_t i) {
   const CameraModel& m = rig.cameras[i].model;
   nlohmann::ordered_json in = {{"fx", m.fx}, {"fy", m.fy}, {"cx", m.cx}, {"cy", m.cy}};
   std::string type;
-  switch (m.type) {
-    case ModelType::kKannalaBrandt:
-    case ModelType::kEquidistant: {
-      type = "kb4";
-      const bool kb = m.type == ModelType::kKannalaBrandt;
-      for (int j = 0; j < 4; ++j) in["k" + std::to_string(j + 1)] = kb ? m.coeffs[j] : 0.0;
-      break;
-    }
-    case ModelType::kDoubleSphere:
-      type = "ds", in["xi"] = m.xi, in["alpha"] = m.alpha;
-      break;
-    case ModelType::kEucm:
-      type = "eucm", in["alpha"] = m.alpha, in["beta"] = m.beta;
-      break;
-    case ModelType::kEquisolid:
-    case ModelType::kStereographic:
-    case ModelType::kOrthographic:
-    case ModelType::kPolynomial:
-    case ModelType::kMei:
-    case ModelType::kOcam:
-      throwNoForm(rig, i, "basalt",
-                  "basalt's camera types kb4, ds, eucm are fslab's kannala_brandt (or equidistant), double_sphere, eucm");
+  if (const auto k = fisheyeCoeffs(m)) {
+    type = "kb4";
+    const char* names[4] = {"k1", "k2", "k3", "k4"};
+    for (int j = 0; j < 4; ++j) in[names[j]] = (*k)[j];
+  } else if (m.type == ModelType::kDoubleSphere) {
+    type = "ds", in["xi"] = m.xi, in["alpha"] = m.alpha;
+  } else if (m.type == ModelType::kEucm) {
+    type = "eucm", in["alpha"] = m.alpha, in["beta"] = m.beta;
+  } else {
+    throwNoForm(rig, i, "basalt",
+                "basalt's camera types kb4, ds, eucm are fslab's kannala_brandt (or equidistant), double_sphere, eucm");
   }
   return {{"camera_type", type}, {"intrinsics", in}};
 }

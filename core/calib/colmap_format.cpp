@@ -24,28 +24,12 @@ void writeColmapCameras(const fs::path& path, const Rig& rig) {
     const CameraModel& m = cam.model;
     std::string model;
     std::vector<double> d;
-    switch (m.type) {
-      case ModelType::kKannalaBrandt:
-        model = "OPENCV_FISHEYE", d = m.coeffs;
-        break;
-      case ModelType::kEquidistant:
-        model = "OPENCV_FISHEYE", d = {0.0, 0.0, 0.0, 0.0};
-        break;
-      case ModelType::kMei:
-        if (m.xi == 0.0) {
-          model = "OPENCV", d = m.coeffs;
-          break;
-        }
-        [[fallthrough]];
-      case ModelType::kEquisolid:
-      case ModelType::kStereographic:
-      case ModelType::kOrthographic:
-      case ModelType::kPolynomial:
-      case ModelType::kDoubleSphere:
-      case ModelType::kEucm:
-      case ModelType::kOcam:
-        throwNoForm(rig, i, "COLMAP",
-                    "OPENCV_FISHEYE is kannala_brandt or equidistant, OPENCV is mei with xi = 0");
+    if (const auto k = fisheyeCoeffs(m)) {
+      model = "OPENCV_FISHEYE", d = *k;
+    } else if (isPinholeRadtan(m)) {
+      model = "OPENCV", d = m.coeffs;
+    } else {
+      throwNoForm(rig, i, "COLMAP", "OPENCV_FISHEYE is kannala_brandt or equidistant, OPENCV is mei with xi = 0");
     }
     std::vector<double> params = {m.fx, m.fy, m.cx + 0.5, m.cy + 0.5};
     params.insert(params.end(), d.begin(), d.end());

@@ -217,29 +217,16 @@ void writeMrcalCameraModel(const fs::path& path, const Rig& rig) {
   const CameraModel& m = cam.model;
   std::string lens;
   std::vector<double> intrinsics = {m.fx, m.fy, m.cx, m.cy};
-  switch (m.type) {
-    case ModelType::kStereographic:
-      lens = "LENSMODEL_STEREOGRAPHIC";
-      break;
-    case ModelType::kMei:
-      if (m.xi == 0.0) {
-        lens = "LENSMODEL_OPENCV4";
-        intrinsics.insert(intrinsics.end(), m.coeffs.begin(), m.coeffs.end());
-        break;
-      }
-      [[fallthrough]];
-    case ModelType::kEquidistant:
-    case ModelType::kEquisolid:
-    case ModelType::kOrthographic:
-    case ModelType::kPolynomial:
-    case ModelType::kKannalaBrandt:
-    case ModelType::kDoubleSphere:
-    case ModelType::kEucm:
-    case ModelType::kOcam:
-      throwNoForm(rig, 0, "exact mrcal",
-                  "mrcal 2.2 has no Kannala-Brandt or other fisheye model of fslab's; fslab writes stereographic as "
-                  "LENSMODEL_STEREOGRAPHIC and mei with xi = 0 as LENSMODEL_OPENCV4; a fitted "
-                  "LENSMODEL_SPLINED_STEREOGRAPHIC is not written yet");
+  if (m.type == ModelType::kStereographic) {
+    lens = "LENSMODEL_STEREOGRAPHIC";
+  } else if (isPinholeRadtan(m)) {
+    lens = "LENSMODEL_OPENCV4";
+    intrinsics.insert(intrinsics.end(), m.coeffs.begin(), m.coeffs.end());
+  } else {
+    throwNoForm(rig, 0, "exact mrcal",
+                "mrcal 2.2 has no Kannala-Brandt or other fisheye model of fslab's; fslab writes stereographic as "
+                "LENSMODEL_STEREOGRAPHIC and mei with xi = 0 as LENSMODEL_OPENCV4; a fitted "
+                "LENSMODEL_SPLINED_STEREOGRAPHIC is not written yet");
   }
   const Eigen::Isometry3d cam_from_ref = camFromWorld(cam);
   const Eigen::AngleAxisd aa(cam_from_ref.linear());

@@ -15,22 +15,7 @@ namespace {
 
 // k1..k4 of a model KannalaBrandt8 holds.
 std::vector<double> kb8Coeffs(const Rig& rig, size_t i) {
-  const CameraModel& m = rig.cameras[i].model;
-  switch (m.type) {
-    case ModelType::kKannalaBrandt:
-      return m.coeffs;
-    case ModelType::kEquidistant:
-      return {0.0, 0.0, 0.0, 0.0};
-    case ModelType::kEquisolid:
-    case ModelType::kStereographic:
-    case ModelType::kOrthographic:
-    case ModelType::kPolynomial:
-    case ModelType::kDoubleSphere:
-    case ModelType::kEucm:
-    case ModelType::kMei:
-    case ModelType::kOcam:
-      break;
-  }
+  if (const auto k = fisheyeCoeffs(rig.cameras[i].model)) return *k;
   throwNoForm(rig, i, "ORB-SLAM3 KannalaBrandt8", "kannala_brandt, or equidistant with k1..k4 = 0");
 }
 

@@ -187,28 +187,12 @@ void writeRosCameraInfo(const fs::path& path, const Rig& rig) {
   const CameraModel& m = cam.model;
   std::string model;
   std::vector<double> D;
-  switch (m.type) {
-    case ModelType::kKannalaBrandt:
-      model = "equidistant", D = m.coeffs;
-      break;
-    case ModelType::kEquidistant:
-      model = "equidistant", D = {0.0, 0.0, 0.0, 0.0};
-      break;
-    case ModelType::kMei:
-      if (m.xi == 0.0) {
-        model = "plumb_bob", D = {m.coeffs[0], m.coeffs[1], m.coeffs[2], m.coeffs[3], 0.0};
-        break;
-      }
-      [[fallthrough]];
-    case ModelType::kEquisolid:
-    case ModelType::kStereographic:
-    case ModelType::kOrthographic:
-    case ModelType::kPolynomial:
-    case ModelType::kDoubleSphere:
-    case ModelType::kEucm:
-    case ModelType::kOcam:
-      throwNoForm(rig, 0, "ROS camera_info",
-                  "equidistant is kannala_brandt or equidistant, plumb_bob is mei with xi = 0");
+  if (const auto k = fisheyeCoeffs(m)) {
+    model = "equidistant", D = *k;
+  } else if (isPinholeRadtan(m)) {
+    model = "plumb_bob", D = {m.coeffs[0], m.coeffs[1], m.coeffs[2], m.coeffs[3], 0.0};
+  } else {
+    throwNoForm(rig, 0, "ROS camera_info", "equidistant is kannala_brandt or equidistant, plumb_bob is mei with xi = 0");
   }
   std::ostringstream out;
   out << "image_width: " << cam.width << "\nimage_height: " << cam.height << "\ncamera_name: " << yamlScalar(cam.name) << "\n";

@@ -21,11 +21,7 @@ using testing::formatTestRig;
 using testing::spreadOfDirections;
 using testing::worstPixelDistance;
 
-fs::path tmpDir() {
-  const fs::path d = fs::path(FSLAB_BINARY_DIR) / "tmp" / "basalt_format_test";
-  fs::create_directories(d);
-  return d;
-}
+fs::path tmpDir() { return testing::testDir("basalt_format_test"); }
 
 // basalt's projections of a point p with the file's intrinsics `in` of `type`.
 bool basaltProject(const std::string& type, const nlohmann::json& in, const Eigen::Vector3d& p, Eigen::Vector2d* px) {

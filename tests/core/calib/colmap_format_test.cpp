@@ -21,11 +21,7 @@ using testing::formatTestRig;
 using testing::spreadOfDirections;
 using testing::worstPixelDistance;
 
-fs::path tmpDir() {
-  const fs::path d = fs::path(FSLAB_BINARY_DIR) / "tmp" / "colmap_format_test";
-  fs::create_directories(d);
-  return d;
-}
+fs::path tmpDir() { return testing::testDir("colmap_format_test"); }
 
 struct ColmapCamera {
   int id = 0, width = 0, height = 0;

@@ -27,11 +27,7 @@ using testing::worstPixelDistance;
 const char* kPython = "/usr/bin/python3";  // Debian's, where python3-mrcal installs
 const fs::path kPeer = fs::path(FSLAB_TEST_DATA_DIR).parent_path() / "core" / "calib" / "mrcal_peer.py";
 
-fs::path tmpDir() {
-  const fs::path d = fs::path(FSLAB_BINARY_DIR) / "tmp" / "mrcal_format_test";
-  fs::create_directories(d);
-  return d;
-}
+fs::path tmpDir() { return testing::testDir("mrcal_format_test"); }
 
 bool haveMrcal() {
   static const bool have =

@@ -22,11 +22,7 @@ using testing::formatTestRig;
 using testing::spreadOfDirections;
 using testing::worstPixelDistance;
 
-fs::path tmpDir() {
-  const fs::path d = fs::path(FSLAB_BINARY_DIR) / "tmp" / "orbslam3_format_test";
-  fs::create_directories(d);
-  return d;
-}
+fs::path tmpDir() { return testing::testDir("orbslam3_format_test"); }
 
 // What ORB-SLAM3 reads for camera i (1 or 2), as float as it holds it (Settings.cc:
 // readCamera1 / readCamera2, which takes camera 2's k1..k4 from the Camera1 keys).

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <functional>
 #include <limits>
@@ -51,6 +52,13 @@ inline double worstPixelDistance(const CameraModel& a,
 
 inline double worstPixelDistance(const CameraModel& a, const CameraModel& b, const std::vector<Eigen::Vector3d>& dirs) {
   return worstPixelDistance(a, [&](const Eigen::Vector3d& d, Eigen::Vector2d* p) { return b.project(d, p); }, dirs);
+}
+
+// A clean-enough work folder of a test: <build>/tmp/<name>, made if missing.
+inline std::filesystem::path testDir(const std::string& name) {
+  const std::filesystem::path d = std::filesystem::path(FSLAB_BINARY_DIR) / "tmp" / name;
+  std::filesystem::create_directories(d);
+  return d;
 }
 
 // A pixel distance for RecordProperty ("3.2e-11").

@@ -25,11 +25,7 @@ using testing::worstPixelDistance;
 const fs::path kRos = fs::path(FSLAB_TEST_DATA_DIR) / "calib" / "ros_image_pipeline_pr439_fisheye_stereo";
 const fs::path kLeft = kRos / "left.yaml", kRight = kRos / "right.yaml";
 
-fs::path tmpDir() {
-  const fs::path d = fs::path(FSLAB_BINARY_DIR) / "tmp" / "ros_format_test";
-  fs::create_directories(d);
-  return d;
-}
+fs::path tmpDir() { return testing::testDir("ros_format_test"); }
 
 // left.yaml with `from` replaced by `to` (a regex), written as `name`.
 fs::path variant(const fs::path& source, const std::string& from, const std::string& to, const std::string& name) {
