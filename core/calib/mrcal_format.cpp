@@ -202,6 +202,9 @@ Rig readMrcalCameraModel(const fs::path& path) {
     const Eigen::Vector3d r(rt[0], rt[1], rt[2]);
     if (r.norm() > 0.0) cam_from_ref.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
     cam_from_ref.translation() = Eigen::Vector3d(rt[3], rt[4], rt[5]);
+    if (!cam_from_ref.matrix().allFinite() || !cam_from_ref.inverse().matrix().allFinite()) {
+      throw InputError(where + "extrinsics: not a finite rotation and translation");
+    }
   }
   cam.pose = poseFromWorldFromCam(cam_from_ref.inverse());
   Rig rig;

@@ -30,6 +30,8 @@ if(FSLAB_FUZZ)
   add_library(fslab_fuzz_readers STATIC
     ${core}/objects/objects_params.cpp ${core}/session/session.cpp
     ${core}/calib/interop.cpp ${core}/calib/point_files.cpp ${core}/calib/file_storage.cpp
+    ${core}/calib/ros_format.cpp ${core}/calib/mrcal_format.cpp ${core}/calib/orbslam3_format.cpp
+    ${core}/calib/basalt_format.cpp ${core}/calib/colmap_format.cpp
     ${core}/synth/scene_json.cpp ${core}/synth/scene.cpp ${core}/synth/raycast.cpp)
   target_link_libraries(fslab_fuzz_readers PUBLIC fslab_io PRIVATE yaml-cpp)
   add_custom_target(fuzz)
@@ -78,3 +80,5 @@ fslab_add_fuzzer(opencv_calib DICT filestorage.dict MAX_LEN 16384 RUNS 4500 READ
 fslab_add_fuzzer(kalibr DICT filestorage.dict MAX_LEN 16384 RUNS 4500 READERS)
 fslab_add_fuzzer(point_files DICT filestorage.dict MAX_LEN 65536 RUNS 4500 READERS)
 fslab_add_fuzzer(ocam DICT ocam.dict MAX_LEN 8192 RUNS 5000 READERS)
+fslab_add_fuzzer(ros DICT filestorage.dict MAX_LEN 16384 RUNS 40000 READERS)
+fslab_add_fuzzer(mrcal DICT json.dict MAX_LEN 65536 RUNS 70000 READERS)
