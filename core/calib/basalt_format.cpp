@@ -6,7 +6,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace fs = std::filesystem;
 using namespace interop_detail;
 
@@ -63,4 +63,4 @@ void writeBasaltCalibration(const fs::path& path, const Rig& rig) {
   writeFileAtomic(path, doc.dump(4) + "\n");
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

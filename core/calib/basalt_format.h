@@ -16,8 +16,8 @@
 
 #include "core/io/rig.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 void writeBasaltCalibration(const std::filesystem::path& path, const Rig& rig);
 
-}  // namespace fslab::calib
+}  // namespace fslab

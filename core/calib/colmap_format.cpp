@@ -6,7 +6,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace fs = std::filesystem;
 using namespace interop_detail;
 
@@ -40,4 +40,4 @@ void writeColmapCameras(const fs::path& path, const Rig& rig) {
   writeFileAtomic(path, out.str());
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

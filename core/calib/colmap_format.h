@@ -11,8 +11,8 @@
 
 #include "core/io/rig.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 void writeColmapCameras(const std::filesystem::path& path, const Rig& rig);
 
-}  // namespace fslab::calib
+}  // namespace fslab

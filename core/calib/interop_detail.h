@@ -13,7 +13,7 @@
 #include "core/io/report.h"
 #include "core/io/rig.h"
 
-namespace fslab::calib::interop_detail {
+namespace fslab::interop_detail {
 
 // Camera names of an imported rig of n cameras: "left"; "left", "right"; "cam2", ...
 std::string cameraName(size_t i, size_t n);
@@ -57,4 +57,4 @@ bool isPinholeRadtan(const CameraModel& m);
 // cannot hold.
 [[noreturn]] void throwNoForm(const Rig& rig, size_t i, const std::string& format, const std::string& what);
 
-}  // namespace fslab::calib::interop_detail
+}  // namespace fslab::interop_detail

@@ -13,7 +13,7 @@
 #include "core/util/error.h"
 #include "core/util/limits.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace fs = std::filesystem;
 using namespace interop_detail;
 
@@ -244,4 +244,4 @@ void writeMrcalCameraModel(const fs::path& path, const Rig& rig) {
   writeFileAtomic(path, out.str());
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

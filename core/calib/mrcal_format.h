@@ -21,11 +21,11 @@
 
 #include "core/io/rig.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 // A rig of one camera "left".
 Rig readMrcalCameraModel(const std::filesystem::path& path);
 // A rig of one camera. Atomic.
 void writeMrcalCameraModel(const std::filesystem::path& path, const Rig& rig);
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -7,7 +7,7 @@
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace fs = std::filesystem;
 using namespace interop_detail;
 
@@ -92,4 +92,4 @@ void writeOrbSlam3Settings(const fs::path& path, const Rig& rig, std::vector<War
   }
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -19,8 +19,8 @@
 #include "core/io/report.h"
 #include "core/io/rig.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 void writeOrbSlam3Settings(const std::filesystem::path& path, const Rig& rig, std::vector<Warning>* warnings);
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -11,7 +11,7 @@
 #include "core/util/error.h"
 #include "core/util/limits.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace fs = std::filesystem;
 using namespace interop_detail;
 
@@ -204,4 +204,4 @@ void writeRosCameraInfo(const fs::path& path, const Rig& rig) {
   writeFileAtomic(path, out.str());
 }
 
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -27,11 +27,11 @@
 #include "core/io/report.h"
 #include "core/io/rig.h"
 
-namespace fslab::calib {
+namespace fslab {
 
 // One file (a camera "left") or two (left, right; the relation from their R and P).
 Rig readRosCameraInfo(const std::vector<std::filesystem::path>& paths, std::vector<Warning>* warnings);
 // A rig of one camera. Atomic.
 void writeRosCameraInfo(const std::filesystem::path& path, const Rig& rig);
 
-}  // namespace fslab::calib
+}  // namespace fslab

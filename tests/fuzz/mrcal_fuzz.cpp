@@ -4,17 +4,17 @@
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using fslab::calib::CalibFileFormat;
+  using fslab::CalibFileFormat;
   const std::filesystem::path in = fslab::fuzz::writeInput(data, size, "model.cameramodel");
   fslab::Rig rig;
   try {
-    rig = fslab::calib::readCalibrationFile(in, CalibFileFormat::kMrcal);
+    rig = fslab::readCalibrationFile(in, CalibFileFormat::kMrcal);
   } catch (const fslab::InputError& e) {
     return fslab::fuzz::rejected(e);
   }
   const std::filesystem::path out = fslab::fuzz::workDir() / "written.cameramodel";
-  fslab::calib::writeCalibrationFile(out, rig, CalibFileFormat::kMrcal);
+  fslab::writeCalibrationFile(out, rig, CalibFileFormat::kMrcal);
   fslab::fuzz::expectSameRig("mrcal .cameramodel written and read back", rig,
-                             fslab::calib::readCalibrationFile(out, CalibFileFormat::kMrcal), 1e-9);
+                             fslab::readCalibrationFile(out, CalibFileFormat::kMrcal), 1e-9);
   return 0;
 }

@@ -68,10 +68,10 @@ SessionManager::FileKind SessionManager::classify(const QString& path) {
   // Other tools' calibration files, by content (a .txt only when it reads as OCamCalib's).
   try {
     if (suffix == "txt") {
-      calib::readCalibrationFile(toPath(path), calib::CalibFileFormat::kOcam);
+      readCalibrationFile(toPath(path), CalibFileFormat::kOcam);
       return FileKind::kRig;
     }
-    if (calib::canRead(calib::detectInputFormat(toPath(path)))) return FileKind::kRig;
+    if (canRead(detectInputFormat(toPath(path)))) return FileKind::kRig;
   } catch (const std::exception&) {
   }
   return FileKind::kUnknown;
@@ -237,7 +237,7 @@ Rig SessionManager::loadRig(const QStringList& paths) {
   std::vector<fs::path> files;
   for (const QString& p : paths) files.push_back(toPath(p));
   std::vector<Warning> warnings;
-  Rig rig = calib::readDetectedFiles(files, &warnings);
+  Rig rig = readDetectedFiles(files, &warnings);
   // Masks are kept by absolute path: a session saved elsewhere still finds them.
   resolveMaskPaths(rig, files[0].parent_path());
   QStringList lines;

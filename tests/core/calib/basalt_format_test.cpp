@@ -13,7 +13,7 @@
 #include "tests/core/calib/projection_checks.h"
 #include "tests/support/input_error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 using testing::errorOf;
@@ -103,4 +103,4 @@ TEST(BasaltFormat, ModelsBasaltDoesNotHaveAreRefused) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -13,7 +13,7 @@
 #include "tests/core/calib/projection_checks.h"
 #include "tests/support/input_error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 using testing::errorOf;
@@ -123,4 +123,4 @@ TEST(ColmapFormat, OneCameraAndRefusals) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

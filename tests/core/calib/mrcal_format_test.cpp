@@ -16,7 +16,7 @@
 #include "tests/core/calib/projection_checks.h"
 #include "tests/support/input_error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 using testing::errorOf;
@@ -219,4 +219,4 @@ TEST(MrcalFormat, ModelsWithoutAnExactFormAreRefused) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

@@ -14,7 +14,7 @@
 #include "tests/core/calib/projection_checks.h"
 #include "tests/support/input_error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 using testing::errorOf;
@@ -139,4 +139,4 @@ TEST(OrbSlam3Format, MonoEquidistantAndRefusals) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab

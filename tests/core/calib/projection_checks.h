@@ -104,7 +104,7 @@ inline Rig formatTestRig(ModelType type, int n = 2) {
       case ModelType::kOcam:
         break;
     }
-    calib::setFovFromImage(&m, cam.width, cam.height);
+    setFovFromImage(&m, cam.width, cam.height);
     Pose pose;
     pose.position = Eigen::Vector3d(0.1 * c, 0.002 * c, -0.001 * c);
     pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.04 * c, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()));

@@ -15,7 +15,7 @@
 #include "tests/core/calib/projection_checks.h"
 #include "tests/support/input_error.h"
 
-namespace fslab::calib {
+namespace fslab {
 namespace {
 namespace fs = std::filesystem;
 using testing::errorOf;
@@ -220,4 +220,4 @@ TEST(RosFormat, PairsThatAreNotAPairAreRefused) {
 }
 
 }  // namespace
-}  // namespace fslab::calib
+}  // namespace fslab
