@@ -654,7 +654,9 @@ Rig selectCameras(const Rig& rig, const std::string& camera, CalibFileFormat for
   const size_t max = maxCameras(format);
   if (max != 0 && rig.cameras.size() > max) {
     const std::string holds = max == 1 ? "one camera" : std::to_string(max) + " cameras";
-    throw InputError("--camera: a " + formatName(format) + " file (" + info(format).title + ") holds " + holds +
+    const std::string name = formatName(format);
+    const std::string article = std::string("aeiou").find(name[0]) != std::string::npos ? "an " : "a ";
+    throw InputError("--camera: " + article + name + " file (" + info(format).title + ") holds " + holds +
                      ", the rig has " + std::to_string(rig.cameras.size()) + " (" + cameraNames(rig) +
                      "): name one with --camera");
   }

@@ -548,6 +548,8 @@ TEST(Interop, SelectCamerasNamesTheChoices) {
   three.cameras[2].name = "cam2";
   e = errorOf([&] { selectCameras(three, "", CalibFileFormat::kOrbSlam3); });
   EXPECT_NE(e.find("holds 2 cameras, the rig has 3 (left, right, cam2)"), std::string::npos) << e;
+  e = errorOf([&] { selectCameras(three, "", CalibFileFormat::kOpenCv); });
+  EXPECT_NE(e.find("--camera: an opencv file (OpenCV FileStorage) holds 2 cameras"), std::string::npos) << e;
 }
 
 #ifdef FSLAB_CLI
