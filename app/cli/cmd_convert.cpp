@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "app/cli/command.h"
+#include "app/cli/console.h"
 #include "core/calib/interop.h"
 #include "core/io/report.h"
 #include "core/util/error.h"
@@ -48,10 +49,10 @@ int runConvert(const ConvertArgs& a) {
   });
   outputs.commit();
   for (const Warning& w : warnings) std::cerr << "convert: " << warningLine(w) << "\n";
-  std::cerr << "convert: " << formatName(in_format) << " -> " << formatName(out_format) << ", "
+  info() << "convert: " << formatName(in_format) << " -> " << formatName(out_format) << ", "
             << rig.cameras.size() << " camera(s):";
-  for (const RigCamera& c : rig.cameras) std::cerr << " " << c.name << " (" << modelTypeName(c.model.type) << ")";
-  std::cerr << "\n";
+  for (const RigCamera& c : rig.cameras) info() << " " << c.name << " (" << modelTypeName(c.model.type) << ")";
+  info() << "\n";
   return 0;
 }
 

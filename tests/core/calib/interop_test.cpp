@@ -570,6 +570,11 @@ TEST(Interop, ConvertFormatsAndCamera) {
                            " --out " + pair, &err), 0) << err;
   EXPECT_NE(err.find("warning ros_plumb_bob_fisheye: " + (ros / "left.yaml").string()), std::string::npos) << err;
   EXPECT_NE(err.find("ros -> rig, 2 camera(s): left (kannala_brandt) right (kannala_brandt)"), std::string::npos) << err;
+  // --quiet: the warnings alone.
+  ASSERT_EQ(runCapture("--quiet convert --in " + (ros / "left.yaml").string() + " --out " + (d / "quiet.json").string(),
+                       &err), 0) << err;
+  EXPECT_NE(err.find("warning ros_plumb_bob_fisheye"), std::string::npos) << err;
+  EXPECT_EQ(err.find("ros -> rig"), std::string::npos) << err;
   // A one-camera format and a rig of two: exit 2 naming the choices, nothing written.
   const fs::path out = d / "one.yaml";
   fs::remove(out);
