@@ -19,8 +19,10 @@ fslab_add_library(ui
     capture/live_source_dialog.cpp
     common/app_setup.cpp
     common/export_dialogs.cpp
+    common/help_dialogs.cpp
     common/job_controller.cpp
     common/job_status.cpp
+    common/message_log.cpp
     common/param_fields.cpp
     common/screenshot.cpp
     common/warnings_label.cpp
@@ -52,5 +54,11 @@ fslab_add_library(ui
   DEPS fslab_tasks fslab_session fslab_objects fslab_capture fslab_calib fslab_pose fslab_floor fslab_synth fslab_io fslab_camera fslab_util Qt5::Widgets
   PRIVATE_DEPS Qt5::OpenGL ${VTK_LIBRARIES})
 set_target_properties(fslab_ui PROPERTIES AUTOMOC ON)
+# Help → User guide: the docs as cmake/Packaging.cmake installs them (relative to the
+# prefix), and this source tree's for a program run from its build folder.
+include(GNUInstallDirs)
+set_property(SOURCE common/help_dialogs.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  FSLAB_INSTALL_DOCS_DIR="${CMAKE_INSTALL_DATADIR}/doc/fslab/docs"
+  FSLAB_SOURCE_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
 # VTK's object factories (OpenGL2 render window, FreeType text) register through autoinit.
 vtk_module_autoinit(TARGETS fslab_ui MODULES ${VTK_LIBRARIES})

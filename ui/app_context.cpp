@@ -2,19 +2,17 @@
 
 #include <QDockWidget>
 #include <QMainWindow>
-#include <QMessageBox>
-#include <QStatusBar>
+
+#include "ui/common/message_log.h"
 
 namespace fslab::ui {
 
-void AppContext::showStatus(const QString& text, int timeout_ms) const {
-  window->statusBar()->showMessage(text, timeout_ms);
-}
+void AppContext::showStatus(const QString& text, int timeout_ms) const { messages->showStatus(text, timeout_ms); }
 
-void AppContext::clearStatus() const { window->statusBar()->clearMessage(); }
+void AppContext::clearStatus() const { messages->clearStatus(); }
 
 void AppContext::warn(const QString& title, const QString& text) const {
-  if (*interactive) QMessageBox::warning(window, title, text);
+  messages->warning(title, text, *interactive ? window : nullptr);
 }
 
 QDockWidget* AppContext::addDock(QWidget* widget, const QString& title, const QString& name, int area) const {

@@ -24,8 +24,10 @@
 #include "ui/capture/live_source.h"
 #include "ui/capture/live_source_dialog.h"
 #include "ui/common/export_dialogs.h"
+#include "ui/common/help_dialogs.h"
 #include "ui/common/job_controller.h"
 #include "ui/common/job_status.h"
+#include "ui/common/message_log.h"
 #include "ui/common/screenshot.h"
 #include "ui/common/warnings_label.h"
 #include "ui/floor/floor_controller.h"
@@ -55,8 +57,9 @@ MainWindow::MainWindow(QWidget* parent)
       scene_(new SceneView3D),
       scene_dock_(new QDockWidget(tr("3D scene"))),
       jobs_(new JobController(this)),
-      ctx_{this, stereo_, scene_, scene_dock_, jobs_, &workspace_, &interactive_} {
-  setWindowTitle("fslab");
+      messages_(new MessageLog(statusBar(), this)),
+      ctx_{this, stereo_, scene_, scene_dock_, jobs_, &workspace_, &interactive_, messages_} {
+  setWindowTitle("fslab[*]");
   setAcceptDrops(true);
   setCentralWidget(stereo_);
   scene_dock_->setObjectName("sceneDock");
@@ -70,6 +73,11 @@ MainWindow::MainWindow(QWidget* parent)
   calibration_ = new CalibrationFeature(ctx_);
   ruler_ = new RulerTool(ctx_);
   sessions_ = new SessionManager(this, this);
+  // The message log: hidden until asked for (View → Messages), then a tab beside the heights.
+  messages_dock_ = ctx_.addDock(new MessageLogView(messages_), tr("Messages"), "messagesDock", Qt::BottomDockWidgetArea);
+  if (QDockWidget* heights = findChild<QDockWidget*>("heightsDock")) tabifyDockWidget(heights, messages_dock_);
+  messages_dock_->hide();
+  messages_dock_->toggleViewAction()->setShortcut(QKeySequence(QStringLiteral("Ctrl+M")));
   createMenus();
   frame_bar_ = new FrameBar(this);
   addToolBar(frame_bar_);
@@ -84,8 +92,7 @@ MainWindow::~MainWindow() = default;
 void MainWindow::connectFeatures() {
   connect(stereo_, &StereoView::pixelHovered, this, &MainWindow::showPixel);
   connect(stereo_, &StereoView::pixelClicked, this, [this](const QString& cam, const QPointF& p) {
-    statusBar()->showMessage(
-        tr("clicked %1 (u, v) = (%2, %3)").arg(cam).arg(p.x(), 0, 'f', 1).arg(p.y(), 0, 'f', 1), 5000);
+    showStatus(tr("clicked %1 (u, v) = (%2, %3)").arg(cam).arg(p.x(), 0, 'f', 1).arg(p.y(), 0, 'f', 1), 5000);
   });
   // Pose tracking: the floor measures each frame with poses refined from the landmarks.
   connect(pose_, &PoseFeature::trackingToggled, this, [this](bool on) {
@@ -105,6 +112,15 @@ void MainWindow::connectFeatures() {
           [this](const cv::Mat& l, const cv::Mat& r, long i, bool f, bool s) { showFrame(l, r, i, f, s); });
   connect(capture_, &CaptureFeature::openRecording, sessions_, &SessionManager::openRecording);
   connect(frame_bar_, &FrameBar::frameChosen, this, [this](int frame) { sessions_->showRecordingFrame(frame); });
+  connect(heightsPanel()->profile(), &ProfileView::exportRequested, this, &MainWindow::exportProfileDialog);
+  // Unsaved changes: each edit compares what a save would write with what was saved.
+  connect(sessions_, &SessionManager::modifiedChanged, this, &QWidget::setWindowModified);
+  auto check = [this]() { sessions_->checkModified(); };
+  connect(floor_->paramsPanel(), &FloorParamsPanel::paramsChanged, this, check);
+  connect(floor_, &FloorFeature::rigTracked, this, check);
+  connect(pose_, &PoseFeature::landmarksEdited, this, check);
+  connect(pose_->panel(), &LandmarkPanel::observationsChanged, this, check);
+  connect(objects_->panel(), &ObjectsPanel::paramsChanged, this, check);
 }
 
 void MainWindow::createMenus() {
@@ -116,6 +132,9 @@ void MainWindow::createMenus() {
   tools->addSeparator();
   ruler_->addToolsEntries(tools);
   addViewMenu();
+  addHelpMenu();
+  // Qt menus hide their entries' tooltips unless told: the explanations above are shown.
+  for (QMenu* menu : menuBar()->findChildren<QMenu*>()) menu->setToolTipsVisible(true);
 }
 
 void MainWindow::addFileMenu() {
@@ -141,7 +160,7 @@ void MainWindow::addFileMenu() {
   file->addAction(tr("Open land&marks…"), sessions_, &SessionManager::openLandmarksDialog);
   file->addAction(tr("Save landmar&ks…"), this, [this]() {
     const QString path = askExportPath(this, tr("Save landmarks"), "landmarks.json", tr("JSON files (*.json)"));
-    if (!path.isEmpty()) runExport(this, interactive_, tr("Save landmarks"), path, [&]() { writeLandmarks(path.toStdString(), workspace_.landmarks); });
+    if (!path.isEmpty()) runExport(messages_, interactive_ ? this : nullptr, tr("Save landmarks"), path, [&]() { writeLandmarks(path.toStdString(), workspace_.landmarks); });
   });
   file->addSeparator();
   // The export entries, from the exports table (core/tasks/exports.h).
@@ -151,6 +170,8 @@ void MainWindow::addFileMenu() {
   }
   for (const auto& e : objectsExports())
     file->addAction(exportMenuText(e.menu_text), this, [this, &e]() { exportObjectsDialog(e); });
+  file->addAction(tr("Export &profile CSV…"), this, &MainWindow::exportProfileDialog)
+      ->setToolTip(tr("The profile shown in the heights dock, every series, as CSV (docs/formats.md)"));
   file->addSeparator();
   file->addAction(tr("Save &screenshot…"), this, &MainWindow::saveScreenshotDialog);
   QMenu* views = file->addMenu(tr("Save screenshot of a &view"));
@@ -196,19 +217,47 @@ void MainWindow::addViewMenu() {
   }
 }
 
+void MainWindow::addHelpMenu() {
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  QAction* guide = help->addAction(tr("&User guide"), this, [this]() { showUserGuide(); });
+  guide->setShortcut(QKeySequence::HelpContents);
+  guide->setToolTip(tr("docs/user-guide.md as installed (share/doc/fslab/docs), or from the source tree"));
+  help->addAction(tr("&Keyboard shortcuts"), this, [this]() { showShortcuts(); });
+  help->addSeparator();
+  QAction* about = help->addAction(tr("&About fslab"), this, [this]() { showAbout(); });
+  about->setMenuRole(QAction::AboutRole);
+}
+
+HelpDialog* MainWindow::showAbout() { return showAboutDialog(this); }
+
+HelpDialog* MainWindow::showUserGuide() {
+  return ui::showUserGuide(this, userGuideCandidates(), messages_, interactive_ ? this : nullptr);
+}
+
+HelpDialog* MainWindow::showShortcuts() { return showShortcutsDialog(this, menuBar()); }
+
 void MainWindow::createStatusBar() {
   statusBar()->addWidget(floor_->statusLabel(), 1);
   statusBar()->addPermanentWidget(capture_->recordLabel());
   pixel_label_ = new QLabel;
   pixel_label_->setMinimumWidth(300);
   statusBar()->addPermanentWidget(pixel_label_);
-  new JobStatus(jobs_, statusBar(), &interactive_, this);
+  new JobStatus(jobs_, statusBar(), messages_, &interactive_, this);
   // One scene at a time: the demo entry waits for the running job.
   connect(jobs_, &JobController::started, this, [this]() { open_demo_action_->setEnabled(false); });
   connect(jobs_, &JobController::finished, this, [this]() { open_demo_action_->setEnabled(true); });
 }
 
-void MainWindow::showStatus(const QString& text, int timeout_ms) { statusBar()->showMessage(text, timeout_ms); }
+void MainWindow::showStatus(const QString& text, int timeout_ms) { messages_->showStatus(text, timeout_ms); }
+
+void MainWindow::showWarning(const QString& title, const QString& text) {
+  messages_->warning(title, text, interactive_ ? this : nullptr);
+}
+
+void MainWindow::applyFloorParams(const FloorParams& params) {
+  floor_->applyParams(params);
+  sessions_->checkModified();
+}
 
 void MainWindow::openBuiltinScene(const QString& name) {
   if (name == "road") {
@@ -225,8 +274,9 @@ void MainWindow::openBuiltinScene(const QString& name) {
 void MainWindow::setWorkspace(Workspace workspace) {
   capture_->live()->stop();
   workspace_ = std::move(workspace);
-  setWindowTitle(workspace_.title.empty() ? QString("fslab")
-                                          : QString::fromStdString(workspace_.title) + " — fslab");
+  // "[*]": Qt shows "*" there while the window is modified (unsaved session changes).
+  setWindowTitle(workspace_.title.empty() ? QString("fslab[*]")
+                                          : QString::fromStdString(workspace_.title) + "[*] — fslab");
   stereo_->left()->setImage(fullFrameView(workspace_, true));
   stereo_->right()->setImage(fullFrameView(workspace_, false));
   pose_->showOverlays();
@@ -240,6 +290,7 @@ void MainWindow::setWorkspace(Workspace workspace) {
   floor_->showWorkspace(poseTracking() ? workspace_.landmarks : Landmarks{});
   frame_bar_->showRecording(workspace_.source.kind == SessionSource::Kind::kRecording, workspace_.recording_frames,
                             workspace_.source.frame, workspace_.source_warnings);
+  sessions_->markUnmodified();  // what is shown is what was opened
   emit workspaceChanged();
 }
 
@@ -249,12 +300,14 @@ void MainWindow::setLandmarks(const Landmarks& landmarks) {
   pose_->panel()->setWorkspace(workspace_);
   scene_->setLandmarks(workspace_.landmarks);
   pose_->showOverlays();
+  sessions_->checkModified();
 }
 
 void MainWindow::setObservations(const Observations& observations) {
   workspace_.observations = observations;
   pose_->panel()->setWorkspace(workspace_);
   pose_->showOverlays();
+  sessions_->checkModified();
 }
 
 void MainWindow::applyRig(const Rig& rig) {
@@ -262,6 +315,7 @@ void MainWindow::applyRig(const Rig& rig) {
   pose_->showOverlays();
   scene_->setRig(workspace_.rig);
   floor_->showRig();
+  sessions_->checkModified();
 }
 
 void MainWindow::showFrame(const cv::Mat& left, const cv::Mat& right, long index, bool fields, bool swap_fields) {
@@ -270,7 +324,7 @@ void MainWindow::showFrame(const cv::Mat& left, const cv::Mat& right, long index
       checkFrameMatchesRig(left, right, fields, swap_fields, workspace_.rig);
   } catch (const std::exception& e) {
     stopLiveSource();
-    statusBar()->showMessage(tr("Frame %1: %2").arg(index).arg(QString::fromStdString(e.what())), 15000);
+    showStatus(tr("Frame %1: %2").arg(index).arg(QString::fromStdString(e.what())), 15000);
     return;
   }
   const bool first = workspace_.left.empty();
@@ -283,6 +337,7 @@ void MainWindow::showFrame(const cv::Mat& left, const cv::Mat& right, long index
   stereo_->left()->setImage(fullFrameView(workspace_, true));
   stereo_->right()->setImage(fullFrameView(workspace_, false));
   if (first) stereo_->fitToWindow();
+  sessions_->checkModified();  // a recording's frame is part of the session
   if (workspace_.rig.cameras.empty()) return;
   floor_->showFrame(layout_changed);
   objects_->showFrame();
@@ -326,7 +381,8 @@ void MainWindow::exportDialog(const ExportSpec<FloorExportSource>& spec) {
   }
   const QString path =
       askExportPath(this, title, QString::fromStdString(spec.file_name), QString::fromStdString(spec.filter));
-  if (!path.isEmpty()) runExport(this, interactive_, title, path, [&]() { exportFloor(spec, *c, path.toStdString()); });
+  if (!path.isEmpty())
+    runExport(messages_, interactive_ ? this : nullptr, title, path, [&]() { exportFloor(spec, *c, path.toStdString()); });
 }
 
 void MainWindow::exportObjectsDialog(const ExportSpec<ObjectsExportSource>& spec) {
@@ -339,7 +395,24 @@ void MainWindow::exportObjectsDialog(const ExportSpec<ObjectsExportSource>& spec
   }
   const QString path =
       askExportPath(this, title, QString::fromStdString(spec.file_name), QString::fromStdString(spec.filter));
-  if (!path.isEmpty()) runExport(this, interactive_, title, path, [&]() { exportObjects(spec, *c, path.toStdString()); });
+  if (!path.isEmpty())
+    runExport(messages_, interactive_ ? this : nullptr, title, path, [&]() { exportObjects(spec, *c, path.toStdString()); });
+}
+
+void MainWindow::exportProfile(const QString& path) const {
+  const ProfileView* view = heightsPanel()->profile();
+  if (!view->section()) throw InputError(path.toStdString() + ": no profile: drag a section on the height map");
+  writeProfileCsv(path.toStdString(), view->profiles(), view->section()->first, view->section()->second);
+}
+
+void MainWindow::exportProfileDialog() {
+  const QString title = tr("Export profile CSV");
+  if (heightsPanel()->profile()->series().empty()) {
+    showStatus(tr("%1: no profile shown: open a scene and drag a section on the height map").arg(title), 8000);
+    return;
+  }
+  const QString path = askExportPath(this, title, "profile.csv", tr("CSV files (*.csv)"));
+  if (!path.isEmpty()) runExport(messages_, interactive_ ? this : nullptr, title, path, [&]() { exportProfile(path); });
 }
 
 QImage MainWindow::grabScreenshot() { return grabWithGl(this); }
@@ -348,18 +421,15 @@ void MainWindow::saveScreenshot(const QString& path) { saveImageAtomic(grabScree
 
 void MainWindow::saveViewDialog(const QString& what, const QString& name, const QImage& image) {
   const QString path = askExportPath(this, tr("Save screenshot of %1").arg(what), name, tr("PNG images (*.png)"));
-  if (!path.isEmpty()) runExport(this, interactive_, tr("Save screenshot"), path, [&]() { saveImageAtomic(image, path.toStdString()); });
+  if (!path.isEmpty())
+    runExport(messages_, interactive_ ? this : nullptr, tr("Save screenshot"), path,
+              [&]() { saveImageAtomic(image, path.toStdString()); });
 }
 
 void MainWindow::saveScreenshotDialog() {
   const QString path = QFileDialog::getSaveFileName(this, tr("Save screenshot"), "fslab.png", tr("PNG images (*.png)"));
   if (path.isEmpty()) return;
-  try {
-    saveScreenshot(path);
-    statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
-  } catch (const std::exception& e) {
-    QMessageBox::warning(this, tr("Save screenshot"), QString::fromStdString(e.what()));
-  }
+  runExport(messages_, interactive_ ? this : nullptr, tr("Save screenshot"), path, [&]() { saveScreenshot(path); });
 }
 
 void MainWindow::restoreSettings() {
@@ -382,7 +452,29 @@ void MainWindow::dropEvent(QDropEvent* event) {
   sessions_->openFiles(paths);
 }
 
+bool MainWindow::hasUnsavedChanges() const { return sessions_->modified(); }
+
+bool MainWindow::confirmClose() {
+  if (!interactive_ || !sessions_->modified()) return true;
+  QMessageBox box(QMessageBox::Warning, tr("Unsaved changes"),
+                  tr("The session has changes that are not saved (parameters, target area, landmarks, picks or "
+                     "rig). Save them before closing?"),
+                  QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, this);
+  box.setObjectName("unsavedChangesBox");
+  if (!sessions_->currentPath().isEmpty()) box.setInformativeText(tr("Save writes %1.").arg(sessions_->currentPath()));
+  box.setDefaultButton(QMessageBox::Save);
+  switch (box.exec()) {
+    case QMessageBox::Save: return sessions_->saveCurrent();  // false: the save dialog cancelled or failed
+    case QMessageBox::Discard: return true;
+    default: return false;
+  }
+}
+
 void MainWindow::closeEvent(QCloseEvent* event) {
+  if (!confirmClose()) {
+    event->ignore();
+    return;
+  }
   if (save_settings_) {
     QSettings settings;
     settings.setValue("mainWindow/geometry", saveGeometry());

@@ -37,7 +37,9 @@ struct FloorComputation;
 struct ObjectsComputation;
 class CalibrationPage;
 class FrameBar;
+class HelpDialog;
 class JobController;
+class MessageLog;
 class SceneView3D;
 class SessionManager;
 class StereoView;
@@ -53,6 +55,8 @@ class MainWindow : public QMainWindow, public SessionHost {
   SceneView3D* sceneView() const { return scene_; }
   JobController* jobs() const override { return jobs_; }
   SessionManager* sessions() const { return sessions_; }
+  // Every status-bar message and warning with its time (View → Messages).
+  MessageLog* messages() const { return messages_; }
 
   // The floor heights (ui/floor/floor_feature.h).
   FloorController* floor() const { return floor_->controller(); }
@@ -63,7 +67,7 @@ class MainWindow : public QMainWindow, public SessionHost {
   // The floor status line (psize, rectified size, valid share, stage timings).
   QString floorStatus() const;
   // Shows `params` in the panel and recomputes (the target area in the top view too).
-  void applyFloorParams(const FloorParams& params) override { floor_->applyParams(params); }
+  void applyFloorParams(const FloorParams& params) override;
   // The floor parameters in use, or nullopt before a target area was chosen.
   std::optional<FloorParams> currentFloorParams() const override { return floor_->currentParams(); }
 
@@ -126,6 +130,21 @@ class MainWindow : public QMainWindow, public SessionHost {
   void showFrame(const cv::Mat& left, const cv::Mat& right, long index, bool fields = false,
                  bool swap_fields = false) override;
 
+  // Help → About fslab, User guide, Keyboard shortcuts: the window shown (nullptr when the
+  // guide is not found: a warning names where it was looked for).
+  HelpDialog* showAbout();
+  HelpDialog* showUserGuide();
+  HelpDialog* showShortcuts();
+
+  // The session has changes since it was opened or saved (SessionManager::modified; the
+  // title's "*"). Closing then asks Save / Discard / Cancel, when interactive.
+  bool hasUnsavedChanges() const;
+  // The shown profile (Heights dock) as CSV, after a save dialog (File → Export profile CSV).
+  void exportProfileDialog();
+  // Writes the shown profile to `path` (docs/formats.md, "Height profile — CSV"). Throws
+  // InputError naming the path when there is no profile or it cannot be written.
+  void exportProfile(const QString& path) const;
+
   // Errors also open a message box (false for --screenshot and tests: status bar only).
   bool interactive() const override { return interactive_; }
   void setInteractive(bool on) { interactive_ = on; }
@@ -157,11 +176,15 @@ class MainWindow : public QMainWindow, public SessionHost {
   // SessionHost.
   QWidget* dialogParent() override { return this; }
   void showStatus(const QString& text, int timeout_ms) override;
+  void showWarning(const QString& title, const QString& text) override;
 
   void connectFeatures();
   void createMenus();
   void addFileMenu();
   void addViewMenu();
+  void addHelpMenu();
+  // Asks Save / Discard / Cancel for unsaved changes; true when the window may close.
+  bool confirmClose();
   void createStatusBar();
   void saveScreenshotDialog();
   // One view's picture (taken now) to a PNG the user names.
@@ -181,6 +204,7 @@ class MainWindow : public QMainWindow, public SessionHost {
   Workspace workspace_;
   bool save_settings_ = true;
   bool interactive_ = true;
+  MessageLog* messages_;
   AppContext ctx_;
   // The features, in the order their docks are laid out.
   FloorFeature* floor_;
@@ -191,6 +215,7 @@ class MainWindow : public QMainWindow, public SessionHost {
   RulerTool* ruler_;
   SessionManager* sessions_;
   FrameBar* frame_bar_ = nullptr;
+  QDockWidget* messages_dock_ = nullptr;
   QAction* open_demo_action_ = nullptr;
   QLabel* pixel_label_ = nullptr;
 };

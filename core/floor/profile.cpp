@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
+#include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
 namespace fslab {
@@ -103,6 +105,49 @@ HeightProfile sampleProfile(const std::vector<FloorSample>& samples, const Eigen
     if (which == SampleHeight::kMeasured) p.sigma.push_back(sigma);
   }
   return p;
+}
+
+std::string profileCsv(const std::vector<NamedProfile>& profiles, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const double length = (b - a).norm();
+  if (!(length > 0)) throw InputError("profile CSV: the section has no length");
+  const Eigen::Vector2d dir = (b - a) / length;
+  std::string out = "series,distance,X,Z,height,sigma\n";
+  size_t rows = 0;
+  char buf[160];
+  for (const NamedProfile& np : profiles) {
+    if (np.name.find_first_of(",\"\r\n") != std::string::npos)
+      throw InputError("profile CSV: series name \"" + np.name + "\" holds a comma, quote or line break");
+    const HeightProfile& p = np.profile;
+    for (size_t i = 0; i < p.size(); ++i) {
+      const Eigen::Vector2d xz = a + p.distance[i] * dir;
+      std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,", p.distance[i], xz.x(), xz.y());
+      out += np.name + "," + buf;
+      if (std::isfinite(p.height[i])) {
+        std::snprintf(buf, sizeof buf, "%.6f", p.height[i]);
+        out += buf;
+      }
+      out += ",";
+      if (i < p.sigma.size() && std::isfinite(p.sigma[i])) {
+        std::snprintf(buf, sizeof buf, "%.6f", p.sigma[i]);
+        out += buf;
+      }
+      out += "\n";
+      ++rows;
+    }
+  }
+  if (rows == 0) throw InputError("profile CSV: no profile point to write (choose a section with data)");
+  return out;
+}
+
+void writeProfileCsv(const std::filesystem::path& path, const std::vector<NamedProfile>& profiles,
+                     const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  std::string csv;
+  try {
+    csv = profileCsv(profiles, a, b);
+  } catch (const InputError& e) {
+    throw InputError(path.string() + ": " + e.what());
+  }
+  writeFileAtomic(path, csv);
 }
 
 }  // namespace fslab

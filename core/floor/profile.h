@@ -8,7 +8,9 @@
 #pragma once
 
 #include <array>
+#include <filesystem>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -49,6 +51,22 @@ enum class SampleHeight { kMeasured, kApprox };
 // heights carry their sigma (FloorSample::sigma).
 HeightProfile sampleProfile(const std::vector<FloorSample>& samples, const Eigen::Vector2d& a,
                             const Eigen::Vector2d& b, double half_width, SampleHeight which);
+
+// A profile as the app's profile plot shows it: the legend's name and the values.
+struct NamedProfile {
+  std::string name;  // "truth", "current measured", ...
+  HeightProfile profile;
+};
+
+// The profiles along the section a -> b as CSV (docs/formats.md, "Height profile — CSV"):
+// header `series,distance,X,Z,height,sigma`, one row per point of each profile in order;
+// (X, Z) = a + distance (b - a) / |b - a|; height and sigma empty where NaN / not known.
+// Metres with 6 decimals (1 µm). Throws InputError when there is no point to write, a
+// name holds a comma, quote or line break, or a <= 0 length section.
+std::string profileCsv(const std::vector<NamedProfile>& profiles, const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+// profileCsv written atomically (core/util/atomic_file.h); errors name the path.
+void writeProfileCsv(const std::filesystem::path& path, const std::vector<NamedProfile>& profiles,
+                     const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 
 // The grid's geometry, derived from its cell centres (buildHeightGrid: cells aligned with
 // the target area's width axis, index i, and length axis, index j).

@@ -34,7 +34,6 @@ CaptureFeature::CaptureFeature(const AppContext& ctx, std::function<void(Workspa
 
   connect(live_, &LiveSource::message, this, [this](const QString& m) { ctx_.showStatus(m, 10000); });
   connect(live_, &LiveSource::failed, this, [this](const QString& m) {
-    ctx_.showStatus(tr("Live source: %1").arg(m), 15000);
     ctx_.warn(tr("Live source"), m);
   });
   connect(live_, &LiveSource::ended, this, [this]() { ctx_.showStatus(tr("Live source ended"), 10000); });
@@ -45,7 +44,6 @@ CaptureFeature::CaptureFeature(const AppContext& ctx, std::function<void(Workspa
   connect(live_, &LiveSource::recordingFailed, this, [this](const QString& m) {
     record_timer_->stop();
     showRecordingState();
-    ctx_.showStatus(tr("Record live frames: %1").arg(m), 15000);
     ctx_.warn(tr("Record live frames"), m);
   });
   connect(live_, &LiveSource::recordingFinished, this,
@@ -62,8 +60,11 @@ CaptureFeature::CaptureFeature(const AppContext& ctx, std::function<void(Workspa
             if (!error.isEmpty()) text += tr("; stopped early: %1").arg(error);
             if (camera_lost) text += tr("; incomplete");
             if (!faults.isEmpty()) text += "; " + faults.join("; ");
-            ctx_.showStatus(text, 15000);
-            if (!error.isEmpty() || camera_lost) ctx_.warn(tr("Recording"), text);
+            if (!error.isEmpty() || camera_lost) {
+              ctx_.warn(tr("Recording"), text);
+            } else {
+              ctx_.showStatus(text, 15000);
+            }
           });
 }
 

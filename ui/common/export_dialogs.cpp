@@ -2,10 +2,9 @@
 
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QMainWindow>
-#include <QMessageBox>
 #include <QSettings>
-#include <QStatusBar>
+
+#include "ui/common/message_log.h"
 
 namespace fslab::ui {
 
@@ -17,14 +16,13 @@ QString askExportPath(QWidget* parent, const QString& title, const QString& name
   return path;
 }
 
-void runExport(QMainWindow* window, bool interactive, const QString& title, const QString& path,
+void runExport(MessageLog* log, QWidget* box_parent, const QString& title, const QString& path,
                const std::function<void()>& write) {
   try {
     write();
-    window->statusBar()->showMessage(QObject::tr("Saved %1").arg(path), 4000);
+    log->showStatus(QObject::tr("Saved %1").arg(path), 4000);
   } catch (const std::exception& e) {
-    window->statusBar()->showMessage(title + ": " + QString::fromStdString(e.what()), 15000);
-    if (interactive) QMessageBox::warning(window, title, QString::fromStdString(e.what()));
+    log->warning(title, QString::fromStdString(e.what()), box_parent);
   }
 }
 

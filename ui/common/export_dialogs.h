@@ -6,17 +6,18 @@
 
 #include <QString>
 
-class QMainWindow;
 class QWidget;
 
 namespace fslab::ui {
 
+class MessageLog;
+
 // Asks for a path (the last export folder first, QSettings "export/folder"); "" when the
 // user cancels.
 QString askExportPath(QWidget* parent, const QString& title, const QString& name, const QString& filter);
-// Runs `write`: "Saved PATH" in the window's status bar, or the error there (and in a
-// message box when `interactive`).
-void runExport(QMainWindow* window, bool interactive, const QString& title, const QString& path,
+// Runs `write`: "Saved PATH" through the window's message log, or the error there as a
+// warning (and in a message box parented to `box_parent` unless that is null).
+void runExport(MessageLog* log, QWidget* box_parent, const QString& title, const QString& path,
                const std::function<void()>& write);
 
 }  // namespace fslab::ui

@@ -1,12 +1,12 @@
 #include "ui/common/job_status.h"
 
-#include <QMessageBox>
 #include <QProgressBar>
 #include <QStatusBar>
 #include <QTimer>
 #include <QToolButton>
 
 #include "ui/common/job_controller.h"
+#include "ui/common/message_log.h"
 
 namespace fslab::ui {
 namespace {
@@ -16,10 +16,10 @@ constexpr int kProgressDelayMs = 300;
 
 }  // namespace
 
-JobStatus::JobStatus(JobController* jobs, QStatusBar* bar, const bool* interactive, QWidget* parent)
+JobStatus::JobStatus(JobController* jobs, QStatusBar* bar, MessageLog* log, const bool* interactive, QWidget* parent)
     : QObject(parent),
       jobs_(jobs),
-      bar_(bar),
+      log_(log),
       progress_bar_(new QProgressBar),
       cancel_button_(new QToolButton),
       delay_(new QTimer(this)) {
@@ -41,7 +41,7 @@ JobStatus::JobStatus(JobController* jobs, QStatusBar* bar, const bool* interacti
     cancel_button_->show();
   });
   connect(jobs_, &JobController::started, this, [this](const QString& title) {
-    bar_->showMessage(title + "…");
+    log_->showStatus(title + "…", 0);
     progress_bar_->setValue(0);
     delay_->start();
   });
@@ -52,12 +52,11 @@ JobStatus::JobStatus(JobController* jobs, QStatusBar* bar, const bool* interacti
     cancel_button_->hide();
   });
   connect(jobs_, &JobController::succeeded, this,
-          [this](const QString& title) { bar_->showMessage(title + tr(": done"), 4000); });
+          [this](const QString& title) { log_->showStatus(title + tr(": done"), 4000); });
   connect(jobs_, &JobController::cancelled, this,
-          [this](const QString& title) { bar_->showMessage(title + tr(": cancelled"), 4000); });
+          [this](const QString& title) { log_->showStatus(title + tr(": cancelled"), 4000); });
   connect(jobs_, &JobController::failed, this, [this, interactive, parent](const QString& title, const QString& msg) {
-    bar_->showMessage(title + tr(" failed: ") + msg, 15000);
-    if (*interactive) QMessageBox::warning(parent, title, msg);
+    log_->warning(title + tr(" failed"), msg, *interactive ? parent : nullptr);
   });
 }
 

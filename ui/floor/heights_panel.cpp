@@ -26,6 +26,10 @@ HeightsPanel::HeightsPanel(QWidget* parent)
   split->setStretchFactor(0, 2);
   split->setStretchFactor(1, 3);
   auto* clear = new QPushButton(tr("Clear kept"));
+  auto* reset_zoom = new QPushButton(tr("Reset zoom"));
+  reset_zoom->setObjectName("resetProfileZoom");
+  reset_zoom->setToolTip(tr("The profile's ranges back to its data (wheel: zoom, drag: pan, double-click: reset)"));
+  reset_zoom->setEnabled(false);
   keep_->setToolTip(tr("Overlay the current result in the profile (another pose or other parameters) "
                        "until cleared (Ctrl+K)"));
   keep_->setShortcut(QKeySequence(QStringLiteral("Ctrl+K")));
@@ -40,6 +44,7 @@ HeightsPanel::HeightsPanel(QWidget* parent)
   row->setContentsMargins(4, 0, 4, 0);
   row->addWidget(layer_);
   row->addWidget(hover_, 1);
+  row->addWidget(reset_zoom);
   row->addWidget(keep_);
   row->addWidget(clear);
   auto* layout = new QVBoxLayout(this);
@@ -61,6 +66,8 @@ HeightsPanel::HeightsPanel(QWidget* parent)
   });
   connect(keep_, &QPushButton::clicked, this, &HeightsPanel::keepCurrent);
   connect(clear, &QPushButton::clicked, this, &HeightsPanel::clearKept);
+  connect(reset_zoom, &QPushButton::clicked, profile_, &ProfileView::resetZoom);
+  connect(profile_, &ProfileView::zoomChanged, reset_zoom, &QPushButton::setEnabled);
 }
 
 void HeightsPanel::showComputation(const std::shared_ptr<const FloorComputation>& c) {

@@ -46,6 +46,8 @@ class SessionHost {
   virtual JobController* jobs() const = 0;
   virtual QWidget* dialogParent() = 0;
   virtual void showStatus(const QString& text, int timeout_ms) = 0;
+  // "title: text" in the status bar, kept as a warning, and a message box when interactive.
+  virtual void showWarning(const QString& title, const QString& text) = 0;
   // Errors also open a message box.
   virtual bool interactive() const = 0;
 };

@@ -6,7 +6,6 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
-#include <QMessageBox>
 #include <QSettings>
 
 #include "core/capture/source_spec.h"
@@ -36,6 +35,27 @@ fs::path toPath(const QString& s) { return fs::path(s.toStdString()); }
 }  // namespace
 
 SessionManager::SessionManager(SessionHost* host, QObject* parent) : QObject(parent), host_(host) {}
+
+std::string SessionManager::snapshot() const {
+  try {
+    return sessionToJson(sessionOf(host_->workspace(), host_->currentFloorParams()), fs::path()).dump();
+  } catch (const std::exception&) {
+    return {};  // nothing a save could write either
+  }
+}
+
+void SessionManager::setModified(bool on) {
+  if (on == modified_) return;
+  modified_ = on;
+  emit modifiedChanged(on);
+}
+
+void SessionManager::markUnmodified() {
+  saved_ = snapshot();
+  setModified(false);
+}
+
+void SessionManager::checkModified() { setModified(snapshot() != saved_); }
 
 SessionManager::FileKind SessionManager::classify(const QString& path) {
   const QFileInfo info(path);
@@ -72,9 +92,8 @@ bool SessionManager::startLoad(const QString& title, std::function<Workspace(con
 }
 
 void SessionManager::showError(const QString& title, const QString& message) {
-  host_->showStatus(title + ": " + message, 15000);
   emit error(title + ": " + message);
-  if (host_->interactive()) QMessageBox::warning(host_->dialogParent(), title, message);
+  host_->showWarning(title, message);
 }
 
 QString SessionManager::lastFolder(const char* key) const {
@@ -174,6 +193,7 @@ bool SessionManager::saveSession(const QString& path) {
   }
   current_path_ = QFileInfo(path).absoluteFilePath();
   addRecent(current_path_);
+  markUnmodified();
   host_->showStatus(tr("Saved %1").arg(path), 4000);
   emit sessionSaved(current_path_);
   return true;

@@ -4,6 +4,14 @@
 // window's job controller (progress, cancel); errors are messages naming the file.
 // The window stays the owner of what is shown: this class only builds workspaces and
 // hands them over through SessionHost::setWorkspace() (ui/session/session_host.h).
+//
+// Unsaved changes: what a save would write (the session of the workspace and the floor
+// parameters in use) is compared with what was there when the workspace was opened or
+// last saved; modified() is true while they differ, so an edit undone is no longer a
+// change. The window calls markUnmodified() when it shows a new workspace and
+// checkModified() after each edit (parameters, target area, landmarks, picks, rig, a
+// recording's frame). The objects' background frames are not part of a session
+// (docs/sessions.md), so adding or clearing them changes nothing a save would keep.
 #pragma once
 
 #include <filesystem>
@@ -43,6 +51,13 @@ class SessionManager : public QObject {
   // Fills `menu` with the recent sessions (rebuilt whenever they change).
   void attachRecentMenu(QMenu* menu);
 
+  // The workspace differs from what was opened or last saved (see the top of the file).
+  bool modified() const { return modified_; }
+  // What is shown now is what was opened or saved.
+  void markUnmodified();
+  // Compares what a save would write with what was opened or saved; modifiedChanged on a change.
+  void checkModified();
+
   // What a dropped or opened file is: a session, rig, landmarks, observations or floor
   // parameters file (by its "format"), an image, or a recording folder.
   enum class FileKind { kSession, kRig, kLandmarks, kObservations, kFloorParams, kImage, kRecording, kUnknown };
@@ -76,6 +91,7 @@ class SessionManager : public QObject {
   // Something could not be opened or saved (the message names the file and problem).
   void error(const QString& message);
   void recentChanged();
+  void modifiedChanged(bool modified);
 
  private:
   bool startLoad(const QString& title, std::function<Workspace(const JobContext&)> work,
@@ -89,8 +105,13 @@ class SessionManager : public QObject {
   void applyLandmarks(const QString& path);
   void applyObservations(const QString& path);
   void applyFloorParams(const QString& path);
+  // The session a save would write, as its JSON text ("" when it cannot be made).
+  std::string snapshot() const;
+  void setModified(bool on);
 
   SessionHost* host_;
+  std::string saved_;  // snapshot() when opened or last saved
+  bool modified_ = false;
   QString current_path_;
   QMenu* recent_menu_ = nullptr;
 };

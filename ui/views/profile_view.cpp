@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include <QContextMenuEvent>
+#include <QMenu>
+#include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QWheelEvent>
 
 #include "ui/views/colormap.h"
 
@@ -17,6 +21,10 @@ constexpr double kLeft = 62, kTop = 12, kRight = 14, kBottom = 42;
 const QColor kPalette[] = {QColor(214, 39, 40), QColor(31, 119, 180), QColor(44, 160, 44),
                            QColor(255, 127, 14), QColor(148, 103, 189), QColor(140, 86, 75)};
 const QColor kTruthColor(40, 40, 40);
+// One wheel notch (120 eighths of a degree) zooms in by this factor.
+constexpr double kZoomPerNotch = 0.8;
+// The narrowest view: 1 mm along the section, 0.01 mm in height.
+constexpr double kMinDistanceSpan = 1e-3, kMinHeightSpanMm = 1e-2;
 
 void drawMarker(QPainter& p, ProfileSeries::Style style, const QPointF& c, const QColor& color) {
   constexpr double r = 3.5;
@@ -80,13 +88,106 @@ void ProfileView::setSampling(const ProfileSampling& sampling) {
 }
 
 void ProfileView::setSection(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  // Another section: the old view means nothing on it.
+  if (!section_ || section_->first != a || section_->second != b) setZoomed(false);
   section_ = std::make_pair(a, b);
   resample();
 }
 
 void ProfileView::clearSection() {
   section_.reset();
+  setZoomed(false);
   resample();
+}
+
+void ProfileView::resetZoom() {
+  setZoomed(false);
+  updateRanges();
+  update();
+}
+
+void ProfileView::setZoomed(bool on) {
+  if (zoomed_ == on) return;
+  zoomed_ = on;
+  emit zoomChanged(on);
+}
+
+std::pair<double, double> ProfileView::plotFromWidget(const QPointF& p) const {
+  const QRectF r = plotRect();
+  return {x_lo_ + (p.x() - r.left()) / r.width() * (x_hi_ - x_lo_),
+          (y_lo_ + (r.bottom() - p.y()) / r.height() * (y_hi_ - y_lo_)) / 1000};
+}
+
+void ProfileView::zoomAt(const QPointF& center, double factor, bool distance, bool height) {
+  const auto [cx, cy_m] = plotFromWidget(center);
+  const double cy = 1000 * cy_m;
+  if (distance && (x_hi_ - x_lo_) * factor >= kMinDistanceSpan) {
+    x_lo_ = cx + (x_lo_ - cx) * factor;
+    x_hi_ = cx + (x_hi_ - cx) * factor;
+  }
+  if (height && (y_hi_ - y_lo_) * factor >= kMinHeightSpanMm) {
+    y_lo_ = cy + (y_lo_ - cy) * factor;
+    y_hi_ = cy + (y_hi_ - cy) * factor;
+  }
+  setZoomed(true);
+  update();
+}
+
+void ProfileView::panBy(const QPointF& delta) {
+  const QRectF r = plotRect();
+  const double dx = delta.x() / r.width() * (x_hi_ - x_lo_);
+  const double dy = delta.y() / r.height() * (y_hi_ - y_lo_);
+  x_lo_ -= dx;
+  x_hi_ -= dx;
+  y_lo_ += dy;
+  y_hi_ += dy;
+  setZoomed(true);
+  update();
+}
+
+void ProfileView::wheelEvent(QWheelEvent* event) {
+  const double notches = event->angleDelta().y() / 120.0;
+  if (notches == 0) return;
+  const Qt::KeyboardModifiers m = event->modifiers();
+  zoomAt(event->position(), std::pow(kZoomPerNotch, notches), !(m & Qt::ShiftModifier), !(m & Qt::ControlModifier));
+  event->accept();
+}
+
+void ProfileView::mousePressEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton && plotRect().contains(event->localPos())) {
+    drag_from_ = event->localPos();
+    setCursor(Qt::ClosedHandCursor);
+  }
+}
+
+void ProfileView::mouseMoveEvent(QMouseEvent* event) {
+  if (!drag_from_) return;
+  panBy(event->localPos() - *drag_from_);
+  drag_from_ = event->localPos();
+}
+
+void ProfileView::mouseReleaseEvent(QMouseEvent*) {
+  drag_from_.reset();
+  unsetCursor();
+}
+
+void ProfileView::mouseDoubleClickEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton) resetZoom();
+}
+
+void ProfileView::contextMenuEvent(QContextMenuEvent* event) {
+  QMenu menu(this);
+  QAction* reset = menu.addAction(tr("Reset zoom (double-click)"), this, &ProfileView::resetZoom);
+  reset->setEnabled(zoomed_);
+  QAction* save = menu.addAction(tr("Export profile CSV…"), this, &ProfileView::exportRequested);
+  save->setEnabled(!series_.empty());
+  menu.exec(event->globalPos());
+}
+
+std::vector<NamedProfile> ProfileView::profiles() const {
+  std::vector<NamedProfile> out;
+  for (const ProfileSeries& s : series_) out.push_back({s.name.toStdString(), s.profile});
+  return out;
 }
 
 void ProfileView::setSeries(std::vector<ProfileSeries> series) {
@@ -127,6 +228,7 @@ void ProfileView::resample() {
 }
 
 void ProfileView::updateRanges() {
+  if (zoomed_) return;  // the user's view stays until reset
   x_lo_ = 0;
   x_hi_ = section_ ? (section_->second - section_->first).norm() : 1.0;
   double lo = INFINITY, hi = -INFINITY;

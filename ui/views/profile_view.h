@@ -12,6 +12,12 @@
 //
 // Feed: addResult(name, result) for each pose, setTruth(...), then setSection(a, b) —
 // the slot HeightMapView::sectionChanged connects to.
+//
+// Zoom and pan: the wheel zooms about the cursor (both axes; Ctrl+wheel the distance only,
+// Shift+wheel the height only), a left drag pans, a double-click (or resetZoom(), or the
+// context menu) goes back to the ranges that fit the data. A zoomed view keeps its ranges
+// while new results arrive (a live source), until reset. The context menu also asks for
+// the shown profile as CSV (exportRequested(); profiles() is what is written).
 #pragma once
 
 #include <functional>
@@ -78,6 +84,17 @@ class ProfileView : public QWidget {
   // The axes' ranges: x in m, y in mm.
   std::pair<double, double> distanceRange() const { return {x_lo_, x_hi_}; }
   std::pair<double, double> heightRangeMm() const { return {y_lo_, y_hi_}; }
+  // The plot point (distance m, height m) under a widget pixel.
+  std::pair<double, double> plotFromWidget(const QPointF& p) const;
+  // Zooms by `factor` (< 1: in) about the plot point under `center`, on the axes asked for.
+  void zoomAt(const QPointF& center, double factor, bool distance = true, bool height = true);
+  // Moves the view by a widget-pixel offset (a drag of `delta` moves the data with it).
+  void panBy(const QPointF& delta);
+  bool zoomed() const { return zoomed_; }
+
+  // The shown series as plain data, in the legend's order (the whole series, not only the
+  // part in view): what the CSV export writes.
+  std::vector<NamedProfile> profiles() const;
 
   QSize sizeHint() const override { return {600, 300}; }
   QSize minimumSizeHint() const override { return {300, 160}; }
@@ -86,9 +103,22 @@ class ProfileView : public QWidget {
   // The section from a to b, world (X, Z) in metres; resamples every source.
   void setSection(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
   void clearSection();
+  // Back to the ranges that fit the data.
+  void resetZoom();
+
+ signals:
+  void zoomChanged(bool zoomed);
+  // The user asked (context menu) to save the shown profile as CSV.
+  void exportRequested();
 
  protected:
   void paintEvent(QPaintEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
+  void contextMenuEvent(QContextMenuEvent* event) override;
 
  private:
   struct Source {
@@ -100,6 +130,7 @@ class ProfileView : public QWidget {
   void updateRanges();
   void drawLegend(class QPainter& p) const;
   void drawErrorBars(class QPainter& p, const ProfileSeries& s) const;
+  void setZoomed(bool on);
 
   std::vector<Source> sources_;
   std::function<double(double, double)> truth_;
@@ -108,6 +139,8 @@ class ProfileView : public QWidget {
   std::vector<ProfileSeries> series_;
   int next_color_ = 0;
   double x_lo_ = 0, x_hi_ = 1, y_lo_ = -10, y_hi_ = 10;  // m, mm
+  bool zoomed_ = false;               // the ranges are the user's, not the data's
+  std::optional<QPointF> drag_from_;  // a pan in progress: the last mouse position
 };
 
 }  // namespace fslab::ui
