@@ -7,6 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -216,6 +219,52 @@ TEST(Profile, MeasuredProfileOfTheFloorSceneMatchesTheTruth) {
     }
     EXPECT_LE(quantile(errs, 0.9), 0.005);
   }
+}
+
+// The profile CSV (docs/formats.md, "Height profile — CSV"): a section from (1, 2) to
+// (4, 6) (length 5, direction (0.6, 0.8)), two series, a gap and a point without sigma.
+TEST(ProfileCsv, RowsCarryDistanceWorldPointHeightAndSigma) {
+  HeightProfile truth{{0.0, 2.5, 5.0}, {0.0, 0.1, NAN}, {}};
+  HeightProfile measured{{1.25}, {0.0987654321}, {0.0012345678}};
+  const std::string csv = profileCsv({{"truth", truth}, {"current measured", measured}}, {1, 2}, {4, 6});
+  EXPECT_EQ(csv,
+            "series,distance,X,Z,height,sigma\n"
+            "truth,0.000000,1.000000,2.000000,0.000000,\n"
+            "truth,2.500000,2.500000,4.000000,0.100000,\n"
+            "truth,5.000000,4.000000,6.000000,,\n"
+            "current measured,1.250000,1.750000,3.000000,0.098765,0.001235\n");
+}
+
+// Almost right: nothing to write, a section without length, a name that would split
+// its row. Each is a named failure, and a failed write leaves the old file as it was.
+TEST(ProfileCsv, RefusesWhatCannotBeReadBack) {
+  const HeightProfile one{{0.5}, {0.01}, {}};
+  EXPECT_THROW(profileCsv({}, {0, 0}, {1, 0}), InputError);
+  EXPECT_THROW(profileCsv({{"empty", HeightProfile{}}}, {0, 0}, {1, 0}), InputError);
+  EXPECT_THROW(profileCsv({{"a", one}}, {1, 1}, {1, 1}), InputError);
+  EXPECT_THROW(profileCsv({{"disparity, x 5", one}}, {0, 0}, {1, 0}), InputError);
+  EXPECT_THROW(profileCsv({{"a\"b", one}}, {0, 0}, {1, 0}), InputError);
+
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "fslab_profile_csv_test";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path path = dir / "profile.csv";
+  writeProfileCsv(path, {{"a", one}}, {0, 0}, {1, 0});
+  const auto read = [&]() {
+    std::ifstream in(path);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  EXPECT_EQ(read(), "series,distance,X,Z,height,sigma\na,0.500000,0.500000,0.000000,0.010000,\n");
+  try {
+    writeProfileCsv(path, {}, {0, 0}, {1, 0});
+    ADD_FAILURE() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read(), "series,distance,X,Z,height,sigma\na,0.500000,0.500000,0.000000,0.010000,\n");
+  EXPECT_THROW(writeProfileCsv(dir / "missing" / "p.csv", {{"a", one}}, {0, 0}, {1, 0}), InputError);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

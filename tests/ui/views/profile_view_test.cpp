@@ -1,12 +1,18 @@
 // ProfileView on hand-made data (the real pipeline's result is in height_map_view_test):
 // the series a source gives and their order, names, styles and colours; a replaced
 // source keeps its colour; plain series are drawn where widgetFromPlot() says; the axes
-// keep the floor (0 mm) in view.
+// keep the floor (0 mm) in view; wheel zoom about the cursor, drag pan, double-click
+// reset, a zoom kept across new data and dropped for a new section; the CSV export's rows.
 #include "ui/views/profile_view.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include <QApplication>
+#include <QMouseEvent>
+#include <QSignalSpy>
 #include <QTest>
+#include <QWheelEvent>
 #include <gtest/gtest.h>
 
 #include "core/floor/rectification.h"
@@ -124,6 +130,108 @@ TEST(ProfileView, PlainSeriesAreDrawnWhereTheMappingSays) {
   const QPointF q2 = view.widgetFromPlot(0.25, 0.01);
   const QColor d2(shot.pixel(int(std::round(q2.x())), int(std::round(q2.y()))));
   EXPECT_TRUE(d2.red() > 150 && d2.green() < 120) << d2.name().toStdString();
+}
+
+// One wheel notch at `pos` with `mods`, as the user turns it.
+void wheel(ProfileView& view, const QPointF& pos, int notches, Qt::KeyboardModifiers mods = Qt::NoModifier) {
+  QWheelEvent e(pos, view.mapToGlobal(pos.toPoint()), QPoint(), QPoint(0, 120 * notches), Qt::NoButton, mods,
+                Qt::NoScrollPhase, false);
+  QApplication::sendEvent(&view, &e);
+}
+
+void mouse(ProfileView& view, QEvent::Type type, const QPoint& pos, Qt::MouseButtons buttons) {
+  QMouseEvent e(type, pos, view.mapToGlobal(pos), type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton, buttons,
+                Qt::NoModifier);
+  QApplication::sendEvent(&view, &e);
+}
+
+TEST(ProfileView, WheelZoomsAboutTheCursorDragPansDoubleClickResets) {
+  ProfileView view;
+  view.resize(600, 300);
+  view.addResult("pose 1", handMadeResult());
+  view.setSection({0, 0}, {1, 0});
+  view.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+  QSignalSpy zoom(&view, &ProfileView::zoomChanged);
+  const auto [x0, x1] = view.distanceRange();
+  const auto [y0, y1] = view.heightRangeMm();
+  EXPECT_FALSE(view.zoomed());
+
+  // Two notches in at the plot point (0.25 m, 10 mm): it stays under the cursor, both
+  // spans shrink by 0.8^2.
+  const QPointF at = view.widgetFromPlot(0.25, 0.010);
+  wheel(view, at, 2);
+  EXPECT_TRUE(view.zoomed());
+  ASSERT_EQ(zoom.count(), 1);
+  EXPECT_TRUE(zoom.at(0).at(0).toBool());
+  EXPECT_NEAR(view.distanceRange().second - view.distanceRange().first, 0.64 * (x1 - x0), 1e-9);
+  EXPECT_NEAR(view.heightRangeMm().second - view.heightRangeMm().first, 0.64 * (y1 - y0), 1e-9);
+  const QPointF still = view.widgetFromPlot(0.25, 0.010);
+  EXPECT_NEAR(still.x(), at.x(), 1e-6);
+  EXPECT_NEAR(still.y(), at.y(), 1e-6);
+
+  // Ctrl+wheel: the distance only; Shift+wheel: the height only.
+  const auto yz = view.heightRangeMm();
+  wheel(view, at, -1, Qt::ControlModifier);
+  EXPECT_NEAR(view.distanceRange().second - view.distanceRange().first, 0.64 / 0.8 * (x1 - x0), 1e-9);
+  EXPECT_EQ(view.heightRangeMm(), yz);
+  const auto xz = view.distanceRange();
+  wheel(view, at, 1, Qt::ShiftModifier);
+  EXPECT_EQ(view.distanceRange(), xz);
+  EXPECT_NEAR(view.heightRangeMm().second - view.heightRangeMm().first, 0.8 * (yz.second - yz.first), 1e-9);
+
+  // A left drag of 60 px right and 30 px down moves the data with the mouse.
+  const QPoint from = view.plotRect().center().toPoint();
+  const auto [dx_m, dy_m] = view.plotFromWidget(from);
+  mouse(view, QEvent::MouseButtonPress, from, Qt::LeftButton);
+  mouse(view, QEvent::MouseMove, from + QPoint(20, 10), Qt::LeftButton);
+  mouse(view, QEvent::MouseMove, from + QPoint(60, 30), Qt::LeftButton);
+  mouse(view, QEvent::MouseButtonRelease, from + QPoint(60, 30), Qt::NoButton);
+  const QPointF moved = view.widgetFromPlot(dx_m, dy_m);
+  EXPECT_NEAR(moved.x(), from.x() + 60, 1e-6);
+  EXPECT_NEAR(moved.y(), from.y() + 30, 1e-6);
+
+  // New data for the same section (a live frame) keeps the user's view ...
+  const auto kept_x = view.distanceRange();
+  view.addResult("pose 1", handMadeResult());
+  EXPECT_EQ(view.distanceRange(), kept_x);
+  // ... a double-click goes back to the data's ranges.
+  mouse(view, QEvent::MouseButtonDblClick, from, Qt::LeftButton);
+  EXPECT_FALSE(view.zoomed());
+  EXPECT_EQ(view.distanceRange(), std::make_pair(x0, x1));
+  EXPECT_EQ(view.heightRangeMm(), std::make_pair(y0, y1));
+  ASSERT_EQ(zoom.count(), 2);
+  EXPECT_FALSE(zoom.at(1).at(0).toBool());
+
+  // Another section drops the zoom: the old ranges mean nothing on it.
+  wheel(view, at, 3);
+  EXPECT_TRUE(view.zoomed());
+  view.setSection({0, 0}, {0.5, 0});
+  EXPECT_FALSE(view.zoomed());
+  EXPECT_DOUBLE_EQ(view.distanceRange().second, 0.5);
+}
+
+// What the CSV export writes: every shown series, whole, in the legend's order.
+TEST(ProfileView, ProfilesAreTheShownSeriesWhole) {
+  ProfileView view;
+  view.resize(600, 300);
+  view.setTruth([](double x, double) { return x > 0.5 ? 0.04 : 0.0; });
+  view.addResult("pose 1", handMadeResult());
+  view.setSection({0, 0}, {1, 0});
+  view.zoomAt(view.widgetFromPlot(0.9, 0.0), 0.1);  // only the end in view: still all written
+  const std::vector<NamedProfile> p = view.profiles();
+  ASSERT_EQ(p.size(), view.series().size());
+  for (size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(p[i].name, view.series()[i].name.toStdString());
+    EXPECT_EQ(p[i].profile.distance, view.series()[i].profile.distance);
+  }
+  EXPECT_EQ(p[0].name, "truth");
+  EXPECT_EQ(p[0].profile.size(), 1001u);  // 1 mm steps over 1 m
+  const std::string csv = profileCsv(p, {0, 0}, {1, 0});
+  size_t rows = 0;
+  for (const NamedProfile& np : p) rows += np.profile.size();
+  EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), rows + 1);
+  EXPECT_NE(csv.find("pose 1 measured,0.600000,0.600000,0.000000,0.040000,"), std::string::npos);
 }
 
 }  // namespace
