@@ -78,6 +78,9 @@ MainWindow::MainWindow(QWidget* parent)
   if (QDockWidget* heights = findChild<QDockWidget*>("heightsDock")) tabifyDockWidget(heights, messages_dock_);
   messages_dock_->hide();
   messages_dock_->toggleViewAction()->setShortcut(QKeySequence(QStringLiteral("Ctrl+M")));
+  connect(messages_dock_->toggleViewAction(), &QAction::triggered, messages_dock_, [this](bool on) {
+    if (on) messages_dock_->raise();  // in front of the tabs it shares
+  });
   createMenus();
   frame_bar_ = new FrameBar(this);
   addToolBar(frame_bar_);

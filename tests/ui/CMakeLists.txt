@@ -5,7 +5,8 @@ if(NOT TARGET fslab_ui)
 endif()
 find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
 
-foreach(t views/image_view common/job_controller common/latest_runner views/height_map_view views/profile_view)
+foreach(t views/image_view common/job_controller common/latest_runner views/height_map_view views/profile_view
+    common/message_log common/help_dialogs session/session_manager)
   get_filename_component(name ${t} NAME)
   fslab_add_test(${name}_test SOURCES ${t}_test.cpp qt_gtest_main.cpp
     DEPS fslab_ui Qt5::Widgets Qt5::Test XVFB LABELS gui TIMEOUT 300)
