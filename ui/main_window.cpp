@@ -73,14 +73,17 @@ MainWindow::MainWindow(QWidget* parent)
   calibration_ = new CalibrationFeature(ctx_);
   ruler_ = new RulerTool(ctx_);
   sessions_ = new SessionManager(this, this);
-  // The message log: hidden until asked for (View → Messages), then a tab beside the heights.
+  // The message log: a tab beside the heights (View → Messages, Ctrl+M, brings it to the front).
   messages_dock_ = ctx_.addDock(new MessageLogView(messages_), tr("Messages"), "messagesDock", Qt::BottomDockWidgetArea);
-  if (QDockWidget* heights = findChild<QDockWidget*>("heightsDock")) tabifyDockWidget(heights, messages_dock_);
-  messages_dock_->hide();
-  messages_dock_->toggleViewAction()->setShortcut(QKeySequence(QStringLiteral("Ctrl+M")));
-  connect(messages_dock_->toggleViewAction(), &QAction::triggered, messages_dock_, [this](bool on) {
-    if (on) messages_dock_->raise();  // in front of the tabs it shares
-  });
+  if (QDockWidget* heights = findChild<QDockWidget*>("heightsDock")) {
+    tabifyDockWidget(heights, messages_dock_);
+    heights->raise();  // the heights stay in front
+  }
+  QAction* show_messages = new QAction(tr("&Messages"), this);
+  show_messages->setShortcut(QKeySequence(QStringLiteral("Ctrl+M")));
+  show_messages->setToolTip(tr("Every status message and warning with its time"));
+  connect(show_messages, &QAction::triggered, this, [this]() { raiseDock("messages"); });
+  messages_action_ = show_messages;
   createMenus();
   frame_bar_ = new FrameBar(this);
   addToolBar(frame_bar_);
@@ -214,6 +217,8 @@ void MainWindow::addViewMenu() {
   exaggerate->setCheckable(true);
   exaggerate->setToolTip(tr("Centimetre steps on a metre-wide floor are hard to see at true scale"));
   connect(exaggerate, &QAction::toggled, this, [this](bool on) { scene_->setHeightExaggeration(on ? 5.0 : 1.0); });
+  view->addAction(messages_action_);
+  view->addSeparator();
   view->addAction(scene_dock_->toggleViewAction());
   for (QDockWidget* dock : findChildren<QDockWidget*>()) {
     if (dock != scene_dock_) view->addAction(dock->toggleViewAction());

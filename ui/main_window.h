@@ -112,7 +112,7 @@ class MainWindow : public QMainWindow, public SessionHost {
   // The ruler's last reading ("0.512 m, height difference +35 mm"), "" when none.
   QString rulerText() const { return ruler_->text(); }
   // Shows and raises the dock `name` ("floorParams", "landmarks", "heights", "floorResults",
-  // "objects", "scene", "targetArea"); false for an unknown name.
+  // "objects", "messages", "scene", "targetArea"); false for an unknown name.
   bool raiseDock(const QString& name);
   // A job, a floor or an objects computation is running or pending.
   bool busy() const;
@@ -216,6 +216,7 @@ class MainWindow : public QMainWindow, public SessionHost {
   SessionManager* sessions_;
   FrameBar* frame_bar_ = nullptr;
   QDockWidget* messages_dock_ = nullptr;
+  QAction* messages_action_ = nullptr;  // View → Messages: the log's tab in front
   QAction* open_demo_action_ = nullptr;
   QLabel* pixel_label_ = nullptr;
 };

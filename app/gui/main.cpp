@@ -114,7 +114,7 @@ struct Options {
   QCommandLineOption timeout{"timeout", "Give up --screenshot after S seconds (default 60).", "S", "60"};
   QCommandLineOption session{"session", "Open the session FILE (fslab.session.v1).", "FILE"};
   QCommandLineOption scene{"scene", "Open the built-in scene NAME (floor, road); implies --demo.", "NAME"};
-  QCommandLineOption dock{"dock", "Raise the dock NAME first (floorParams, landmarks, heights, floorResults, objects).",
+  QCommandLineOption dock{"dock", "Raise the dock NAME first (floorParams, landmarks, heights, floorResults, objects, messages).",
                           "NAME"};
 
   // --export-ID FILE.EXT for each floor export (core/tasks/exports.h), in the table's order.

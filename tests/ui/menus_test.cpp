@@ -7,14 +7,18 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include <QAction>
+#include <QApplication>
 #include <QDockWidget>
+#include <QHelpEvent>
 #include <QMenu>
 #include <QMenuBar>
 #include <QSignalSpy>
 #include <QToolBar>
+#include <QToolTip>
 #include <gtest/gtest.h>
 
 #include "tests/ui/gui_window.h"
@@ -87,6 +91,39 @@ TEST(MenusTest, ANewWindowHasItsMenusDocksAndToolbars) {
 TEST(MenusTest, TheDemoSceneChangesNoEntry) {
   auto w = demoWindow();
   expectMatchesBaseline("menus", listing(w.get()));
+}
+
+// Qt menus keep their entries' tooltips to themselves unless told: every menu shows them,
+// and hovering an entry with one (View → Exaggerate heights) shows its text.
+TEST(MenusTest, EveryMenuShowsItsEntriesTooltips) {
+  auto w = newWindow();
+  // Every menu a user can open: the menu bar's and their submenus.
+  std::vector<const QMenu*> menus;
+  std::function<void(const QMenu*)> walk = [&](const QMenu* m) {
+    menus.push_back(m);
+    for (const QAction* a : m->actions())
+      if (a->menu()) walk(a->menu());
+  };
+  for (const QAction* top : w->menuBar()->actions()) walk(top->menu());
+  EXPECT_EQ(menus.size(), 8u);  // File (Open recent, Save screenshot of a view), Pose, Objects, Tools, View, Help
+  for (const QMenu* m : menus) EXPECT_TRUE(m->toolTipsVisible()) << m->title().toStdString();
+
+  QMenu* view = nullptr;
+  for (QAction* top : w->menuBar()->actions())
+    if (top->text() == "&View") view = top->menu();
+  ASSERT_NE(view, nullptr);
+  QAction* exaggerate = nullptr;
+  for (QAction* a : view->actions())
+    if (a->text().startsWith("E&xaggerate")) exaggerate = a;
+  ASSERT_NE(exaggerate, nullptr);
+  view->popup(w->mapToGlobal(QPoint(200, 40)));
+  ASSERT_TRUE(QTest::qWaitFor([view]() { return view->isVisible(); }, 5000));
+  const QPoint at = view->actionGeometry(exaggerate).center();
+  QHelpEvent hover(QEvent::ToolTip, at, view->mapToGlobal(at));
+  QApplication::sendEvent(view, &hover);
+  EXPECT_EQ(QToolTip::text(), "Centimetre steps on a metre-wide floor are hard to see at true scale");
+  QToolTip::hideText();
+  view->hide();
 }
 
 }  // namespace

@@ -104,17 +104,21 @@ TEST(MessageLog, EveryStatusBarMessageOfTheWindowIsKept) {
   for (const LogEntry& e : w->messages()->entries()) warnings += e.level == LogEntry::Level::kWarning;
   EXPECT_EQ(warnings, 2);  // the unknown file, the session that could not be saved
 
-  // View → Messages shows the dock with them.
+  // The log is a tab behind the heights; View → Messages (Ctrl+M) brings it to the front.
   auto* dock = w->findChild<QDockWidget*>("messagesDock");
   ASSERT_NE(dock, nullptr);
-  EXPECT_FALSE(dock->isVisible());
-  dock->toggleViewAction()->trigger();
-  EXPECT_TRUE(dock->isVisible());
   auto* text = dock->findChild<QPlainTextEdit*>();
   ASSERT_NE(text, nullptr);
   EXPECT_EQ(text->toPlainText(), w->messages()->text());
+  EXPECT_TRUE(text->visibleRegion().isEmpty());
+  QAction* show = nullptr;
+  for (QAction* a : w->findChildren<QAction*>())
+    if (a->text() == "&Messages") show = a;
+  ASSERT_NE(show, nullptr);
+  EXPECT_EQ(show->shortcut(), QKeySequence("Ctrl+M"));
+  show->trigger();
   QTest::qWait(50);
-  EXPECT_FALSE(text->visibleRegion().isEmpty());  // raised in front of the tabs it shares
+  EXPECT_FALSE(text->visibleRegion().isEmpty());
   const fs::path out = fs::path(FSLAB_BINARY_DIR) / "test-output" / "ui";
   fs::create_directories(out);
   w->grab().save(QString::fromStdString((out / "messages-dock.png").string()));

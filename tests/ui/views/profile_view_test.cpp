@@ -7,15 +7,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include <QApplication>
+#include <QFileInfo>
 #include <QMouseEvent>
 #include <QSignalSpy>
+#include <QTemporaryDir>
 #include <QTest>
 #include <QWheelEvent>
 #include <gtest/gtest.h>
 
 #include "core/floor/rectification.h"
+#include "core/synth/scene.h"
+#include "core/tasks/workspace.h"
+#include "core/util/error.h"
+#include "tests/ui/gui_window.h"
+#include "ui/floor/heights_panel.h"
 
 namespace fslab::ui {
 namespace {
@@ -232,6 +243,71 @@ TEST(ProfileView, ProfilesAreTheShownSeriesWhole) {
   for (const NamedProfile& np : p) rows += np.profile.size();
   EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), rows + 1);
   EXPECT_NE(csv.find("pose 1 measured,0.600000,0.600000,0.000000,0.040000,"), std::string::npos);
+}
+
+// File → Export profile CSV on the demo scene: one row per point of every shown series,
+// the truth rows the scene's own height at the written (X, Z); the zoomed profile is
+// saved to test-output/ui/profile-zoomed.png to be looked at.
+TEST(ProfileView, TheDemosProfileExportsAsCsvAgainstTheTruth) {
+  auto w = testing::demoWindow();
+  ProfileView* view = w->heightsPanel()->profile();
+  ASSERT_TRUE(view->section());
+  ASSERT_FALSE(view->series().empty());
+  QTemporaryDir dir;
+  const QString path = dir.filePath("profile.csv");
+  w->exportProfile(path);
+  std::ifstream in(path.toStdString());
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "series,distance,X,Z,height,sigma");
+  const Scene& scene = *w->workspace().scene;
+  std::map<std::string, size_t> rows;
+  size_t truth_rows = 0, truth_off = 0;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string name, d, x, z, h, sigma;
+    std::getline(ss, name, ',');
+    std::getline(ss, d, ',');
+    std::getline(ss, x, ',');
+    std::getline(ss, z, ',');
+    std::getline(ss, h, ',');
+    std::getline(ss, sigma);
+    ++rows[name];
+    if (name != "truth") continue;
+    ++truth_rows;
+    // X, Z rounded to 1 µm: only a point within 1 µm of a box edge may read the other side.
+    if (std::abs(std::stod(h) - scene.heightAt(std::stod(x), std::stod(z))) > 1e-6) ++truth_off;
+  }
+  ASSERT_EQ(rows.size(), view->series().size());
+  for (const ProfileSeries& s : view->series()) EXPECT_EQ(rows[s.name.toStdString()], s.profile.size());
+  EXPECT_GT(truth_rows, 1000u);
+  EXPECT_LE(truth_off, 4u);
+
+  // The window's profile zoomed about the ramp (wheel, as the user does) and the same
+  // profile larger, as the guide shows it (docs/images/guide-profile-zoom.png).
+  const auto section = *view->section();
+  const QPointF ramp = view->widgetFromPlot(0.62, 0.045);
+  QWheelEvent notch(ramp, view->mapToGlobal(ramp.toPoint()), QPoint(), QPoint(0, 360), Qt::NoButton, Qt::NoModifier,
+                    Qt::NoScrollPhase, false);
+  QApplication::sendEvent(view, &notch);
+  EXPECT_TRUE(view->zoomed());
+  ProfileView large;
+  large.resize(900, 360);
+  const auto c = w->floor()->latest();
+  ASSERT_TRUE(c);
+  large.setTruth([&scene](double x, double z) { return scene.heightAt(x, z); });
+  large.addResult("current", std::shared_ptr<const FloorResult>(c, &c->result));
+  large.setSection(section.first, section.second);
+  large.zoomAt(large.widgetFromPlot(0.62, 0.045), 0.5);
+  const std::filesystem::path out = std::filesystem::path(FSLAB_BINARY_DIR) / "test-output" / "ui";
+  std::filesystem::create_directories(out);
+  w->grab().save(QString::fromStdString((out / "profile-zoomed-window.png").string()));
+  large.grab().save(QString::fromStdString((out / "profile-zoomed.png").string()));
+
+  // No section: a named failure, not an empty file.
+  view->clearSection();
+  EXPECT_THROW(w->exportProfile(dir.filePath("none.csv")), InputError);
+  EXPECT_FALSE(QFileInfo::exists(dir.filePath("none.csv")));
 }
 
 }  // namespace
