@@ -149,11 +149,14 @@ TEST_F(FloorGuiTest, ExportsEqualTheCliOutputByteForByte) {
 }
 
 // The File menu's export entries are the exports table's rows, in its order, floor then
-// objects; the heights export keeps its Ctrl+E.
+// objects; the heights export keeps its Ctrl+E. After them the profile's CSV: what the
+// profile view shows (its sections, core writeProfileCsv), not a frame's result, so it is
+// the view's export and no row of the frame's table.
 TEST_F(FloorGuiTest, FileMenuExportsAreTheTable) {
   QStringList expected;
   for (const auto& e : floorExports()) expected << "Export " + QString::fromStdString(e.menu_text) + "…";
   for (const auto& e : objectsExports()) expected << "Export " + QString::fromStdString(e.menu_text) + "…";
+  expected << "Export &profile CSV…";
   QStringList found;
   QAction* heights = nullptr;
   for (QAction* menu : window->menuBar()->actions()) {
@@ -165,7 +168,7 @@ TEST_F(FloorGuiTest, FileMenuExportsAreTheTable) {
     }
   }
   EXPECT_EQ(found, expected);
-  ASSERT_EQ(expected.size(), 7);
+  ASSERT_EQ(expected.size(), 8);
   ASSERT_TRUE(heights);
   EXPECT_EQ(heights->shortcut(), QKeySequence(QStringLiteral("Ctrl+E")));
 }
