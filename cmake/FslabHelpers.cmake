@@ -39,6 +39,15 @@ function(fslab_add_test name)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 600)
   endif()
+  # Sanitized builds run several times slower (TSan ~10x): their timeouts grow with them,
+  # and TSan reads the project's suppressions (tests/tsan.supp, each with its reason).
+  if("thread" IN_LIST FSLAB_SANITIZERS)
+    math(EXPR A_TIMEOUT "${A_TIMEOUT} * 10")
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT
+      "TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp ignore_noninstrumented_modules=1 halt_on_error=0 second_deadlock_stack=1")
+  elseif(FSLAB_SANITIZERS)
+    math(EXPR A_TIMEOUT "${A_TIMEOUT} * 3")
+  endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT})
   if(A_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${A_LABELS}")

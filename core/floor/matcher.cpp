@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 #include "core/util/simd.h"
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -844,7 +845,7 @@ cv::Mat matchBidirectional(const cv::Mat& left, const cv::Mat& right, const cv::
   // result less; dense bands at least a patch tall (each starts its column sums afresh).
   const int max_stripes = step == 1 ? nrows / (2 * half + 1) : nrows;
   const int nstripes = std::max(1, std::min(4 * cv::getNumThreads(), max_stripes));
-  cv::parallel_for_(cv::Range(0, nstripes), [&](const cv::Range& stripes) {
+  parallelFor(cv::Range(0, nstripes), [&](const cv::Range& stripes) {
     for (int s = stripes.start; s < stripes.end; ++s) {
       const int i0 = static_cast<int>(static_cast<long long>(nrows) * s / nstripes);
       const int i1 = static_cast<int>(static_cast<long long>(nrows) * (s + 1) / nstripes);

@@ -11,6 +11,7 @@
 
 #include "core/util/error.h"
 #include "core/util/limits.h"
+#include "core/util/parallel.h"
 
 namespace fslab {
 namespace {
@@ -302,7 +303,7 @@ void buildRectificationMaps(const FloorRectification& rect, const RigCamera& lef
   maps.right_valid.create(h, w, CV_8UC1);
   maps.in_target.create(h, w, CV_8UC1);
   const int nbands = std::max(1, (h - 1 + grid.step - 1) / grid.step);
-  cv::parallel_for_(cv::Range(0, nbands), [&](const cv::Range& bands) {
+  parallelFor(cv::Range(0, nbands), [&](const cv::Range& bands) {
     for (int band = bands.start; band < bands.end; ++band) {
       fillCameraBand(rect, left, grid, band, &maps.left_map, &maps.left_valid);
       fillCameraBand(rect, right, grid, band, &maps.right_map, &maps.right_valid);

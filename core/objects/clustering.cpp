@@ -7,6 +7,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/util/parallel.h"
+
 namespace fslab {
 namespace {
 
@@ -146,7 +148,7 @@ std::vector<bool> supportedPoints(const std::vector<Eigen::Vector3d>& points, do
   // Cells in parallel; each point counts the others within `radius` in the 27 cells
   // around its own, stopping at min_neighbours.
   const std::vector<Eigen::Vector3i> offsets = offsetsByDistance(1, false);
-  cv::parallel_for_(cv::Range(0, grid.cells()), [&](const cv::Range& range) {
+  parallelFor(cv::Range(0, grid.cells()), [&](const cv::Range& range) {
     int near[27];
     for (int c = range.start; c < range.end; ++c) {
       // The own cell first: most points find their neighbours there and stop early.

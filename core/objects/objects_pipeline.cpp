@@ -9,6 +9,7 @@
 #include "core/io/mixed_frame.h"
 #include "core/objects/row_matcher.h"
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 #include "core/util/timing.h"
 
 namespace fslab {
@@ -160,7 +161,7 @@ ObjectsResult ObjectsPipeline::extract(StereoMeasurement measurement) const {
   // Heights above the background of cloud points [from, size), in parallel.
   auto heightsFrom = [&](std::size_t from) {
     r.height.resize(cloud.size());
-    cv::parallel_for_(cv::Range(static_cast<int>(from), static_cast<int>(cloud.size())), [&](const cv::Range& range) {
+    parallelFor(cv::Range(static_cast<int>(from), static_cast<int>(cloud.size())), [&](const cv::Range& range) {
       for (int i = range.start; i < range.end; ++i) {
         const Eigen::Vector3d& p = cloud.points[i];
         r.height[i] = p.y() - background_.heightAt(p.x(), p.z());

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/util/parallel.h"
+
 namespace fslab {
 
 std::optional<Eigen::Vector3d> closestPointMidpoint(const Eigen::Vector3d& origin_a,
@@ -63,7 +65,7 @@ void triangulateRows(const LonglatRectification& rect, const CorrectionMaps& lef
   const int chunks = std::min(rows, 64);
   std::vector<PointCloud> parts(chunks);
   const AngleTables tables(rect, disparity.cols, disparity.rows);
-  cv::parallel_for_(cv::Range(0, chunks), [&](const cv::Range& range) {
+  parallelFor(cv::Range(0, chunks), [&](const cv::Range& range) {
     for (int c = range.start; c < range.end; ++c) {
       PointCloud& part = parts[c];
       for (int k = rows * c / chunks; k < rows * (c + 1) / chunks; ++k) {

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
+#include "core/util/parallel.h"
 #include "core/util/simd.h"
 
 namespace fslab {
@@ -320,7 +321,7 @@ cv::Mat matchRows(const cv::Mat& left, const cv::Mat& right, const cv::Mat& left
   cv::Mat out(left.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
   const int band = 48;
   const int bands = (left.rows + band - 1) / band;
-  cv::parallel_for_(cv::Range(0, bands), BandMatcher(left, right, sl, sr, options, band, &out));
+  parallelFor(cv::Range(0, bands), BandMatcher(left, right, sl, sr, options, band, &out));
   return out;
 }
 
