@@ -61,7 +61,7 @@ nlohmann::json objectsJson(const std::vector<ObjectModel>& objects) {
   nlohmann::json a = nlohmann::json::array();
   for (const ObjectModel& o : objects) {
     a.push_back({{"id", o.id}, {"X", o.x}, {"Z", o.z}, {"angle_deg", o.angle_deg}, {"major", o.major},
-                 {"minor", o.minor}, {"height", o.height}, {"points", o.points}, {"area", o.area}});
+                 {"minor", o.minor}, {"height", o.height}, {"points", o.points}, {"area", o.area}, {"volume", o.volume}});
   }
   return a;
 }

@@ -15,6 +15,11 @@
 // above the top are the outliers: take the height_percentile-th percentile of the
 // points' heights, then the median of the points within top_band below it, i.e. the
 // level of the top surface itself rather than the upper tail of its noise.
+// Volume (the chapter's experiment reports it, section 5.2; Fig. 7(b) is the ellipse
+// carrying the height): cell area x height above the background summed over the
+// footprint cells, each cell's height its highest point capped at the object's height,
+// cells without points (closed gaps, filled holes) the mean of the measured cells within
+// the closing square.
 #pragma once
 
 #include <vector>
@@ -31,9 +36,9 @@ struct ObjectModel {
   double height = 0;            // m above the background
   int points = 0;
   double area = 0;              // footprint area, m^2
+  double volume = 0;            // m^3: footprint cells' area x their height above the background
 };
 
-// points: the object's world points; heights: each one's height above the background.
 struct ModelOptions {
   double footprint_cell = 0.02;
   int footprint_min_points = 1;
@@ -42,6 +47,7 @@ struct ModelOptions {
   double top_band = 0.1;
 };
 
+// points: the object's world points; heights: each one's height above the background.
 ObjectModel fitObjectModel(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& heights,
                            const ModelOptions& options);
 

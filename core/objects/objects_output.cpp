@@ -11,7 +11,7 @@
 namespace fslab {
 
 std::string objectsCsvHeader(bool with_frame) {
-  return std::string(with_frame ? "frame," : "") + "id,X,Z,angle_deg,major,minor,height,points\n";
+  return std::string(with_frame ? "frame," : "") + "id,X,Z,angle_deg,major,minor,height,points,volume\n";
 }
 
 std::string objectsFramesCsvHeader() { return "frame,t_ns,matched_fraction,points,objects,warnings\n"; }
@@ -29,8 +29,8 @@ void appendObjectsCsvRows(std::string* out, const std::vector<ObjectModel>& obje
   char buf[256];
   for (const ObjectModel& o : objects) {
     if (frame) *out += std::to_string(*frame) + ",";
-    std::snprintf(buf, sizeof buf, "%d,%.4f,%.4f,%.2f,%.4f,%.4f,%.4f,%d\n", o.id, o.x, o.z, o.angle_deg,
-                  o.major, o.minor, o.height, o.points);
+    std::snprintf(buf, sizeof buf, "%d,%.4f,%.4f,%.2f,%.4f,%.4f,%.4f,%d,%.4f\n", o.id, o.x, o.z,
+                  o.angle_deg, o.major, o.minor, o.height, o.points, o.volume);
     *out += buf;
   }
 }

@@ -13,8 +13,8 @@
 
 namespace fslab {
 
-// Header `id,X,Z,angle_deg,major,minor,height,points` (with a leading `frame` column
-// when with_frame). Metres with 4 decimals (0.1 mm), degrees with 2.
+// Header `id,X,Z,angle_deg,major,minor,height,points,volume` (with a leading `frame`
+// column when with_frame). Metres with 4 decimals (0.1 mm), degrees with 2, m^3 with 4.
 std::string objectsCsvHeader(bool with_frame);
 void appendObjectsCsvRows(std::string* out, const std::vector<ObjectModel>& objects,
                           std::optional<long> frame = std::nullopt);

@@ -96,7 +96,7 @@ std::vector<ObjectTruth> objectTruths(const Scene& s) {
     const int nx = std::max(1, static_cast<int>(std::lround((x1 - x0) / (min_size / 200))));
     const int nz = std::max(1, static_cast<int>(std::lround((z1 - z0) / (min_size / 200))));
     const double step_x = (x1 - x0) / nx, step_z = (z1 - z0) / nz;
-    double n = 0, sx = 0, sz = 0, sxx = 0, sxz = 0, szz = 0;
+    double n = 0, sx = 0, sz = 0, sxx = 0, sxz = 0, szz = 0, volume = 0;
     for (int iz = 0; iz < nz; ++iz) {
       const double z = z0 + (iz + 0.5) * step_z;
       for (int ix = 0; ix < nx; ++ix) {
@@ -104,6 +104,7 @@ std::vector<ObjectTruth> objectTruths(const Scene& s) {
         bool inside = false;
         for (const Footprint& f : parts) inside = inside || f.contains(x, z);
         if (!inside) continue;
+        volume += s.heightAt(x, z);
         n += 1;
         sx += x;
         sz += z;
@@ -116,6 +117,7 @@ std::vector<ObjectTruth> objectTruths(const Scene& s) {
     t.x = sx / n;
     t.z = sz / n;
     t.area = n * step_x * step_z;
+    t.volume = volume * step_x * step_z;
     Eigen::Matrix2d cov;  // rows/cols: X, Z
     cov << sxx / n - t.x * t.x, sxz / n - t.x * t.z, sxz / n - t.x * t.z, szz / n - t.z * t.z;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
@@ -149,7 +151,8 @@ json truthToJson(const Scene& s) {
   for (const ObjectTruth& t : objectTruths(s)) {
     j["object_summaries"].push_back({{"label", t.label}, {"X", t.x}, {"Z", t.z},
                                      {"angle_deg", t.angle_deg}, {"major", t.major},
-                                     {"minor", t.minor}, {"height", t.height}, {"area", t.area}});
+                                     {"minor", t.minor}, {"height", t.height}, {"area", t.area},
+                                     {"volume", t.volume}});
   }
   json parts = json::array();
   for (const Cylinder& c : rigParts(s)) {

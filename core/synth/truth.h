@@ -21,7 +21,8 @@ namespace fslab {
 struct ObjectTruth {
   std::string label;
   double x = 0, z = 0, angle_deg = 0, major = 0, minor = 0, height = 0;
-  double area = 0;  // footprint area, m^2
+  double area = 0;    // footprint area, m^2
+  double volume = 0;  // m^3: the scene's height integrated over the footprint
 };
 
 // Footprint moments are sampled on a grid fine enough for ~0.1% accuracy.

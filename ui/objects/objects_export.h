@@ -13,7 +13,7 @@
 
 namespace fslab::ui {
 
-// "objects": the CSV `id,X,Z,angle_deg,major,minor,height,points` (no frame column);
+// "objects": the CSV `id,X,Z,angle_deg,major,minor,height,points,volume` (no frame column);
 // "cloud": the labelled cloud, binary PLY, x y z, label (object id, 0 background, -1
 // dropped), u v.
 void exportObjects(const ExportSpec<ObjectsExportSource>& spec, const ObjectsComputation& c,

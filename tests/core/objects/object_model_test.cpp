@@ -50,6 +50,37 @@ TEST(ObjectModel, RectangleHasTheEqualMomentEllipse) {
   }
 }
 
+// Volume = footprint cells' area x height: a box seen from above with one visible side
+// wall (as from a camera beside it) and stray matches above its top; a step (a car's body
+// and cabin) whose lower part is partly hidden, i.e. without points, behind the higher.
+TEST(ObjectModel, VolumeIsTheHeightsOverTheFootprint) {
+  auto pts = boxPoints(1.0, -2.0, 2.0, 0.8, 30.0, 1.2, 0.01);
+  std::vector<double> heights(pts.size(), 1.2);
+  for (int i = 0; i < 40; ++i) heights[i * 97] = 2.0;  // stray matches above the top
+  const double yaw = 30.0 * M_PI / 180;
+  for (double s = -1.0; s <= 1.0; s += 0.01) {  // the wall along +width, 0.25 .. 1.2 m up
+    for (double y = 0.25; y < 1.2; y += 0.02) {
+      pts.emplace_back(1.0 + s * std::sin(yaw) + 0.4 * std::cos(yaw), y, -2.0 + s * std::cos(yaw) - 0.4 * std::sin(yaw));
+      heights.push_back(y);
+    }
+  }
+  const ObjectModel box = fitObjectModel(pts, heights, ModelOptions{});
+  EXPECT_NEAR(box.height, 1.2, 1e-9);
+  EXPECT_NEAR(box.volume, 2.0 * 0.8 * 1.2, 0.04 * 1.92);  // within the cells' 4% of area
+
+  // A body 1 x 2 x 0.6 (Z from -1 to 1) with a cabin 1 x 1 x 1.2 on its front half;
+  // the body's 0.3 m behind the cabin has no points (hidden): its cells take the mean
+  // height of the measured cells within the closing square, on average half way between
+  // the two levels (0.9 m): 1.8 m^3 true, 1.8 + 0.3 x 1 x 0.3 = 1.89 m^3 by the rule.
+  std::vector<Eigen::Vector3d> step;
+  std::vector<double> h;
+  for (const auto& p : boxPoints(0, -0.5, 1.0, 1.0, 0, 1.2, 0.01)) step.push_back(p), h.push_back(1.2);
+  for (const auto& p : boxPoints(0, 0.65, 0.7, 1.0, 0, 0.6, 0.01)) step.push_back(p), h.push_back(0.6);
+  const ObjectModel m = fitObjectModel(step, h, ModelOptions{});
+  EXPECT_NEAR(m.volume, 1.0 * 1.2 + 1.0 * 0.6 + 0.3 * 1.0 * 0.3, 0.02);
+  EXPECT_NEAR(m.area, 2.0, 0.05);
+}
+
 TEST(ObjectModel, DiscAxesAreItsDiameterAndGapsAreClosed) {
   std::vector<Eigen::Vector3d> pts;
   std::mt19937 rng(2);

@@ -1,5 +1,6 @@
 // fslab-cli objects: the objects CSV as the spec writes it, the PLY, --recording with a
 // frame column, the report, and exit code 2 with a message for bad input.
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -73,14 +74,20 @@ TEST(ObjectsCli, WritesTheSpecCsvPlyAndReport) {
   std::istringstream csv(read(dir() / "o.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "id,X,Z,angle_deg,major,minor,height,points");
+  EXPECT_EQ(line, "id,X,Z,angle_deg,major,minor,height,points,volume");
   int rows = 0;
   while (std::getline(csv, line)) {
     ++rows;
     int id, points;
-    double x, z, a, ma, mi, h;
-    ASSERT_EQ(std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%lf,%lf,%lf,%d", &id, &x, &z, &a, &ma, &mi, &h, &points), 8)
+    double x, z, a, ma, mi, h, volume;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%lf,%lf,%lf,%d,%lf", &id, &x, &z, &a, &ma, &mi, &h, &points,
+                          &volume),
+              9)
         << line;
+    // Heights over the footprint: more than nothing, less than the ellipse's area times
+    // the height with the margin of a rectangle (its ellipse holds 1.05 x its area).
+    EXPECT_GT(volume, 0);
+    EXPECT_LT(volume, 1.1 * M_PI / 4 * ma * mi * h) << line;
     EXPECT_EQ(id, rows);
     EXPECT_GT(a, -90);
     EXPECT_LE(a, 90);
@@ -157,7 +164,7 @@ TEST(ObjectsCli, MixedFramesAndRecording) {
   std::istringstream csv(read(dir() / "r.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "frame,id,X,Z,angle_deg,major,minor,height,points");
+  EXPECT_EQ(line, "frame,id,X,Z,angle_deg,major,minor,height,points,volume");
   int frame0 = 0, frame1 = 0;
   while (std::getline(csv, line)) (line.rfind("0,", 0) == 0 ? frame0 : frame1)++;
   EXPECT_EQ(frame0, 6);

@@ -8,6 +8,7 @@
 #include "core/objects/objects_pipeline.h"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <mutex>
 
@@ -30,7 +31,11 @@ const RenderedScene& rendered(const std::string& name) {
   std::lock_guard<std::mutex> lock(mutex);
   auto it = cache.find(name);
   if (it == cache.end()) {
-    Scene scene = builtinScene(name == "shadows-only" ? "road-background" : name);
+    // "<scene>-gain": the right camera 20% brighter than the left (noise as the scene's).
+    const bool gain = name.size() > 5 && name.compare(name.size() - 5, 5, "-gain") == 0;
+    const std::string base = gain ? name.substr(0, name.size() - 5) : name;
+    Scene scene = builtinScene(base == "shadows-only" ? "road-background" : base);
+    if (gain) scene.gain_right = 1.2;
     if (name == "shadows-only") {  // the road's shadow patches, darker still, and no objects
       scene.shadows = builtinScene("road").shadows;
       for (auto& s : scene.shadows) s.factor = 0.35;
@@ -44,13 +49,14 @@ FrameImages frameOf(const RenderedScene& r, bool mixed) {
   return mixed ? FrameImages::mixedFrame(makeMixedFrame(r.left, r.right)) : FrameImages::pair(r.left, r.right);
 }
 
-ObjectsResult run(const std::string& scene, bool mixed) {
-  const RenderedScene& bg = rendered("road-background");
+ObjectsResult run(const std::string& scene, bool mixed, const std::string& variant = "") {
+  const RenderedScene& bg = rendered("road-background" + variant);
   ObjectsPipeline pipeline(bg.rig, ObjectsParams{});
   pipeline.setBackground(std::vector<FrameImages>{frameOf(bg, mixed)});
-  return pipeline.process(frameOf(rendered(scene), mixed));
+  return pipeline.process(frameOf(rendered(scene + variant), mixed));
 }
 
+// Volume within 15% of the truth's (the bound), whatever the other tolerances.
 void expectEveryObjectFound(const ObjectsResult& r, double height_tol, double axis_tol = 0.15) {
   const std::vector<ObjectTruth> truths = objectTruths(builtinScene("road"));
   ASSERT_EQ(truths.size(), 6u);
@@ -68,6 +74,9 @@ void expectEveryObjectFound(const ObjectsResult& r, double height_tol, double ax
     const ObjectModel& o = r.objects[best];
     EXPECT_LT(best_d, 0.10) << t.label << " centroid (" << o.x << ", " << o.z << ") vs (" << t.x << ", " << t.z << ")";
     EXPECT_NEAR(o.height, t.height, height_tol) << t.label;
+    EXPECT_NEAR(o.volume, t.volume, 0.15 * t.volume) << t.label;
+    std::printf("%-13s %.3f, %.3f / %.3f x %.3f / %.3f / %.3f (true %.3f)\n", t.label.c_str(), o.x, o.z, o.major,
+                o.minor, o.height, o.volume, t.volume);
     EXPECT_NEAR(o.major, t.major, axis_tol * t.major) << t.label;
     EXPECT_NEAR(o.minor, t.minor, axis_tol * t.minor) << t.label;
     if (t.major > 1.3 * t.minor) {  // a heading is defined: within 5 degrees
@@ -89,6 +98,15 @@ TEST(ObjectsPipeline, RoadSceneStereoPair) {
 }
 
 TEST(ObjectsPipeline, RoadSceneMixedFrames) { expectEveryObjectFound(run("road", true), 0.08); }
+
+// Noise (1 grey level) and a gain difference (the right camera 20% brighter), from pairs
+// and mixed frames: volumes within 15% of the truth's, heights within 2 cm from pairs;
+// from mixed frames the farthest pedestrian measures 1.589 m for 1.610 (2.05 cm, as
+// without the gain difference: zncc ignores it), so 2.5 cm there.
+TEST(ObjectsPipeline, RoadSceneWithAGainDifference) {
+  expectEveryObjectFound(run("road", false, "-gain"), 0.02);
+  expectEveryObjectFound(run("road", true, "-gain"), 0.025);
+}
 
 // A mixed live source hands over its fields already split: the background from a mixed
 // frame, the frame as its two fields (swapped, as recorded with --swap-fields). With the

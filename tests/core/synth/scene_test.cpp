@@ -137,12 +137,17 @@ TEST(SceneTruth, ObjectSummariesMatchFootprintMoments) {
   EXPECT_NEAR(c.area, kPi * 0.12 * 0.12, 1e-3);
   const ObjectTruth ramp = find("ramp");
   EXPECT_DOUBLE_EQ(ramp.height, 0.10);
+  EXPECT_NEAR(a.volume, 0.30 * 0.25 * 0.15, 1e-4);
+  EXPECT_NEAR(ramp.volume, 0.35 * 0.50 * 0.10 / 2, 1e-4);  // a wedge
 
   const auto road = objectTruths(builtinScene("road"));
   ASSERT_FALSE(road.empty());
   EXPECT_EQ(road[0].label, "car");  // body and cabin make one object
   EXPECT_DOUBLE_EQ(road[0].height, 1.2);
   EXPECT_NEAR(road[0].area, 1.7 * 4.2, 0.01);
+  // Volume: the body, and the cabin above it (1.5 x 2.2, from 0.75 to 1.2 m).
+  EXPECT_NEAR(road[0].volume, 1.7 * 4.2 * 0.75 + 1.5 * 2.2 * 0.45, 0.01);
+  EXPECT_NEAR(road[3].volume, kPi * 0.25 * 0.25 * 1.70, 1e-3);  // pedestrian-1: pi r^2 h
   EXPECT_NEAR(road[0].angle_deg, 0.0, 0.5);
 }
 
