@@ -179,7 +179,8 @@ int runObjects(const ObjectsArgs& a) {
   info() << "objects: " << r.objects.size() << " objects";
   for (const ObjectModel& o : r.objects) {
     info() << "\n  " << o.id << ": X " << o.x << " Z " << o.z << ", " << o.major << " x " << o.minor
-              << " m at " << o.angle_deg << " deg, height " << o.height << " m, " << o.points << " points";
+              << " m at " << o.angle_deg << " deg, height " << o.height << " m, volume " << o.volume << " m3, "
+              << o.points << " points";
   }
   info() << "\n  rectified " << last->rectified_width << "x" << last->rectified_height << " px, " << r.measurement.cloud.size() << " points, " << r.timings.total_ms << " ms\n";
 

@@ -126,9 +126,10 @@ TEST_F(ObjectsGuiTest, TheTableHasOneRowPerObjectWithItsNumbers) {
     EXPECT_EQ(text(row, 7), QString::number(o.points));
     const ObjectTruth* truth = nearestTruth(o, truths);
     ASSERT_TRUE(truth);
-    EXPECT_EQ(text(row, 8), QString::fromStdString(truth->label));
-    EXPECT_EQ(text(row, 9), QString::number(truth->height, 'f', 3));
-    EXPECT_EQ(text(row, 10), QString::number((o.height - truth->height) * 100.0, 'f', 1));
+    EXPECT_EQ(text(row, 8), QString::number(o.volume, 'f', 3));
+    EXPECT_EQ(text(row, 9), QString::fromStdString(truth->label));
+    EXPECT_EQ(text(row, 10), QString::number(truth->height, 'f', 3));
+    EXPECT_EQ(text(row, 11), QString::number((o.height - truth->height) * 100.0, 'f', 1));
   }
   // Selecting a row names its object; selecting from outside selects the row.
   QSignalSpy selected(panel, &ObjectsPanel::objectSelected);

@@ -43,7 +43,7 @@ const IntKey kInts[] = {{"patch_size", &ObjectsParams::patch_size},
                         {"sample", &ObjectsParams::sample},
                         {"min_points", &ObjectsParams::min_points}};
 
-enum Column { kId, kX, kZ, kHeight, kMajor, kMinor, kAngle, kPoints, kTruth, kTrueHeight, kError, kColumns };
+enum Column { kId, kX, kZ, kHeight, kMajor, kMinor, kAngle, kPoints, kVolume, kTruth, kTrueHeight, kError, kColumns };
 
 QTableWidgetItem* cell(const QString& text, double value) {
   auto* item = new QTableWidgetItem(text);
@@ -105,10 +105,12 @@ ObjectsPanel::ObjectsPanel(QWidget* parent) : QWidget(parent) {
 
   table_ = new QTableWidget(0, kColumns);
   table_->setHorizontalHeaderLabels({tr("id"), tr("X m"), tr("Z m"), tr("height m"), tr("major m"),
-                                     tr("minor m"), tr("angle °"), tr("points"), tr("truth"), tr("true h m"),
-                                     tr("error cm")});
+                                     tr("minor m"), tr("angle °"), tr("points"), tr("volume m³"), tr("truth"),
+                                     tr("true h m"), tr("error cm")});
   table_->horizontalHeaderItem(kAngle)->setToolTip(tr("heading of the major axis from +Z toward +X (degrees)"));
   table_->horizontalHeaderItem(kMajor)->setToolTip(tr("full major axis of the footprint's equal-moment ellipse (m)"));
+  table_->horizontalHeaderItem(kVolume)->setToolTip(
+      tr("footprint cells' area × their height above the background (m³)"));
   table_->horizontalHeaderItem(kError)->setToolTip(tr("measured minus true height (cm)"));
   table_->verticalHeader()->hide();
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
@@ -233,6 +235,7 @@ void ObjectsPanel::fillTable() {
     table_->setItem(row, kMinor, metres(o.minor));
     table_->setItem(row, kAngle, cell(QString::number(o.angle_deg, 'f', 1), o.angle_deg));
     table_->setItem(row, kPoints, cell(QString::number(o.points), o.points));
+    table_->setItem(row, kVolume, cell(QString::number(o.volume, 'f', 3), o.volume));
     // The true object whose centroid is nearest, within half a metre (as the accuracy test).
     const ObjectTruth* truth = nullptr;
     double best = 0.5;

@@ -5,7 +5,8 @@
 // the key) and emits invalidParams(message) instead. Keys without a field keep the values
 // of the last setParams().
 //
-// Table columns: id, X, Z, height, major, minor, angle, points (metres, degrees), and with
+// Table columns: id, X, Z, height, major, minor, angle, points, volume (metres, degrees,
+// m³), and with
 // truths (demo scenes) the nearest true object within 0.5 m: its label, true height and
 // the height error in cm. Switching the cost between zncc and ssd/zssd resets corr_thresh
 // to that kind's default (0.6, 400).

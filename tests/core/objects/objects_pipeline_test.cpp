@@ -75,8 +75,8 @@ void expectEveryObjectFound(const ObjectsResult& r, double height_tol, double ax
     EXPECT_LT(best_d, 0.10) << t.label << " centroid (" << o.x << ", " << o.z << ") vs (" << t.x << ", " << t.z << ")";
     EXPECT_NEAR(o.height, t.height, height_tol) << t.label;
     EXPECT_NEAR(o.volume, t.volume, 0.15 * t.volume) << t.label;
-    std::printf("%-13s %.3f, %.3f / %.3f x %.3f / %.3f / %.3f (true %.3f)\n", t.label.c_str(), o.x, o.z, o.major,
-                o.minor, o.height, o.volume, t.volume);
+    std::printf("%-13s %.3f, %.3f / %.3f x %.3f / %.1f deg / %.3f / %.3f (true %.3f)\n", t.label.c_str(), o.x, o.z,
+                o.major, o.minor, o.angle_deg, o.height, o.volume, t.volume);
     EXPECT_NEAR(o.major, t.major, axis_tol * t.major) << t.label;
     EXPECT_NEAR(o.minor, t.minor, axis_tol * t.minor) << t.label;
     if (t.major > 1.3 * t.minor) {  // a heading is defined: within 5 degrees
