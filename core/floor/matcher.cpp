@@ -9,6 +9,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/floor/subpixel.h"
 #include "core/util/error.h"
 #include "core/util/simd.h"
 
@@ -25,6 +26,7 @@ MatchOptions MatchOptions::fromFloorParams(const FloorParams& params) {
   o.cost = params.cost;
   o.corr_thresh = params.corr_thresh;
   o.subpixel = params.subpixel;
+  o.subpixel_method = params.subpixel_method;
   o.sample = params.sample;
   return o;
 }
@@ -142,53 +144,36 @@ FSLAB_ALWAYS_INLINE void decideMatch(const MatchRule& rule, const typename L::Ma
   L::store(ok, out, disp);
 }
 
-// Per-row sums of intensity over the patch's rows, for the brightness difference of a
-// left and a right patch (ssd's sigma, disparitySigma).
-class PatchSums {
- public:
-  explicit PatchSums(const MatchContext& c)
-      : c_(c), left_(c.w, 0), right_(c.right_padded.cols, 0),
-        inv_n_(1.0 / (static_cast<double>(c.opt.patch_size) * c.opt.patch_size)) {}
-
-  // Moves to row v: slid from row v - 1, else summed afresh.
-  void row(int v) {
-    if (v == row_) return;
-    if (v == row_ + 1) {
-      add(v + c_.half, +1);
-      add(v - c_.half - 1, -1);
-    } else {
-      std::fill(left_.begin(), left_.end(), 0);
-      std::fill(right_.begin(), right_.end(), 0);
-      for (int y = v - c_.half; y <= v + c_.half; ++y) add(y, +1);
-    }
-    row_ = v;
-  }
-  // Mean of the left patch at u less that of the right patch at u + di - range.
-  double meanDiff(int u, int di) const {
-    long sum = 0;
-    for (int x = -c_.half; x <= c_.half; ++x) sum += left_[u + x] - right_[u + di + x];
-    return sum * inv_n_;
-  }
-  // The right patch's horizontal gradient summed over the patch: its rows' last pixel
-  // less their first.
-  double gradientSum(int u, int di) const { return right_[u + di + c_.half] - right_[u + di - c_.half]; }
-
- private:
-  void add(int y, int sign) {
-    const unsigned char* l = c_.left.ptr<unsigned char>(y);
-    const unsigned char* r = c_.right_padded.ptr<unsigned char>(y);
-    for (int x = 0; x < c_.w; ++x) left_[x] += sign * l[x];
-    for (size_t x = 0; x < right_.size(); ++x) right_[x] += sign * r[x];
-  }
-
-  const MatchContext& c_;
-  std::vector<int> left_, right_;  // right_ over right_padded's columns
-  const double inv_n_;
-  int row_ = -2;
-};
-
 // The first column at or after `from` on the sigma grid.
 int firstOnGrid(int from, int step) { return (from + step - 1) / step * step; }
+
+bool refines(const MatchOptions& o) { return o.subpixel && o.subpixel_method == SubpixelMethod::kRefined; }
+
+PatchSums patchSums(const MatchContext& c) { return PatchSums(c.left, c.right_padded, c.half, refines(c.opt)); }
+
+// The refined subpixel estimate (subpixel.h) of row v's matches at the multiples of u_step:
+// replaces the parabola's disparity and, on the sigma grid, its sigma wherever the fit
+// locates the patch (the parabola's stand elsewhere: an end of the search range, a
+// neighbour's patch not seen, no texture along the row). best(u): the forward best
+// disparity index of left pixel u; ssd(u, di): the exact integer SSD there, -1 if none.
+template <class Best, class Ssd>
+void refineRow(const MatchContext& c, PatchSums& sums, int v, int u_step, cv::Mat* disparity, const Best& best,
+               const Ssd& ssd) {
+  float* disp = disparity->ptr<float>(v);
+  cv::Vec2f* sigma = c.sigma && v % c.opt.sigma_step == 0 ? c.sigma->ptr<cv::Vec2f>(v) : nullptr;
+  sums.row(v);
+  for (int u = firstOnGrid(c.half, u_step); u < c.w - c.half; u += u_step) {
+    if (!std::isfinite(disp[u])) continue;
+    const int di = best(u);
+    if (di < 1 || di > c.ndisp - 2) continue;
+    const int64_t sm = ssd(u, di - 1), s0 = ssd(u, di), sp = ssd(u, di + 1);
+    if (sm < 0 || s0 < 0 || sp < 0) continue;
+    const SubpixelFit fit = sums.refine(u, u + di, sm, s0, sp);
+    if (!fit.ok) continue;
+    disp[u] = static_cast<float>(di - c.range + fit.offset);
+    if (sigma && u % c.opt.sigma_step == 0) sigma[u] = cv::Vec2f(static_cast<float>(fit.sigma), 0.0f);
+  }
+}
 
 // Per-row state: column sums of squared differences for each disparity.
 class RowMatcher {
@@ -227,6 +212,7 @@ class RowMatcher {
         rss_[u] = MatchContext::box(c_.right_sqsum, u, v, half);
       }
     }
+    if (refines(c_.opt)) ssd_.assign(static_cast<size_t>(c_.ndisp) * w, -1);
     if (!zero_mean) {
       computeSsdCosts(n);
       return;
@@ -244,6 +230,7 @@ class RowMatcher {
           continue;
         }
         const double ssd = static_cast<double>(prefix_[u + half + 1] - prefix_[u - half]);
+        if (!ssd_.empty()) ssd_[static_cast<size_t>(di) * w + u] = prefix_[u + half + 1] - prefix_[u - half];
         switch (c_.opt.cost) {
           case MatchCost::kSsd:
             cost[u] = static_cast<float>(ssd / n);
@@ -287,6 +274,11 @@ class RowMatcher {
       for (int u = half; u < w - half; ++u) {
         const float box = static_cast<float>(prefix_[u + half + 1] - prefix_[u - half]) * inv_n;
         cost[u] = (bad_left_[u] | bad_r[u]) ? kNoCost : box;
+      }
+      if (!ssd_.empty()) {
+        int32_t* exact = ssd_.data() + static_cast<size_t>(di) * w;
+        for (int u = half; u < w - half; ++u)
+          exact[u] = (bad_left_[u] | bad_r[u]) ? -1 : prefix_[u + half + 1] - prefix_[u - half];
       }
       for (int u = 0; u < half; ++u) cost[u] = kNoCost;
       for (int u = std::max(half, w - half); u < w; ++u) cost[u] = kNoCost;
@@ -337,6 +329,11 @@ class RowMatcher {
           [&](int side, bool) { return cost_[static_cast<size_t>(best + side) * w + u]; }, &out[u]);
     }
     if (c_.sigma && v % c_.opt.sigma_step == 0) sigmaRow(v, *disparity);
+    if (refines(c_.opt)) {
+      refineRow(
+          c_, sums_, v, u_step, disparity, [&](int u) { return fwd_di_[u]; },
+          [&](int u, int di) { return static_cast<int64_t>(ssd_[static_cast<size_t>(di) * w + u]); });
+    }
   }
 
  private:
@@ -351,8 +348,8 @@ class RowMatcher {
       const int best = fwd_di_[u];
       const float cm = best > 0 ? cost_[static_cast<size_t>(best - 1) * w + u] : kNoCost;
       const float cp = best < ndisp - 1 ? cost_[static_cast<size_t>(best + 1) * w + u] : kNoCost;
-      const DisparitySigma s = ssd ? disparitySigma(c_.opt, cm, fwd_cost_[u], cp, sums_.meanDiff(u, best),
-                                                    sums_.gradientSum(u, best))
+      const DisparitySigma s = ssd ? disparitySigma(c_.opt, cm, fwd_cost_[u], cp, sums_.meanDiff(u, u + best),
+                                                    sums_.gradientSum(u + best))
                                    : disparitySigma(c_.opt, cm, fwd_cost_[u], cp, 0.0, 0.0);
       out[u] = cv::Vec2f(static_cast<float>(s.noise), static_cast<float>(s.other));
     }
@@ -381,7 +378,8 @@ class RowMatcher {
   std::vector<float> fwd_cost_, back_cost_;
   std::vector<int> fwd_di_, back_di_;
   std::vector<double> ls_, lss_, rs_, rss_;
-  PatchSums sums_{c_};
+  std::vector<int32_t> ssd_;  // refining: the exact SSD per disparity and column, -1 where no cost
+  PatchSums sums_ = patchSums(c_);
 };
 
 #ifdef FSLAB_SIMD_X86
@@ -576,6 +574,15 @@ class SsdRowKernel {
   void decide(int v, int u_step, cv::Mat* disparity) {
     if (u_step == 1) decideDense(v, disparity); else decideRange(v, 0, c_.w, u_step, disparity);
     if (c_.sigma && v % c_.opt.sigma_step == 0) sigmaRow(v, *disparity);
+    if (refines(c_.opt)) {
+      const int32_t di_mask = (1 << bits_) - 1;
+      refineRow(
+          c_, sums_, v, u_step, disparity, [&](int u) { return fwd_[u] == kInvalid ? -1 : fwd_[u] & di_mask; },
+          [&](int u, int di) {
+            const int32_t key = keys_[static_cast<size_t>(u) * kLanes + di];
+            return key == kInvalid ? int64_t{-1} : static_cast<int64_t>(key >> bits_);
+          });
+    }
   }
 
  private:
@@ -591,8 +598,8 @@ class SsdRowKernel {
       const int32_t* k = keys_.data() + static_cast<size_t>(u) * kLanes;
       const float cm = best > 0 ? costOf(k[best - 1]) : kNoCost;
       const float cp = best < ndisp - 1 ? costOf(k[best + 1]) : kNoCost;
-      const DisparitySigma s = disparitySigma(c_.opt, cm, costOf(fwd_[u]), cp, sums_.meanDiff(u, best),
-                                              sums_.gradientSum(u, best));
+      const DisparitySigma s = disparitySigma(c_.opt, cm, costOf(fwd_[u]), cp, sums_.meanDiff(u, u + best),
+                                              sums_.gradientSum(u + best));
       out[u] = cv::Vec2f(static_cast<float>(s.noise), static_cast<float>(s.other));
     }
   }
@@ -749,7 +756,7 @@ class SsdRowKernel {
   std::vector<int32_t> bad_left_ = std::vector<int32_t>(c_.w, 0), bad_right_ = std::vector<int32_t>(c_.w, 0);
   alignas(32) int32_t lane_di_[kLanes];
   const float inv_n_;
-  PatchSums sums_{c_};
+  PatchSums sums_ = patchSums(c_);
 };
 
 // Runs the AVX2 kernel over the sampled rows [i0, i1).

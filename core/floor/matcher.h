@@ -10,8 +10,10 @@
 // Costs (spec): "ssd" (the paper), "zssd" (mean-removed SSD), both as the mean squared
 // difference per patch pixel of 8-bit grey values, accepted below corr_thresh; "zncc",
 // zero-mean normalised cross-correlation, accepted at or above corr_thresh. Optional
-// subpixel refinement fits a parabola through the costs at d* - 1, d*, d* + 1 (beyond
-// the paper; off gives the paper's integer disparities).
+// subpixel refinement (beyond the paper; off gives the paper's integer disparities): by
+// default a least-squares fit of the right patch's shift, gain and offset to the left
+// patch (subpixel.h), or a parabola through the costs at d* - 1, d*, d* + 1, which
+// stands where the fit cannot run.
 //
 // The disparity's uncertainty (docs/algorithms.md, "Height uncertainty"): near its
 // minimum the SSD of a patch of n pixels is C(d) = (1/n) sum (e_i - g_i (d - d0))^2, e the
@@ -48,6 +50,9 @@ struct MatchOptions {
   MatchCost cost = MatchCost::kSsd;
   double corr_thresh = 50.0;    // ssd/zssd: max mean squared difference; zncc: min correlation
   bool subpixel = true;
+  // With subpixel: the least-squares shift with gain and offset (subpixel.h; the default)
+  // or the parabola through the costs at d* - 1, d*, d* + 1.
+  SubpixelMethod subpixel_method = SubpixelMethod::kRefined;
   int sample = 1;               // match only pixels whose u and v are multiples of this
   // Use the AVX2 SSD kernel when the CPU has AVX2 and the cost is ssd (same results as
   // the portable path, which tests compare it with); false forces the portable path.

@@ -21,6 +21,9 @@ constexpr const char* kFloorFormat = "fslab.floor.v1";
 constexpr std::array<std::pair<MatchCost, std::string_view>, 3> kCostNames = {{
     {MatchCost::kSsd, "ssd"}, {MatchCost::kZssd, "zssd"}, {MatchCost::kZncc, "zncc"}}};
 
+constexpr std::array<std::pair<SubpixelMethod, std::string_view>, 2> kSubpixelMethodNames = {{
+    {SubpixelMethod::kRefined, "refined"}, {SubpixelMethod::kParabola, "parabola"}}};
+
 std::string str(double v) {
   std::ostringstream s;
   s << v;
@@ -52,6 +55,20 @@ std::string_view matchCostName(MatchCost cost) {
 std::optional<MatchCost> matchCostFromName(std::string_view name) {
   for (const auto& [c, n] : kCostNames) {
     if (n == name) return c;
+  }
+  return std::nullopt;
+}
+
+std::string_view subpixelMethodName(SubpixelMethod method) {
+  for (const auto& [m, name] : kSubpixelMethodNames) {
+    if (m == method) return name;
+  }
+  return "?";
+}
+
+std::optional<SubpixelMethod> subpixelMethodFromName(std::string_view name) {
+  for (const auto& [m, n] : kSubpixelMethodNames) {
+    if (n == name) return m;
   }
   return std::nullopt;
 }
@@ -127,7 +144,7 @@ void FloorParams::check() const {
 FloorParams floorParamsFromJson(const json& j) {
   const JsonReader r(j);
   r.allowKeys({"format", "target_area", "height_resolution", "max_height", "patch_size",
-               "corr_thresh", "sample", "subpixel", "cost", "grid_cell", "warnings", "extra"});
+               "corr_thresh", "sample", "subpixel", "subpixel_method", "cost", "grid_cell", "warnings", "extra"});
   const JsonReader format = r.member("format");
   if (format.asString() != kFloorFormat) {
     format.fail(std::string("expected '") + kFloorFormat + "', got '" + format.asString() + "'");
@@ -145,6 +162,12 @@ FloorParams floorParamsFromJson(const json& j) {
   if (r.has("patch_size")) p.patch_size = r.integer("patch_size");
   if (r.has("sample")) p.sample = r.integer("sample");
   if (r.has("subpixel")) p.subpixel = r.boolean("subpixel");
+  if (r.has("subpixel_method")) {
+    const JsonReader method = r.member("subpixel_method");
+    const std::optional<SubpixelMethod> m = subpixelMethodFromName(method.asString());
+    if (!m) method.fail("unknown subpixel method '" + method.asString() + "' (known: refined, parabola)");
+    p.subpixel_method = *m;
+  }
   if (r.has("grid_cell")) p.grid_cell = r.number("grid_cell");
   if (r.has("cost")) {
     const JsonReader cost = r.member("cost");
@@ -184,6 +207,7 @@ ordered_json floorParamsToOrderedJson(const FloorParams& p) {
       {"corr_thresh", p.corr_thresh},
       {"sample", p.sample},
       {"subpixel", p.subpixel},
+      {"subpixel_method", std::string(subpixelMethodName(p.subpixel_method))},
       {"cost", std::string(matchCostName(p.cost))},
       {"grid_cell", p.grid_cell},
       {"warnings", {{"min_valid_fraction", p.warnings.min_valid_fraction},

@@ -36,6 +36,15 @@ std::optional<MatchCost> matchCostFromName(std::string_view name);
 
 constexpr double kZnccDefaultCorrThresh = 0.8;
 
+// How `subpixel` refines a disparity below a pixel (docs/algorithms.md, "Subpixel
+// refinement"): "refined" (the default) fits the right patch's shift, gain and offset to
+// the left patch by least squares (one Lucas-Kanade step on the rectified pair);
+// "parabola" puts a parabola through the costs at d* - 1, d*, d* + 1.
+enum class SubpixelMethod { kRefined, kParabola };
+
+std::string_view subpixelMethodName(SubpixelMethod method);  // "refined", "parabola"
+std::optional<SubpixelMethod> subpixelMethodFromName(std::string_view name);
+
 // When a frame's result is out of the ordinary and gets a warning (docs/quality.md).
 // The `warnings` object of the file; every key may be left out.
 struct FloorWarningLimits {
@@ -52,6 +61,7 @@ struct FloorParams {
   double corr_thresh = 50;          // see the top of this file
   int sample = 20;                  // px, step of the output grid
   bool subpixel = true;             // false: integer disparities, as the floor-plane rectification paper
+  SubpixelMethod subpixel_method = SubpixelMethod::kRefined;  // with subpixel: how
   MatchCost cost = MatchCost::kSsd;
   double grid_cell = 0.02;          // m, cell of the world-grid height map
   FloorWarningLimits warnings;

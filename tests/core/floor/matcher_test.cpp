@@ -184,19 +184,31 @@ TEST(Matcher, VectorisedKernelEqualsPortablePath) {
   rvalid(cv::Rect(0, 0, 260, 3)).setTo(0);
   cv::Mat targets = lvalid.clone();
   targets(cv::Rect(120, 0, 7, 140)).setTo(0);
-  struct Case { int patch, range, sample; bool subpixel; double thresh; };
-  for (const Case& k : {Case{31, 10, 1, true, 50}, Case{31, 10, 1, false, 50}, Case{11, 5, 1, true, 120},
-                        Case{9, 15, 3, true, 400}, Case{15, 3, 1, true, 1e9}, Case{3, 12, 1, false, 30}}) {
+  struct Case { int patch, range, sample; bool subpixel; double thresh; SubpixelMethod method; };
+  constexpr SubpixelMethod kRefined = SubpixelMethod::kRefined, kParabola = SubpixelMethod::kParabola;
+  for (const Case& k : {Case{31, 10, 1, true, 50, kRefined}, Case{31, 10, 1, true, 50, kParabola},
+                        Case{31, 10, 1, false, 50, kRefined}, Case{11, 5, 1, true, 120, kRefined},
+                        Case{9, 15, 3, true, 400, kRefined}, Case{9, 15, 3, true, 400, kParabola},
+                        Case{15, 3, 1, true, 1e9, kRefined}, Case{3, 12, 1, false, 30, kParabola}}) {
     MatchOptions o;
     o.patch_size = k.patch;
     o.search_range = k.range;
     o.sample = k.sample;
     o.subpixel = k.subpixel;
+    o.subpixel_method = k.method;
     o.corr_thresh = k.thresh;
     o.vectorised = false;
-    const cv::Mat portable = matchBidirectional(left, right, lvalid, rvalid, targets, o);
+    cv::Mat portable_sigma, fast_sigma;
+    const cv::Mat portable = matchBidirectional(left, right, lvalid, rvalid, targets, o, &portable_sigma);
     o.vectorised = true;
-    const cv::Mat fast = matchBidirectional(left, right, lvalid, rvalid, targets, o);
+    const cv::Mat fast = matchBidirectional(left, right, lvalid, rvalid, targets, o, &fast_sigma);
+    // The sigmas too, NaN where there is none.
+    const cv::Mat ps = portable_sigma.reshape(1), fs = fast_sigma.reshape(1);
+    for (int v = 0; v < ps.rows; ++v)
+      for (int u = 0; u < ps.cols; ++u) {
+        const float a = ps.at<float>(v, u), b = fs.at<float>(v, u);
+        ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << "sigma, patch " << k.patch << " at " << u / 2 << "," << v;
+      }
     int matched = 0;
     for (int v = 0; v < left.rows; ++v)
       for (int u = 0; u < left.cols; ++u) {
@@ -284,16 +296,18 @@ TEST(MatcherSigma, PredictsTheSpreadOfNoisyMatches) {
   texture.convertTo(clean, CV_8U);
   const cv::Mat left = withNoise(clean, 3.0, 1.0, 1);
   const cv::Mat right = withNoise(shifted(clean, [](int, int) { return 0.25; }), 3.0, 1.0, 2);
+  for (SubpixelMethod method : {SubpixelMethod::kParabola, SubpixelMethod::kRefined})
   for (MatchCost cost : {MatchCost::kSsd, MatchCost::kZssd, MatchCost::kZncc}) {
-    SCOPED_TRACE(std::string(matchCostName(cost)));
+    SCOPED_TRACE(std::string(matchCostName(cost)) + ", " + std::string(subpixelMethodName(method)));
     MatchOptions o;
     o.patch_size = 15;
     o.search_range = 4;
     o.cost = cost;
+    o.subpixel_method = method;
     o.corr_thresh = cost == MatchCost::kZncc ? 0.5 : 200;
     const Spread s = spread(left, right, 0.25, o);
-    std::printf("%s: %d matches, error mean %.4f px, sd %.4f px; sigma rms %.4f px, other %.4f px\n",
-                std::string(matchCostName(cost)).c_str(), s.n, s.error_mean, s.error_sd, s.sigma_rms, s.other_rms);
+    std::printf("%s, %s: %d matches, error mean %.4f px, sd %.4f px; sigma rms %.4f px, other %.4f px\n",
+                std::string(matchCostName(cost)).c_str(), std::string(subpixelMethodName(method)).c_str(), s.n, s.error_mean, s.error_sd, s.sigma_rms, s.other_rms);
     ASSERT_GT(s.n, 2000);
     // zncc's cost is the others' only up to its patches' normalisation: ~20 % low here.
     EXPECT_NEAR(std::hypot(s.sigma_rms, s.other_rms) / s.error_sd, 1.0, cost == MatchCost::kZncc ? 0.25 : 0.15);
@@ -313,6 +327,7 @@ TEST(MatcherSigma, OffsetAndRoundingAreInTheOtherPart) {
   o.patch_size = 15;
   o.search_range = 4;
   o.corr_thresh = 400;
+  o.subpixel_method = SubpixelMethod::kParabola;  // the refined fit estimates the offset (next test)
   const Spread even = spread(left, right, 0.25, o);
   cv::Mat brighter;
   right.convertTo(brighter, CV_8U, 1.0, 8.0);
