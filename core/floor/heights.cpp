@@ -47,13 +47,19 @@ double noiseCorrelation(const RectificationMaps& maps, int u, int v) {
   return 0.5 * (widening(mapArea(maps.left_map, u, v)) + widening(mapArea(maps.right_map, u, v)));
 }
 
+double noiseWidening(const FloorParams& params, const RectificationMaps& maps, int u, int v) {
+  const double rho = noiseCorrelation(maps, u, v);
+  if (!params.subpixel || params.subpixel_method != SubpixelMethod::kRefined) return rho;
+  return kRefinedCorrelationShare * rho;
+}
+
 double heightSigma(const FloorRectification& rect, const RectificationMaps& maps, int u, int v, double disparity,
                    const cv::Vec2f& sigma_d) {
   const auto lo = triangulateFloorPixel(rect, u, v, disparity - 0.5);
   const auto hi = triangulateFloorPixel(rect, u, v, disparity + 0.5);
   const double dy_dd = lo && hi ? std::abs(hi->y() - lo->y()) : rect.params().height_resolution;
   const double noise = sigma_d[0], other = sigma_d[1];
-  return dy_dd * std::sqrt(noiseCorrelation(maps, u, v) * noise * noise + other * other);
+  return dy_dd * std::sqrt(noiseWidening(rect.params(), maps, u, v) * noise * noise + other * other);
 }
 
 std::vector<FloorSample> collectSamples(const FloorRectification& rect, const RectificationMaps& maps,

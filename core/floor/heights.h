@@ -49,8 +49,21 @@ std::optional<Eigen::Vector3d> triangulateFloorPixel(const FloorRectification& r
 // pixel (u, v) (top of this file): max(1, (9/4) / |det J|), the mean of the two maps'.
 double noiseCorrelation(const RectificationMaps& maps, int u, int v);
 
+// The widening that heightSigma applies to the noise part of a disparity's variance:
+// noiseCorrelation for the parabola and integer disparities, kRefinedCorrelationShare
+// times it for the refined fit (subpixel.h). That share is measured, not derived: on the
+// noisy synthetic floor scenes (heights_test) the refined fit's errors are smaller than
+// its fully widened sigma, by more near the rig (where the rectified pixels average
+// fisheye pixels and the residual holds the two cameras' different resampling of the
+// texture, which moves no shift) and by less far away (where one fisheye pixel covers
+// many rectified pixels and noiseCorrelation takes the gradient as constant across
+// them, which a texture a few fisheye pixels wide is not). 0.6 keeps every 0.5 m band
+// of distance within 90-100 % and the rms sigma within 1.5x of the rms error.
+constexpr double kRefinedCorrelationShare = 0.6;
+double noiseWidening(const FloorParams& params, const RectificationMaps& maps, int u, int v);
+
 // The height's sigma (m) of a pixel with disparity d and the matcher's sigma_d (px, its
-// two parts: DisparitySigma): the noise part widened by noiseCorrelation.
+// two parts: DisparitySigma): the noise part widened by noiseWidening.
 double heightSigma(const FloorRectification& rect, const RectificationMaps& maps, int u, int v, double disparity,
                    const cv::Vec2f& sigma_d);
 

@@ -82,6 +82,7 @@ FloorParams FloorParamsPanel::params() const {
   p.corr_thresh = corr_->value();
   p.sample = sample_->value();
   p.subpixel = subpixel_->isChecked();
+  p.subpixel_method = subpixel_method_;
   p.cost = MatchCost(cost_->currentData().toInt());
   p.grid_cell = grid_cell_->value() / 1000.0;
   p.extra = extra_;
@@ -101,6 +102,7 @@ void FloorParamsPanel::setParams(const FloorParams& p) {
   corr_->setValue(p.corr_thresh);
   sample_->setValue(p.sample);
   subpixel_->setChecked(p.subpixel);
+  subpixel_method_ = p.subpixel_method;
   cost_->setCurrentIndex(cost_->findData(int(p.cost)));
   grid_cell_->setValue(p.grid_cell * 1000.0);
   extra_ = p.extra;

@@ -59,6 +59,8 @@ class FloorParamsPanel : public QWidget {
   QComboBox* cost_;
   QLabel* error_;
   nlohmann::json extra_;
+  // Kept from setParams (no field of its own yet): a file's subpixel_method survives edits.
+  SubpixelMethod subpixel_method_ = SubpixelMethod::kRefined;
   bool silent_ = false;
 };
 

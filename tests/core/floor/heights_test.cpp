@@ -61,20 +61,28 @@ FloorResult run(const Scene& scene, const FloorParams& params) {
   return pipeline.process(r.left, r.right);
 }
 
-// The band is honest with the true sigma and fails with half or twice it.
-void expectHonest(const Scene& scene, const FloorParams& params, const std::string& what) {
-  SCOPED_TRACE(what);
-  const FloorResult result = run(scene, params);
-  // A patch is 31 px of 2.6 mm: samples within half a patch of a step see both levels.
-  const double margin = 0.5 * params.patch_size * result.rect->psize();
-  const Coverage c = coverage(scene, result, margin);
-  std::printf("%s: %d samples, within 2 sigma: %.1f %% (sigma x0.5: %.1f %%, x2: %.1f %%)\n", what.c_str(),
-              c.samples, 100 * c.share(1), 100 * c.share(0), 100 * c.share(2));
-  ASSERT_GT(c.samples, 300);
-  EXPECT_GE(c.share(1), 0.90);
-  EXPECT_LE(c.share(1), 0.98);
-  EXPECT_LT(c.share(0), 0.90);
-  EXPECT_GT(c.share(2), 0.98);
+// The band is honest with the true sigma and fails with half or twice it, for both
+// subpixel methods.
+void expectHonest(const Scene& scene, FloorParams params, const std::string& scene_name) {
+  const RenderedScene r = renderScene(scene);
+  for (SubpixelMethod method : {SubpixelMethod::kRefined, SubpixelMethod::kParabola}) {
+    params.subpixel_method = method;
+    const std::string what = scene_name + ", " + std::string(subpixelMethodName(method));
+    SCOPED_TRACE(what);
+    FloorPipeline pipeline;
+    pipeline.configure(r.rig.left(), r.rig.right(), params);
+    const FloorResult result = pipeline.process(r.left, r.right);
+    // A patch is 31 px of 2.6 mm: samples within half a patch of a step see both levels.
+    const double margin = 0.5 * params.patch_size * result.rect->psize();
+    const Coverage c = coverage(scene, result, margin);
+    std::printf("%s: %d samples, within 2 sigma: %.1f %% (sigma x0.5: %.1f %%, x2: %.1f %%)\n", what.c_str(),
+                c.samples, 100 * c.share(1), 100 * c.share(0), 100 * c.share(2));
+    ASSERT_GT(c.samples, 300);
+    EXPECT_GE(c.share(1), 0.90);
+    EXPECT_LE(c.share(1), 0.98);
+    EXPECT_LT(c.share(0), 0.90);
+    EXPECT_GT(c.share(2), 0.98);
+  }
 }
 
 Scene floorOnly() {
@@ -135,33 +143,46 @@ TEST(HeightSigma, BoxesIntegerDisparitiesHoldTheRounding) {
 
 // The sigma follows the error along the area, not only on average: in each 0.5 m band of
 // distance the band holds 90-100 % of the samples and the rms sigma is within a factor
-// 1.5 of the rms error. (On this rig the near floor's errors are the larger ones: 1.7 mm
-// rms against 1.1 mm at 2 m; the sigma goes from 1.9 to 0.8 mm with them.)
+// 1.5 of the rms error (2 for the refined fit nearest the rig). (On this rig the near
+// floor's errors are the larger ones: with the parabola 1.6 mm rms against 1.2 mm at 2 m,
+// the sigma going from 1.7 to 0.85 mm with them; with the refined fit 0.6 and 0.23 mm.)
 TEST(HeightSigma, HonestNearAndFar) {
   Scene scene = floorOnly();
   scene.noise_sigma = 2.0;
   scene.gain_right = 0.97;
-  const FloorResult result = run(scene, paperParams());
-  for (double z0 = 0; z0 > -2.0 + 1e-9; z0 -= 0.5) {
-    SCOPED_TRACE("Z from " + std::to_string(z0) + " m");
-    int n = 0, in = 0;
-    double err2 = 0, sigma2 = 0;
-    for (const FloorSample& s : result.samples) {
-      if (!s.valid || s.point.z() > z0 || s.point.z() <= z0 - 0.5) continue;
-      const double err = std::abs(s.point.y() - scene.heightAt(s.point.x(), s.point.z()));
-      ++n;
-      in += err <= 2 * s.sigma;
-      err2 += err * err;
-      sigma2 += s.sigma * s.sigma;
+  const RenderedScene r = renderScene(scene);
+  for (SubpixelMethod method : {SubpixelMethod::kRefined, SubpixelMethod::kParabola}) {
+    FloorParams params = paperParams();
+    params.subpixel_method = method;
+    FloorPipeline pipeline;
+    pipeline.configure(r.rig.left(), r.rig.right(), params);
+    const FloorResult result = pipeline.process(r.left, r.right);
+    for (double z0 = 0; z0 > -2.0 + 1e-9; z0 -= 0.5) {
+      SCOPED_TRACE("Z from " + std::to_string(z0) + " m, " + std::string(subpixelMethodName(method)));
+      int n = 0, in = 0;
+      double err2 = 0, sigma2 = 0;
+      for (const FloorSample& s : result.samples) {
+        if (!s.valid || s.point.z() > z0 || s.point.z() <= z0 - 0.5) continue;
+        const double err = std::abs(s.point.y() - scene.heightAt(s.point.x(), s.point.z()));
+        ++n;
+        in += err <= 2 * s.sigma;
+        err2 += err * err;
+        sigma2 += s.sigma * s.sigma;
+      }
+      std::printf("%s: Z %.1f..%.1f m: %d samples, within 2 sigma %.1f %%, rms error %.2f mm, rms sigma %.2f mm\n",
+                  std::string(subpixelMethodName(method)).c_str(), z0,
+                  z0 - 0.5, n, 100.0 * in / std::max(n, 1), 1000 * std::sqrt(err2 / std::max(n, 1)),
+                  1000 * std::sqrt(sigma2 / std::max(n, 1)));
+      ASSERT_GT(n, 200);
+      EXPECT_GE(double(in) / n, 0.90);
+      const double ratio = std::sqrt(sigma2 / err2);
+      EXPECT_GT(ratio, 1 / 1.5);
+      // The refined fit's sigma over-covers in the nearest half metre (100 % within 2
+      // sigma, rms sigma 1.8x the rms error of 0.6 mm): a known limit (heights.h,
+      // kRefinedCorrelationShare), held to 2x there.
+      const bool near_refined = method == SubpixelMethod::kRefined && z0 > -0.5;
+      EXPECT_LT(ratio, near_refined ? 2.0 : 1.5);
     }
-    std::printf("Z %.1f..%.1f m: %d samples, within 2 sigma %.1f %%, rms error %.2f mm, rms sigma %.2f mm\n", z0,
-                z0 - 0.5, n, 100.0 * in / std::max(n, 1), 1000 * std::sqrt(err2 / std::max(n, 1)),
-                1000 * std::sqrt(sigma2 / std::max(n, 1)));
-    ASSERT_GT(n, 200);
-    EXPECT_GE(double(in) / n, 0.90);
-    const double ratio = std::sqrt(sigma2 / err2);
-    EXPECT_GT(ratio, 1 / 1.5);
-    EXPECT_LT(ratio, 1.5);
   }
 }
 

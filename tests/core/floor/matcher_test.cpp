@@ -207,7 +207,8 @@ TEST(Matcher, VectorisedKernelEqualsPortablePath) {
     for (int v = 0; v < ps.rows; ++v)
       for (int u = 0; u < ps.cols; ++u) {
         const float a = ps.at<float>(v, u), b = fs.at<float>(v, u);
-        ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << "sigma, patch " << k.patch << " at " << u / 2 << "," << v;
+        ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b)))
+            << "sigma, patch " << k.patch << " at " << u / 2 << "," << v;
       }
     int matched = 0;
     for (int v = 0; v < left.rows; ++v)
@@ -286,7 +287,9 @@ Spread spread(const cv::Mat& left, const cv::Mat& right, double truth, const Mat
 // The least-squares sigma 2 var(e) / (n C'') against the spread of real matches: a smooth
 // texture shifted by 0.25 px, independent noise of 3 grey levels in both images. The
 // predicted rms and the errors' spread about their mean (the parabola's own bias at a
-// quarter pixel is no noise) agree within 15 % for ssd and zssd, 25 % for zncc.
+// quarter pixel is no noise) agree within 15 % for ssd and zssd, 25 % for zncc; the
+// refined fit's least-squares sigma (subpixel.h) within 15 % for all three (0.053 px
+// against a spread of 0.058-0.059 px).
 TEST(MatcherSigma, PredictsTheSpreadOfNoisyMatches) {
   cv::Mat texture(800, 800, CV_32F);
   cv::RNG(5).fill(texture, cv::RNG::UNIFORM, 0, 255);
@@ -296,23 +299,25 @@ TEST(MatcherSigma, PredictsTheSpreadOfNoisyMatches) {
   texture.convertTo(clean, CV_8U);
   const cv::Mat left = withNoise(clean, 3.0, 1.0, 1);
   const cv::Mat right = withNoise(shifted(clean, [](int, int) { return 0.25; }), 3.0, 1.0, 2);
-  for (SubpixelMethod method : {SubpixelMethod::kParabola, SubpixelMethod::kRefined})
-  for (MatchCost cost : {MatchCost::kSsd, MatchCost::kZssd, MatchCost::kZncc}) {
-    SCOPED_TRACE(std::string(matchCostName(cost)) + ", " + std::string(subpixelMethodName(method)));
-    MatchOptions o;
-    o.patch_size = 15;
-    o.search_range = 4;
-    o.cost = cost;
-    o.subpixel_method = method;
-    o.corr_thresh = cost == MatchCost::kZncc ? 0.5 : 200;
-    const Spread s = spread(left, right, 0.25, o);
-    std::printf("%s, %s: %d matches, error mean %.4f px, sd %.4f px; sigma rms %.4f px, other %.4f px\n",
-                std::string(matchCostName(cost)).c_str(), std::string(subpixelMethodName(method)).c_str(), s.n, s.error_mean, s.error_sd, s.sigma_rms, s.other_rms);
-    ASSERT_GT(s.n, 2000);
-    // zncc's cost is the others' only up to its patches' normalisation: ~20 % low here.
-    EXPECT_NEAR(std::hypot(s.sigma_rms, s.other_rms) / s.error_sd, 1.0, cost == MatchCost::kZncc ? 0.25 : 0.15);
-    // No offset between the images: ssd's other part is the noise's own offset, small.
-    EXPECT_LT(s.other_rms, 0.5 * s.sigma_rms);
+  for (SubpixelMethod method : {SubpixelMethod::kParabola, SubpixelMethod::kRefined}) {
+    for (MatchCost cost : {MatchCost::kSsd, MatchCost::kZssd, MatchCost::kZncc}) {
+      SCOPED_TRACE(std::string(matchCostName(cost)) + ", " + std::string(subpixelMethodName(method)));
+      MatchOptions o;
+      o.patch_size = 15;
+      o.search_range = 4;
+      o.cost = cost;
+      o.subpixel_method = method;
+      o.corr_thresh = cost == MatchCost::kZncc ? 0.5 : 200;
+      const Spread s = spread(left, right, 0.25, o);
+      std::printf("%s, %s: %d matches, error mean %.4f px, sd %.4f px; sigma rms %.4f px, other %.4f px\n",
+                  std::string(matchCostName(cost)).c_str(), std::string(subpixelMethodName(method)).c_str(), s.n,
+                  s.error_mean, s.error_sd, s.sigma_rms, s.other_rms);
+      ASSERT_GT(s.n, 2000);
+      // zncc's cost is the others' only up to its patches' normalisation: ~20 % low here.
+      EXPECT_NEAR(std::hypot(s.sigma_rms, s.other_rms) / s.error_sd, 1.0, cost == MatchCost::kZncc ? 0.25 : 0.15);
+      // No offset between the images: ssd's other part is the noise's own offset, small.
+      EXPECT_LT(s.other_rms, 0.5 * s.sigma_rms);
+    }
   }
 }
 

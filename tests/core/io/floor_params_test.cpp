@@ -34,6 +34,7 @@ void expectSame(const FloorParams& a, const FloorParams& b) {
   EXPECT_EQ(a.corr_thresh, b.corr_thresh);
   EXPECT_EQ(a.sample, b.sample);
   EXPECT_EQ(a.subpixel, b.subpixel);
+  EXPECT_EQ(a.subpixel_method, b.subpixel_method);
   EXPECT_EQ(a.cost, b.cost);
   EXPECT_EQ(a.grid_cell, b.grid_cell);
   EXPECT_EQ(a.extra, b.extra);
@@ -51,9 +52,23 @@ TEST(FloorParamsFile, ReadsTheSpecExample) {
   EXPECT_EQ(p.corr_thresh, 50);
   EXPECT_EQ(p.sample, 20);
   EXPECT_TRUE(p.subpixel);
+  EXPECT_EQ(p.subpixel_method, SubpixelMethod::kRefined);
   EXPECT_EQ(p.cost, MatchCost::kSsd);
   EXPECT_EQ(p.grid_cell, 0.02);
   EXPECT_EQ(p.searchRangePx(), 10);  // round(0.2 / 0.02)
+}
+
+// Files from before subpixel_method (issue 15) read as before, with the refined fit as
+// their method (docs/formats.md); "parabola" asks for the paper's estimator.
+TEST(FloorParamsFile, SubpixelMethod) {
+  json j = parseJsonFile(kData / "floor_minimal.json");
+  ASSERT_FALSE(j.contains("subpixel_method"));
+  EXPECT_EQ(floorParamsFromJson(j).subpixel_method, SubpixelMethod::kRefined);
+  j["subpixel_method"] = "parabola";
+  EXPECT_EQ(floorParamsFromJson(j).subpixel_method, SubpixelMethod::kParabola);
+  EXPECT_EQ(floorParamsToJson(floorParamsFromJson(j))["subpixel_method"], "parabola");
+  EXPECT_EQ(subpixelMethodFromName("refined"), SubpixelMethod::kRefined);
+  EXPECT_EQ(subpixelMethodFromName("lk"), std::nullopt);
 }
 
 TEST(FloorParamsFile, DefaultsAreTheSpecsValues) {
@@ -144,6 +159,10 @@ INSTANTIATE_TEST_SUITE_P(
                "cost: unknown cost 'sad' (known: ssd, zssd, zncc)"},
         BadDoc{"subpixel as a string", [](json& j) { j["subpixel"] = "yes"; },
                "subpixel: must be true or false, got string"},
+        BadDoc{"unknown subpixel_method", [](json& j) { j["subpixel_method"] = "spline"; },
+               "subpixel_method: unknown subpixel method 'spline' (known: refined, parabola)"},
+        BadDoc{"subpixel_method as a boolean", [](json& j) { j["subpixel_method"] = true; },
+               "subpixel_method: must be a string, got boolean"},
         BadDoc{"zero grid_cell", [](json& j) { j["grid_cell"] = 0; }, "grid_cell: must be > 0 and finite, got 0"},
         // Limits (core/util/limits.h), each naming its own key, refused before memory is spent.
         BadDoc{"grid_cell too fine for the cell limit", [](json& j) { j["grid_cell"] = 2.5e-4; },
@@ -172,7 +191,8 @@ INSTANTIATE_TEST_SUITE_P(
                "sample: must be <= 20000 px, got 20001"},
         BadDoc{"unknown key", [](json& j) { j["patchsize"] = 31; },
                "top level: unknown key 'patchsize' (allowed: format, target_area, height_resolution, "
-               "max_height, patch_size, corr_thresh, sample, subpixel, cost, grid_cell, warnings, extra)"}));
+               "max_height, patch_size, corr_thresh, sample, subpixel, subpixel_method, cost, grid_cell, warnings, "
+               "extra)"}));
 
 TEST(FloorParamsFile, BadFilesNameTheFileAndKey) {
   const fs::path bad = kData / "bad";
@@ -195,6 +215,7 @@ TEST(FloorParamsFile, RoundTrip) {
   p.corr_thresh = 0.75;
   p.sample = 7;
   p.subpixel = false;
+  p.subpixel_method = SubpixelMethod::kParabola;
   p.cost = MatchCost::kZncc;
   p.grid_cell = 0.05;
   p.extra = {{"comment", "wet floor"}};
@@ -204,7 +225,7 @@ TEST(FloorParamsFile, RoundTrip) {
   expectSame(readFloorParams(dir / "floor.json"), p);
   // Every key is written, defaults included, so a report shows the parameters used.
   const json j = floorParamsToJson(readFloorParams(kData / "floor_minimal.json"));
-  EXPECT_EQ(j.size(), 11u);  // with the warnings' limits
+  EXPECT_EQ(j.size(), 12u);  // with the warnings' limits and subpixel_method
   EXPECT_EQ(j["cost"], "ssd");
   // The spec's example survives a rewrite unchanged.
   const json example = parseJsonFile(kData / "floor_example.json");
