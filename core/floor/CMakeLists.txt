@@ -4,3 +4,4 @@
 fslab_add_library(floor SOURCES rectification.cpp matcher.cpp subpixel.cpp heights.cpp floor_pipeline.cpp
   floor_output.cpp floor_warnings.cpp profile.cpp
   DEPS fslab_io ${OpenCV_LIBS})
+set_source_files_properties(subpixel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

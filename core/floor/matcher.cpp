@@ -168,10 +168,11 @@ void refineRow(const MatchContext& c, PatchSums& sums, int v, int u_step, cv::Ma
     if (di < 1 || di > c.ndisp - 2) continue;
     const int64_t sm = ssd(u, di - 1), s0 = ssd(u, di), sp = ssd(u, di + 1);
     if (sm < 0 || s0 < 0 || sp < 0) continue;
-    const SubpixelFit fit = sums.refine(u, u + di, sm, s0, sp);
+    const bool with_sigma = sigma && u % c.opt.sigma_step == 0;
+    const SubpixelFit fit = sums.refine(u, u + di, sm, s0, sp, with_sigma);
     if (!fit.ok) continue;
     disp[u] = static_cast<float>(di - c.range + fit.offset);
-    if (sigma && u % c.opt.sigma_step == 0) sigma[u] = cv::Vec2f(static_cast<float>(fit.sigma), 0.0f);
+    if (with_sigma) sigma[u] = cv::Vec2f(static_cast<float>(fit.sigma), 0.0f);
   }
 }
 

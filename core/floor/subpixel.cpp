@@ -1,109 +1,284 @@
 #include "core/floor/subpixel.h"
 
+#include "core/util/simd.h"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 
 namespace fslab {
 
-SubpixelFit fitShiftGainOffset(const RefinementSums& s) {
-  // The offset b eliminated: the model on mean-removed sums, two unknowns (a, c).
-  const double n = s.n;
-  const double vrr = s.srr - s.sr * s.sr / n, vrg = s.srg - s.sr * s.sg / n, vgg = s.sgg - s.sg * s.sg / n;
-  const double vlr = s.slr - s.sl * s.sr / n, vlg = s.slg - s.sl * s.sg / n, vll = s.sll - s.sl * s.sl / n;
-  const double det = vrr * vgg - vrg * vrg;
-  SubpixelFit fit;
-  // A patch without texture along the row (or one whose gradient is its intensity's
-  // multiple) does not locate itself.
-  if (!(vrr > 0 && vgg > 0 && det > 1e-9 * vrr * vgg)) return fit;
-  const double a = (vlr * vgg - vlg * vrg) / det;
-  const double c = (vrr * vlg - vrg * vlr) / det;
-  // A gain far from one is no match of the same surface (a dark or saturated patch).
-  if (!(a > 0.25 && a < 4.0)) return fit;
-  const double t = 2.0 * c / a;
-  if (!(std::abs(t) <= 1.0)) return fit;  // beyond the neighbours the step stood on
-  const double residual = std::max(vll - a * vlr - c * vlg, 0.0) / std::max(n - 3.0, 1.0);
-  fit.ok = true;
-  fit.offset = t;
-  fit.sigma = 2.0 / a * std::sqrt(residual * vrr / det);
-  return fit;
-}
-
 PatchSums::PatchSums(const cv::Mat& left, const cv::Mat& right_padded, int half, bool refine)
     : left_(left), right_(right_padded), half_(half), channels_(refine ? kChannels : 2),
-      n_(static_cast<double>(2 * half + 1) * (2 * half + 1)) {
+      n_(static_cast<double>(2 * half + 1) * (2 * half + 1)), avx2_(simd::cpuLevel() != simd::Level::kBaseline) {
   for (int ch = 0; ch < channels_; ++ch) {
     const int cols = ch == kL || ch == kLL ? left.cols : right_padded.cols;
     col_[ch].assign(cols, 0);
     prefix_[ch].assign(cols + 1, 0);
   }
+  if (refine) {
+    for (std::vector<double>* m : {&rr_, &mr_, &mg_, &vrr_, &vrg_, &vgg_, &det_}) m->assign(right_padded.cols, 0.0);
+  }
 }
+
+namespace {
+
+// The column sums' update for one image row: row `a` added and, unless b is null, row `b`
+// removed, every channel in one pass (a^2 - b^2 = (a - b)(a + b)). Written once, inlined
+// into each level's wrapper below so that the vectoriser uses that level's multiplies.
+// R(x) R(x + 1) and (R(x + 1) - R(x - 1))^2 are 0 where a neighbour is off the padded
+// row (padding columns, which no fitted patch reaches).
+struct SlideRows {
+  const unsigned char *la, *lb, *ra, *rb;  // left and right rows added (a) and removed (b, or null)
+  int wl, wr;
+  int32_t *cl, *cr, *cll, *crr, *crr1, *cgg;  // cll.. null without refining
+};
+
+FSLAB_ALWAYS_INLINE void slideBody(const SlideRows& s) {
+  const int wl = s.wl, wr = s.wr;  // locals: the stores below could alias the struct
+  const unsigned char* __restrict la = s.la;
+  const unsigned char* __restrict ra = s.ra;
+  int32_t* __restrict cl = s.cl;
+  int32_t* __restrict cr = s.cr;
+  if (!s.lb) {
+    for (int x = 0; x < wl; ++x) cl[x] += la[x];
+    for (int x = 0; x < wr; ++x) cr[x] += ra[x];
+    if (!s.cll) return;
+    int32_t* __restrict cll = s.cll;
+    int32_t* __restrict crr = s.crr;
+    int32_t* __restrict crr1 = s.crr1;
+    int32_t* __restrict cgg = s.cgg;
+    for (int x = 0; x < wl; ++x) cll[x] += la[x] * la[x];
+    for (int x = 0; x < wr; ++x) crr[x] += ra[x] * ra[x];
+    for (int x = 0; x + 1 < wr; ++x) crr1[x] += ra[x] * ra[x + 1];
+    for (int x = 1; x + 1 < wr; ++x) {
+      const int g = ra[x + 1] - ra[x - 1];
+      cgg[x] += g * g;
+    }
+    return;
+  }
+  const unsigned char* __restrict lb = s.lb;
+  const unsigned char* __restrict rb = s.rb;
+  if (!s.cll) {
+    for (int x = 0; x < wl; ++x) cl[x] += la[x] - lb[x];
+    for (int x = 0; x < wr; ++x) cr[x] += ra[x] - rb[x];
+    return;
+  }
+  int32_t* __restrict cll = s.cll;
+  int32_t* __restrict crr = s.crr;
+  int32_t* __restrict crr1 = s.crr1;
+  int32_t* __restrict cgg = s.cgg;
+  for (int x = 0; x < wl; ++x) {
+    const int a = la[x], b = lb[x];
+    cl[x] += a - b;
+    cll[x] += (a - b) * (a + b);
+  }
+  for (int x = 0; x < wr; ++x) {
+    const int a = ra[x], b = rb[x];
+    cr[x] += a - b;
+    crr[x] += (a - b) * (a + b);
+  }
+  for (int x = 0; x + 1 < wr; ++x) crr1[x] += ra[x] * ra[x + 1] - rb[x] * rb[x + 1];
+  for (int x = 1; x + 1 < wr; ++x) {
+    const int ga = ra[x + 1] - ra[x - 1], gb = rb[x + 1] - rb[x - 1];
+    cgg[x] += (ga - gb) * (ga + gb);
+  }
+}
+
+void slideBaseline(const SlideRows& s) { slideBody(s); }
+#ifdef FSLAB_SIMD_X86
+FSLAB_TARGET_AVX2 void slideAvx2(const SlideRows& s) { slideBody(s); }
+#endif
+
+// The right patches' moments at padded columns [r0, r1) from the prefix sums (exact
+// integers in doubles): the means of R and of g, the centred second moments of (R, g)
+// and their determinant. Written once, inlined into each level's wrapper.
+struct RowMoments {
+  const double *pr, *prr, *prr1, *pgg;  // prefix sums
+  int half, r0, r1;
+  double inv_n;
+  double *rr, *mr, *mg, *vrr, *vrg, *vgg, *det;
+};
+
+FSLAB_ALWAYS_INLINE void momentsBody(const RowMoments& m) {
+  const int h = m.half;
+  const double* __restrict pr = m.pr;
+  const double* __restrict prr = m.prr;
+  const double* __restrict prr1 = m.prr1;
+  const double* __restrict pgg = m.pgg;
+  double* __restrict rr = m.rr;
+  double* __restrict mrs = m.mr;
+  double* __restrict mgs = m.mg;
+  double* __restrict vrrs = m.vrr;
+  double* __restrict vrgs = m.vrg;
+  double* __restrict vggs = m.vgg;
+  double* __restrict dets = m.det;
+  const double inv_n = m.inv_n;
+  const int r0 = m.r0, r1 = m.r1;
+  for (int r = r0; r < r1; ++r) {
+    const double sr = pr[r + h + 1] - pr[r - h], srr = prr[r + h + 1] - prr[r - h];
+    const double sg = (pr[r + h + 2] - pr[r - h + 1]) - (pr[r + h] - pr[r - h - 1]);
+    // sum R(x) R(x + 1) - sum R(x) R(x - 1) over the patch at r.
+    const double srg = (prr1[r + h + 1] - prr1[r - h]) - (prr1[r + h] - prr1[r - h - 1]);
+    const double sgg = pgg[r + h + 1] - pgg[r - h];
+    const double mr = sr * inv_n, mg = sg * inv_n;
+    const double vrr = srr - sr * mr, vrg = srg - sr * mg, vgg = sgg - sg * mg;
+    rr[r] = srr;
+    mrs[r] = mr;
+    mgs[r] = mg;
+    vrrs[r] = vrr;
+    vrgs[r] = vrg;
+    vggs[r] = vgg;
+    dets[r] = vrr * vgg - vrg * vrg;
+  }
+}
+
+void momentsBaseline(const RowMoments& m) { momentsBody(m); }
+#ifdef FSLAB_SIMD_X86
+// momentsBody four columns at a time (GCC does not vectorise its loop), in the same
+// operations and order, so its values are the baseline's bit for bit.
+FSLAB_TARGET_AVX2 void momentsAvx2(const RowMoments& m) {
+  const int h = m.half, r0 = m.r0, r1 = m.r1;
+  const __m256d inv_n = _mm256_set1_pd(m.inv_n);
+  int r = r0;
+  for (; r + 4 <= r1; r += 4) {
+    const __m256d sr = _mm256_sub_pd(_mm256_loadu_pd(m.pr + r + h + 1), _mm256_loadu_pd(m.pr + r - h));
+    const __m256d srr = _mm256_sub_pd(_mm256_loadu_pd(m.prr + r + h + 1), _mm256_loadu_pd(m.prr + r - h));
+    const __m256d sg = _mm256_sub_pd(_mm256_sub_pd(_mm256_loadu_pd(m.pr + r + h + 2), _mm256_loadu_pd(m.pr + r - h + 1)),
+                                     _mm256_sub_pd(_mm256_loadu_pd(m.pr + r + h), _mm256_loadu_pd(m.pr + r - h - 1)));
+    const __m256d srg = _mm256_sub_pd(_mm256_sub_pd(_mm256_loadu_pd(m.prr1 + r + h + 1), _mm256_loadu_pd(m.prr1 + r - h)),
+                                      _mm256_sub_pd(_mm256_loadu_pd(m.prr1 + r + h), _mm256_loadu_pd(m.prr1 + r - h - 1)));
+    const __m256d sgg = _mm256_sub_pd(_mm256_loadu_pd(m.pgg + r + h + 1), _mm256_loadu_pd(m.pgg + r - h));
+    const __m256d mr = _mm256_mul_pd(sr, inv_n), mg = _mm256_mul_pd(sg, inv_n);
+    const __m256d vrr = _mm256_sub_pd(srr, _mm256_mul_pd(sr, mr));
+    const __m256d vrg = _mm256_sub_pd(srg, _mm256_mul_pd(sr, mg));
+    const __m256d vgg = _mm256_sub_pd(sgg, _mm256_mul_pd(sg, mg));
+    _mm256_storeu_pd(m.rr + r, srr);
+    _mm256_storeu_pd(m.mr + r, mr);
+    _mm256_storeu_pd(m.mg + r, mg);
+    _mm256_storeu_pd(m.vrr + r, vrr);
+    _mm256_storeu_pd(m.vrg + r, vrg);
+    _mm256_storeu_pd(m.vgg + r, vgg);
+    _mm256_storeu_pd(m.det + r, _mm256_sub_pd(_mm256_mul_pd(vrr, vgg), _mm256_mul_pd(vrg, vrg)));
+  }
+  RowMoments rest = m;
+  rest.r0 = r;
+  momentsBody(rest);
+}
+#endif
+
+}  // namespace
 
 void PatchSums::row(int v) {
   if (v == row_) return;
   if (v == row_ + 1) {
-    add(v + half_, +1);
-    add(v - half_ - 1, -1);
+    slide(v + half_, v - half_ - 1);
   } else {
     for (int ch = 0; ch < channels_; ++ch) std::fill(col_[ch].begin(), col_[ch].end(), 0);
-    for (int y = v - half_; y <= v + half_; ++y) add(y, +1);
+    for (int y = v - half_; y <= v + half_; ++y) slide(y, -1);
   }
   row_ = v;
   prefixes();
 }
 
-void PatchSums::add(int y, int sign) {
-  const unsigned char* l = left_.ptr<unsigned char>(y);
-  const unsigned char* r = right_.ptr<unsigned char>(y);
-  const int wl = left_.cols, wr = right_.cols;
-  int32_t* cl = col_[kL].data();
-  int32_t* cr = col_[kR].data();
-  for (int x = 0; x < wl; ++x) cl[x] += sign * l[x];
-  for (int x = 0; x < wr; ++x) cr[x] += sign * r[x];
-  if (channels_ == 2) return;
-  int32_t* cll = col_[kLL].data();
-  int32_t* crr = col_[kRR].data();
-  int32_t* crr1 = col_[kRR1].data();
-  int32_t* cgg = col_[kGG].data();
-  for (int x = 0; x < wl; ++x) cll[x] += sign * l[x] * l[x];
-  for (int x = 0; x < wr; ++x) crr[x] += sign * r[x] * r[x];
-  // R(x) R(x + 1) and (R(x + 1) - R(x - 1))^2, 0 where a neighbour is off the padded row
-  // (padding columns, which no fitted patch reaches).
-  for (int x = 0; x + 1 < wr; ++x) crr1[x] += sign * r[x] * r[x + 1];
-  for (int x = 1; x + 1 < wr; ++x) {
-    const int g = r[x + 1] - r[x - 1];
-    cgg[x] += sign * g * g;
+void PatchSums::slide(int y_add, int y_sub) {
+  const bool refine = channels_ == kChannels;
+  SlideRows s{left_.ptr<unsigned char>(y_add),
+              y_sub >= 0 ? left_.ptr<unsigned char>(y_sub) : nullptr,
+              right_.ptr<unsigned char>(y_add),
+              y_sub >= 0 ? right_.ptr<unsigned char>(y_sub) : nullptr,
+              left_.cols,
+              right_.cols,
+              col_[kL].data(),
+              col_[kR].data(),
+              refine ? col_[kLL].data() : nullptr,
+              refine ? col_[kRR].data() : nullptr,
+              refine ? col_[kRR1].data() : nullptr,
+              refine ? col_[kGG].data() : nullptr};
+#ifdef FSLAB_SIMD_X86
+  if (avx2_) {
+    slideAvx2(s);
+    return;
   }
+#endif
+  slideBaseline(s);
 }
 
+// The prefix sums (doubles, exact: integers below 2^53) of the left channels, then of the
+// right ones, each pass interleaving its channels (independent running sums); refining,
+// the right patches' moments at every column a fit can read.
 void PatchSums::prefixes() {
-  for (int ch = 0; ch < channels_; ++ch) {
-    const std::vector<int32_t>& c = col_[ch];
-    std::vector<int64_t>& p = prefix_[ch];
-    for (size_t x = 0; x < c.size(); ++x) p[x + 1] = p[x] + c[x];
+  const int wl = left_.cols, wr = right_.cols;
+  if (channels_ == 2) {
+    double l = 0, r = 0;
+    for (int x = 0; x < wl; ++x) prefix_[kL][x + 1] = l += col_[kL][x];
+    for (int x = 0; x < wr; ++x) prefix_[kR][x + 1] = r += col_[kR][x];
+    return;
   }
+  // Integer running sums (no floating-point latency in the chain), stored as doubles.
+  const int32_t *cl = col_[kL].data(), *cll = col_[kLL].data();
+  double *pl = prefix_[kL].data(), *pll = prefix_[kLL].data();
+  int64_t l = 0, ll = 0;
+  for (int x = 0; x < wl; ++x) {
+    pl[x + 1] = static_cast<double>(l += cl[x]);
+    pll[x + 1] = static_cast<double>(ll += cll[x]);
+  }
+  const int32_t *cr = col_[kR].data(), *crr = col_[kRR].data(), *crr1 = col_[kRR1].data(), *cgg = col_[kGG].data();
+  double *pr = prefix_[kR].data(), *prr = prefix_[kRR].data(), *prr1 = prefix_[kRR1].data(), *pgg = prefix_[kGG].data();
+  int64_t r = 0, rr = 0, rr1 = 0, gg = 0;
+  for (int x = 0; x < wr; ++x) {
+    pr[x + 1] = static_cast<double>(r += cr[x]);
+    prr[x + 1] = static_cast<double>(rr += crr[x]);
+    prr1[x + 1] = static_cast<double>(rr1 += crr1[x]);
+    pgg[x + 1] = static_cast<double>(gg += cgg[x]);
+  }
+  const RowMoments m{pr,         prr,        prr1,        pgg,         half_,       half_ + 1,  wr - half_ - 1,
+                     1.0 / n_,   rr_.data(), mr_.data(),  mg_.data(),  vrr_.data(), vrg_.data(), vgg_.data(),
+                     det_.data()};
+#ifdef FSLAB_SIMD_X86
+  if (avx2_) {
+    momentsAvx2(m);
+    return;
+  }
+#endif
+  momentsBaseline(m);
 }
 
-double PatchSums::meanDiff(int u, int r) const { return static_cast<double>(box(kL, u) - box(kR, r)) * (1.0 / n_); }
+double PatchSums::meanDiff(int u, int r) const { return (box(kL, u) - box(kR, r)) * (1.0 / n_); }
 
 double PatchSums::gradientSum(int r) const { return col_[kR][r + half_] - col_[kR][r - half_]; }
 
-SubpixelFit PatchSums::refine(int u, int r, int64_t ssd_m, int64_t ssd_0, int64_t ssd_p) const {
-  RefinementSums s;
-  const int64_t sll = box(kLL, u);
-  // sum L(x) R(x + d* + k) from the SSD at d* + k.
-  auto cross = [&](int k, int64_t ssd) { return static_cast<double>(sll + box(kRR, r + k) - ssd) / 2.0; };
-  s.n = n_;
-  s.sl = static_cast<double>(box(kL, u));
-  s.sll = static_cast<double>(sll);
-  s.sr = static_cast<double>(box(kR, r));
-  s.srr = static_cast<double>(box(kRR, r));
-  s.sg = static_cast<double>(box(kR, r + 1) - box(kR, r - 1));
-  // sum R(x) R(x + 1) - sum R(x) R(x - 1) over the patch at r.
-  s.srg = static_cast<double>(box(kRR1, r) - box(kRR1, r - 1));
-  s.sgg = static_cast<double>(box(kGG, r));
-  s.slr = cross(0, ssd_0);
-  s.slg = cross(+1, ssd_p) - cross(-1, ssd_m);
-  return fitShiftGainOffset(s);
+SubpixelFit PatchSums::refine(int u, int r, int64_t ssd_m, int64_t ssd_0, int64_t ssd_p, bool with_sigma) const {
+  SubpixelFit fit;
+  const double vrr = vrr_[r], vrg = vrg_[r], vgg = vgg_[r], det = det_[r];
+  // A patch without texture along the row (or one whose gradient is its intensity's
+  // multiple) does not locate itself.
+  if (!(vrr > 0 && vgg > 0 && det > 1e-9 * vrr * vgg)) return fit;
+  // sum L(x) R(x + d* + k) = (sum L^2 + sum R^2 - SSD) / 2 at d* + k; sum L g is the
+  // difference of k = 1 and k = -1, where sum L^2 cancels. The offset b eliminated, the
+  // model is on centred sums with two unknowns (a, c) = (num_a, num_c) / det.
+  const double sl = box(kL, u), sll = box(kLL, u);
+  const double slr = 0.5 * (sll + rr_[r] - static_cast<double>(ssd_0));
+  const double slg = 0.5 * (rr_[r + 1] - rr_[r - 1] - static_cast<double>(ssd_p) + static_cast<double>(ssd_m));
+  const double vlr = slr - sl * mr_[r], vlg = slg - sl * mg_[r];
+  const double num_a = vlr * vgg - vlg * vrg, num_c = vrr * vlg - vrg * vlr;
+  // A gain far from one is no match of the same surface (a dark or saturated patch);
+  // a step beyond the neighbours it stood on is no linear step. One division for the
+  // shift: the dense match runs this at every pixel.
+  if (!(num_a > 0.25 * det && num_a < 4.0 * det)) return fit;
+  if (!(2.0 * std::abs(num_c) <= num_a)) return fit;
+  fit.ok = true;
+  fit.offset = static_cast<float>(2.0 * num_c) / static_cast<float>(num_a);  // stored as float: its division
+  if (with_sigma) {
+    const double a = num_a / det, c = num_c / det;
+    const double vll = sll - sl * sl * (1.0 / n_);
+    const double residual = std::max(vll - a * vlr - c * vlg, 0.0) / std::max(n_ - 3.0, 1.0);
+    fit.sigma = 2.0 / a * std::sqrt(residual * vrr / det);
+  }
+  return fit;
 }
 
 }  // namespace fslab

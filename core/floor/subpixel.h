@@ -25,7 +25,8 @@
 
 namespace fslab {
 
-// The refined shift t (px, to add to d*) and its 1-sigma for independent pixels; ok
+// The refined shift t (px, to add to d*) and its 1-sigma for independent pixels (when
+// asked for: 0 otherwise); ok
 // false where the fit does not locate the patch (no texture along the row, a gain that
 // is not positive, a shift beyond a pixel): the caller keeps the parabola's value there.
 struct SubpixelFit {
@@ -33,21 +34,12 @@ struct SubpixelFit {
   double offset = 0, sigma = 0;
 };
 
-// The sums of one patch pair (exact integers, as doubles), and the fit on them.
-struct RefinementSums {
-  double n = 0;                        // pixels in the patch
-  double sl = 0, sll = 0;              // sum L, sum L^2
-  double sr = 0, srr = 0;              // sum R, sum R^2 at d*
-  double sg = 0, srg = 0, sgg = 0;     // sum g, sum R g, sum g^2
-  double slr = 0, slg = 0;             // sum L R, sum L g
-};
-SubpixelFit fitShiftGainOffset(const RefinementSums& s);
-
 // Column sums over a patch's rows of the left image and of the right image padded by the
 // matcher (right_padded column r is right pixel r - range), slid down one row at a time,
 // with the row's prefix sums for box sums. Only the channels asked for are kept: the
 // intensities always (the ssd sigma's brightness offset), the squares, products and
-// gradients when refining.
+// gradients when refining, with the right patches' moments at every column (computed
+// per row, vectorised, so that a fit costs a few operations per pixel).
 class PatchSums {
  public:
   PatchSums(const cv::Mat& left, const cv::Mat& right_padded, int half, bool refine);
@@ -63,14 +55,14 @@ class PatchSums {
 
   // The refined shift of left pixel u against the right patch at padded column r (the
   // integer disparity d*), from the exact SSDs at d* - 1, d*, d* + 1. Needs `refine`.
-  SubpixelFit refine(int u, int r, int64_t ssd_m, int64_t ssd_0, int64_t ssd_p) const;
+  SubpixelFit refine(int u, int r, int64_t ssd_m, int64_t ssd_0, int64_t ssd_p, bool with_sigma) const;
 
  private:
   enum Channel { kL, kR, kLL, kRR, kRR1, kGG, kChannels };  // kL, kLL left; the rest right
-  void add(int y, int sign);
+  void slide(int y_add, int y_sub);  // y_sub < 0: add row y_add only
   void prefixes();
-  int64_t box(Channel ch, int centre) const {
-    const std::vector<int64_t>& p = prefix_[ch];
+  double box(Channel ch, int centre) const {
+    const std::vector<double>& p = prefix_[ch];
     return p[centre + half_ + 1] - p[centre - half_];
   }
 
@@ -79,8 +71,12 @@ class PatchSums {
   const int half_;
   const int channels_;                 // kL and kR only without refining, else all
   const double n_;
+  const bool avx2_;                    // the column sums' update compiled for AVX2 runs
   std::vector<int32_t> col_[kChannels];   // left channels over the left's columns, right over right_'s
-  std::vector<int64_t> prefix_[kChannels];
+  std::vector<double> prefix_[kChannels];  // exact: integers below 2^53
+  // Refining, per padded right column (row()): the patch's sum R^2, the means of R and
+  // g, the centred second moments of (R, g) and their determinant.
+  std::vector<double> rr_, mr_, mg_, vrr_, vrg_, vgg_, det_;
   int row_ = -2;
 };
 

@@ -6,6 +6,7 @@
 //                        (/threads, likewise)
 //   BM_StereoSGBM        cv::StereoSGBM on the same rectified pair
 //   BM_FloorFrame*       remap + match + heights for a whole frame, maps cached
+//                        (/dense/method: refined or parabola subpixel)
 //   BM_FloorRebuildAndDenseFrame  new target area -> new maps, then a dense frame
 //   BM_FloorMapsOnly/step  the maps alone, interpolated on the default grid or exact
 //   BM_ConventionalPipeline  cv::fisheye stereo rectification to pinhole, StereoSGBM,
@@ -105,16 +106,30 @@ void BM_StereoSGBM(benchmark::State& state) {
 }
 BENCHMARK(BM_StereoSGBM)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// /dense/method: dense (1) or the sample grid (0); the subpixel method, 0 = refined (the
+// default), 1 = parabola (the paper's estimator, what BM_FloorFrame measured before
+// issue 15).
 void BM_FloorFrame(benchmark::State& state) {
   Fixture& f = fixture();
   const bool dense = state.range(0) != 0;
+  FloorParams params = f.params;
+  params.subpixel_method = state.range(1) == 0 ? SubpixelMethod::kRefined : SubpixelMethod::kParabola;
+  FloorPipeline pipeline;
+  pipeline.configure(f.r.rig.left(), f.r.rig.right(), params);
   for (auto _ : state) {
-    FloorResult res = f.pipeline.process(f.r.left, f.r.right, {.dense = dense, .grid = false});
+    FloorResult res = pipeline.process(f.r.left, f.r.right, {.dense = dense, .grid = false});
     benchmark::DoNotOptimize(res.samples.data());
   }
-  state.SetLabel(dense ? "dense" : "sample 20");
+  state.SetLabel(std::string(dense ? "dense, " : "sample 20, ") +
+                 std::string(subpixelMethodName(params.subpixel_method)));
 }
-BENCHMARK(BM_FloorFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FloorFrame)
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_FloorRebuildAndDenseFrame(benchmark::State& state) {
   Fixture& f = fixture();
