@@ -156,24 +156,27 @@ PatchSums patchSums(const MatchContext& c) { return PatchSums(c.left, c.right_pa
 // locates the patch (the parabola's stand elsewhere: an end of the search range, a
 // neighbour's patch not seen, no texture along the row). best(u): the forward best
 // disparity index of left pixel u; ssd(u, di): the exact integer SSD there, -1 if none.
+// di and ssd: the caller's buffers (w and 3 w).
 template <class Best, class Ssd>
 void refineRow(const MatchContext& c, PatchSums& sums, int v, int u_step, cv::Mat* disparity, const Best& best,
-               const Ssd& ssd) {
+               const Ssd& ssd, std::vector<int32_t>& di, std::vector<int32_t>& ssd3) {
   float* disp = disparity->ptr<float>(v);
   cv::Vec2f* sigma = c.sigma && v % c.opt.sigma_step == 0 ? c.sigma->ptr<cv::Vec2f>(v) : nullptr;
   sums.row(v);
-  for (int u = firstOnGrid(c.half, u_step); u < c.w - c.half; u += u_step) {
+  di.assign(c.w, -1);
+  ssd3.resize(3 * static_cast<size_t>(c.w));
+  const int u0 = firstOnGrid(c.half, u_step), u1 = c.w - c.half;
+  for (int u = u0; u < u1; u += u_step) {
     if (!std::isfinite(disp[u])) continue;
-    const int di = best(u);
-    if (di < 1 || di > c.ndisp - 2) continue;
-    const int64_t sm = ssd(u, di - 1), s0 = ssd(u, di), sp = ssd(u, di + 1);
-    if (sm < 0 || s0 < 0 || sp < 0) continue;
-    const bool with_sigma = sigma && u % c.opt.sigma_step == 0;
-    const SubpixelFit fit = sums.refine(u, u + di, sm, s0, sp, with_sigma);
-    if (!fit.ok) continue;
-    disp[u] = static_cast<float>(di - c.range + fit.offset);
-    if (with_sigma) sigma[u] = cv::Vec2f(static_cast<float>(fit.sigma), 0.0f);
+    const int b = best(u);
+    if (b < 1 || b > c.ndisp - 2) continue;
+    int32_t* s = ssd3.data() + 3 * static_cast<size_t>(u);
+    s[0] = ssd(u, b - 1);
+    s[1] = ssd(u, b);
+    s[2] = ssd(u, b + 1);
+    if (s[0] >= 0 && s[1] >= 0 && s[2] >= 0) di[u] = b;
   }
+  sums.refineMatches({u0, u1, u_step, c.range, di.data(), ssd3.data(), disp, c.opt.sigma_step, sigma});
 }
 
 // Per-row state: column sums of squared differences for each disparity.
@@ -333,7 +336,7 @@ class RowMatcher {
     if (refines(c_.opt)) {
       refineRow(
           c_, sums_, v, u_step, disparity, [&](int u) { return fwd_di_[u]; },
-          [&](int u, int di) { return static_cast<int64_t>(ssd_[static_cast<size_t>(di) * w + u]); });
+          [&](int u, int di) { return ssd_[static_cast<size_t>(di) * w + u]; }, refine_di_, refine_ssd_);
     }
   }
 
@@ -381,6 +384,7 @@ class RowMatcher {
   std::vector<double> ls_, lss_, rs_, rss_;
   std::vector<int32_t> ssd_;  // refining: the exact SSD per disparity and column, -1 where no cost
   PatchSums sums_ = patchSums(c_);
+  std::vector<int32_t> refine_di_, refine_ssd_;  // refineRow's buffers
 };
 
 #ifdef FSLAB_SIMD_X86
@@ -581,8 +585,9 @@ class SsdRowKernel {
           c_, sums_, v, u_step, disparity, [&](int u) { return fwd_[u] == kInvalid ? -1 : fwd_[u] & di_mask; },
           [&](int u, int di) {
             const int32_t key = keys_[static_cast<size_t>(u) * kLanes + di];
-            return key == kInvalid ? int64_t{-1} : static_cast<int64_t>(key >> bits_);
-          });
+            return key == kInvalid ? -1 : key >> bits_;
+          },
+          refine_di_, refine_ssd_);
     }
   }
 
@@ -758,6 +763,7 @@ class SsdRowKernel {
   alignas(32) int32_t lane_di_[kLanes];
   const float inv_n_;
   PatchSums sums_ = patchSums(c_);
+  std::vector<int32_t> refine_di_, refine_ssd_;  // refineRow's buffers
 };
 
 // Runs the AVX2 kernel over the sampled rows [i0, i1).

@@ -281,4 +281,99 @@ SubpixelFit PatchSums::refine(int u, int r, int64_t ssd_m, int64_t ssd_0, int64_
   return fit;
 }
 
+namespace {
+
+// One match's refinement (PatchSums::refineMatches), the scalar path.
+FSLAB_ALWAYS_INLINE void refineOne(const PatchSums& sums, const PatchSums::RowMatches& m, int u, bool with_sigma) {
+  const int di = m.di[u];
+  if (di < 0) return;
+  const int32_t* s = m.ssd + 3 * static_cast<size_t>(u);
+  const SubpixelFit fit = sums.refine(u, u + di, s[0], s[1], s[2], with_sigma);
+  if (!fit.ok) return;
+  m.disp[u] = static_cast<float>(di - m.range + fit.offset);
+  if (with_sigma) m.sigma[u] = cv::Vec2f(static_cast<float>(fit.sigma), 0.0f);
+}
+
+}  // namespace
+
+void PatchSums::refineMatches(const RowMatches& m) const {
+  int u = m.u0;
+#ifdef FSLAB_SIMD_X86
+  if (avx2_ && m.step == 1) u = refineDenseAvx2(m);
+#endif
+  for (; u < m.u1; u += m.step) refineOne(*this, m, u, m.sigma && u % m.sigma_step == 0);
+  // The vector pass leaves the sigma grid's pixels to the scalar fit, which gives them
+  // the same disparity and their sigma.
+#ifdef FSLAB_SIMD_X86
+  if (avx2_ && m.step == 1 && m.sigma) {
+    for (int x = (m.u0 + m.sigma_step - 1) / m.sigma_step * m.sigma_step; x < u; x += m.sigma_step)
+      refineOne(*this, m, x, true);
+  }
+#endif
+}
+
+#ifdef FSLAB_SIMD_X86
+// refine() four pixels at a time, in the same operations and order (this file keeps
+// -ffp-contract=off); returns the first pixel it did not do.
+FSLAB_TARGET_AVX2 int PatchSums::refineDenseAvx2(const RowMatches& m) const {
+  const int h = half_;
+  const double* pl = prefix_[kL].data();
+  const double* pll = prefix_[kLL].data();
+  const __m256d zero = _mm256_setzero_pd(), half = _mm256_set1_pd(0.5), two = _mm256_set1_pd(2.0);
+  const __m256d tiny = _mm256_set1_pd(1e-9), quarter = _mm256_set1_pd(0.25), four = _mm256_set1_pd(4.0);
+  const __m256d sign = _mm256_set1_pd(-0.0), all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  const __m128i one = _mm_set1_epi32(1), range = _mm_set1_epi32(m.range);
+  int u = m.u0;
+  for (; u + 4 <= m.u1; u += 4) {
+    const __m128i di = _mm_loadu_si128(reinterpret_cast<const __m128i*>(m.di + u));
+    const __m128i skip = _mm_cmplt_epi32(di, _mm_setzero_si128());
+    if (_mm_movemask_ps(_mm_castsi128_ps(skip)) == 0xF) continue;
+    // Lanes left alone read at index 1 (inside the row) and are masked at the end.
+    const __m128i dis = _mm_blendv_epi8(di, one, skip);
+    const __m128i r = _mm_add_epi32(_mm_setr_epi32(u, u + 1, u + 2, u + 3), dis);
+    // Where the four share a disparity (most of a floor), their columns are consecutive:
+    // plain loads; else gathers.
+    const bool same = _mm_movemask_epi8(_mm_cmpeq_epi32(dis, _mm_shuffle_epi32(dis, 0))) == 0xFFFF;
+    const int r0 = u + _mm_cvtsi128_si32(dis);
+    auto gather = [&](const std::vector<double>& a, int shift) FSLAB_TARGET_AVX2 {
+      if (same) return _mm256_loadu_pd(a.data() + r0 + shift);
+      // The masked form (every lane): the plain one trips GCC 12's -Wmaybe-uninitialized.
+      return _mm256_mask_i32gather_pd(zero, a.data() + shift, r, all, 8);
+    };
+    const __m256d vrr = gather(vrr_, 0), vrg = gather(vrg_, 0), vgg = gather(vgg_, 0), det = gather(det_, 0);
+    // ssd[3 u + k] of the four lanes.
+    alignas(16) int32_t sk[3][4];
+    for (int i = 0; i < 4; ++i)
+      for (int k = 0; k < 3; ++k) sk[k][i] = m.ssd[3 * static_cast<size_t>(u + i) + k];
+    const __m256d ssd_m = _mm256_cvtepi32_pd(_mm_load_si128(reinterpret_cast<const __m128i*>(sk[0])));
+    const __m256d ssd_0 = _mm256_cvtepi32_pd(_mm_load_si128(reinterpret_cast<const __m128i*>(sk[1])));
+    const __m256d ssd_p = _mm256_cvtepi32_pd(_mm_load_si128(reinterpret_cast<const __m128i*>(sk[2])));
+    const __m256d sl = _mm256_sub_pd(_mm256_loadu_pd(pl + u + h + 1), _mm256_loadu_pd(pl + u - h));
+    const __m256d sll = _mm256_sub_pd(_mm256_loadu_pd(pll + u + h + 1), _mm256_loadu_pd(pll + u - h));
+    const __m256d slr = _mm256_mul_pd(half, _mm256_sub_pd(_mm256_add_pd(sll, gather(rr_, 0)), ssd_0));
+    const __m256d slg = _mm256_mul_pd(
+        half, _mm256_add_pd(_mm256_sub_pd(_mm256_sub_pd(gather(rr_, 1), gather(rr_, -1)), ssd_p), ssd_m));
+    const __m256d vlr = _mm256_sub_pd(slr, _mm256_mul_pd(sl, gather(mr_, 0)));
+    const __m256d vlg = _mm256_sub_pd(slg, _mm256_mul_pd(sl, gather(mg_, 0)));
+    const __m256d num_a = _mm256_sub_pd(_mm256_mul_pd(vlr, vgg), _mm256_mul_pd(vlg, vrg));
+    const __m256d num_c = _mm256_sub_pd(_mm256_mul_pd(vrr, vlg), _mm256_mul_pd(vrg, vlr));
+    __m256d ok = _mm256_and_pd(_mm256_cmp_pd(vrr, zero, _CMP_GT_OQ), _mm256_cmp_pd(vgg, zero, _CMP_GT_OQ));
+    ok = _mm256_and_pd(ok, _mm256_cmp_pd(det, _mm256_mul_pd(_mm256_mul_pd(tiny, vrr), vgg), _CMP_GT_OQ));
+    ok = _mm256_and_pd(ok, _mm256_cmp_pd(num_a, _mm256_mul_pd(quarter, det), _CMP_GT_OQ));
+    ok = _mm256_and_pd(ok, _mm256_cmp_pd(num_a, _mm256_mul_pd(four, det), _CMP_LT_OQ));
+    ok = _mm256_and_pd(ok, _mm256_cmp_pd(_mm256_mul_pd(two, _mm256_andnot_pd(sign, num_c)), num_a, _CMP_LE_OQ));
+    // Four 64-bit masks as four 32-bit ones, without the lanes left alone.
+    const __m128i ok32 = _mm_andnot_si128(
+        skip, _mm_castps_si128(_mm_shuffle_ps(_mm_castpd_ps(_mm256_castpd256_pd128(ok)),
+                                              _mm_castpd_ps(_mm256_extractf128_pd(ok, 1)), _MM_SHUFFLE(2, 0, 2, 0))));
+    if (_mm_movemask_ps(_mm_castsi128_ps(ok32)) == 0) continue;
+    const __m128 q = _mm_div_ps(_mm256_cvtpd_ps(_mm256_mul_pd(two, num_c)), _mm256_cvtpd_ps(num_a));
+    const __m256d d = _mm256_add_pd(_mm256_cvtepi32_pd(_mm_sub_epi32(dis, range)), _mm256_cvtps_pd(q));
+    float* out = m.disp + u;
+    _mm_storeu_ps(out, _mm_blendv_ps(_mm_loadu_ps(out), _mm256_cvtpd_ps(d), _mm_castsi128_ps(ok32)));
+  }
+  return u;
+}
+#endif
+
 }  // namespace fslab

@@ -57,9 +57,26 @@ class PatchSums {
   // integer disparity d*), from the exact SSDs at d* - 1, d*, d* + 1. Needs `refine`.
   SubpixelFit refine(int u, int r, int64_t ssd_m, int64_t ssd_0, int64_t ssd_p, bool with_sigma) const;
 
+  // The row's matches to refine, left pixels u = u0, u0 + step, ... < u1: di[u] the
+  // integer disparity's index (padded column u + di[u]; -1: leave u alone), ssd[3 u + k]
+  // the exact SSD at index di[u] - 1 + k (all three present where di[u] >= 0). Where a fit
+  // locates the patch, disp[u] becomes di[u] - range + its shift and, at the multiples of
+  // sigma_step when sigma is given, sigma[u] its (noise, 0). Dense rows (step 1) run four
+  // pixels at a time on AVX2, with the scalar fit's values bit for bit.
+  struct RowMatches {
+    int u0, u1, step, range;
+    const int32_t* di;
+    const int32_t* ssd;
+    float* disp;
+    int sigma_step;
+    cv::Vec2f* sigma;  // or null
+  };
+  void refineMatches(const RowMatches& m) const;
+
  private:
   enum Channel { kL, kR, kLL, kRR, kRR1, kGG, kChannels };  // kL, kLL left; the rest right
   void slide(int y_add, int y_sub);  // y_sub < 0: add row y_add only
+  int refineDenseAvx2(const RowMatches& m) const;
   void prefixes();
   double box(Channel ch, int centre) const {
     const std::vector<double>& p = prefix_[ch];

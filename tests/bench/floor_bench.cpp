@@ -1,7 +1,8 @@
 // Floor pipeline speed beside its OpenCV peers on the same synthetic floor-scene pair
 // (the floor-plane rectification paper's setup, 1536^2, 214 degrees):
 //   BM_FloorMatchDense   our bidirectional SSD, patch 31, +-10 px, every usable pixel
-//                        (/threads/vectorised: 0 threads = OpenCV's default, all cores)
+//                        (/threads/vectorised/method: 0 threads = OpenCV's default, all
+//                        cores; method 0 refined, 1 parabola)
 //   BM_StereoBM          cv::StereoBM, minDisparity -16, numDisparities 32, blockSize 31
 //                        (/threads, likewise)
 //   BM_StereoSGBM        cv::StereoSGBM on the same rectified pair
@@ -64,13 +65,15 @@ class ThreadCount {
 };
 
 // The dense match; the second argument 0 forces the portable path (what runs on a CPU
-// without AVX2), 1 lets the AVX2 kernel run where the CPU has it.
+// without AVX2), 1 lets the AVX2 kernel run where the CPU has it; the third is the
+// subpixel method, 0 refined (the default), 1 parabola (the matcher before issue 15).
 void BM_FloorMatchDense(benchmark::State& state) {
   Fixture& f = fixture();
   ThreadCount threads(state);
   MatchOptions o = MatchOptions::fromFloorParams(f.params);
   o.sample = 1;
   o.vectorised = state.range(1) != 0;
+  o.subpixel_method = state.range(2) == 0 ? SubpixelMethod::kRefined : SubpixelMethod::kParabola;
   const auto& maps = *f.rectified.maps;
   for (auto _ : state) {
     cv::Mat d = matchBidirectional(f.rectified.rect_left, f.rectified.rect_right, maps.left_valid,
@@ -78,9 +81,17 @@ void BM_FloorMatchDense(benchmark::State& state) {
     benchmark::DoNotOptimize(d.data);
   }
   state.counters["pixels"] = f.rectified.rect_left.total();
-  if (!o.vectorised) state.SetLabel(std::to_string(cv::getNumThreads()) + " thread(s), portable");
+  state.SetLabel(std::to_string(cv::getNumThreads()) + " thread(s)" + (o.vectorised ? "" : ", portable") + ", " +
+                 std::string(subpixelMethodName(o.subpixel_method)));
 }
-BENCHMARK(BM_FloorMatchDense)->Args({0, 1})->Args({1, 1})->Args({0, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FloorMatchDense)
+    ->Args({0, 1, 0})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({0, 0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_StereoBM(benchmark::State& state) {
   Fixture& f = fixture();

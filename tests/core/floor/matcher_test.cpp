@@ -127,6 +127,40 @@ TEST(Matcher, RecoversKnownSubpixelShifts) {
   }
 }
 
+// The refined fit gives the same disparity and sigma in a dense match (four pixels at a
+// time on AVX2) as in a sampled one (one at a time), on every cost, with a shift that
+// varies along the rows (disparities that differ between neighbours) and a darker right
+// image.
+TEST(Matcher, RefinedDenseEqualsSampled) {
+  const cv::Mat left = randomTexture(240, 120, 11);
+  cv::Mat right = shifted(left, [](int u, int v) { return u < 120 ? 0.3 + 0.004 * u : -1.7 + 0.01 * v; });
+  right.convertTo(right, CV_8U, 0.95, 3.0);
+  const cv::Mat valid(left.size(), CV_8U, cv::Scalar(255));
+  for (MatchCost cost : {MatchCost::kSsd, MatchCost::kZssd, MatchCost::kZncc}) {
+    SCOPED_TRACE(std::string(matchCostName(cost)));
+    MatchOptions o;
+    o.patch_size = 15;
+    o.search_range = 5;
+    o.cost = cost;
+    o.corr_thresh = cost == MatchCost::kZncc ? 0.5 : 400;
+    o.sigma_step = 3;
+    cv::Mat dense_sigma, sampled_sigma;
+    const cv::Mat dense = matchBidirectional(left, right, valid, valid, valid, o, &dense_sigma);
+    o.sample = 3;
+    const cv::Mat sampled = matchBidirectional(left, right, valid, valid, valid, o, &sampled_sigma);
+    int compared = 0;
+    for (int v = 0; v < left.rows; v += 3)
+      for (int u = 0; u < left.cols; u += 3) {
+        const float a = dense.at<float>(v, u), b = sampled.at<float>(v, u);
+        ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << u << "," << v << ": " << a << " " << b;
+        const cv::Vec2f sa = dense_sigma.at<cv::Vec2f>(v, u), sb = sampled_sigma.at<cv::Vec2f>(v, u);
+        ASSERT_TRUE((sa[0] == sb[0] && sa[1] == sb[1]) || (std::isnan(sa[0]) && std::isnan(sb[0]))) << u << "," << v;
+        compared += std::isfinite(a) && a != std::round(a);
+      }
+    EXPECT_GT(compared, 1000);
+  }
+}
+
 TEST(Matcher, ZeroMeanCostsTolerateGainDifferences) {
   const cv::Mat left = randomTexture(160, 80, 11);
   cv::Mat right = shifted(left, [](int, int) { return 2.0; });
