@@ -57,6 +57,10 @@ double quantile(std::vector<double> v, double q) {
 struct Figures {
   std::vector<double> floor, top, far_top;  // far_top: tops half a patch (4 cm) from any step
   int samples = 0, matched = 0, outliers = 0;  // outliers: any matched sample more than 1 cm off
+  // Samples (seen by both cameras: every CSV row) within half a patch (4 cm) of a step,
+  // and how many of them matched: the 31 px window's loss near edges (issue 15's second
+  // part, measured here, not yet raised).
+  int near_edge = 0, near_edge_matched = 0;
   double matchedShare() const { return double(matched) / samples; }
 };
 
@@ -64,6 +68,11 @@ Figures figures(const Scene& scene, const FloorResult& result) {
   Figures f;
   for (const FloorSample& s : result.samples) {
     ++f.samples;
+    // The sample's own floor point (its ground position when unmatched).
+    const Eigen::Vector3d ground = triangulateFloorPixel(*result.rect, s.u, s.v, 0.0).value_or(s.point);
+    const bool near = !awayFromSteps(scene, ground.x(), ground.z(), 0.04);
+    f.near_edge += near;
+    f.near_edge_matched += near && s.valid;
     if (!s.valid) continue;
     ++f.matched;
     const double err = std::abs(s.point.y() - scene.heightAt(s.point.x(), s.point.z()));
@@ -136,11 +145,12 @@ TEST(SubpixelRefinement, BeatsTheParabolaOnNoisyScenesWithAGainDifference) {
       pipeline.configure(r.rig.left(), r.rig.right(), paperParams(methods[m]));
       f[m] = figures(c.scene, pipeline.process(r.left, r.right));
       std::printf("%-20s %-8s floor p50 %.2f p90 %.2f mm (%zu) | tops p50 %.2f p90 %.2f mm (%zu) | far tops p90 "
-                  "%.2f mm (%zu) | matched %.1f %% | outliers %d\n",
+                  "%.2f mm (%zu) | matched %.1f %% (near edges %.1f %% of %d) | outliers %d\n",
                   c.name.c_str(), std::string(subpixelMethodName(methods[m])).c_str(), 1000 * quantile(f[m].floor, 0.5),
                   1000 * quantile(f[m].floor, 0.9), f[m].floor.size(), 1000 * quantile(f[m].top, 0.5),
                   1000 * quantile(f[m].top, 0.9), f[m].top.size(), 1000 * quantile(f[m].far_top, 0.9),
-                  f[m].far_top.size(), 100 * f[m].matchedShare(), f[m].outliers);
+                  f[m].far_top.size(), 100 * f[m].matchedShare(), 100.0 * f[m].near_edge_matched / f[m].near_edge,
+                  f[m].near_edge, f[m].outliers);
     }
     const Figures &parabola = f[0], &refined = f[1];
     ASSERT_GT(refined.floor.size(), 200u);
