@@ -15,7 +15,9 @@
 // patch (subpixel.h), or a parabola through the costs at d* - 1, d*, d* + 1, which
 // stands where the fit cannot run.
 //
-// The disparity's uncertainty (docs/algorithms.md, "Height uncertainty"): near its
+// The disparity's uncertainty (docs/algorithms.md, "Height uncertainty"); the refined
+// fit's is its least-squares sigma (subpixel.h), the rest of this paragraph is the
+// parabola's and the integer disparities': near its
 // minimum the SSD of a patch of n pixels is C(d) = (1/n) sum (e_i - g_i (d - d0))^2, e the
 // two images' noise difference and g the right image's gradient, so the least-squares
 // minimum has variance var(e) / sum g^2 = 2 var(e) / (n C''), with C'' the costs' second

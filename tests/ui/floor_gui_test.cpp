@@ -293,6 +293,23 @@ TEST_F(FloorGuiTest, APipelineErrorShowsItsMessageAndKeepsTheLastResult) {
   EXPECT_TRUE(sameSamples(*again, *before));
 }
 
+// The panel has no field for subpixel_method: a loaded file's method survives edits of
+// the other fields (it used to be dropped with every edit).
+TEST_F(FloorGuiTest, SubpixelMethodSurvivesAnEdit) {
+  FloorParamsPanel* panel = window->floorParamsPanel();
+  settle(window);
+  FloorParams p = panel->params();
+  EXPECT_EQ(p.subpixel_method, SubpixelMethod::kRefined);
+  p.subpixel_method = SubpixelMethod::kParabola;
+  panel->setParams(p);
+  panel->intField("sample")->setValue(p.sample + 1);
+  EXPECT_EQ(panel->params().subpixel_method, SubpixelMethod::kParabola);
+  EXPECT_EQ(panel->params().sample, p.sample + 1);
+  p.subpixel_method = SubpixelMethod::kRefined;
+  panel->setParams(p);
+  settle(window);
+}
+
 TEST_F(FloorGuiTest, SwitchingToZnccStartsFromItsThreshold) {
   FloorParamsPanel* panel = window->floorParamsPanel();
   settle(window);
