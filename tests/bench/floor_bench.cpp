@@ -1,11 +1,13 @@
 // Floor pipeline speed beside its OpenCV peers on the same synthetic floor-scene pair
 // (the floor-plane rectification paper's setup, 1536^2, 214 degrees):
 //   BM_FloorMatchDense   our bidirectional SSD, patch 31, +-10 px, every usable pixel
-//                        (/threads/vectorised: 0 threads = OpenCV's default, all cores)
+//                        (/threads/vectorised/method: 0 threads = OpenCV's default, all
+//                        cores; method 0 refined, 1 parabola)
 //   BM_StereoBM          cv::StereoBM, minDisparity -16, numDisparities 32, blockSize 31
 //                        (/threads, likewise)
 //   BM_StereoSGBM        cv::StereoSGBM on the same rectified pair
 //   BM_FloorFrame*       remap + match + heights for a whole frame, maps cached
+//                        (/dense/method: refined or parabola subpixel)
 //   BM_FloorRebuildAndDenseFrame  new target area -> new maps, then a dense frame
 //   BM_FloorMapsOnly/step  the maps alone, interpolated on the default grid or exact
 //   BM_ConventionalPipeline  cv::fisheye stereo rectification to pinhole, StereoSGBM,
@@ -63,13 +65,15 @@ class ThreadCount {
 };
 
 // The dense match; the second argument 0 forces the portable path (what runs on a CPU
-// without AVX2), 1 lets the AVX2 kernel run where the CPU has it.
+// without AVX2), 1 lets the AVX2 kernel run where the CPU has it; the third is the
+// subpixel method, 0 refined (the default), 1 parabola (the matcher before issue 15).
 void BM_FloorMatchDense(benchmark::State& state) {
   Fixture& f = fixture();
   ThreadCount threads(state);
   MatchOptions o = MatchOptions::fromFloorParams(f.params);
   o.sample = 1;
   o.vectorised = state.range(1) != 0;
+  o.subpixel_method = state.range(2) == 0 ? SubpixelMethod::kRefined : SubpixelMethod::kParabola;
   const auto& maps = *f.rectified.maps;
   for (auto _ : state) {
     cv::Mat d = matchBidirectional(f.rectified.rect_left, f.rectified.rect_right, maps.left_valid,
@@ -77,9 +81,17 @@ void BM_FloorMatchDense(benchmark::State& state) {
     benchmark::DoNotOptimize(d.data);
   }
   state.counters["pixels"] = f.rectified.rect_left.total();
-  if (!o.vectorised) state.SetLabel(std::to_string(cv::getNumThreads()) + " thread(s), portable");
+  state.SetLabel(std::to_string(cv::getNumThreads()) + " thread(s)" + (o.vectorised ? "" : ", portable") + ", " +
+                 std::string(subpixelMethodName(o.subpixel_method)));
 }
-BENCHMARK(BM_FloorMatchDense)->Args({0, 1})->Args({1, 1})->Args({0, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FloorMatchDense)
+    ->Args({0, 1, 0})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({0, 0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_StereoBM(benchmark::State& state) {
   Fixture& f = fixture();
@@ -105,16 +117,30 @@ void BM_StereoSGBM(benchmark::State& state) {
 }
 BENCHMARK(BM_StereoSGBM)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// /dense/method: dense (1) or the sample grid (0); the subpixel method, 0 = refined (the
+// default), 1 = parabola (the paper's estimator, what BM_FloorFrame measured before
+// issue 15).
 void BM_FloorFrame(benchmark::State& state) {
   Fixture& f = fixture();
   const bool dense = state.range(0) != 0;
+  FloorParams params = f.params;
+  params.subpixel_method = state.range(1) == 0 ? SubpixelMethod::kRefined : SubpixelMethod::kParabola;
+  FloorPipeline pipeline;
+  pipeline.configure(f.r.rig.left(), f.r.rig.right(), params);
   for (auto _ : state) {
-    FloorResult res = f.pipeline.process(f.r.left, f.r.right, {.dense = dense, .grid = false});
+    FloorResult res = pipeline.process(f.r.left, f.r.right, {.dense = dense, .grid = false});
     benchmark::DoNotOptimize(res.samples.data());
   }
-  state.SetLabel(dense ? "dense" : "sample 20");
+  state.SetLabel(std::string(dense ? "dense, " : "sample 20, ") +
+                 std::string(subpixelMethodName(params.subpixel_method)));
 }
-BENCHMARK(BM_FloorFrame)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FloorFrame)
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_FloorRebuildAndDenseFrame(benchmark::State& state) {
   Fixture& f = fixture();

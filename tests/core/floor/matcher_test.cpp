@@ -127,6 +127,40 @@ TEST(Matcher, RecoversKnownSubpixelShifts) {
   }
 }
 
+// The refined fit gives the same disparity and sigma in a dense match (four pixels at a
+// time on AVX2) as in a sampled one (one at a time), on every cost, with a shift that
+// varies along the rows (disparities that differ between neighbours) and a darker right
+// image.
+TEST(Matcher, RefinedDenseEqualsSampled) {
+  const cv::Mat left = randomTexture(240, 120, 11);
+  cv::Mat right = shifted(left, [](int u, int v) { return u < 120 ? 0.3 + 0.004 * u : -1.7 + 0.01 * v; });
+  right.convertTo(right, CV_8U, 0.95, 3.0);
+  const cv::Mat valid(left.size(), CV_8U, cv::Scalar(255));
+  for (MatchCost cost : {MatchCost::kSsd, MatchCost::kZssd, MatchCost::kZncc}) {
+    SCOPED_TRACE(std::string(matchCostName(cost)));
+    MatchOptions o;
+    o.patch_size = 15;
+    o.search_range = 5;
+    o.cost = cost;
+    o.corr_thresh = cost == MatchCost::kZncc ? 0.5 : 400;
+    o.sigma_step = 3;
+    cv::Mat dense_sigma, sampled_sigma;
+    const cv::Mat dense = matchBidirectional(left, right, valid, valid, valid, o, &dense_sigma);
+    o.sample = 3;
+    const cv::Mat sampled = matchBidirectional(left, right, valid, valid, valid, o, &sampled_sigma);
+    int compared = 0;
+    for (int v = 0; v < left.rows; v += 3)
+      for (int u = 0; u < left.cols; u += 3) {
+        const float a = dense.at<float>(v, u), b = sampled.at<float>(v, u);
+        ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << u << "," << v << ": " << a << " " << b;
+        const cv::Vec2f sa = dense_sigma.at<cv::Vec2f>(v, u), sb = sampled_sigma.at<cv::Vec2f>(v, u);
+        ASSERT_TRUE((sa[0] == sb[0] && sa[1] == sb[1]) || (std::isnan(sa[0]) && std::isnan(sb[0]))) << u << "," << v;
+        compared += std::isfinite(a) && a != std::round(a);
+      }
+    EXPECT_GT(compared, 1000);
+  }
+}
+
 TEST(Matcher, ZeroMeanCostsTolerateGainDifferences) {
   const cv::Mat left = randomTexture(160, 80, 11);
   cv::Mat right = shifted(left, [](int, int) { return 2.0; });
@@ -184,19 +218,32 @@ TEST(Matcher, VectorisedKernelEqualsPortablePath) {
   rvalid(cv::Rect(0, 0, 260, 3)).setTo(0);
   cv::Mat targets = lvalid.clone();
   targets(cv::Rect(120, 0, 7, 140)).setTo(0);
-  struct Case { int patch, range, sample; bool subpixel; double thresh; };
-  for (const Case& k : {Case{31, 10, 1, true, 50}, Case{31, 10, 1, false, 50}, Case{11, 5, 1, true, 120},
-                        Case{9, 15, 3, true, 400}, Case{15, 3, 1, true, 1e9}, Case{3, 12, 1, false, 30}}) {
+  struct Case { int patch, range, sample; bool subpixel; double thresh; SubpixelMethod method; };
+  constexpr SubpixelMethod kRefined = SubpixelMethod::kRefined, kParabola = SubpixelMethod::kParabola;
+  for (const Case& k : {Case{31, 10, 1, true, 50, kRefined}, Case{31, 10, 1, true, 50, kParabola},
+                        Case{31, 10, 1, false, 50, kRefined}, Case{11, 5, 1, true, 120, kRefined},
+                        Case{9, 15, 3, true, 400, kRefined}, Case{9, 15, 3, true, 400, kParabola},
+                        Case{15, 3, 1, true, 1e9, kRefined}, Case{3, 12, 1, false, 30, kParabola}}) {
     MatchOptions o;
     o.patch_size = k.patch;
     o.search_range = k.range;
     o.sample = k.sample;
     o.subpixel = k.subpixel;
+    o.subpixel_method = k.method;
     o.corr_thresh = k.thresh;
     o.vectorised = false;
-    const cv::Mat portable = matchBidirectional(left, right, lvalid, rvalid, targets, o);
+    cv::Mat portable_sigma, fast_sigma;
+    const cv::Mat portable = matchBidirectional(left, right, lvalid, rvalid, targets, o, &portable_sigma);
     o.vectorised = true;
-    const cv::Mat fast = matchBidirectional(left, right, lvalid, rvalid, targets, o);
+    const cv::Mat fast = matchBidirectional(left, right, lvalid, rvalid, targets, o, &fast_sigma);
+    // The sigmas too, NaN where there is none.
+    const cv::Mat ps = portable_sigma.reshape(1), fs = fast_sigma.reshape(1);
+    for (int v = 0; v < ps.rows; ++v)
+      for (int u = 0; u < ps.cols; ++u) {
+        const float a = ps.at<float>(v, u), b = fs.at<float>(v, u);
+        ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b)))
+            << "sigma, patch " << k.patch << " at " << u / 2 << "," << v;
+      }
     int matched = 0;
     for (int v = 0; v < left.rows; ++v)
       for (int u = 0; u < left.cols; ++u) {
@@ -274,7 +321,9 @@ Spread spread(const cv::Mat& left, const cv::Mat& right, double truth, const Mat
 // The least-squares sigma 2 var(e) / (n C'') against the spread of real matches: a smooth
 // texture shifted by 0.25 px, independent noise of 3 grey levels in both images. The
 // predicted rms and the errors' spread about their mean (the parabola's own bias at a
-// quarter pixel is no noise) agree within 15 % for ssd and zssd, 25 % for zncc.
+// quarter pixel is no noise) agree within 15 % for ssd and zssd, 25 % for zncc; the
+// refined fit's least-squares sigma (subpixel.h) within 15 % for all three (0.053 px
+// against a spread of 0.058-0.059 px).
 TEST(MatcherSigma, PredictsTheSpreadOfNoisyMatches) {
   cv::Mat texture(800, 800, CV_32F);
   cv::RNG(5).fill(texture, cv::RNG::UNIFORM, 0, 255);
@@ -284,21 +333,25 @@ TEST(MatcherSigma, PredictsTheSpreadOfNoisyMatches) {
   texture.convertTo(clean, CV_8U);
   const cv::Mat left = withNoise(clean, 3.0, 1.0, 1);
   const cv::Mat right = withNoise(shifted(clean, [](int, int) { return 0.25; }), 3.0, 1.0, 2);
-  for (MatchCost cost : {MatchCost::kSsd, MatchCost::kZssd, MatchCost::kZncc}) {
-    SCOPED_TRACE(std::string(matchCostName(cost)));
-    MatchOptions o;
-    o.patch_size = 15;
-    o.search_range = 4;
-    o.cost = cost;
-    o.corr_thresh = cost == MatchCost::kZncc ? 0.5 : 200;
-    const Spread s = spread(left, right, 0.25, o);
-    std::printf("%s: %d matches, error mean %.4f px, sd %.4f px; sigma rms %.4f px, other %.4f px\n",
-                std::string(matchCostName(cost)).c_str(), s.n, s.error_mean, s.error_sd, s.sigma_rms, s.other_rms);
-    ASSERT_GT(s.n, 2000);
-    // zncc's cost is the others' only up to its patches' normalisation: ~20 % low here.
-    EXPECT_NEAR(std::hypot(s.sigma_rms, s.other_rms) / s.error_sd, 1.0, cost == MatchCost::kZncc ? 0.25 : 0.15);
-    // No offset between the images: ssd's other part is the noise's own offset, small.
-    EXPECT_LT(s.other_rms, 0.5 * s.sigma_rms);
+  for (SubpixelMethod method : {SubpixelMethod::kParabola, SubpixelMethod::kRefined}) {
+    for (MatchCost cost : {MatchCost::kSsd, MatchCost::kZssd, MatchCost::kZncc}) {
+      SCOPED_TRACE(std::string(matchCostName(cost)) + ", " + std::string(subpixelMethodName(method)));
+      MatchOptions o;
+      o.patch_size = 15;
+      o.search_range = 4;
+      o.cost = cost;
+      o.subpixel_method = method;
+      o.corr_thresh = cost == MatchCost::kZncc ? 0.5 : 200;
+      const Spread s = spread(left, right, 0.25, o);
+      std::printf("%s, %s: %d matches, error mean %.4f px, sd %.4f px; sigma rms %.4f px, other %.4f px\n",
+                  std::string(matchCostName(cost)).c_str(), std::string(subpixelMethodName(method)).c_str(), s.n,
+                  s.error_mean, s.error_sd, s.sigma_rms, s.other_rms);
+      ASSERT_GT(s.n, 2000);
+      // zncc's cost is the others' only up to its patches' normalisation: ~20 % low here.
+      EXPECT_NEAR(std::hypot(s.sigma_rms, s.other_rms) / s.error_sd, 1.0, cost == MatchCost::kZncc ? 0.25 : 0.15);
+      // No offset between the images: ssd's other part is the noise's own offset, small.
+      EXPECT_LT(s.other_rms, 0.5 * s.sigma_rms);
+    }
   }
 }
 
@@ -313,6 +366,7 @@ TEST(MatcherSigma, OffsetAndRoundingAreInTheOtherPart) {
   o.patch_size = 15;
   o.search_range = 4;
   o.corr_thresh = 400;
+  o.subpixel_method = SubpixelMethod::kParabola;  // the refined fit estimates the offset (next test)
   const Spread even = spread(left, right, 0.25, o);
   cv::Mat brighter;
   right.convertTo(brighter, CV_8U, 1.0, 8.0);
