@@ -22,6 +22,10 @@ bool sameFile(const fs::path& a, const fs::path& b) {
   return !ec && ca == cb;
 }
 
+// How messages name an output: "--out PATH", or PATH alone for one without an option
+// (the app's exports).
+std::string named(const OutputSet::Output& o) { return (o.option.empty() ? "" : o.option + " ") + o.path.string(); }
+
 std::string problemOf(const OutputSet::Output& o) {
   return o.folder ? outputFolderProblem(o.path) : outputPathProblem(o.path);
 }
@@ -57,7 +61,7 @@ OutputSet::OutputSet(std::vector<Output> outputs, const std::vector<fs::path>& i
     // "demo/" is the folder "demo"; a file output with a slash is refused by its check.
     if (o.folder && !o.path.empty() && !o.path.has_filename()) o.path = o.path.parent_path();
     if (!o.path.empty()) {
-      const std::string where = o.option + " " + o.path.string() + ": ";
+      const std::string where = named(o) + ": ";
       if (const std::string problem = problemOf(o); !problem.empty()) throw InputError(where + problem);
       for (const fs::path& in : inputs) {
         if (!in.empty() && sameFile(o.path, in))
@@ -87,26 +91,45 @@ std::size_t OutputSet::index(const std::string& option) const {
 
 bool OutputSet::wanted(const std::string& option) const { return !entries_[index(option)].output.path.empty(); }
 
+const fs::path& OutputSet::path(const std::string& option) const { return entries_[index(option)].output.path; }
+
 void OutputSet::write(const std::string& option, const std::function<void(const fs::path& tmp)>& write) {
-  Entry& e = entries_[index(option)];
-  if (e.output.path.empty()) return;
-  if (!e.staged.empty()) throw std::logic_error("OutputSet: " + option + " written twice");
-  // A new folder's missing parents are made only by commit: it is staged in the nearest
-  // folder that exists.
-  const fs::path beside =
-      e.output.folder ? nearestExisting(folderOf(e.output.path)) / e.output.path.filename() : e.output.path;
-  removeStaleTemporaries(folderOf(beside));
-  e.staged = createTemporaryBeside(beside, e.output.folder);
-  const auto discard = [&e] {
-    std::error_code ignored;
-    fs::remove_all(e.staged, ignored);
-    e.staged.clear();
+  this->write(std::vector<std::string>{option}, [&](const std::vector<fs::path>& tmps) { write(tmps[0]); });
+}
+
+void OutputSet::write(const std::vector<std::string>& options,
+                      const std::function<void(const std::vector<fs::path>& tmps)>& write) {
+  std::vector<Entry*> group;
+  for (const std::string& option : options) group.push_back(&entries_[index(option)]);
+  std::size_t wanted = 0;
+  for (const Entry* e : group) wanted += !e->output.path.empty();
+  if (wanted == 0) return;
+  if (wanted != group.size()) throw std::logic_error("OutputSet: " + options[0] + "'s outputs asked for in part");
+  for (const Entry* e : group)
+    if (!e->staged.empty()) throw std::logic_error("OutputSet: " + e->output.option + " written twice");
+  const auto discard = [&group] {
+    for (Entry* e : group) {
+      std::error_code ignored;
+      if (!e->staged.empty()) fs::remove_all(e->staged, ignored);
+      e->staged.clear();
+    }
   };
+  std::vector<fs::path> tmps;
   try {
-    write(e.staged);
+    for (Entry* e : group) {
+      // A new folder's missing parents are made only by commit: it is staged in the
+      // nearest folder that exists.
+      const fs::path beside =
+          e->output.folder ? nearestExisting(folderOf(e->output.path)) / e->output.path.filename() : e->output.path;
+      removeStaleTemporaries(folderOf(beside));
+      e->staged = createTemporaryBeside(beside, e->output.folder);
+      tmps.push_back(e->staged);
+    }
+    write(tmps);
   } catch (const InputError& error) {
     std::string message = error.what();
-    replaceAll(&message, e.staged.string(), e.output.path.string());
+    for (const Entry* e : group)
+      if (!e->staged.empty()) replaceAll(&message, e->staged.string(), e->output.path.string());
     discard();
     throw InputError(message);
   } catch (...) {
@@ -129,7 +152,7 @@ void OutputSet::commit() {
   for (const Entry& e : entries_) {
     if (e.staged.empty()) continue;
     if (const std::string problem = problemOf(e.output); !problem.empty())
-      throw InputError(e.output.option + " " + e.output.path.string() + ": " + problem);
+      throw InputError(named(e.output) + ": " + problem);
   }
   for (Entry& e : entries_) {
     if (e.staged.empty()) continue;

@@ -23,7 +23,7 @@ namespace fslab {
 class OutputSet {
  public:
   struct Output {
-    std::string option;          // how messages name it: "--out"
+    std::string option;          // how messages name it: "--out" ("": by its path alone)
     std::filesystem::path path;  // empty: not asked for
     bool folder = false;         // a folder of files (fslab-cli synth), else one file
   };
@@ -40,6 +40,8 @@ class OutputSet {
 
   // Whether `option` was asked for (declared with a path).
   bool wanted(const std::string& option) const;
+  // Its target ("" when not asked for).
+  const std::filesystem::path& path(const std::string& option) const;
 
   // Stages `option`'s output: `write(tmp)` writes the whole file (for a folder output:
   // the folder's files) at `tmp`, a temporary path beside the target that keeps its
@@ -48,6 +50,13 @@ class OutputSet {
   // message replaced by the target's.
   void write(const std::string& option, const std::function<void(const std::filesystem::path& tmp)>& write);
   void write(const std::string& option, std::string_view contents);
+  // Stages several outputs that one writer makes together (a file and its companions: a
+  // raster's PNG and its YAML): `write(tmps)` gets one temporary per option, in order.
+  // The options are all asked for or none (then a no-op); if `write` throws, every one of
+  // its temporaries is removed, and their names in an InputError message are replaced by
+  // their targets'.
+  void write(const std::vector<std::string>& options,
+             const std::function<void(const std::vector<std::filesystem::path>& tmps)>& write);
 
   // Renames every staged output over its target (a folder output's files into the
   // folder), in the order declared. Throws std::logic_error if an output asked for was

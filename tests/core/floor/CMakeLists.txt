@@ -5,3 +5,5 @@ fslab_add_test(floor_cli_test SOURCES floor_cli_test.cpp DEPS nlohmann_json::nlo
 fslab_add_test(profile_test SOURCES profile_test.cpp DEPS fslab_floor fslab_synth LABELS slow)
 fslab_add_test(heights_test SOURCES heights_test.cpp DEPS fslab_floor fslab_synth LABELS slow)
 fslab_add_test(floor_warnings_test SOURCES floor_warnings_test.cpp DEPS fslab_floor)
+fslab_add_test(floor_points_test SOURCES floor_points_test.cpp DEPS fslab_floor)
+fslab_add_test(height_raster_test SOURCES height_raster_test.cpp DEPS fslab_floor yaml-cpp)

@@ -104,6 +104,51 @@ TEST_F(OutputSetTest, WriterMessagesNameTheTargetNotTheTemporary) {
   }
 }
 
+// One writer for several outputs (a raster's PNG and YAML): a temporary each, beside its
+// own target; a failure removes them all and names the targets; renamed by commit only.
+TEST_F(OutputSetTest, OutputsWrittenTogetherAreStagedTogether) {
+  const fs::path png = dir_ / "map.png", yaml = dir_ / "map.yaml";
+  {
+    OutputSet set({{"--raster", png}, {"--raster's YAML", yaml}}, {});
+    try {
+      set.write(std::vector<std::string>{"--raster", "--raster's YAML"}, [](const std::vector<fs::path>& tmps) {
+        std::ofstream(tmps[0]) << "png";
+        throw InputError(tmps[1].string() + ": cannot write, after " + tmps[0].string());
+      });
+      FAIL();
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), yaml.string() + ": cannot write, after " + png.string());
+    }
+    EXPECT_EQ(namesIn(dir_), std::set<std::string>{"rig.json"});
+    set.write(std::vector<std::string>{"--raster", "--raster's YAML"}, [](const std::vector<fs::path>& tmps) {
+      ASSERT_EQ(tmps.size(), 2u);
+      EXPECT_EQ(tmps[0].extension(), ".png");
+      EXPECT_EQ(tmps[1].extension(), ".yaml");
+      std::ofstream(tmps[0]) << "png";
+      std::ofstream(tmps[1]) << "yaml";
+    });
+    EXPECT_FALSE(fs::exists(png));
+    EXPECT_FALSE(fs::exists(yaml));
+    EXPECT_EQ(set.path("--raster's YAML"), yaml);
+    set.commit();
+  }
+  EXPECT_EQ(slurp(png), "png");
+  EXPECT_EQ(slurp(yaml), "yaml");
+  // All of them asked for or none: one without the other is a programming error.
+  OutputSet part({{"--raster", png}, {"--raster's YAML", ""}}, {});
+  EXPECT_THROW(part.write(std::vector<std::string>{"--raster", "--raster's YAML"}, [](const auto&) {}),
+               std::logic_error);
+  OutputSet none({{"--raster", ""}, {"--raster's YAML", ""}}, {});
+  none.write(std::vector<std::string>{"--raster", "--raster's YAML"}, [](const auto&) { FAIL() << "not asked for"; });
+  none.commit();
+}
+
+TEST_F(OutputSetTest, AnOutputWithoutAnOptionIsNamedByItsPath) {
+  fs::create_directories(dir_ / "folder.csv");
+  EXPECT_EQ(declareError({{"", dir_ / "folder.csv"}}),
+            (dir_ / "folder.csv").string() + ": is a folder; an output must be a regular file or a new name");
+}
+
 TEST_F(OutputSetTest, OutputsAreCheckedWhenDeclared) {
   const std::string d = dir_.string();
   EXPECT_EQ(declareError({{"--out", dir_ / "h.csv"}, {"--grid-out", dir_ / "nodir" / "g.csv"}}),
