@@ -173,11 +173,15 @@ void MainWindow::addFileMenu() {
   for (const auto& e : floorExports()) {
     QAction* action = file->addAction(exportMenuText(e.menu_text), this, [this, &e]() { exportDialog(e); });
     if (!e.shortcut.empty()) action->setShortcut(QKeySequence(QString::fromStdString(e.shortcut)));
+    if (!e.tooltip.empty()) action->setToolTip(QString::fromStdString(e.tooltip));
   }
   for (const auto& e : objectsExports())
     file->addAction(exportMenuText(e.menu_text), this, [this, &e]() { exportObjectsDialog(e); });
-  file->addAction(tr("Export &profile CSV…"), this, &MainWindow::exportProfileDialog)
-      ->setToolTip(tr("The profile shown in the heights dock, every series, as CSV (docs/formats.md)"));
+  // The views' exports (the profile's CSV): what a view shows, not a frame's result.
+  for (const auto& e : viewExports()) {
+    QAction* action = file->addAction(exportMenuText(e.menu_text), this, [this, &e]() { exportViewDialog(e); });
+    if (!e.tooltip.empty()) action->setToolTip(QString::fromStdString(e.tooltip));
+  }
   file->addSeparator();
   file->addAction(tr("Save &screenshot…"), this, &MainWindow::saveScreenshotDialog);
   QMenu* views = file->addMenu(tr("Save screenshot of a &view"));
@@ -407,21 +411,28 @@ void MainWindow::exportObjectsDialog(const ExportSpec<ObjectsExportSource>& spec
     runExport(messages_, interactive_ ? this : nullptr, title, path, [&]() { exportObjects(spec, *c, path.toStdString()); });
 }
 
-void MainWindow::exportProfile(const QString& path) const {
+void MainWindow::exportView(const ExportSpec<ProfileExportSource>& spec, const QString& path) const {
   const ProfileView* view = heightsPanel()->profile();
   if (!view->section()) throw InputError(path.toStdString() + ": no profile: drag a section on the height map");
-  writeProfileCsv(path.toStdString(), view->profiles(), view->section()->first, view->section()->second);
+  const std::vector<NamedProfile> profiles = view->profiles();
+  spec.writeAt(ProfileExportSource{profiles, view->section()->first, view->section()->second}, path.toStdString());
 }
 
-void MainWindow::exportProfileDialog() {
-  const QString title = tr("Export profile CSV");
+void MainWindow::exportProfile(const QString& path) const { exportView(exportSpec(viewExports(), "profile"), path); }
+
+void MainWindow::exportViewDialog(const ExportSpec<ProfileExportSource>& spec) {
+  const QString title = tr("Export %1").arg(QString::fromStdString(spec.title));
   if (heightsPanel()->profile()->series().empty()) {
     showStatus(tr("%1: no profile shown: open a scene and drag a section on the height map").arg(title), 8000);
     return;
   }
-  const QString path = askExportPath(this, title, "profile.csv", tr("CSV files (*.csv)"));
-  if (!path.isEmpty()) runExport(messages_, interactive_ ? this : nullptr, title, path, [&]() { exportProfile(path); });
+  const QString path =
+      askExportPath(this, title, QString::fromStdString(spec.file_name), QString::fromStdString(spec.filter));
+  if (!path.isEmpty())
+    runExport(messages_, interactive_ ? this : nullptr, title, path, [&]() { exportView(spec, path); });
 }
+
+void MainWindow::exportProfileDialog() { exportViewDialog(exportSpec(viewExports(), "profile")); }
 
 QImage MainWindow::grabScreenshot() { return grabWithGl(this); }
 

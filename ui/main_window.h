@@ -195,6 +195,12 @@ class MainWindow : public QMainWindow, public SessionHost {
   void exportDialog(const ExportSpec<FloorExportSource>& spec);
   // Same for the latest objects result.
   void exportObjectsDialog(const ExportSpec<ObjectsExportSource>& spec);
+  // Same for what a view shows (viewExports(): the profile's CSV); the view's own message
+  // in the status bar when it shows nothing.
+  void exportViewDialog(const ExportSpec<ProfileExportSource>& spec);
+  // Writes `spec`'s file of the view at `path`; InputError naming the path when the view
+  // shows nothing.
+  void exportView(const ExportSpec<ProfileExportSource>& spec, const QString& path) const;
   void showPixel(const QString& camera, const QPointF& pixel);
 
   StereoView* stereo_;

@@ -35,6 +35,7 @@ struct FloorArgs {
   std::string rig_out, report, frames_out, frames;
   std::map<std::string, std::string> exports;  // floorExports()' CLI flag -> path
   bool joint = false, independent = false;
+  bool z_up = false;  // points and raster in ROS's frame (core/io/output_frame.h)
   double max_rms_px = PoseOptions().max_rms_px;
 
   const std::string& exportPath(const std::string& id) const { return exports.at(exportSpec(floorExports(), id).cli_flag); }
@@ -59,6 +60,9 @@ int runFloor(const FloorArgs& a) {
     throw InputError("give --left and --right (or --recording)");
   if (!a.observations.empty() && a.landmarks.empty())
     throw InputError("--observations needs --landmarks");
+  // Only the cloud and the raster have a frame to change: said, rather than ignored.
+  if (a.z_up && a.exportPath("points").empty() && a.exportPath("raster").empty())
+    throw InputError("--z-up changes the frame of --points-out and --raster only: give one of them");
   const std::optional<FrameRange> range = frameRangeOption(a.frames, a.recording);
   if (from_recording) {
     std::string single;  // "--grid-out/--rectified-left/--rectified-right/--disparity"
@@ -78,7 +82,10 @@ int runFloor(const FloorArgs& a) {
   // after --grid-out.
   std::vector<OutputSet::Output> declared;
   for (const auto& e : floorExports()) {
-    declared.push_back({e.cli_flag, a.exports.at(e.cli_flag)});
+    const std::string& path = a.exports.at(e.cli_flag);
+    if (const std::string problem = e.pathProblem(path); !problem.empty())
+      throw InputError(e.cli_flag + " " + path + ": " + problem);
+    for (OutputSet::Output& o : e.outputs(path)) declared.push_back(std::move(o));
     if (e.id == "grid") declared.push_back({"--frames-out", a.frames_out});
   }
   declared.push_back({"--rig-out", a.rig_out});
@@ -142,7 +149,10 @@ int runFloor(const FloorArgs& a) {
   FloorPipeline pipeline;
   FloorFrameOptions options;
   options.run.dense = !a.exportPath("disparity").empty();
-  options.run.grid = !a.exportPath("grid").empty() && !from_recording;
+  options.run.grid = (!a.exportPath("grid").empty() || !a.exportPath("raster").empty()) && !from_recording;
+  // A recording's cloud holds every frame's points (a pair's are the result's own).
+  const bool recording_points = from_recording && !a.exportPath("points").empty();
+  FloorPoints points;
   // The parameters and the rig together: name both.
   options.configure_context =
       (a.params.empty() ? std::string("the default parameters") : a.params) + " with " + a.rig + ": ";
@@ -201,6 +211,7 @@ int runFloor(const FloorArgs& a) {
     }
     result = std::move(r.floor);
     appendFloorCsvRows(&csv, result.samples, f.index);
+    if (recording_points) appendFloorPoints(&points, result.samples, *f.index);
     size_t frame_valid = 0;
     for (const FloorSample& s : result.samples) frame_valid += s.valid;
     valid += frame_valid;
@@ -223,8 +234,9 @@ int runFloor(const FloorArgs& a) {
 
   // Everything is computed: now stage each output (renamed together by commit below).
   using Tmp = const std::filesystem::path&;
-  const FloorExportSource source{result, params, csv};
-  for (const auto& e : floorExports()) outputs.write(e.cli_flag, [&](Tmp tmp) { e.write(source, tmp); });
+  const FloorExportSource source{result, params, csv, recording_points ? &points : nullptr,
+                                 a.z_up ? OutputFrame::kRosZUp : OutputFrame::kFslab};
+  for (const auto& e : floorExports()) e.stage(outputs, source);
   outputs.write("--rig-out", [&](Tmp tmp) { writeRig(tmp, rig); });
   outputs.write("--frames-out", frames_csv);
 
@@ -280,6 +292,8 @@ const bool registered = registerCommand(
         CLI::Option* o = sub.add_option(e.cli_flag, a->exports[e.cli_flag], e.cli_help)->check(outputPath());
         if (e.id == "heights") o->required();
       }
+      sub.add_flag("--z-up", a->z_up,
+                   "write --points-out and --raster in ROS's z-up frame (x = Z, y = X, z = Y) instead of fslab's +Y up");
       sub.add_option("--report", a->report, "report JSON")->check(outputPath());
       sub.add_option("--frames-out", a->frames_out, "per-frame CSV of a recording (matched, pose rms, warnings)")
           ->check(outputPath());

@@ -89,7 +89,8 @@ int runObjects(const ObjectsArgs& a) {
     inputs.insert(inputs.end(), list->begin(), list->end());
   for (const auto& p : recordingInputs(a.recording)) inputs.push_back(p);
   std::vector<OutputSet::Output> declared;
-  for (const auto& e : objectsExports()) declared.push_back({e.cli_flag, a.exports.at(e.cli_flag)});
+  for (const auto& e : objectsExports())
+    for (OutputSet::Output& o : e.outputs(a.exports.at(e.cli_flag))) declared.push_back(std::move(o));
   declared.push_back({"--frames-out", a.frames_out});
   declared.push_back({"--report", a.report});
   OutputSet outputs(declared, inputs);
@@ -171,8 +172,7 @@ int runObjects(const ObjectsArgs& a) {
   }
 
   const ObjectsExportSource source{last->result, csv};
-  for (const auto& e : objectsExports())
-    outputs.write(e.cli_flag, [&](const std::filesystem::path& tmp) { e.write(source, tmp); });
+  for (const auto& e : objectsExports()) e.stage(outputs, source);
   outputs.write("--frames-out", frames_csv);
 
   const ObjectsResult& r = last->result;

@@ -16,6 +16,7 @@
 // the scene's target area, write the files exactly as `fslab-cli floor` does (--out,
 // --grid-out, --rectified-left/right, --disparity) and exit: 0 when written, 1 on failure.
 // --help and --version need no display; without one anything else exits 1 with a message.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -70,12 +71,13 @@ void saveWhenExposed(fslab::ui::MainWindow* window, const QString& path) {
 using Exports = std::vector<std::pair<std::string, QString>>;
 
 // Writes the requested files from the first floor result, then exits.
-void exportWhenComputed(fslab::ui::MainWindow* window, const Exports& ex) {
+// `frame`: of the points' and the raster's coordinates (--z-up).
+void exportWhenComputed(fslab::ui::MainWindow* window, const Exports& ex, fslab::OutputFrame frame) {
   fslab::ui::FloorController* floor = window->floor();
   QObject::connect(floor, &fslab::ui::FloorController::resultReady, window,
-                   [ex](std::shared_ptr<const fslab::ui::FloorComputation> c) {
+                   [ex, frame](std::shared_ptr<const fslab::ui::FloorComputation> c) {
                      try {
-                       for (const auto& [id, path] : ex) fslab::ui::exportFloor(id, *c, path.toStdString());
+                       for (const auto& [id, path] : ex) fslab::ui::exportFloor(id, *c, path.toStdString(), frame);
                        std::fprintf(stderr, "fslab: %s\n", qPrintable(fslab::ui::FloorController::statusLine(*c)));
                        QCoreApplication::exit(0);
                      } catch (const std::exception& e) {
@@ -114,6 +116,8 @@ struct Options {
   QCommandLineOption timeout{"timeout", "Give up --screenshot after S seconds (default 60).", "S", "60"};
   QCommandLineOption session{"session", "Open the session FILE (fslab.session.v1).", "FILE"};
   QCommandLineOption scene{"scene", "Open the built-in scene NAME (floor, road); implies --demo.", "NAME"};
+  QCommandLineOption z_up{"z-up", "With --export-points / --export-raster: write them in ROS's z-up frame "
+                                  "(x = Z, y = X, z = Y) instead of fslab's +Y up."};
   QCommandLineOption dock{"dock", "Raise the dock NAME first (floorParams, landmarks, heights, floorResults, objects, messages).",
                           "NAME"};
 
@@ -145,6 +149,7 @@ struct Options {
     parser.addVersionOption();
     parser.addOptions({demo, session, scene, dock, screenshot, size, timeout});
     for (const QCommandLineOption& e : exports) parser.addOption(e);
+    parser.addOption(z_up);
     parser.addPositionalArgument("files", "Files to open, as if dropped on the window.", "[FILE...]");
   }
 };
@@ -233,6 +238,12 @@ int main(int argc, char** argv) {
     }
   };
   const Exports exports = o.exportsAsked(parser);
+  const bool framed = std::any_of(exports.begin(), exports.end(),
+                                  [](const auto& e) { return e.first == "points" || e.first == "raster"; });
+  if (parser.isSet(o.z_up) && !framed) {
+    std::fprintf(stderr, "fslab: --z-up changes the frame of --export-points and --export-raster only: give one\n");
+    return 2;
+  }
   if (!exports.empty()) {
     if (!load || shoot) {
       std::fprintf(stderr, "fslab: --export-* need --demo or --session and exclude --screenshot\n");
@@ -242,7 +253,8 @@ int main(int argc, char** argv) {
     window.setInteractive(false);
     QObject::connect(window.jobs(), &fslab::ui::JobController::failed, &window,
                      [](const QString&, const QString& message) { fail(message, 1); });
-    exportWhenComputed(&window, exports);
+    exportWhenComputed(&window, exports,
+                       parser.isSet(o.z_up) ? fslab::OutputFrame::kRosZUp : fslab::OutputFrame::kFslab);
     QObject::connect(window.sessions(), &fslab::ui::SessionManager::error, &window,
                      [](const QString& message) { fail(message, 1); });
     QTimer::singleShot(0, &window, open);  // in the event loop: a failure can exit

@@ -116,16 +116,24 @@ TEST_F(FloorGuiTest, ExportsEqualTheCliOutputByteForByte) {
   exportFloor("disparity", *first, d + "/gui_disparity.png");
   exportFloor("rectified-left", *first, d + "/gui_rectified-left.png");
   exportFloor("rectified-right", *first, d + "/gui_rectified-right.png");
+  exportFloor("points", *first, d + "/gui_points.ply");
+  exportFloor("raster", *first, d + "/gui_raster.png");
+  exportFloor("points", *first, d + "/gui_points-ros.pcd", OutputFrame::kRosZUp);
 
   QProcess cli;
   cli.start(FSLAB_CLI, {"floor", "--rig", dir.filePath("rig.json"), "--left", dir.filePath("left.png"), "--right",
                         dir.filePath("right.png"), "--params", dir.filePath("floor.json"), "--out",
                         dir.filePath("cli_heights.csv"), "--grid-out", dir.filePath("cli_grid.csv"), "--disparity",
                         dir.filePath("cli_disparity.png"), "--rectified-left", dir.filePath("cli_rectified-left.png"),
-                        "--rectified-right", dir.filePath("cli_rectified-right.png")});
+                        "--rectified-right", dir.filePath("cli_rectified-right.png"), "--points-out",
+                        dir.filePath("cli_points.ply"), "--raster", dir.filePath("cli_raster.png")});
   ASSERT_TRUE(cli.waitForFinished(kTimeoutMs));
   ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
-  for (const char* name : {"heights.csv", "grid.csv", "disparity.png", "rectified-left.png", "rectified-right.png"}) {
+  // The raster's YAML names its own PNG.
+  EXPECT_TRUE(readAll(dir.filePath("gui_raster.yaml")).replace("gui_raster.png", "cli_raster.png") ==
+              readAll(dir.filePath("cli_raster.yaml")));
+  for (const char* name : {"heights.csv", "grid.csv", "disparity.png", "rectified-left.png", "rectified-right.png",
+                           "points.ply", "raster.png"}) {
     const QByteArray gui = readAll(dir.filePath(QString("gui_") + name));
     ASSERT_FALSE(gui.isEmpty()) << name;
     EXPECT_TRUE(gui == readAll(dir.filePath(QString("cli_") + name))) << name;
@@ -136,7 +144,8 @@ TEST_F(FloorGuiTest, ExportsEqualTheCliOutputByteForByte) {
   QProcess app;
   app.start(FSLAB_GUI, {"--demo", "--export-heights", dir.filePath("app_heights.csv"), "--export-rectified-left",
                         dir.filePath("app_rectified-left.png"), "--export-disparity",
-                        dir.filePath("app_disparity.png")});
+                        dir.filePath("app_disparity.png"), "--export-points", dir.filePath("app_points-ros.pcd"),
+                        "--z-up"});
   ASSERT_TRUE(app.waitForFinished(kTimeoutMs));
   ASSERT_EQ(app.exitCode(), 0) << app.readAllStandardError().toStdString();
   EXPECT_TRUE(readAll(dir.filePath("app_heights.csv")) == readAll(dir.filePath("cli_heights.csv")));
@@ -146,6 +155,9 @@ TEST_F(FloorGuiTest, ExportsEqualTheCliOutputByteForByte) {
     ASSERT_FALSE(written.isEmpty()) << name;
     EXPECT_TRUE(written == readAll(dir.filePath(QString("cli_") + name))) << name;
   }
+  // --z-up: the cloud in ROS's frame, as the window's export in that frame.
+  EXPECT_FALSE(readAll(dir.filePath("app_points-ros.pcd")).isEmpty());
+  EXPECT_TRUE(readAll(dir.filePath("app_points-ros.pcd")) == readAll(dir.filePath("gui_points-ros.pcd")));
 }
 
 // The File menu's export entries are the exports table's rows, in its order, floor then
@@ -168,7 +180,7 @@ TEST_F(FloorGuiTest, FileMenuExportsAreTheTable) {
     }
   }
   EXPECT_EQ(found, expected);
-  ASSERT_EQ(expected.size(), 8);
+  ASSERT_EQ(expected.size(), 10);
   ASSERT_TRUE(heights);
   EXPECT_EQ(heights->shortcut(), QKeySequence(QStringLiteral("Ctrl+E")));
 }

@@ -7,7 +7,7 @@ namespace fslab::ui {
 void exportObjects(const ExportSpec<ObjectsExportSource>& spec, const ObjectsComputation& c,
                    const std::filesystem::path& path) {
   const std::string csv = objectsCsv(c.result.objects);
-  spec.write(ObjectsExportSource{c.result, csv}, path);
+  spec.writeAt(ObjectsExportSource{c.result, csv}, path);
 }
 
 void exportObjects(const std::string& id, const ObjectsComputation& c, const std::filesystem::path& path) {

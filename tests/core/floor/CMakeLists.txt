@@ -7,3 +7,5 @@ fslab_add_test(heights_test SOURCES heights_test.cpp DEPS fslab_floor fslab_synt
 fslab_add_test(floor_warnings_test SOURCES floor_warnings_test.cpp DEPS fslab_floor)
 fslab_add_test(floor_points_test SOURCES floor_points_test.cpp DEPS fslab_floor)
 fslab_add_test(height_raster_test SOURCES height_raster_test.cpp DEPS fslab_floor yaml-cpp)
+fslab_add_test(floor_exports_cli_test SOURCES floor_exports_cli_test.cpp DEPS yaml-cpp ${OpenCV_LIBS} Eigen3::Eigen
+  LABELS slow)

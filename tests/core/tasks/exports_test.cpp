@@ -15,8 +15,12 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/floor/floor_output.h"
+#include "core/floor/height_raster.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
+#include "core/util/output_set.h"
+#include "tests/support/files.h"
+#include "tests/support/point_files.h"
 
 namespace fslab {
 namespace {
@@ -55,7 +59,7 @@ TEST(Exports, RowsAreDistinct) {
   std::string single;
   for (const auto& e : floorExports())
     if (e.single_frame) single += (single.empty() ? "" : "/") + e.cli_flag;
-  EXPECT_EQ(single, "--grid-out/--rectified-left/--rectified-right/--disparity");
+  EXPECT_EQ(single, "--grid-out/--rectified-left/--rectified-right/--disparity/--raster");
   EXPECT_EQ(exportSpec(floorExports(), "heights").shortcut, "Ctrl+E");
   EXPECT_THROW(exportSpec(floorExports(), "nothing"), std::logic_error);
 }
@@ -94,6 +98,144 @@ TEST(Exports, FloorWritersWriteTheSource) {
   }
   EXPECT_FALSE(fs::exists(dir / "g.csv"));
   fs::remove_all(dir);
+}
+
+TEST(Exports, ViewExportsAreTheProfile) {
+  ASSERT_EQ(viewExports().size(), 1u);
+  const auto& e = exportSpec(viewExports(), "profile");
+  EXPECT_EQ(e.menu_text, "&profile CSV");
+  EXPECT_EQ(e.file_name, "profile.csv");
+  EXPECT_TRUE(e.cli_flag.empty());  // the app's only
+  const fs::path dir = testing::freshTempDir("fslab_view_exports_test");
+  std::vector<NamedProfile> profiles{{"truth", {{0.0, 0.5}, {0.01, 0.02}, {}}}};
+  e.writeAt(ProfileExportSource{profiles, {0, 0}, {0.5, 0}}, dir / "p.csv");
+  EXPECT_EQ(readFile(dir / "p.csv"), profileCsv(profiles, {0, 0}, {0.5, 0}));
+  fs::remove_all(dir);
+}
+
+// A frame with a 2 x 3 grid (one empty cell) and three samples, one unmatched.
+class FloorFileExports : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::freshTempDir("fslab_floor_file_exports");
+    for (int k = 0; k < 3; ++k) {
+      FloorSample s;
+      s.valid = k != 1;
+      s.disparity = 1.5 * k;
+      s.point = Eigen::Vector3d(0.1 * k, 0.01 * k, -1.0 - 0.2 * k);
+      s.sigma = 0.001;
+      result_.samples.push_back(s);
+    }
+    HeightGrid g;
+    g.cell = 0.1;
+    g.cols = 2;
+    g.rows = 3;
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 2; ++i) {
+        HeightCell c;
+        c.center_xz = Eigen::Vector2d(-0.1 * (i + 0.5), 0.1 * (j + 0.5));
+        c.count = j == 1 && i == 0 ? 0 : 2;
+        c.mean = 0.01 * (i + 2 * j);
+        g.cells.push_back(c);
+      }
+    result_.grid = g;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  FloorExportSource source(OutputFrame frame = OutputFrame::kFslab) const {
+    return {result_, params_, heights_, nullptr, frame};
+  }
+  fs::path dir_;
+  FloorResult result_;
+  FloorParams params_;
+  std::string heights_ = "h\n";
+};
+
+TEST_F(FloorFileExports, PointsAreTheValidSamplesByTheExtension) {
+  const auto& e = exportSpec(floorExports(), "points");
+  EXPECT_FALSE(e.single_frame);  // a recording's cloud holds every frame's points
+  e.writeAt(source(), dir_ / "c.ply");
+  const auto ply = testing::readPly(dir_ / "c.ply");
+  ASSERT_EQ(ply.points.size(), 2u);
+  EXPECT_FLOAT_EQ(float(ply.points[1].at("z")), -1.4f);
+  EXPECT_FLOAT_EQ(float(ply.points[1].at("scalar_disparity")), 3.0f);
+  e.writeAt(source(OutputFrame::kRosZUp), dir_ / "c.pcd");
+  const auto pcd = testing::readPcd(dir_ / "c.pcd");
+  ASSERT_EQ(pcd.points.size(), 2u);
+  EXPECT_FLOAT_EQ(float(pcd.points[1].at("x")), -1.4f);  // x = Z
+  EXPECT_FLOAT_EQ(float(pcd.points[1].at("z")), 0.02f);  // z = Y, the height
+  // A recording's points (the CLI's) replace the frame's own.
+  FloorPoints all;
+  appendFloorPoints(&all, result_.samples, 4);
+  appendFloorPoints(&all, result_.samples, 5);
+  FloorExportSource s = source();
+  s.points = &all;
+  e.writeAt(s, dir_ / "all.ply");
+  EXPECT_EQ(testing::readPly(dir_ / "all.ply").points.size(), 4u);
+  EXPECT_EQ(e.pathProblem("c.txt"), "the floor points PLY/PCD is written as .ply or .pcd (chosen by the name's extension)");
+  EXPECT_EQ(e.pathProblem("C.PCD"), "");
+  EXPECT_THROW(e.writeAt(source(), dir_ / "c.txt"), InputError);
+  EXPECT_FALSE(fs::exists(dir_ / "c.txt"));
+}
+
+TEST_F(FloorFileExports, RasterIsAPngWithItsYamlBeside) {
+  const auto& e = exportSpec(floorExports(), "raster");
+  EXPECT_EQ(e.companionPaths("out/map.png"), (std::vector<fs::path>{"out/map.yaml"}));
+  const auto outputs = e.outputs("out/map.png");
+  ASSERT_EQ(outputs.size(), 2u);
+  EXPECT_EQ(outputs[1].option, "--raster's YAML");
+  EXPECT_EQ(outputs[1].path, "out/map.yaml");
+  e.writeAt(source(), dir_ / "map.png");
+  const cv::Mat png = cv::imread((dir_ / "map.png").string(), cv::IMREAD_UNCHANGED);
+  const HeightRaster want = heightRaster(*result_.grid, OutputFrame::kFslab);
+  EXPECT_EQ(cv::norm(png, want.image, cv::NORM_INF), 0.0);
+  EXPECT_EQ(readFile(dir_ / "map.yaml"), heightRasterYaml(want, "map.png"));
+  EXPECT_EQ(testing::namesIn(dir_), (std::set<std::string>{"map.png", "map.yaml"}));
+  // Without a grid: the PNG's path is named, and neither file is written.
+  FloorResult no_grid = result_;
+  no_grid.grid.reset();
+  try {
+    e.writeAt(FloorExportSource{no_grid, params_, heights_}, dir_ / "none.png");
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()), (dir_ / "none.png").string() + ": no world-grid height map was computed");
+  }
+  EXPECT_EQ(testing::namesIn(dir_), (std::set<std::string>{"map.png", "map.yaml"}));
+}
+
+TEST_F(FloorFileExports, RasterIsWrittenWholeOrNotAtAll) {
+  const auto& e = exportSpec(floorExports(), "raster");
+  // The YAML's place is taken by a folder: refused before the PNG is written.
+  fs::create_directories(dir_ / "taken.yaml");
+  try {
+    e.writeAt(source(), dir_ / "taken.png");
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()).rfind("YAML " + (dir_ / "taken.yaml").string() + ": is a folder", 0), 0u)
+        << error.what();
+  }
+  EXPECT_EQ(testing::namesIn(dir_), (std::set<std::string>{"taken.yaml"}));
+  // In a run's OutputSet: staged with the heights, then a later output fails; the set
+  // is dropped uncommitted and leaves neither the PNG nor the YAML, nor a temporary.
+  {
+    std::vector<OutputSet::Output> declared{{"--out", dir_ / "h.csv"}};
+    for (const auto& o : e.outputs(dir_ / "map.png")) declared.push_back(o);
+    declared.push_back({"--report", dir_ / "r.json"});
+    OutputSet set(declared, {});
+    exportSpec(floorExports(), "heights").stage(set, source());
+    e.stage(set, source());
+    EXPECT_GT(testing::namesIn(dir_).size(), 3u);  // the staged temporaries
+    EXPECT_THROW(set.write("--report", [](const fs::path&) { throw InputError("report failed"); }), InputError);
+  }
+  EXPECT_EQ(testing::namesIn(dir_), (std::set<std::string>{"taken.yaml"}));
+  // The same, committed: both files, the YAML naming the PNG's final name.
+  {
+    std::vector<OutputSet::Output> declared = e.outputs(dir_ / "map.png");
+    OutputSet set(declared, {});
+    e.stage(set, source());
+    set.commit();
+  }
+  EXPECT_EQ(testing::namesIn(dir_), (std::set<std::string>{"map.png", "map.yaml", "taken.yaml"}));
+  EXPECT_NE(readFile(dir_ / "map.yaml").find("\nimage: \"map.png\"\n"), std::string::npos);
 }
 
 }  // namespace

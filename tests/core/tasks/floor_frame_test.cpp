@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/floor/floor_output.h"
+#include "core/floor/height_raster.h"
 #include "core/io/floor_params.h"
 #include "core/io/mixed_frame.h"
 #include "core/synth/renderer.h"
@@ -222,7 +223,8 @@ TEST(FloorFrame, CliWritesTheTaskResult) {
                           (dir / "scene/left.png").string() + " --right " + (dir / "scene/right.png").string() +
                           " --out " + (dir / "cli-heights.csv").string() + " --grid-out " +
                           (dir / "cli-grid.csv").string() + " --disparity " + (dir / "cli-disparity.png").string() +
-                          " 2>/dev/null";
+                          " --points-out " + (dir / "cli-points.ply").string() + " --raster " +
+                          (dir / "cli-raster.png").string() + " 2>/dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
 
   FloorPipeline pipeline;
@@ -236,11 +238,17 @@ TEST(FloorFrame, CliWritesTheTaskResult) {
   const FloorExportSource source{out.floor, params, heights};
   for (const auto& [id, cli] : {std::pair<std::string, std::string>{"heights", "cli-heights.csv"},
                                 {"grid", "cli-grid.csv"},
-                                {"disparity", "cli-disparity.png"}}) {
+                                {"disparity", "cli-disparity.png"},
+                                {"points", "cli-points.ply"},
+                                {"raster", "cli-raster.png"}}) {
     const ExportSpec<FloorExportSource>& spec = exportSpec(floorExports(), id);
-    spec.write(source, dir / ("task-" + spec.file_name));
+    spec.writeAt(source, dir / ("task-" + spec.file_name));
     EXPECT_EQ(readFile(dir / ("task-" + spec.file_name)), readFile(dir / cli)) << id;
   }
+  // The raster's YAML names its own PNG; otherwise the same.
+  const std::string task_yaml = readFile(dir / "task-raster.yaml"), cli_yaml = readFile(dir / "cli-raster.yaml");
+  EXPECT_NE(task_yaml.find("image: \"task-raster.png\"\n"), std::string::npos);
+  EXPECT_EQ(heightRasterYaml(heightRaster(*out.floor.grid, OutputFrame::kFslab), "cli-raster.png"), cli_yaml);
   fs::remove_all(dir);
 }
 
