@@ -39,6 +39,9 @@ test_packages=(
   dpkg-dev file appstream desktop-file-utils help2man man-db librsvg2-bin
   # scale-out: the GNU parallel recipe of docs/scale-out.md (tests/app/cli/shards_test.sh)
   parallel
+  # PCL's readers of the floor's point clouds (floor_points_test: pcl_ply2pcd,
+  # pcl_convert_pcd_ascii_binary)
+  pcl-tools
 )
 [ "$with_tests" -eq 1 ] && packages+=("${test_packages[@]}")
 

@@ -20,14 +20,17 @@ constexpr int kZero = 32768;         // the value of height 0
 
 Eigen::Vector3d onFloor(const Eigen::Vector2d& xz) { return {xz.x(), 0.0, xz.y()}; }
 
+// 10 significant digits; + 0.0 writes -0 as 0.
 std::string number(double v) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
+  std::snprintf(buf, sizeof buf, "%.10g", v + 0.0);
   return buf;
 }
 
 std::string vec(const Eigen::Vector3d& v) {
-  return "[" + number(v.x()) + ", " + number(v.y()) + ", " + number(v.z()) + "]";
+  char buf[120];
+  std::snprintf(buf, sizeof buf, "[%.10g, %.10g, %.10g]", v.x() + 0.0, v.y() + 0.0, v.z() + 0.0);
+  return buf;
 }
 
 }  // namespace

@@ -97,6 +97,7 @@ HeightGrid buildHeightGrid(const FloorRectification& rect, const RectificationMa
   grid.cols = std::max(1, static_cast<int>(std::ceil(area.width / cell - 1e-9)));
   grid.rows = std::max(1, static_cast<int>(std::ceil(area.length / cell - 1e-9)));
   grid.cells.resize(static_cast<size_t>(grid.cols) * grid.rows);
+  grid.width_axis = width_axis;
   const Eigen::Vector2d corner = center - 0.5 * area.width * width_axis - 0.5 * area.length * length_axis;
   for (int j = 0; j < grid.rows; ++j)
     for (int i = 0; i < grid.cols; ++i)

@@ -75,6 +75,9 @@ struct HeightGrid {
   double cell = 0;
   int cols = 0, rows = 0;           // along width, along length
   std::vector<HeightCell> cells;    // rows * cols, row-major; count 0 = empty
+  // The width axis (X, Z), unit: what gridFrame (profile.h) cannot derive from a single
+  // cell's centre. Zero: not known (a grid made by hand).
+  Eigen::Vector2d width_axis = Eigen::Vector2d::Zero();
 };
 
 // Accumulates every matched pixel of `disparity` (usable pixels only) into the grid;

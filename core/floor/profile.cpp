@@ -48,6 +48,9 @@ HeightGridFrame gridFrame(const HeightGrid& grid) {
   } else if (grid.rows > 1) {
     f.length_axis = (grid.cells[grid.cols].center_xz - c00).normalized();
     f.width_axis = Eigen::Vector2d(-f.length_axis.y(), f.length_axis.x());
+  } else if (grid.width_axis.squaredNorm() > 0) {  // one cell: its centre says no direction
+    f.width_axis = grid.width_axis;
+    f.length_axis = Eigen::Vector2d(f.width_axis.y(), -f.width_axis.x());
   }
   f.corner = c00 - 0.5 * grid.cell * (f.width_axis + f.length_axis);
   return f;

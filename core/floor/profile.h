@@ -69,7 +69,8 @@ void writeProfileCsv(const std::filesystem::path& path, const std::vector<NamedP
                      const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 
 // The grid's geometry, derived from its cell centres (buildHeightGrid: cells aligned with
-// the target area's width axis, index i, and length axis, index j).
+// the target area's width axis, index i, and length axis, index j); a single cell's
+// axes are the grid's width_axis (direction 0 when that is not known).
 struct HeightGridFrame {
   Eigen::Vector2d corner = Eigen::Vector2d::Zero();  // (X, Z) of cell (0, 0)'s outer corner
   Eigen::Vector2d width_axis = Eigen::Vector2d(-1, 0), length_axis = Eigen::Vector2d(0, 1);  // unit

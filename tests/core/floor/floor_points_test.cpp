@@ -1,11 +1,15 @@
 // The floor's point cloud files (core/floor/floor_points.h), read back from their headers
 // as CloudCompare and PCL read them: every valid sample, its point, height, sigma and
 // disparity within float precision, in fslab's frame and in ROS's z-up frame; a
-// recording's frame indices exact.
+// recording's frame indices exact. With PCL itself (pcl-tools: pcl_ply2pcd and
+// pcl_convert_pcd_ascii_binary, the PLY and PCD readers of pcl_io): both files load, and
+// PCL's ASCII of them holds the same fields and numbers; skipped with a message without it.
 #include "core/floor/floor_points.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -153,6 +157,68 @@ TEST_F(FloorPointsTest, NoValidSampleIsAnEmptyCloudAndAnotherNameIsRefused) {
         << e.what();
   }
   EXPECT_FALSE(fs::exists(dir_ / "cloud.xyz"));
+}
+
+// PCL's ASCII PCD of `path` (a .ply through pcl_ply2pcd first): its FIELDS and rows.
+std::pair<std::vector<std::string>, std::vector<std::vector<double>>> pclAscii(const fs::path& path,
+                                                                               const fs::path& dir) {
+  fs::path pcd = path;
+  if (path.extension() == ".ply") {
+    pcd = dir / (path.stem().string() + "-from-ply.pcd");
+    const std::string cmd = "pcl_ply2pcd " + path.string() + " " + pcd.string() + " >/dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  const fs::path ascii = dir / (pcd.stem().string() + "-ascii.pcd");
+  const std::string cmd = "pcl_convert_pcd_ascii_binary " + pcd.string() + " " + ascii.string() + " 0 >/dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::istringstream in(testing::slurp(ascii));
+  std::vector<std::string> fields;
+  std::vector<std::vector<double>> rows;
+  bool data = false;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream words(line);
+    std::string key;
+    if (data) {
+      std::vector<double> row;
+      for (double v; words >> v;) row.push_back(v);
+      rows.push_back(row);
+      continue;
+    }
+    words >> key;
+    if (key == "FIELDS")
+      for (std::string f; words >> f;) fields.push_back(f);
+    data = key == "DATA";
+  }
+  return {fields, rows};
+}
+
+TEST_F(FloorPointsTest, PclReadsBothFiles) {
+  if (std::system("command -v pcl_ply2pcd >/dev/null 2>&1 && command -v pcl_convert_pcd_ascii_binary >/dev/null 2>&1"))
+    GTEST_SKIP() << "pcl-tools is not installed (installers/install-deps.sh --test): the checks against PCL did not run";
+  const auto samples = someSamples();
+  FloorPoints points;
+  appendFloorPoints(&points, samples, 7);
+  appendFloorPoints(&points, samples, 123456);
+  writeFloorPoints(dir_ / "c.ply", points, OutputFrame::kRosZUp);
+  writeFloorPoints(dir_ / "c.pcd", points, OutputFrame::kRosZUp);
+  for (const char* name : {"c.ply", "c.pcd"}) {
+    SCOPED_TRACE(name);
+    const auto [fields, rows] = pclAscii(dir_ / name, dir_);
+    const std::string p = std::string(name) == "c.ply" ? "scalar_" : "";
+    EXPECT_EQ(fields, (std::vector<std::string>{"x", "y", "z", p + "height", p + "sigma", p + "disparity", p + "frame"}));
+    ASSERT_EQ(rows.size(), 12u);
+    std::size_t n = 0;
+    for (const double frame : {7.0, 123456.0})
+      for (const FloorSample& s : samples) {
+        if (!s.valid) continue;
+        const std::vector<double>& r = rows[n++];
+        ASSERT_EQ(r.size(), 7u);
+        const Eigen::Vector3d xyz = inOutputFrame(OutputFrame::kRosZUp, s.point);
+        // PCL's ASCII has 7 significant digits.
+        const std::vector<double> want{xyz.x(), xyz.y(), xyz.z(), s.point.y(), s.sigma, s.disparity, frame};
+        for (int k = 0; k < 7; ++k) EXPECT_NEAR(r[k], want[k], 1e-6 * std::max(1.0, std::abs(want[k]))) << k;
+      }
+  }
 }
 
 }  // namespace

@@ -136,6 +136,26 @@ TEST_F(HeightRasterTest, ScaleIsATenthOfAMillimetreAroundZeroAndGrowsRatherThanC
   EXPECT_EQ(y["height_scale"].as<double>(), 2e-4);
 }
 
+// One cell: its centre gives no direction, the grid's width axis does (buildHeightGrid
+// sets it), so the raster still turns with the area.
+TEST_F(HeightRasterTest, OneCellKeepsTheAreasDirection) {
+  const double t = 30 * M_PI / 180;
+  HeightGrid g;
+  g.cell = 0.5;
+  g.cols = g.rows = 1;
+  g.width_axis = Eigen::Vector2d(-std::cos(t), std::sin(t));
+  HeightCell c;
+  c.center_xz = Eigen::Vector2d(1.0, 2.0);
+  c.count = 4;
+  c.mean = 0.1;
+  g.cells = {c};
+  const HeightRaster r = heightRaster(g, OutputFrame::kRosZUp);
+  EXPECT_NEAR(r.origin.z(), t, 1e-12);
+  EXPECT_LT((r.row_axis - Eigen::Vector3d(std::sin(t), -std::cos(t), 0)).norm(), 1e-12);
+  EXPECT_LT((r.top_left_center - Eigen::Vector3d(2.0, 1.0, 0)).norm(), 1e-12);
+  EXPECT_EQ(r.image.at<std::uint16_t>(0, 0), 32768 + 1000);
+}
+
 TEST_F(HeightRasterTest, YamlQuotesTheImageName) {
   const HeightRaster r = heightRaster(plane(0, 0.05, 0.0), OutputFrame::kFslab);
   writeHeightRaster(dir_ / "a.png", dir_ / "a.yaml", r, "odd: #name \"x\".png");
