@@ -9,13 +9,20 @@
 #include <QTest>
 #include <gtest/gtest.h>
 
+#include "core/util/parallel.h"  // FSLAB_TSAN
 #include "ui/floor/floor_controller.h"
 #include "ui/common/job_controller.h"
 #include "ui/main_window.h"
 
 namespace fslab::testing {
 
+// What a GUI test waits for at most. Under ThreadSanitizer everything runs ~10x slower
+// (a rendered synthetic frame takes a minute), so the wait grows with it.
+#ifdef FSLAB_TSAN
+inline constexpr int kTimeoutMs = 1200000;
+#else
 inline constexpr int kTimeoutMs = 300000;
+#endif
 
 // Shown and exposed, at 1600x900 unless told otherwise.
 inline std::unique_ptr<ui::MainWindow> newWindow(int width = 1600, int height = 900) {

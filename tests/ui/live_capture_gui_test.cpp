@@ -24,6 +24,7 @@
 #include "core/io/image_io.h"
 #include "core/io/recording.h"
 #include "core/io/rig.h"
+#include "core/synth/scene.h"
 #include "tests/core/capture/fake_camera.h"
 #include "tests/ui/gui_window.h"
 #include "ui/capture/live_source.h"
@@ -37,6 +38,17 @@ namespace {
 namespace fs = std::filesystem;
 using testing::kTimeoutMs;
 using testing::newWindow;
+
+// The built-in floor scene at one sample per pixel (a third of the default's rendering
+// time), for the tests that wait for recorded frames: they check the recording, not the
+// picture, and the synthetic source renders its first frames at the renderer's pace.
+QString quickFloorSource(const QTemporaryDir& tmp) {
+  Scene scene = builtinScene("floor");
+  scene.supersample = 1;
+  const std::string path = tmp.filePath("floor-supersample-1.json").toStdString();
+  std::ofstream(path) << sceneToJson(scene).dump();
+  return QString::fromStdString("synthetic:" + path);
+}
 
 const std::vector<FoundCamera> kCameras = {
     {FoundCamera::Backend::Aravis, "Aravis-Fake-GV01", "Aravis-Fake-GV01 (Aravis Fake, GigEVision 127.0.0.1)"},
@@ -185,7 +197,7 @@ TEST(RecordLiveFrames, StoppedByTheUserKeepsEveryFrameAndTheRig) {
   const fs::path out = fs::path(tmp.path().toStdString()) / "rec";
   auto w = newWindow();
   CaptureRequest req;
-  req.source = "synthetic:floor";
+  req.source = quickFloorSource(tmp).toStdString();
   req.fps = 20;
   w->openLiveSource(req);
   ASSERT_TRUE(w->startRecording(QString::fromStdString(out.string())));
@@ -306,7 +318,7 @@ TEST(RecordLiveFrames, ClosingTheSourceFinishesTheRecording) {
   QTemporaryDir tmp;
   const fs::path out = fs::path(tmp.path().toStdString()) / "rec";
   auto w = newWindow();
-  w->openLiveSource(QString("synthetic:floor"));
+  w->openLiveSource(quickFloorSource(tmp));
   ASSERT_TRUE(w->startRecording(QString::fromStdString(out.string())));
   ASSERT_TRUE(QTest::qWaitFor([&]() { return w->live()->stats().recorded >= 3; }, kTimeoutMs));
   w->stopLiveSource();
