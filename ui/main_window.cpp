@@ -388,7 +388,8 @@ void MainWindow::exportDialog(const ExportSpec<FloorExportSource>& spec) {
   const QString title = tr("Export %1").arg(QString::fromStdString(spec.title));
   const auto c = floor()->latest();
   if (!c) {
-    QMessageBox::information(this, title, tr("No floor heights yet: open a scene first."));
+    // A box only when a person is there (not under tests or --screenshot); always logged.
+    messages_->warning(title, tr("No floor heights yet: open a scene first."), interactive_ ? this : nullptr);
     return;
   }
   const QString path =
@@ -401,8 +402,10 @@ void MainWindow::exportObjectsDialog(const ExportSpec<ObjectsExportSource>& spec
   const QString title = tr("Export %1").arg(QString::fromStdString(spec.title));
   const auto c = objects()->latest();
   if (!c) {
-    QMessageBox::information(this, title, tr("No objects measured yet: open the road demo (File menu), or measure the "
-                                               "shown frame (Objects menu)."));
+    messages_->warning(title,
+                       tr("No objects measured yet: open the road demo (File menu), or measure the shown frame "
+                          "(Objects menu)."),
+                       interactive_ ? this : nullptr);
     return;
   }
   const QString path =
