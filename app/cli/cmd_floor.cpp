@@ -108,7 +108,7 @@ int runFloor(const FloorArgs& a) {
     Recording rec = readRecording(a.recording);
     recording_warnings = recordingWarnings(rec);
     for (const Warning& w : recording_warnings) std::cerr << warningLine(w) << "\n";
-    report.addInput("recording", std::filesystem::path(a.recording) / "frames.csv");
+    report.addInput("recording", recordingInputs(a.recording).front());  // frames.csv, or cam0/data.csv
     if (rec.frames.empty()) throw InputError(a.recording + ": the recording has no frames");
     if (range) selectFrames(&rec, *range, "--frames");
     if (rec.mixed) mixed_swap = recordingSwapFields(rec);

@@ -141,7 +141,7 @@ int runObjects(const ObjectsArgs& a) {
   std::unique_ptr<ObjectsFrameResult> last;
   std::size_t frames = 0;
   if (rec) {
-    report.addInput("recording_frames", rec->dir / "frames.csv");
+    report.addInput("recording_frames", recordingInputs(rec->dir.string()).front());  // frames.csv, or cam0/data.csv
     if (rec->frames.empty()) throw InputError(a.recording + ": the recording holds no frames");
     if (range) selectFrames(&*rec, *range, "--frames");
     csv = objectsCsvHeader(true);

@@ -5,12 +5,9 @@
 // kept in session.json with the gap each left (capture/loss_log.h). A camera lost and
 // not back by the end (or within --lost-timeout) makes the run fail with exit 1; every
 // pair recorded before it stays readable. Ctrl-C ends the recording cleanly.
-#include <charconv>
-#include <cmath>
 #include <csignal>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "app/cli/command.h"
 #include "app/cli/console.h"
@@ -38,49 +35,6 @@ constexpr double kMaxSeconds = 1e7;              // 116 days
 constexpr long long kMaxImageSide = 65535;       // GenICam and V4L2 sizes and offsets
 constexpr long long kMaxPacketSize = 65535;      // a UDP datagram
 constexpr long long kMaxQueue = 10'000;          // frames held in memory
-
-// Numbers are checked as text, before CLI11 converts them: CLI11 2.1 turns an integer
-// that overflows into the type's largest value (`--frames 99999999999999999999` recorded
-// without end) and takes "inf" and "nan" as reals. The option is named by CLI11 in front
-// of the message ("--frames: ..."), and main() exits 2.
-CLI::Validator integerIn(long long lo, long long hi) {
-  const std::string range = std::to_string(lo) + " to " + std::to_string(hi);
-  return CLI::Validator(
-      [lo, hi, range](std::string& text) -> std::string {
-        const char* b = text.data() + (!text.empty() && text[0] == '+');
-        const char* e = text.data() + text.size();
-        long long v = 0;
-        const auto [end, ec] = std::from_chars(b, e, v);
-        if (ec == std::errc::result_out_of_range) return "'" + text + "' is out of range (" + range + ")";
-        if (ec != std::errc() || end != e) return "'" + text + "' is not a whole number";
-        if (v < lo || v > hi) return text + " is out of range (" + range + ")";
-        return {};
-      },
-      "INT in " + range);
-}
-
-CLI::Validator realIn(double lo, double hi, bool lo_open = false) {
-  auto fmt = [](double v) {
-    std::ostringstream o;
-    o << v;
-    return o.str();
-  };
-  const std::string range = (lo_open ? "more than " : "") + fmt(lo) + " to " + fmt(hi);
-  return CLI::Validator(
-      [lo, hi, lo_open, range](std::string& text) -> std::string {
-        const char* b = text.data() + (!text.empty() && text[0] == '+');
-        const char* e = text.data() + text.size();
-        double v = 0;
-        const auto [end, ec] = std::from_chars(b, e, v);
-        if (ec == std::errc::result_out_of_range) return "'" + text + "' is out of range (" + range + ")";
-        if (ec != std::errc() || end != e) return "'" + text + "' is not a number";
-        if (!std::isfinite(v)) return "'" + text + "' is not a finite number";
-        if (v < lo || v > hi || (lo_open && v == lo))
-          return text + " is out of range (" + range + ")";
-        return {};
-      },
-      "NUMBER " + range);
-}
 
 struct RecordArgs {
   CaptureRequest capture;

@@ -25,8 +25,14 @@ bool registerCommand(const std::string& name, const std::string& help, SetupFn s
 // parsed (exit 2), since an empty path would otherwise mean "not asked for".
 const CLI::Validator& outputPath();
 
+// Numbers checked as text, before CLI11 converts them (CLI11 2.1 turns an integer that
+// overflows into the type's largest value and takes "inf" and "nan" as reals): whole
+// numbers in [lo, hi], finite reals in [lo, hi] ((lo, hi] with lo_open).
+CLI::Validator integerIn(long long lo, long long hi);
+CLI::Validator realIn(double lo, double hi, bool lo_open = false);
+
 // The files of a recording folder a run reads (none for an empty path): inputs that no
-// output may replace (fslab::OutputSet).
+// output may replace (fslab::OutputSet). A EuRoC folder's: its cameras' data.csv.
 std::vector<std::filesystem::path> recordingInputs(const std::string& dir);
 
 // `--frames A:B` of a --recording command (parseFrameRange), or none when not given;

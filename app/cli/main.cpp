@@ -1,12 +1,16 @@
 // fslab-cli: the headless entry point. Each subcommand lives in its own cmd_*.cpp and
 // calls the same core functions, with the same option structs, as the GUI.
+#include <charconv>
+#include <cmath>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <vector>
 
 #include "app/cli/command.h"
 #include "app/cli/console.h"
+#include "core/io/euroc.h"
 #include "core/io/report.h"
 #include "core/util/error.h"
 
@@ -37,8 +41,55 @@ const CLI::Validator& outputPath() {
   return v;
 }
 
+// Numbers are checked as text, before CLI11 converts them: CLI11 2.1 turns an integer
+// that overflows into the type's largest value (`--frames 99999999999999999999` recorded
+// without end) and takes "inf" and "nan" as reals. The option is named by CLI11 in front
+// of the message ("--frames: ..."), and main() exits 2.
+CLI::Validator integerIn(long long lo, long long hi) {
+  const std::string range = std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        const char* b = text.data() + (!text.empty() && text[0] == '+');
+        const char* e = text.data() + text.size();
+        long long v = 0;
+        const auto [end, ec] = std::from_chars(b, e, v);
+        if (ec == std::errc::result_out_of_range) return "'" + text + "' is out of range (" + range + ")";
+        if (ec != std::errc() || end != e) return "'" + text + "' is not a whole number";
+        if (v < lo || v > hi) return text + " is out of range (" + range + ")";
+        return {};
+      },
+      "INT in " + range);
+}
+
+CLI::Validator realIn(double lo, double hi, bool lo_open) {
+  auto fmt = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  const std::string range = (lo_open ? "more than " : "") + fmt(lo) + " to " + fmt(hi);
+  return CLI::Validator(
+      [lo, hi, lo_open, range](std::string& text) -> std::string {
+        const char* b = text.data() + (!text.empty() && text[0] == '+');
+        const char* e = text.data() + text.size();
+        double v = 0;
+        const auto [end, ec] = std::from_chars(b, e, v);
+        if (ec == std::errc::result_out_of_range) return "'" + text + "' is out of range (" + range + ")";
+        if (ec != std::errc() || end != e) return "'" + text + "' is not a number";
+        if (!std::isfinite(v)) return "'" + text + "' is not a finite number";
+        if (v < lo || v > hi || (lo_open && v == lo))
+          return text + " is out of range (" + range + ")";
+        return {};
+      },
+      "NUMBER " + range);
+}
+
 std::vector<std::filesystem::path> recordingInputs(const std::string& dir) {
   if (dir.empty()) return {};
+  if (recordingLayout(dir) == RecordingLayout::kEuroc) {
+    const std::filesystem::path root = *eurocRoot(dir);
+    return {root / "cam0" / "data.csv", root / "cam1" / "data.csv"};
+  }
   return {std::filesystem::path(dir) / "frames.csv", std::filesystem::path(dir) / "session.json"};
 }
 

@@ -132,25 +132,6 @@ std::string cameraNames(const Rig& rig) {
   return s;
 }
 
-std::optional<std::vector<double>> fisheyeCoeffs(const CameraModel& m) {
-  switch (m.type) {
-    case ModelType::kKannalaBrandt:
-      return m.coeffs;
-    case ModelType::kEquidistant:
-      return std::vector<double>{0.0, 0.0, 0.0, 0.0};
-    case ModelType::kEquisolid:
-    case ModelType::kStereographic:
-    case ModelType::kOrthographic:
-    case ModelType::kPolynomial:
-    case ModelType::kDoubleSphere:
-    case ModelType::kEucm:
-    case ModelType::kMei:
-    case ModelType::kOcam:
-      break;
-  }
-  return std::nullopt;
-}
-
 bool isPinholeRadtan(const CameraModel& m) { return m.type == ModelType::kMei && m.xi == 0.0; }
 
 void throwNoForm(const Rig& rig, size_t i, const std::string& format, const std::string& what) {

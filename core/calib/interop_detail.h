@@ -46,10 +46,6 @@ std::string lower(std::string s);
 // "left, right"
 std::string cameraNames(const Rig& rig);
 
-// k1..k4 of OpenCV's cv::fisheye model (the Kannala-Brandt of ROS, ORB-SLAM3, basalt,
-// COLMAP) for kannala_brandt, and for equidistant (all 0: the same mapping); nullopt for
-// the other models.
-std::optional<std::vector<double>> fisheyeCoeffs(const CameraModel& m);
 // mei with xi = 0: a pinhole with OpenCV's radial-tangential k1, k2, p1, p2.
 bool isPinholeRadtan(const CameraModel& m);
 

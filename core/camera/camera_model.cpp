@@ -17,6 +17,25 @@
 
 namespace fslab {
 
+std::optional<std::vector<double>> fisheyeCoeffs(const CameraModel& m) {
+  switch (m.type) {
+    case ModelType::kKannalaBrandt:
+      return m.coeffs;
+    case ModelType::kEquidistant:
+      return std::vector<double>{0.0, 0.0, 0.0, 0.0};
+    case ModelType::kEquisolid:
+    case ModelType::kStereographic:
+    case ModelType::kOrthographic:
+    case ModelType::kPolynomial:
+    case ModelType::kDoubleSphere:
+    case ModelType::kEucm:
+    case ModelType::kMei:
+    case ModelType::kOcam:
+      break;
+  }
+  return std::nullopt;
+}
+
 std::string_view modelTypeName(ModelType type) {
   switch (type) {
 #define FSLAB_NAME(e, name) \

@@ -122,6 +122,11 @@ struct CameraModel {
                      std::vector<unsigned char>* ok) const;
 };
 
+// k1..k4 of OpenCV's cv::fisheye model (the Kannala-Brandt of Kalibr's pinhole-equi, ROS,
+// ORB-SLAM3, basalt, COLMAP, the EuRoC sensor.yaml) for kannala_brandt, and for
+// equidistant (all 0: the same mapping); nullopt for the other models.
+std::optional<std::vector<double>> fisheyeCoeffs(const CameraModel& m);
+
 // The model's parameter vector: [fx, fy, cx, cy, then the model's parameters in the
 // order of its kParams] (numbers, or a list's values in order):
 //   polynomial: c1..cn; kannala_brandt: k1..k4; double_sphere: xi, alpha; eucm: alpha,

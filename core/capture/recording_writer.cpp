@@ -11,6 +11,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/io/recording.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
 
@@ -89,7 +90,7 @@ RecordingWriter::RecordingWriter(const fs::path& dir, const CaptureSettings& sou
   writeFileAtomic(dir_ / "session.json", session_.dump(2) + "\n");
   csv_ = std::fopen((dir_ / "frames.csv").c_str(), "wb");
   if (!csv_) throw InputError((dir_ / "frames.csv").string() + ": cannot create: " + std::strerror(errno));
-  std::fputs(mixed_ ? "index,t_ns,mixed\n" : "index,t_left_ns,t_right_ns,left,right\n", csv_);
+  std::fprintf(csv_, "%s\n", mixed_ ? kMixedFramesHeader : kStereoFramesHeader);
   std::fflush(csv_);
   thread_ = std::thread([this] { run(); });
 }

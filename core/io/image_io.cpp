@@ -213,6 +213,8 @@ std::string readImageBytes(const std::filesystem::path& path) {
   return readFile(path);
 }
 
+cv::Mat decodeChecked(const std::string& bytes, const ImageHeader& header, const std::filesystem::path& path);
+
 cv::Mat decode(const std::filesystem::path& path, const std::optional<cv::Size>& expected,
                const std::string& expected_what) {
   const std::string bytes = readImageBytes(path);
@@ -223,6 +225,10 @@ cv::Mat decode(const std::filesystem::path& path, const std::optional<cv::Size>&
                      std::to_string(expected->width) + "x" + std::to_string(expected->height) +
                      " in the rig");
   }
+  return decodeChecked(bytes, header, path);
+}
+
+cv::Mat decodeChecked(const std::string& bytes, const ImageHeader& header, const std::filesystem::path& path) {
   // Decode from memory: imdecode reports failure the same way for every format, and a
   // file that shrinks while being read is caught by readFile.
   cv::Mat image;
@@ -286,6 +292,28 @@ cv::Mat readGreyImage(const std::filesystem::path& path) {
   if (image.depth() == CV_16U) image.convertTo(image, CV_8U, 1.0 / 257.0);
   else if (image.depth() != CV_8U) throw InputError(path.string() + ": unsupported pixel depth");
   return image;
+}
+
+void OneSizeCheck::check(const ImageHeader& h, const std::filesystem::path& path) {
+  if (!first_) {
+    first_ = h;
+    first_path_ = path;
+  } else if (h.width != first_->width || h.height != first_->height) {
+    throw InputError(path.string() + ": " + std::to_string(h.width) + "x" + std::to_string(h.height) + " px, but " +
+                     first_path_.string() + " (the camera's first image) is " + std::to_string(first_->width) + "x" +
+                     std::to_string(first_->height) + " px: a camera's images must have one size");
+  }
+}
+
+ImageHeader copyImageAsPng(const std::filesystem::path& from, const std::filesystem::path& to) {
+  const std::string bytes = readImageBytes(from);
+  const ImageHeader header = checkedImageHeader(bytes, from.string());
+  if (header.format == "PNG") {
+    writeFileAtomic(to, bytes);  // the file as it is: nothing to re-encode
+  } else {
+    writePngAtomic(to, decodeChecked(bytes, header, from));
+  }
+  return header;
 }
 
 void writePngAtomic(const std::filesystem::path& path, const cv::Mat& image) {

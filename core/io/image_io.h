@@ -34,6 +34,17 @@ ImageHeader checkedImageHeader(std::string_view bytes, const std::string& what);
 // The same for a file (read, not decoded); InputError "<path>: ..." also for no file.
 ImageHeader readImageFileHeader(const std::filesystem::path& path);
 
+// Holds a sequence of images (one camera's) to the size of the first one checked.
+class OneSizeCheck {
+ public:
+  // Throws InputError "<path>: WxH px, but <first> (the camera's first image) is W0xH0 px".
+  void check(const ImageHeader& header, const std::filesystem::path& path);
+
+ private:
+  std::optional<ImageHeader> first_;
+  std::filesystem::path first_path_;
+};
+
 // Reads an image as stored (8- or 16-bit, grey or colour). Throws InputError:
 // "<path>: cannot open: no such file", "<path>: is a FIFO, not a regular file" (any
 // input that is not a regular file, core/util/file_checks.h), "<path>: not a readable
@@ -45,6 +56,11 @@ cv::Mat readImage(const std::filesystem::path& path, const RigCamera& camera);
 
 // Reads an image and converts it to 8-bit grey.
 cv::Mat readGreyImage(const std::filesystem::path& path);
+
+// Copies an image file to `to` as PNG: a PNG's bytes as they are, another format decoded
+// and written as PNG (every pixel and its depth kept). Returns the source's header. Throws
+// InputError naming `from` as readImage does, or `to` when it cannot be written.
+ImageHeader copyImageAsPng(const std::filesystem::path& from, const std::filesystem::path& to);
 
 // Atomic PNG write; InputError naming the path on failure.
 void writePngAtomic(const std::filesystem::path& path, const cv::Mat& image);

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <string>
 
+#include "core/io/euroc.h"
+#include "core/io/image_io.h"
 #include "core/io/json_reader.h"
 #include "core/util/atomic_file.h"
 #include "core/util/error.h"
@@ -61,9 +63,17 @@ void checkTime(std::int64_t t, std::int64_t* last, bool first, long index, const
 
 }  // namespace
 
+std::optional<RecordingLayout> recordingLayout(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir / "frames.csv", ec)) return RecordingLayout::kFslab;
+  if (eurocRoot(dir)) return RecordingLayout::kEuroc;
+  return std::nullopt;
+}
+
 Recording readRecording(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir)) throw InputError(dir.string() + ": not a recording folder");
+  if (recordingLayout(dir) == RecordingLayout::kEuroc) return readEuroc(dir);
   Recording rec;
   rec.dir = dir;
   const fs::path session = dir / "session.json";
@@ -82,11 +92,11 @@ Recording readRecording(const std::filesystem::path& dir) {
   if (lines.empty()) throw InputError(csv_path.string() + ": empty (no header)");
   std::string h = lines[0];
   if (!h.empty() && h.back() == '\r') h.pop_back();
-  if (h == "index,t_left_ns,t_right_ns,left,right") rec.mixed = false;
-  else if (h == "index,t_ns,mixed") rec.mixed = true;
+  if (h == kStereoFramesHeader) rec.mixed = false;
+  else if (h == kMixedFramesHeader) rec.mixed = true;
   else
-    throw InputError(csv_path.string() + ": line 1: expected header 'index,t_left_ns,t_right_ns,left,right' or "
-                     "'index,t_ns,mixed', got '" + h + "'");
+    throw InputError(csv_path.string() + ": line 1: expected header '" + kStereoFramesHeader + "' or '" +
+                     kMixedFramesHeader + "', got '" + h + "'");
   std::int64_t last_left = 0, last_right = 0;
   std::size_t last_line = 0;
   for (size_t i = 1; i < lines.size(); ++i) {
@@ -181,7 +191,60 @@ std::vector<Warning> recordingWarnings(const Recording& recording) {
                   s.column.c_str(), -s.seconds(), static_cast<long long>(s.from_ns), static_cast<long long>(s.to_ns));
     out.push_back({"clock_step", text, s.index});
   }
+  out.insert(out.end(), recording.read_warnings.begin(), recording.read_warnings.end());
   return out;
+}
+
+namespace {
+
+// Copies one camera's image of row `row` into `out/folder/NNNNNN.png`, held to the
+// camera's one size. Returns the path relative to `out`.
+std::string copyFrameImage(const std::filesystem::path& from, const std::filesystem::path& out,
+                           const char* folder, std::size_t row, OneSizeCheck* size) {
+  char name[40];
+  std::snprintf(name, sizeof name, "%s/%06zu.png", folder, row);
+  size->check(copyImageAsPng(from, out / name), from);
+  return name;
+}
+
+}  // namespace
+
+void copyRecording(const Recording& recording, const std::filesystem::path& out, const nlohmann::json& session) {
+  namespace fs = std::filesystem;
+  OneSizeCheck size[2];
+  std::string csv = std::string(recording.mixed ? kMixedFramesHeader : kStereoFramesHeader) + "\n";
+  for (const char* sub : recording.mixed ? std::vector<const char*>{"mixed"} : std::vector<const char*>{"left", "right"}) {
+    std::error_code ec;
+    fs::create_directories(out / sub, ec);
+    if (ec) throw InputError((out / sub).string() + ": cannot create folder: " + ec.message());
+  }
+  for (std::size_t i = 0; i < recording.frames.size(); ++i) {
+    const RecordingFrame& f = recording.frames[i];
+    if (recording.mixed) {
+      const std::string m = copyFrameImage(f.mixed, out, "mixed", i, &size[0]);
+      csv += std::to_string(f.index) + "," + std::to_string(f.t_ns) + "," + m + "\n";
+    } else {
+      const std::string l = copyFrameImage(f.left, out, "left", i, &size[0]);
+      const std::string r = copyFrameImage(f.right, out, "right", i, &size[1]);
+      csv += std::to_string(f.index) + "," + std::to_string(f.t_left_ns) + "," + std::to_string(f.t_right_ns) + "," +
+             l + "," + r + "\n";
+    }
+  }
+  // The rows last, as a recording is written: a folder cut off holds no row without images.
+  writeFileAtomic(out / "session.json", session.dump(2) + "\n");
+  writeFileAtomic(out / "frames.csv", csv);
+}
+
+std::optional<Rig> recordingRig(const Recording& recording) {
+  const nlohmann::json& s = recording.session;
+  if (!s.is_object() || !s.contains("rig")) return std::nullopt;
+  try {
+    Rig rig = rigFromJson(s["rig"], recording.dir);
+    resolveMaskPaths(rig, recording.dir);
+    return rig;
+  } catch (const InputError& e) {
+    throw InputError((recording.dir / "session.json").string() + ": rig." + e.what());
+  }
 }
 
 bool recordingSwapFields(const Recording& recording) {

@@ -2,7 +2,8 @@
 // the images. Stereo sources: `index,t_left_ns,t_right_ns,left,right`; mixed sources:
 // `index,t_ns,mixed`. Image paths are relative to the folder. A recording cut off at any
 // moment is readable up to its last complete row: a final line without its newline is
-// ignored (it was being appended when the writer stopped).
+// ignored (it was being appended when the writer stopped). A folder without frames.csv
+// that holds a EuRoC dataset (core/io/euroc.h) is read as a recording too.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/report.h"
+#include "core/io/rig.h"
 
 namespace fslab {
 
@@ -41,7 +43,19 @@ struct Recording {
   nlohmann::json session;  // session.json (null if absent)
   std::vector<RecordingFrame> frames;
   std::vector<ClockStep> clock_steps;  // in row order; empty for a steady clock
+  // What reading assumed of the folder's layout: a EuRoC folder's inexact and missing
+  // pairs (core/io/euroc.h). Empty for a recording folder.
+  std::vector<Warning> read_warnings;
 };
+
+// frames.csv's headers (spec, "Recording folder").
+inline constexpr const char* kStereoFramesHeader = "index,t_left_ns,t_right_ns,left,right";
+inline constexpr const char* kMixedFramesHeader = "index,t_ns,mixed";
+
+// What a folder holds: a recording (frames.csv), a EuRoC dataset (mav0/cam0/data.csv, or
+// cam0/data.csv in the folder itself), or neither.
+enum class RecordingLayout { kFslab, kEuroc };
+std::optional<RecordingLayout> recordingLayout(const std::filesystem::path& dir);
 
 // Throws InputError naming the file and line: "rec/frames.csv: line 7: expected 5 fields".
 // Refused besides malformed rows: an index outside 0..limits::kMaxFrameIndex or not above
@@ -49,12 +63,22 @@ struct Recording {
 // empty, absolute or holds '..', and a frames.csv larger than limits::kMaxCsvFileBytes.
 // A timestamp before the previous row's is kept as a ClockStep, not refused: the frames
 // were taken in index order whatever the clock said, and refusing would lose them.
+// A folder that is not a recording but a EuRoC dataset is read by readEuroc with its
+// default tolerance.
 Recording readRecording(const std::filesystem::path& dir);
+
+// Writes `recording` as a new recording folder into `out` (which must exist): `session` as
+// session.json, frames.csv with the recording's indices and times, and each image copied to
+// left/, right/ or mixed/ as NNNNNN.png (the row's number: PNGs byte for byte, other
+// formats re-encoded as PNG, every pixel kept). Throws InputError naming the image for a
+// missing or bad one, and one of a camera's images whose size is not its first image's.
+void copyRecording(const Recording& recording, const std::filesystem::path& out, const nlohmann::json& session);
 
 // What the commands and the app say about a recording before measuring it: each camera
 // that session.json's capture_stats says was lost and did not come back ("camera_lost":
 // the recording is incomplete) or came back ("camera_gap": no pairs for a while), then
-// each clock step ("clock_step", the frame's index: times are not comparable across it).
+// each clock step ("clock_step", the frame's index: times are not comparable across it),
+// then the read_warnings.
 std::vector<Warning> recordingWarnings(const Recording& recording);
 
 // A part of a recording by frames.csv index, [begin, end) with either end open: "A:B",
@@ -73,6 +97,10 @@ FrameRange parseFrameRange(const std::string& text, const std::string& option);
 // Keeps the recording's frames in `range` (clock_steps stay: they describe the recording).
 // InputError naming `option` and the recording's first and last index if none is left.
 void selectFrames(Recording* recording, const FrameRange& range, const std::string& option);
+
+// The rig session.json holds ("rig", masks relative to the folder), or nullopt. Throws
+// InputError "<dir>/session.json: rig.<key>: ..." for a bad one.
+std::optional<Rig> recordingRig(const Recording& recording);
 
 // Whether a mixed recording's frames hold the left camera in the odd rows: the source's
 // `--swap-fields` at recording time, kept in session.json ("swap_fields"; false if absent).

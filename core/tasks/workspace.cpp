@@ -103,13 +103,8 @@ Workspace recordingWorkspace(const fs::path& dir, long frame, const std::optiona
   Rig use;
   if (rig) {
     use = *rig;
-  } else if (rec.session.is_object() && rec.session.contains("rig")) {
-    try {
-      use = rigFromJson(rec.session["rig"], dir);
-      resolveMaskPaths(use, dir);
-    } catch (const InputError& e) {
-      throw InputError((dir / "session.json").string() + ": rig." + e.what());
-    }
+  } else if (std::optional<Rig> own = recordingRig(rec)) {
+    use = std::move(*own);
   } else {
     throw InputError(dir.string() + ": the recording's session.json holds no rig; open a rig file first");
   }

@@ -25,6 +25,7 @@
 
 #include "tests/support/mixed_recording.h"
 #include "tests/ui/gui_window.h"
+#include "core/io/euroc.h"
 #include "core/io/floor_params.h"
 #include "core/io/json_reader.h"
 #include "core/io/mixed_frame.h"
@@ -310,6 +311,26 @@ TEST_F(SessionGuiTest, RecordingOpensWithItsRigAndStepsThroughFrames) {
   ASSERT_TRUE(w->sessions()->saveSession(file));
   EXPECT_EQ(readSession(file.toStdString()).source.frame, 1);
   EXPECT_EQ(parseJsonFile(file.toStdString())["source"]["path"], "rec");
+}
+
+// A EuRoC folder (Kalibr's, basalt's layout, here the recording above converted) opens as a
+// recording with the window's rig, its frames and times as the recording's.
+TEST_F(SessionGuiTest, EurocFolderOpensAsARecordingWithTheWindowsRig) {
+  const fs::path root = fs::path(dir->path().toStdString());
+  const Recording rec = readRecording(writeRecording(scene_dir, root / "rec-for-euroc"));
+  fs::create_directories(root / "euroc");
+  writeEuroc(rec, std::nullopt, root / "euroc");
+  EXPECT_EQ(SessionManager::classify(path(root / "euroc")), SessionManager::FileKind::kRecording);
+  auto w = newWindow();
+  drop(w.get(), {path(scene_dir / "rig.json")});
+  ASSERT_EQ(w->workspace().rig.cameras.size(), 2u);
+  drop(w.get(), {path(root / "euroc")});
+  ASSERT_TRUE(QTest::qWaitFor([&]() { return w->workspace().source.kind == SessionSource::Kind::kRecording; },
+                              kTimeoutMs));
+  EXPECT_EQ(w->workspace().recording_frames, 3);
+  EXPECT_EQ(cv::norm(w->workspace().left, cv::imread(rec.frames[0].left.string(), cv::IMREAD_GRAYSCALE),
+                     cv::NORM_INF),
+            0.0);
 }
 
 // A recording that says something of itself (here a clock set back between frames 1 and

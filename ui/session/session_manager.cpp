@@ -13,6 +13,7 @@
 #include "core/io/image_io.h"
 #include "core/io/json_reader.h"
 #include "core/io/landmarks.h"
+#include "core/io/recording.h"
 #include "core/io/report.h"
 #include "core/util/error.h"
 #include "core/tasks/workspace.h"
@@ -65,7 +66,8 @@ void SessionManager::checkModified() { setModified(snapshot() != saved_); }
 SessionManager::FileKind SessionManager::classify(const QString& path) {
   const QFileInfo info(path);
   if (info.isDir()) {
-    return QFileInfo(QDir(path).filePath("frames.csv")).exists() ? FileKind::kRecording : FileKind::kUnknown;
+    // A recording folder or a EuRoC dataset, read alike (core/io/recording.h).
+    return recordingLayout(toPath(path)) ? FileKind::kRecording : FileKind::kUnknown;
   }
   const QString suffix = info.suffix().toLower();
   if (suffix == "json") {

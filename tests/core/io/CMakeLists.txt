@@ -6,3 +6,5 @@ fslab_add_test(io_landmarks_test SOURCES landmarks_test.cpp DEPS fslab_io)
 fslab_add_test(io_floor_params_test SOURCES floor_params_test.cpp DEPS fslab_io)
 fslab_add_test(io_recording_test SOURCES recording_test.cpp DEPS fslab_io)
 fslab_add_test(io_image_io_test SOURCES image_io_test.cpp DEPS fslab_io)
+# EuRoC folders both ways, on recordings of the project's recorder (capture), and through fslab-cli.
+fslab_add_test(io_euroc_test SOURCES euroc_test.cpp DEPS fslab_io fslab_capture)
