@@ -9,3 +9,4 @@ fslab_add_test(floor_points_test SOURCES floor_points_test.cpp DEPS fslab_floor)
 fslab_add_test(height_raster_test SOURCES height_raster_test.cpp DEPS fslab_floor yaml-cpp)
 fslab_add_test(floor_exports_cli_test SOURCES floor_exports_cli_test.cpp DEPS yaml-cpp ${OpenCV_LIBS} Eigen3::Eigen
   LABELS slow)
+fslab_add_test(height_map_test SOURCES height_map_test.cpp DEPS fslab_floor)
