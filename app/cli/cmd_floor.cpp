@@ -166,20 +166,7 @@ int runFloor(const FloorArgs& a) {
   for (const FramePaths& f : frames) {
     // Checked against the rig here so that a message names the file.
     // A mixed frame is split into its fields once: the frame's left and right are them.
-    FloorFrame frame;
-    frame.index = f.index;
-    frame.fields = !f.mixed.empty();
-    frame.swap_fields = mixed_swap;
-    if (frame.fields) {
-      const cv::Mat mixed = toGrey8(readImage(f.mixed, rig.left()), rig.left(), f.mixed.string());
-      checkMixedFrame(mixed, f.mixed.string());
-      Fields split = splitMixedFrame(mixed, mixed_swap);
-      frame.left = std::move(split.left);
-      frame.right = std::move(split.right);
-    } else {
-      frame.left = toGrey8(readImage(f.left, rig.left()), rig.left(), f.left.string());
-      frame.right = toGrey8(readImage(f.right, rig.right()), rig.right(), f.right.string());
-    }
+    FloorFrame frame = readFloorFrame(rig, f.left, f.right, f.mixed, mixed_swap, f.index);
     if (tracker && observations) {
       frame.observations = &observations->cameras;
       if (f.index) {

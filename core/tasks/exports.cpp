@@ -79,6 +79,7 @@ void ExportSpec<Source>::writeAt(const Source& source, const fs::path& path) con
 
 template struct ExportSpec<FloorExportSource>;
 template struct ExportSpec<ObjectsExportSource>;
+template struct ExportSpec<MapExportSource>;
 template struct ExportSpec<ProfileExportSource>;
 
 std::string floorHeightsCsv(const FloorResult& result) {
@@ -143,6 +144,40 @@ const std::vector<ExportSpec<FloorExportSource>>& floorExports() {
        .extensions = {".png"},
        .tooltip = "The world-grid heights as a 16-bit PNG and, beside it, its YAML (resolution, origin, height "
                   "scale; docs/formats.md)"},
+  };
+  return table;
+}
+
+const std::vector<ExportSpec<MapExportSource>>& mapExports() {
+  using S = MapExportSource;
+  static const std::vector<ExportSpec<S>> table{
+      {.id = "map",
+       .title = "fused map CSV",
+       .menu_text = "fused &map CSV",
+       .file_name = "map.csv",
+       .filter = "CSV files (*.csv)",
+       .cli_flag = "--out",
+       .cli_help = "fused map CSV: X,Z,count,height,sigma,min,max, one row per observed cell",
+       .write = [](const S& s, const ExportPaths& p) { writeFileAtomic(p.path, heightMapCsv(s.map.cells())); }},
+      {.id = "raster",
+       .title = "fused map raster PNG",
+       .menu_text = "fused map &raster PNG",
+       .file_name = "map.png",
+       .filter = "PNG images (*.png)",
+       .cli_flag = "--raster",
+       .cli_help = "the reliable cells' heights as a 16-bit PNG with MAP.yaml beside it (ROS map_server / grid_map)",
+       .write =
+           [](const S& s, const ExportPaths& p) {
+             const HeightGrid grid = s.map.reliableGrid();
+             if (grid.cells.empty())
+               throw InputError(p.path.string() + ": no cell of the map was seen " +
+                                std::to_string(s.map.options().min_count) + " times: the raster would be empty");
+             if (p.companions.size() != 1) throw std::logic_error("the raster export needs its YAML's path");
+             writeHeightRaster(p.path, p.companions[0], heightRaster(grid, s.frame), p.name);
+           },
+       .companions = {{".yaml", "YAML"}},
+       .extensions = {".png"},
+       .tooltip = "The fused map's reliable cells as a 16-bit PNG and, beside it, its YAML (docs/formats.md)"},
   };
   return table;
 }

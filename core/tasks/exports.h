@@ -12,6 +12,7 @@
 
 #include "core/floor/floor_pipeline.h"
 #include "core/floor/floor_points.h"
+#include "core/floor/height_map.h"
 #include "core/floor/profile.h"
 #include "core/io/floor_params.h"
 #include "core/io/output_frame.h"
@@ -96,6 +97,15 @@ std::string floorHeightsCsv(const FloorResult& result);
 // heights (--out), grid (--grid-out), rectified-left, rectified-right, disparity,
 // points (--points-out), raster (--raster, with its YAML).
 const std::vector<ExportSpec<FloorExportSource>>& floorExports();
+
+// What the fused map's exports write (`fslab-cli map`, core/tasks/map_run.h).
+struct MapExportSource {
+  const HeightMap& map;
+  OutputFrame frame = OutputFrame::kFslab;  // of the raster's coordinates (--z-up)
+};
+// map (--out: MAP.csv, every observed cell), raster (--raster: the reliable cells as a
+// 16-bit PNG with its YAML).
+const std::vector<ExportSpec<MapExportSource>>& mapExports();
 
 struct ObjectsExportSource {
   const ObjectsResult& result;

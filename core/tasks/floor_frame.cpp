@@ -5,6 +5,7 @@
 
 #include "core/floor/floor_warnings.h"
 #include "core/io/json_reader.h"
+#include "core/io/image_io.h"
 #include "core/io/mixed_frame.h"
 #include "core/util/error.h"
 #include "core/util/timing.h"
@@ -23,12 +24,10 @@ std::size_t FloorFrameResult::validSamples() const {
   return valid;
 }
 
-namespace {
-
-// Section II for one frame: the pose from the given observations, or from the markers
-// found in the images (a mixed frame's fields shown at the full frame's size, whose pixels
-// are the rig's, as the app's views show them).
-void trackPose(PoseTracker& tracker, const Rig& rig, const FloorFrame& frame, FloorFrameResult* out) {
+// The pose from the given observations, or from the markers found in the images (a mixed
+// frame's fields shown at the full frame's size, whose pixels are the rig's, as the app's
+// views show them).
+void trackFloorFramePose(PoseTracker& tracker, const Rig& rig, const FloorFrame& frame, FloorFrameResult* out) {
   if (frame.observations) {
     out->pose = tracker.update(*frame.observations);
     return;
@@ -43,7 +42,24 @@ void trackPose(PoseTracker& tracker, const Rig& rig, const FloorFrame& frame, Fl
   out->pose = std::move(det.pose);
 }
 
-}  // namespace
+FloorFrame readFloorFrame(const Rig& rig, const std::filesystem::path& left, const std::filesystem::path& right,
+                          const std::filesystem::path& mixed, bool swap_fields, std::optional<long> index) {
+  FloorFrame frame;
+  frame.index = index;
+  frame.fields = !mixed.empty();
+  frame.swap_fields = swap_fields;
+  if (frame.fields) {
+    const cv::Mat image = toGrey8(readImage(mixed, rig.left()), rig.left(), mixed.string());
+    checkMixedFrame(image, mixed.string());
+    Fields split = splitMixedFrame(image, swap_fields);
+    frame.left = std::move(split.left);
+    frame.right = std::move(split.right);
+  } else {
+    frame.left = toGrey8(readImage(left, rig.left()), rig.left(), left.string());
+    frame.right = toGrey8(readImage(right, rig.right()), rig.right(), right.string());
+  }
+  return frame;
+}
 
 FloorFrameResult runFloorFrame(FloorPipeline& pipeline, PoseTracker* tracker, const Rig& rig, const FloorFrame& frame,
                                const FloorParams& params, const FloorFrameOptions& options) {
@@ -52,7 +68,7 @@ FloorFrameResult runFloorFrame(FloorPipeline& pipeline, PoseTracker* tracker, co
   if (tracker) {
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      trackPose(*tracker, rig, frame, &out);
+      trackFloorFramePose(*tracker, rig, frame, &out);
     } catch (const std::exception& e) {
       if (!options.keep_poses_on_failure) throw;
       out.pose.reset();

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -72,6 +73,18 @@ struct FloorFrameResult {
   std::vector<Warning> warnings() const;
   std::size_t validSamples() const;
 };
+
+// A recording's frame read as runFloorFrame takes it: a stereo pair (`left`, `right`) or
+// one camera's mixed frame (`mixed`, split into its fields), each image checked against
+// the rig and converted to 8-bit grey; messages name the file.
+FloorFrame readFloorFrame(const Rig& rig, const std::filesystem::path& left, const std::filesystem::path& right,
+                          const std::filesystem::path& mixed, bool swap_fields, std::optional<long> index);
+
+// Section II for one frame: `tracker` updated from the frame's landmarks (its given
+// observations, or the markers found in the images); `out`'s pose and landmarks_detected
+// set. Throws PoseRejected as the tracker does. runFloorFrame calls it; the map's task
+// (map_run.h) too, which measures the frame with the rig file's poses instead.
+void trackFloorFramePose(PoseTracker& tracker, const Rig& rig, const FloorFrame& frame, FloorFrameResult* out);
 
 // Runs one frame. `tracker` may be null (the rig's poses are used as they are); else it
 // is updated from the frame's landmarks and its rig is the one measured with. Throws
