@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "core/synth/scene.h"
+#include "core/synth/walk.h"
 #include "core/util/error.h"
 
 namespace fslab {
@@ -134,6 +135,26 @@ Scene roadScene(bool with_objects) {
 }
 
 }  // namespace
+
+// The walk's world (walk.h): a textured floor, a 4 cm step 0.6 m deep across the corridor
+// at Z 1.6..2.2 and a ramp rising 0..5 cm over Z 2.5..3.1; the rig at rest at the origin.
+Scene walkScene(const WalkOptions& options) {
+  options.check();
+  Scene s;
+  s.name = "walk";
+  const Eigen::Quaterniond orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(deg(35.0), Eigen::Vector3d::UnitX())) *
+      Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()));
+  s.rig.cameras.push_back(equidistantCamera("left", options.image_size, 200.0, {0.06, 0.6, 0.0}, orientation));
+  s.rig.cameras.push_back(equidistantCamera("right", options.image_size, 200.0, {-0.06, 0.6, 0.0}, orientation));
+  s.boxes = {{0.0, 1.9, 2.0, 0.6, 0.04, 0.0, "step"}};
+  s.ramps = {{0.0, 2.8, 2.0, 0.6, 0.05, 0.0, "ramp"}};
+  s.texture_scale = 0.01;
+  s.seed = 3;
+  s.noise_sigma = 1.0;
+  s.truth_area = {0.0, 2.0, 1.2, 4.0, 0.02};
+  return s;
+}
 
 std::vector<std::string> builtinSceneNames() { return {"floor", "road", "road-background"}; }
 
