@@ -55,6 +55,7 @@ void expectDistinctRows(const std::vector<ExportSpec<Source>>& table, const std:
 TEST(Exports, RowsAreDistinct) {
   expectDistinctRows(floorExports(), "--out");
   expectDistinctRows(objectsExports(), "--out");
+  expectDistinctRows(mapExports(), "--out");
   // The CLI refuses these with --recording (its message lists them in this order).
   std::string single;
   for (const auto& e : floorExports())
@@ -98,6 +99,32 @@ TEST(Exports, FloorWritersWriteTheSource) {
   }
   EXPECT_FALSE(fs::exists(dir / "g.csv"));
   fs::remove_all(dir);
+}
+
+TEST(Exports, MapWritersWriteTheMap) {
+  const fs::path dir = testing::freshTempDir("exports-map-test");
+  HeightMap map({0.02, 3.0, 2});
+  // Two frames over two cells at X < 0 and one frame over a third: two reliable cells.
+  for (int f = 0; f < 2; ++f)
+    map.addFrame({{Eigen::Vector3d(-0.01, 0.004, 0.03), 0.001}, {Eigen::Vector3d(-0.03, 0.010, 0.05), 0.001}});
+  map.addFrame({{Eigen::Vector3d(0.11, 0.0, 0.11), 0.001}});
+  const MapExportSource source{map};
+  exportSpec(mapExports(), "map").writeAt(source, dir / "m.csv");
+  EXPECT_EQ(readFile(dir / "m.csv"), heightMapCsv(map.cells()));
+  const auto& raster = exportSpec(mapExports(), "raster");
+  raster.writeAt(source, dir / "m.png");
+  const HeightRaster want = heightRaster(map.reliableGrid(), OutputFrame::kFslab);
+  const cv::Mat png = cv::imread((dir / "m.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(png.size(), cv::Size(2, 2));  // the reliable cells' box: 2 x 2 cells, one empty
+  EXPECT_EQ(cv::norm(png, want.image, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::countNonZero(png), 2);
+  EXPECT_EQ(readFile(dir / "m.yaml"), heightRasterYaml(want, "m.png"));
+  // No reliable cell: named, nothing written.
+  HeightMap sparse({0.02, 3.0, 5});
+  sparse.addFrame({{Eigen::Vector3d(0, 0, 0), 0.001}});
+  EXPECT_THROW(raster.writeAt(MapExportSource{sparse}, dir / "none.png"), InputError);
+  EXPECT_FALSE(fs::exists(dir / "none.png"));
+  EXPECT_FALSE(fs::exists(dir / "none.yaml"));
 }
 
 TEST(Exports, ViewExportsAreTheProfile) {
