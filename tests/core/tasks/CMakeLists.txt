@@ -5,4 +5,4 @@ fslab_add_test(floor_frame_test SOURCES floor_frame_test.cpp DEPS fslab_tasks LA
 fslab_add_test(objects_frame_test SOURCES objects_frame_test.cpp DEPS fslab_tasks LABELS slow)
 fslab_add_test(calibration_test SOURCES calibration_test.cpp DEPS fslab_tasks)
 fslab_add_test(exports_test SOURCES exports_test.cpp DEPS fslab_tasks)
-fslab_add_test(map_run_test SOURCES map_run_test.cpp DEPS fslab_tasks LABELS slow)
+fslab_add_test(map_run_test SOURCES map_run_test.cpp DEPS fslab_tasks LABELS slow TIMEOUT 900)

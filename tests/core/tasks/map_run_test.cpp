@@ -25,6 +25,8 @@
 #include "core/io/poses.h"
 #include "core/io/recording.h"
 #include "core/synth/raycast.h"
+#include "core/synth/renderer.h"
+#include "core/util/error.h"
 #include "core/synth/walk.h"
 #include "tests/support/files.h"
 
@@ -168,6 +170,40 @@ TEST_F(WalkMap, TheCliRefusesWhatItCannotUse) {
   std::ofstream(partial) << text.substr(0, text.rfind('\n', text.size() - 2) + 1);
   EXPECT_EQ(rc(base + " --cell 0.02 --poses " + partial.string()), 2);
   EXPECT_FALSE(fs::exists(out));
+}
+
+// With --landmarks: the poses tracked from the floor scene's markers (section II) give the
+// map the truth poses give, within the pose's error. Two frames of the one pair: the
+// target area is the world's (the rig file's poses are the truth), so both maps lie where
+// the floor is.
+TEST(MapRun, TrackedPosesGiveTheMapTheTruthGives) {
+  const Scene scene = builtinScene("floor");
+  const RenderedScene r = renderScene(scene);
+  FloorFrame frame;
+  frame.left = r.left;
+  frame.right = r.right;
+  FloorParams params;
+  params.target_area = TargetArea{Eigen::Vector3d(-0.4, 0.0, -1.0), 1.6, 2.0, 0.0};
+  MapRunOptions options;
+  options.map.min_count = 2;
+  PoseTracker tracker(r.rig, r.landmarks);
+  MapRun tracked(r.rig, params, options, &tracker), given(r.rig, params, options);
+  for (long k = 0; k < 2; ++k) {
+    frame.index = k;
+    const MapRunFrame t = tracked.addFrame(frame);
+    ASSERT_TRUE(t.pose);
+    EXPECT_LT(t.pose->rms_px, 1.0);
+    EXPECT_LT((t.world_from_left.position - r.rig.left().pose->position).norm(), 0.005);
+    given.addFrame(frame, &*r.rig.left().pose);
+  }
+  std::map<std::pair<int, int>, double> truth_map;
+  for (const MapCell& c : given.map().cells()) truth_map[{c.ix, c.iz}] = c.height;
+  std::vector<double> differences;
+  for (const MapCell& c : tracked.map().cells())
+    if (truth_map.count({c.ix, c.iz})) differences.push_back(std::abs(c.height - truth_map.at({c.ix, c.iz})));
+  ASSERT_GT(differences.size(), 900u);
+  EXPECT_LT(p90(differences), 0.0015);  // 0.69 mm measured
+  EXPECT_THROW(given.addFrame(frame), InputError);  // no pose and no tracker
 }
 
 }  // namespace
