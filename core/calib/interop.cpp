@@ -421,9 +421,9 @@ constexpr FormatInfo kFormats[] = {
     {CalibFileFormat::kOcam, "ocam", "OCamCalib calib_results.txt", true, false, 1},
     {CalibFileFormat::kRos, "ros", "ROS camera_info", true, true, 1},
     {CalibFileFormat::kMrcal, "mrcal", "mrcal .cameramodel", true, true, 1},
-    {CalibFileFormat::kOrbSlam3, "orbslam3", "ORB-SLAM3 settings", false, true, 2},
-    {CalibFileFormat::kBasalt, "basalt", "basalt calibration", false, true, 0},
-    {CalibFileFormat::kColmap, "colmap", "COLMAP cameras.txt", false, true, 0},
+    {CalibFileFormat::kOrbSlam3, "orbslam3", "ORB-SLAM3 settings", true, true, 2},
+    {CalibFileFormat::kBasalt, "basalt", "basalt calibration", true, true, 0},
+    {CalibFileFormat::kColmap, "colmap", "COLMAP cameras.txt", true, true, 0},
 };
 
 const FormatInfo& info(CalibFileFormat f) {
@@ -431,12 +431,6 @@ const FormatInfo& info(CalibFileFormat f) {
     if (i.format == f) return i;
   }
   throw std::logic_error("calibration file format without an entry");
-}
-
-// Export-only formats named when such a file is given as input.
-[[noreturn]] void throwExportOnly(const fs::path& path, CalibFileFormat f) {
-  throw InputError(path.string() + ": is " + info(f).title + " (" + info(f).name +
-                   "), which fslab writes but does not read (read: " + formatNames(false) + ")");
 }
 
 bool hasLineStarting(const std::string& text, const std::vector<std::string>& prefixes) {
@@ -449,13 +443,21 @@ bool hasLineStarting(const std::string& text, const std::vector<std::string>& pr
   return false;
 }
 
+bool isOrbSlam3(const std::string& text) { return hasLineStarting(text, {"Camera.type:", "Camera1.fx:"}); }
+
+// A basalt calibration: a JSON object with value0 and T_imu_cam, not an fslab rig.
+bool isBasalt(const std::string& text) {
+  return text.find("\"value0\"") != std::string::npos && text.find("\"T_imu_cam\"") != std::string::npos &&
+         text.find("\"fslab.rig.v1\"") == std::string::npos;
+}
+
 // YAML of the tools we know, told apart by their top-level keys.
-CalibFileFormat yamlFormat(const fs::path& path, const std::string& text) {
+CalibFileFormat yamlFormat(const std::string& text) {
   if (hasLineStarting(text, {"cam0:"})) return CalibFileFormat::kKalibr;
   if (hasLineStarting(text, {"camera_matrix:"}) && hasLineStarting(text, {"distortion_model:"})) {
     return CalibFileFormat::kRos;
   }
-  if (hasLineStarting(text, {"Camera.type:", "Camera1.fx:"})) throwExportOnly(path, CalibFileFormat::kOrbSlam3);
+  if (isOrbSlam3(text)) return CalibFileFormat::kOrbSlam3;
   return CalibFileFormat::kOpenCv;
 }
 
@@ -504,20 +506,16 @@ CalibFileFormat detectInputFormat(const fs::path& path) {
   limits::checkFileSize(path, limits::kMaxTextFileBytes);
   const std::string text = readFile(path);
   if (ext == ".json") {
-    if (text.find("\"value0\"") != std::string::npos && text.find("\"fslab.rig.v1\"") == std::string::npos) {
-      throwExportOnly(path, CalibFileFormat::kBasalt);
-    }
-    return CalibFileFormat::kRig;
+    return isBasalt(text) ? CalibFileFormat::kBasalt : CalibFileFormat::kRig;
   }
   if (ext == ".txt") {
-    if (looksLikeColmap(text)) throwExportOnly(path, CalibFileFormat::kColmap);
-    return CalibFileFormat::kOcam;
+    return looksLikeColmap(text) ? CalibFileFormat::kColmap : CalibFileFormat::kOcam;
   }
   if (ext == ".yaml" || ext == ".yml") {
-    if (text.rfind("%YAML", 0) == 0 && !hasLineStarting(text, {"Camera.type:", "Camera1.fx:"})) {
+    if (text.rfind("%YAML", 0) == 0 && !isOrbSlam3(text)) {
       return CalibFileFormat::kOpenCv;
     }
-    return yamlFormat(path, text);
+    return yamlFormat(text);
   }
   // No extension that says: the first characters that are not blank or a comment.
   size_t at = 0;
@@ -534,13 +532,16 @@ CalibFileFormat detectInputFormat(const fs::path& path) {
   if (!known && at < text.size()) {
     if (text[at] == '{' && text.find("'lensmodel'") != std::string::npos) return CalibFileFormat::kMrcal;
     if (text[at] == '{' && text.find("\"fslab.rig.v1\"") != std::string::npos) return CalibFileFormat::kRig;
+    if (text[at] == '{' && isBasalt(text)) return CalibFileFormat::kBasalt;
     if (text.compare(at, 5, "%YAML") == 0 || text.compare(at, 5, "<?xml") == 0) {
-      return text.compare(at, 5, "<?xml") == 0 ? CalibFileFormat::kOpenCv : yamlFormat(path, text);
+      return text.compare(at, 5, "<?xml") == 0 ? CalibFileFormat::kOpenCv : yamlFormat(text);
     }
-    if (hasLineStarting(text, {"cam0:", "camera_matrix:"})) return yamlFormat(path, text);
+    if (hasLineStarting(text, {"cam0:", "camera_matrix:"}) || isOrbSlam3(text)) return yamlFormat(text);
+    if (hasLineStarting(text, {"# Camera list"})) return CalibFileFormat::kColmap;
   }
   throw InputError(path.string() + ": unknown calibration file type (.json rig, .xml/.yaml OpenCV, "
-                   "camchain .yaml Kalibr, camera_info .yaml ROS, .cameramodel mrcal, .txt OCamCalib; "
+                   "camchain .yaml Kalibr, camera_info .yaml ROS, .cameramodel mrcal, .txt OCamCalib, "
+                   "ORB-SLAM3 settings .yaml, basalt calibration .json, COLMAP cameras.txt; "
                    "or name it with --in-format)");
 }
 
@@ -583,9 +584,11 @@ Rig readCalibrationFile(const fs::path& path, CalibFileFormat format, std::vecto
     case CalibFileFormat::kMrcal:
       return readMrcalCameraModel(path);
     case CalibFileFormat::kOrbSlam3:
+      return readOrbSlam3Settings(path);
     case CalibFileFormat::kBasalt:
+      return readBasaltCalibration(path);
     case CalibFileFormat::kColmap:
-      throwExportOnly(path, format);
+      return readColmapCameras(path, warnings);
   }
   throw InputError(path.string() + ": unknown format");
 }

@@ -11,6 +11,14 @@
 // comment that says so. ORB-SLAM3 1.0 reads the second camera's k1..k4 from the Camera1
 // keys (Settings.cc, readCamera2): when the two cameras' coefficients differ this is the
 // warning orbslam3_camera2_distortion.
+//
+// Read: Camera.type "KannalaBrandt8" (kannala_brandt) or "PinHole" (Camera1.k1, k2, p1,
+// p2 and an optional k3: fslab's mei with xi = 0, read when k3 is absent or 0, as ROS's
+// plumb_bob), one camera or two (Camera2.* with its own k1.. keys, and Stereo.T_c1_c2,
+// 4x4, dt f or d, last row 0 0 0 1, a rotation to 1e-5), Camera.width, Camera.height.
+// Other types (Rectified, the pre-1.0 Camera.fx layout) are refused naming them. The
+// keys that are no calibration (Camera.fps, ORBextractor.*, ...) are not read. World =
+// the first camera.
 #pragma once
 
 #include <filesystem>
@@ -21,6 +29,7 @@
 
 namespace fslab {
 
+Rig readOrbSlam3Settings(const std::filesystem::path& path);
 void writeOrbSlam3Settings(const std::filesystem::path& path, const Rig& rig, std::vector<Warning>* warnings);
 
 }  // namespace fslab

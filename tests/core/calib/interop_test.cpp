@@ -504,7 +504,7 @@ TEST(Interop, FormatNamesAndDetection) {
     EXPECT_EQ(formatName(*f), name);
   }
   EXPECT_FALSE(formatFromName("camchain"));
-  EXPECT_EQ(formatNames(false), "rig, opencv, kalibr, ocam, ros, mrcal");
+  EXPECT_EQ(formatNames(false), "rig, opencv, kalibr, ocam, ros, mrcal, orbslam3, basalt, colmap");
   EXPECT_EQ(formatNames(true), "rig, opencv, kalibr, ros, mrcal, orbslam3, basalt, colmap");
   const fs::path d = tmpDir();
   const fs::path ros = fs::path(FSLAB_TEST_DATA_DIR) / "calib" / "ros_image_pipeline_pr439_fisheye_stereo" / "left.yaml";
@@ -519,17 +519,16 @@ TEST(Interop, FormatNamesAndDetection) {
   EXPECT_EQ(detectInputFormat(d / "chain_no_ext"), CalibFileFormat::kKalibr);
   writeFileAtomic(d / "mystery", "hello\n");
   EXPECT_NE(errorOf([&] { detectInputFormat(d / "mystery"); }).find("--in-format"), std::string::npos);
-  // Export-only formats are named, not misread as their neighbours.
+  // ORB-SLAM3, basalt and COLMAP files by their content, with and without the extension
+  // that would make them a neighbour's (OpenCV YAML, rig JSON, OCamCalib .txt).
   const Rig rig = stereoRig(ModelType::kKannalaBrandt);
-  writeCalibrationFile(d / "orb.yaml", rig, CalibFileFormat::kOrbSlam3);
-  writeCalibrationFile(d / "basalt.json", rig, CalibFileFormat::kBasalt);
-  writeCalibrationFile(d / "cameras.txt", rig, CalibFileFormat::kColmap);
   EXPECT_EQ(outputFormatFor(d / "cameras.txt"), CalibFileFormat::kColmap);
   EXPECT_EQ(outputFormatFor(d / "x.cameramodel"), CalibFileFormat::kMrcal);
-  for (auto [file, name] : {std::pair{"orb.yaml", "(orbslam3)"}, {"basalt.json", "(basalt)"}, {"cameras.txt", "(colmap)"}}) {
-    const std::string e = errorOf([&] { detectInputFormat(d / file); });
-    EXPECT_NE(e.find(name), std::string::npos) << e;
-    EXPECT_NE(e.find("writes but does not read"), std::string::npos) << e;
+  for (auto [file, format] : {std::pair{"orb.yaml", CalibFileFormat::kOrbSlam3}, {"orb", CalibFileFormat::kOrbSlam3},
+                              {"basalt.json", CalibFileFormat::kBasalt}, {"basalt", CalibFileFormat::kBasalt},
+                              {"cameras.txt", CalibFileFormat::kColmap}, {"cameras", CalibFileFormat::kColmap}}) {
+    writeCalibrationFile(d / file, rig, format);
+    EXPECT_EQ(detectInputFormat(d / file), format) << file;
   }
 }
 
@@ -592,7 +591,7 @@ TEST(Interop, ConvertFormatsAndCamera) {
   EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --out-format ocam", &err), 2);
   EXPECT_NE(err.find("--out-format: fslab does not write 'ocam'"), std::string::npos) << err;
   EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --in-format basalt", &err), 2);
-  EXPECT_NE(err.find("--in-format: fslab does not read 'basalt'"), std::string::npos) << err;
+  EXPECT_NE(err.find(pair + ": value0: missing"), std::string::npos) << err;
   EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --out-format cahvor", &err), 2);
   EXPECT_NE(err.find("unknown format 'cahvor'"), std::string::npos) << err;
   // Two inputs are a ROS pair only.

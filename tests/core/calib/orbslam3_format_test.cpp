@@ -2,7 +2,8 @@
 // src/Settings.cc reads it (cv::FileStorage; every key it requires, of the type it
 // requires; Stereo.T_c1_c2 as CV_32F), the cameras it describes projected through
 // cv::fisheye (ORB-SLAM3's KannalaBrandt8 is cv::fisheye's model) against the rig's, and
-// the relation against the rig's.
+// the relation against the rig's; then read back (KannalaBrandt8 and PinHole) and the
+// hand-made files a reader must refuse.
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -21,6 +22,7 @@ using testing::errorOf;
 using testing::formatTestRig;
 using testing::spreadOfDirections;
 using testing::worstPixelDistance;
+using testing::worstRigPixelDistance;
 
 fs::path tmpDir() { return testing::testDir("orbslam3_format_test"); }
 
@@ -136,6 +138,84 @@ TEST(OrbSlam3Format, MonoEquidistantAndRefusals) {
   EXPECT_NE(errorOf([&] { writeCalibrationFile(tmpDir() / "s.yaml", sizes, CalibFileFormat::kOrbSlam3); })
                 .find("one Camera.width"),
             std::string::npos);
+}
+
+// Written and read back: every camera through both rigs, points at 2 m and at infinity.
+// T_c1_c2 is float (~1e-8 relative), the intrinsics exact.
+TEST(OrbSlam3Format, RoundTrip) {
+  for (const auto& [what, rig] : {std::pair{"KannalaBrandt8 stereo", formatTestRig(ModelType::kKannalaBrandt)},
+                                  {"KannalaBrandt8 mono", formatTestRig(ModelType::kKannalaBrandt, 1)},
+                                  {"equidistant stereo", formatTestRig(ModelType::kEquidistant)},
+                                  {"PinHole stereo", testing::pinholeTestRig()},
+                                  {"PinHole mono", testing::pinholeTestRig(1)}}) {
+    SCOPED_TRACE(what);
+    const fs::path p = tmpDir() / "round_trip.yaml";
+    writeCalibrationFile(p, rig, CalibFileFormat::kOrbSlam3);
+    ASSERT_EQ(detectInputFormat(p), CalibFileFormat::kOrbSlam3);
+    const Rig back = readCalibrationFile(p, CalibFileFormat::kOrbSlam3);
+    ASSERT_EQ(back.cameras.size(), rig.cameras.size());
+    for (size_t i = 0; i < rig.cameras.size(); ++i) {
+      EXPECT_EQ(back.cameras[i].name, rig.cameras[i].name);
+      EXPECT_EQ(back.cameras[i].width, 1280);
+      EXPECT_EQ(back.cameras[i].height, 800);
+      // Equidistant comes back as kannala_brandt with k = 0, the same mapping.
+      EXPECT_LT(worstPixelDistance(rig.cameras[i].model, back.cameras[i].model, spreadOfDirections(rig.cameras[i].model)),
+                1e-9);
+    }
+    for (double distance : {2.0, 0.0}) {
+      const double worst = worstRigPixelDistance(rig, back, distance);
+      EXPECT_LT(worst, 1e-4) << distance;
+      RecordProperty(std::string("worst_rig_px_at_") + (distance > 0 ? "2m" : "infinity"), testing::pixelText(worst));
+    }
+  }
+}
+
+// A valid stereo file with `line` (a key's line, "Camera2.k1:" ...) replaced by `with`
+// ("" deletes it); the reader's message.
+std::string refusal(const std::string& key, const std::string& with, const Rig& rig = formatTestRig(ModelType::kKannalaBrandt)) {
+  const fs::path good = tmpDir() / "good.yaml", bad = tmpDir() / "bad.yaml";
+  writeCalibrationFile(good, rig, CalibFileFormat::kOrbSlam3);
+  std::string text = readFile(good);
+  const size_t at = text.find("\n" + key);
+  EXPECT_NE(at, std::string::npos) << key;
+  const size_t end = text.find('\n', at + 1);
+  text.replace(at + 1, end - at - 1, with);
+  writeFileAtomic(bad, text);
+  return errorOf([&] { readCalibrationFile(bad, CalibFileFormat::kOrbSlam3); });
+}
+
+TEST(OrbSlam3Format, BadFilesAreRefusedNamingTheKey) {
+  const std::string bad = (tmpDir() / "bad.yaml").string() + ": ";
+  EXPECT_EQ(refusal("Camera2.k1:", ""), bad + "Camera2.k1: missing");
+  EXPECT_EQ(refusal("Camera1.fy:", "Camera1.fy: \"four hundred\""), bad + "Camera1.fy: needs 1 numbers, got 0");
+  EXPECT_EQ(refusal("Camera1.cx:", "Camera1.cx: .nan"), bad + "Camera1.cx: must be finite");
+  EXPECT_EQ(refusal("Camera1.k2:", "Camera1.k2: .inf"), bad + "Camera1.k2: must be finite");
+  EXPECT_EQ(refusal("Camera.type:", "Camera.type: \"Rectified\""), bad + "Camera.type: 'Rectified' is not read (KannalaBrandt8, PinHole)");
+  EXPECT_EQ(refusal("Camera.type:", ""), bad + "Camera.type: missing (KannalaBrandt8 or PinHole)");
+  EXPECT_EQ(refusal("Camera.type:", "Camera.type: 8"), bad + "Camera.type: must be a string (KannalaBrandt8 or PinHole)");
+  EXPECT_EQ(refusal("Camera.width:", "Camera.width: 40000").find(bad + "Camera.width, Camera.height: 40000x800"), 0u);
+  EXPECT_EQ(refusal("Camera.height:", "Camera.height: 0").find(bad + "Camera.width, Camera.height: 1280x0"), 0u);
+  EXPECT_EQ(refusal("Camera.width:", "Camera.width: 1280.5").find(bad + "Camera.width, Camera.height:"), 0u);
+  EXPECT_EQ(refusal("Camera.height:", ""), bad + "Camera.height: missing");
+  EXPECT_EQ(refusal("  data:", "  data: [1, 0, 0, 0.1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0]"),
+            bad + "Stereo.T_c1_c2: opencv-matrix of 4 x 4 x 1 needs 16 data, has 15");
+  EXPECT_EQ(refusal("  data:", "  data: [1, 0, 0, 0.1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1]"),
+            bad + "Stereo.T_c1_c2: the last row must be 0 0 0 1");
+  EXPECT_EQ(refusal("  data:", "  data: [1, 0, 0, 0.1, 0, 2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]"),
+            bad + "Stereo.T_c1_c2: not a rotation matrix");
+  EXPECT_EQ(refusal("  dt:", "  dt: [f]").find(bad + "Stereo.T_c1_c2"), 0u);
+  EXPECT_EQ(refusal("  data:", "  data: [1, 0, 0, \"x\", 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]").find(bad + "Stereo.T_c1_c2"), 0u);
+  EXPECT_EQ(refusal("Camera1.fx:", "Camera.fx: 420.0"),
+            bad + "Camera1.fx: missing (ORB-SLAM3 settings of File.version 1.0; the older Camera.fx layout is not read)");
+  EXPECT_EQ(refusal("Camera1.fx:", "Camera1.fx: -420.0").find(bad + "fx"), 0u);
+  // PinHole: a k3 other than 0 has no fslab form.
+  EXPECT_EQ(refusal("Camera1.p2:", "Camera1.p2: 0.0\nCamera1.k3: 0.01", testing::pinholeTestRig()),
+            bad + "Camera1.k3: 0.01: fslab's pinhole radial-tangential model (mei with xi = 0) has k1, k2, p1, p2 only");
+  EXPECT_EQ(refusal("Camera1.p2:", "Camera1.p2: 0.0\nCamera1.k3: 0.0", testing::pinholeTestRig()), "");
+  // Not a map at all.
+  writeFileAtomic(tmpDir() / "bad.yaml", "%YAML:1.0\n---\n- 1\n- 2\n");
+  EXPECT_EQ(errorOf([&] { readCalibrationFile(tmpDir() / "bad.yaml", CalibFileFormat::kOrbSlam3); }),
+            bad + "cannot be parsed: line 3, column 1: the top level is a sequence, not a map");
 }
 
 }  // namespace

@@ -54,6 +54,36 @@ inline double worstPixelDistance(const CameraModel& a, const CameraModel& b, con
   return worstPixelDistance(a, [&](const Eigen::Vector3d& d, Eigen::Vector2d* p) { return b.project(d, p); }, dirs);
 }
 
+// Worst pixel distance between the same camera of two rigs over points of the world: for
+// each camera of `a`, its spread of directions at `distance` m (and at infinity when
+// `distance` is 0) from its centre, projected through the camera of `a` and of `b` with
+// the same index (poses and models). Infinite when the rigs differ in size or a camera
+// has no pose.
+inline double worstRigPixelDistance(const Rig& a, const Rig& b, double distance) {
+  if (a.cameras.size() != b.cameras.size()) return std::numeric_limits<double>::infinity();
+  auto camFromWorld = [](const RigCamera& c) {
+    Eigen::Isometry3d w = Eigen::Isometry3d::Identity();
+    w.linear() = c.pose->orientation.toRotationMatrix();
+    w.translation() = c.pose->position;
+    return w.inverse();
+  };
+  double worst = 0.0;
+  for (size_t i = 0; i < a.cameras.size(); ++i) {
+    const RigCamera &ca = a.cameras[i], &cb = b.cameras[i];
+    if (!ca.pose || !cb.pose) return std::numeric_limits<double>::infinity();
+    const Eigen::Isometry3d a_from_w = camFromWorld(ca), b_from_a = camFromWorld(cb) * a_from_w.inverse();
+    for (const Eigen::Vector3d& d : spreadOfDirections(ca.model)) {
+      // In b's camera: a point at `distance` along d from a's centre, or the direction d.
+      const Eigen::Vector3d in_b = distance > 0 ? Eigen::Vector3d(b_from_a * (distance * d))
+                                                : Eigen::Vector3d(b_from_a.linear() * d);
+      Eigen::Vector2d pa, pb;
+      if (!ca.model.project(d, &pa) || !cb.model.project(in_b, &pb)) return std::numeric_limits<double>::infinity();
+      worst = std::max(worst, (pa - pb).norm());
+    }
+  }
+  return worst;
+}
+
 // A clean-enough work folder of a test: <build>/tmp/<name>, made if missing.
 inline std::filesystem::path testDir(const std::string& name) {
   const std::filesystem::path d = std::filesystem::path(FSLAB_BINARY_DIR) / "tmp" / name;
@@ -110,6 +140,18 @@ inline Rig formatTestRig(ModelType type, int n = 2) {
     pose.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.04 * c, Eigen::Vector3d(0.2, 1.0, 0.1).normalized()));
     cam.pose = pose;
     rig.cameras.push_back(cam);
+  }
+  return rig;
+}
+
+// formatTestRig's mei with xi = 0: a pinhole with radial-tangential distortion (OpenCV's
+// k1, k2, p1, p2), the focal length of a normal lens.
+inline Rig pinholeTestRig(int n = 2) {
+  Rig rig = formatTestRig(ModelType::kMei, n);
+  for (RigCamera& c : rig.cameras) {
+    c.model.xi = 0.0;
+    c.model.fx = 600, c.model.fy = 601;
+    setFovFromImage(&c.model, c.width, c.height);
   }
   return rig;
 }
