@@ -1,7 +1,8 @@
 // basalt calibration export (core/calib/basalt_format.h): the keys basalt-headers'
 // serialization loads, T_imu_cam as the rig's relation, and each camera projected with
 // basalt's formulas for kb4, ds and eucm (basalt-headers' camera headers, written here
-// from their documentation) on the file's numbers against the rig's model.
+// from their documentation) on the file's numbers against the rig's model; then read back,
+// a file whose imu is not the first camera, and the hand-made files a reader must refuse.
 #include <cmath>
 #include <filesystem>
 
@@ -20,6 +21,7 @@ using testing::errorOf;
 using testing::formatTestRig;
 using testing::spreadOfDirections;
 using testing::worstPixelDistance;
+using testing::worstRigPixelDistance;
 
 fs::path tmpDir() { return testing::testDir("basalt_format_test"); }
 
@@ -100,6 +102,100 @@ TEST(BasaltFormat, ModelsBasaltDoesNotHaveAreRefused) {
     EXPECT_NE(e.find("kb4, ds, eucm"), std::string::npos) << e;
   }
   EXPECT_FALSE(fs::exists(tmpDir() / "no.json"));
+}
+
+// Written and read back: every camera through both rigs, points at 2 m and at infinity.
+TEST(BasaltFormat, RoundTrip) {
+  for (ModelType t : {ModelType::kKannalaBrandt, ModelType::kEquidistant, ModelType::kDoubleSphere, ModelType::kEucm}) {
+    SCOPED_TRACE(std::string(modelTypeName(t)));
+    for (int n : {1, 2, 3}) {
+      const Rig rig = formatTestRig(t, n);
+      const fs::path p = tmpDir() / "round_trip.json";
+      writeCalibrationFile(p, rig, CalibFileFormat::kBasalt);
+      ASSERT_EQ(detectInputFormat(p), CalibFileFormat::kBasalt);
+      const Rig back = readCalibrationFile(p, CalibFileFormat::kBasalt);
+      ASSERT_EQ(back.cameras.size(), rig.cameras.size());
+      for (size_t i = 0; i < rig.cameras.size(); ++i) {
+        EXPECT_EQ(back.cameras[i].name, rig.cameras[i].name);
+        EXPECT_EQ(back.cameras[i].width, rig.cameras[i].width);
+        EXPECT_EQ(back.cameras[i].height, rig.cameras[i].height);
+      }
+      for (double distance : {2.0, 0.0}) EXPECT_LT(worstRigPixelDistance(rig, back, distance), 1e-9) << n;
+    }
+  }
+}
+
+// The file as basalt's calibration of a rig with an IMU holds it: T_imu_cam[0] is not the
+// identity. The rig is relative to cam0 all the same.
+TEST(BasaltFormat, ImuFrameIsDropped) {
+  const Rig rig = formatTestRig(ModelType::kKannalaBrandt, 3);
+  const fs::path p = tmpDir() / "imu.json";
+  writeCalibrationFile(p, rig, CalibFileFormat::kBasalt);
+  nlohmann::json doc = nlohmann::json::parse(readFile(p));
+  Eigen::Isometry3d imu_from_cam0 = Eigen::Isometry3d::Identity();
+  imu_from_cam0.linear() = Eigen::AngleAxisd(1.9, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  imu_from_cam0.translation() = Eigen::Vector3d(0.05, -0.31, 0.02);
+  for (nlohmann::json& t : doc["value0"]["T_imu_cam"]) {
+    Eigen::Isometry3d cam0_from_cam = Eigen::Isometry3d::Identity();
+    cam0_from_cam.linear() = Eigen::Quaterniond(t["qw"], t["qx"], t["qy"], t["qz"]).toRotationMatrix();
+    cam0_from_cam.translation() = Eigen::Vector3d(t["px"], t["py"], t["pz"]);
+    const Eigen::Isometry3d imu_from_cam = imu_from_cam0 * cam0_from_cam;
+    const Eigen::Quaterniond q(imu_from_cam.linear());
+    t = {{"px", imu_from_cam.translation().x()}, {"py", imu_from_cam.translation().y()},
+         {"pz", imu_from_cam.translation().z()}, {"qx", q.x()}, {"qy", q.y()}, {"qz", q.z()}, {"qw", q.w()}};
+  }
+  writeFileAtomic(p, doc.dump(2));
+  const Rig back = readCalibrationFile(p, CalibFileFormat::kBasalt);
+  EXPECT_LT(back.cameras[0].pose->position.norm(), 1e-15);
+  EXPECT_LT(back.cameras[0].pose->orientation.angularDistance(Eigen::Quaterniond::Identity()), 1e-15);
+  for (double distance : {2.0, 0.0}) EXPECT_LT(worstRigPixelDistance(rig, back, distance), 1e-9);
+}
+
+// The message of reading the written stereo kb4 file after `edit`.
+template <class Edit>
+std::string refusal(Edit edit, ModelType t = ModelType::kKannalaBrandt) {
+  const fs::path p = tmpDir() / "bad.json";
+  writeCalibrationFile(p, formatTestRig(t), CalibFileFormat::kBasalt);
+  nlohmann::json doc = nlohmann::json::parse(readFile(p));
+  edit(doc["value0"]);
+  writeFileAtomic(p, doc.dump(2));
+  return errorOf([&] { readCalibrationFile(p, CalibFileFormat::kBasalt); });
+}
+
+TEST(BasaltFormat, BadFilesAreRefusedNamingTheKey) {
+  const std::string bad = (tmpDir() / "bad.json").string() + ": ";
+  using J = nlohmann::json;
+  EXPECT_EQ(refusal([](J& v) { v.erase("resolution"); }), bad + "value0.resolution: missing");
+  EXPECT_EQ(refusal([](J& v) { v["intrinsics"][1]["intrinsics"].erase("k3"); }),
+            bad + "value0.intrinsics[1].intrinsics.k3: missing");
+  EXPECT_EQ(refusal([](J& v) { v["T_imu_cam"][1].erase("qw"); }), bad + "value0.T_imu_cam[1].qw: missing");
+  EXPECT_EQ(refusal([](J& v) { v["intrinsics"][0]["intrinsics"]["fx"] = "420"; }).find(bad + "value0.intrinsics[0].intrinsics.fx:"), 0u);
+  EXPECT_EQ(refusal([](J& v) { v["intrinsics"][0]["camera_type"] = 4; }).find(bad + "value0.intrinsics[0].camera_type:"), 0u);
+  EXPECT_EQ(refusal([](J& v) { v["T_imu_cam"] = J::object(); }).find(bad + "value0.T_imu_cam:"), 0u);
+  EXPECT_EQ(refusal([](J& v) { v["intrinsics"][1]["camera_type"] = "fov"; }),
+            bad + "value0.intrinsics[1].camera_type: 'fov' is not read (kb4, ds, eucm)");
+  EXPECT_EQ(refusal([](J& v) { v["intrinsics"][0]["camera_type"] = "pinhole"; }),
+            bad + "value0.intrinsics[0].camera_type: 'pinhole' is not read (kb4, ds, eucm)");
+  EXPECT_EQ(refusal([](J& v) { v["resolution"][1] = {1280, 40000}; }).find(bad + "value0.resolution[1]: 1280x40000"), 0u);
+  EXPECT_EQ(refusal([](J& v) { v["resolution"][0] = {0, 800}; }).find(bad + "value0.resolution[0]: 0x800"), 0u);
+  EXPECT_EQ(refusal([](J& v) { v["resolution"][0] = {1280}; }).find(bad + "value0.resolution[0]:"), 0u);
+  EXPECT_EQ(refusal([](J& v) { v["T_imu_cam"][1]["qw"] = 2.0; }).find(bad + "value0.T_imu_cam[1]: the quaternion"), 0u);
+  EXPECT_EQ(refusal([](J& v) { v["resolution"].erase(1); }),
+            bad + "value0: T_imu_cam, intrinsics and resolution hold 2, 2 and 1 entries: one per camera each");
+  EXPECT_EQ(refusal([](J& v) { v["intrinsics"] = J::array(); }), bad + "value0.intrinsics: no camera");
+  EXPECT_EQ(refusal([](J& v) { v["intrinsics"][0]["intrinsics"]["fy"] = -1.0; }).find(bad + "value0.intrinsics[0].intrinsics: "), 0u);
+  EXPECT_EQ(refusal([](J& v) { v["intrinsics"][0]["intrinsics"]["alpha"] = 1.5; }, ModelType::kDoubleSphere)
+                .find(bad + "value0.intrinsics[0].intrinsics: "),
+            0u);
+  // Non-finite numbers: JSON has none, an overflowing literal is refused as it is parsed.
+  const fs::path p = tmpDir() / "bad.json";
+  writeCalibrationFile(p, formatTestRig(ModelType::kKannalaBrandt), CalibFileFormat::kBasalt);
+  std::string text = readFile(p);
+  text.replace(text.find("\"fx\": ") + 6, 3, "1e999");
+  writeFileAtomic(p, text);
+  EXPECT_EQ(errorOf([&] { readCalibrationFile(p, CalibFileFormat::kBasalt); }).find(bad + "not valid JSON"), 0u);
+  writeFileAtomic(p, "{\"value1\": {}}");
+  EXPECT_EQ(errorOf([&] { readCalibrationFile(p, CalibFileFormat::kBasalt); }), bad + "value0: missing");
 }
 
 }  // namespace
