@@ -1,7 +1,9 @@
 // COLMAP cameras.txt export (core/calib/colmap_format.h): the lines as COLMAP's text
 // reader takes them, each camera projected with COLMAP's OPENCV_FISHEYE and OPENCV
 // formulas (sensor/models.h, written here from their documentation) in COLMAP's pixel
-// convention ((0.5, 0.5) the centre of the top-left pixel) against the rig's model.
+// convention ((0.5, 0.5) the centre of the top-left pixel) against the rig's model; then
+// read back, hand-made lines of each model read against the same formulas, and the
+// hand-made files a reader must refuse.
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -120,6 +122,109 @@ TEST(ColmapFormat, OneCameraAndRefusals) {
                 .find("double_sphere has no COLMAP form"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(tmpDir() / "no.txt"));
+}
+
+// Written and read back: each camera's model within 1e-9 px; the first camera is the
+// world, the others have no pose (cameras.txt holds none), which is a warning.
+TEST(ColmapFormat, RoundTrip) {
+  for (const Rig& rig : {formatTestRig(ModelType::kKannalaBrandt, 3), formatTestRig(ModelType::kEquidistant, 1),
+                         testing::pinholeTestRig(2)}) {
+    SCOPED_TRACE(std::string(modelTypeName(rig.cameras[0].model.type)));
+    const fs::path p = tmpDir() / "cameras.txt";
+    writeCalibrationFile(p, rig, CalibFileFormat::kColmap);
+    ASSERT_EQ(detectInputFormat(p), CalibFileFormat::kColmap);
+    std::vector<Warning> warnings;
+    const Rig back = readCalibrationFile(p, CalibFileFormat::kColmap, &warnings);
+    ASSERT_EQ(back.cameras.size(), rig.cameras.size());
+    for (size_t i = 0; i < rig.cameras.size(); ++i) {
+      EXPECT_EQ(back.cameras[i].name, rig.cameras[i].name);
+      EXPECT_EQ(back.cameras[i].width, rig.cameras[i].width);
+      const CameraModel& m = rig.cameras[i].model;
+      EXPECT_LT(worstPixelDistance(m, back.cameras[i].model, spreadOfDirections(m)), 1e-9) << i;
+      EXPECT_EQ(back.cameras[i].pose.has_value(), i == 0) << i;
+    }
+    ASSERT_EQ(warnings.size(), rig.cameras.size() > 1 ? 1u : 0u);
+    if (!warnings.empty()) {
+      EXPECT_EQ(warnings[0].code, "colmap_no_poses");
+      EXPECT_NE(warnings[0].message.find("holds no poses"), std::string::npos) << warnings[0].message;
+    }
+  }
+}
+
+// Lines as COLMAP writes them (any id order; CRLF, blank lines and indentation as an editor may leave), read and projected against COLMAP's
+// formulas on the same numbers.
+TEST(ColmapFormat, HandMadeLinesAgainstColmapsFormulas) {
+  const fs::path p = tmpDir() / "hand" / "cameras.txt";
+  fs::create_directories(p.parent_path());
+  writeFileAtomic(p,
+                  "# Camera list with one line of data per camera:\r\n"
+                  "7 OPENCV_FISHEYE 1280 800 421.5 422.25 640.5 400.5 -0.012 0.0043 -0.001 0.0002\r\n"
+                  "\n"
+                  "  3 FULL_OPENCV 640 480 500 501 320 240 -0.28 0.07 0.001 -0.0005 0 0 0 0\n"
+                  "2 PINHOLE 640 480 500 500 320.25 240.75\n");
+  const Rig rig = readCalibrationFile(p, detectInputFormat(p));
+  ASSERT_EQ(rig.cameras.size(), 3u);
+  const std::vector<ColmapCamera> cams = readCameras(p);  // COLMAP's numbers, line by line
+  ASSERT_EQ(cams.size(), 3u);
+  const char* as[3] = {"OPENCV_FISHEYE", "OPENCV", "OPENCV"};
+  for (size_t i = 0; i < 3; ++i) {
+    ColmapCamera c = cams[i];
+    c.model = as[i];  // FULL_OPENCV with k3..k6 = 0 and PINHOLE are OPENCV's formula
+    c.params.resize(8, 0.0);
+    const CameraModel& m = rig.cameras[i].model;
+    EXPECT_EQ(rig.cameras[i].width, c.width);
+    EXPECT_EQ(m.cx, c.params[2] - 0.5);
+    const double worst = worstPixelDistance(
+        m, [&](const Eigen::Vector3d& d, Eigen::Vector2d* px) { return colmapProject(c, d, px); },
+        spreadOfDirections(m, 0.98, 89.0 * M_PI / 180.0));
+    EXPECT_LT(worst, 1e-9) << i;
+  }
+  EXPECT_EQ(rig.cameras[0].model.type, ModelType::kKannalaBrandt);
+  EXPECT_EQ(rig.cameras[2].model.type, ModelType::kMei);
+  EXPECT_EQ(rig.cameras[2].model.coeffs, (std::vector<double>{0, 0, 0, 0}));
+}
+
+TEST(ColmapFormat, BadFilesAreRefusedNamingTheLine) {
+  const fs::path p = tmpDir() / "bad" / "cameras.txt";
+  fs::create_directories(p.parent_path());
+  const std::string line2 = p.string() + ": line 2: ";
+  auto refusal = [&](const std::string& line) {
+    writeFileAtomic(p, "# Camera list\n" + line + "\n");
+    return errorOf([&] { readCalibrationFile(p, CalibFileFormat::kColmap); });
+  };
+  const std::string params = " 421.5 422.25 640.5 400.5 -0.012 0.0043 -0.001 0.0002";
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280 800" + params), "");
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280"), line2 + "needs CAMERA_ID MODEL WIDTH HEIGHT PARAMS[]");
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280 800 421.5"), line2 + "OPENCV_FISHEYE needs 8 parameters, got 1");
+  EXPECT_EQ(refusal("1 SIMPLE_RADIAL 1280 800 421.5 640.5 400.5 0.01"),
+            line2 + "MODEL: 'SIMPLE_RADIAL' is not read (OPENCV_FISHEYE, OPENCV, FULL_OPENCV, PINHOLE)");
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280 800 nan 422.25 640.5 400.5 -0.012 0.0043 -0.001 0.0002"),
+            line2 + "PARAMS[0]: 'nan' is not a finite number");
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280 800 421.5 1e999 640.5 400.5 -0.012 0.0043 -0.001 0.0002"),
+            line2 + "PARAMS[1]: '1e999' is not a finite number");
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280 800 421.5 422.25 inf 400.5 -0.012 0.0043 -0.001 0.0002"),
+            line2 + "PARAMS[2]: 'inf' is not a finite number");
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280 800 421.5 422.25 640.5px 400.5 -0.012 0.0043 -0.001 0.0002"),
+            line2 + "PARAMS[2]: '640.5px' is not a finite number");
+  EXPECT_EQ(refusal("one OPENCV_FISHEYE 1280 800" + params), line2 + "CAMERA_ID: 'one' is not a finite number");
+  EXPECT_EQ(refusal("0 OPENCV_FISHEYE 1280 800" + params), line2 + "CAMERA_ID: must be a whole number >= 1");
+  EXPECT_EQ(refusal("1.5 OPENCV_FISHEYE 1280 800" + params), line2 + "CAMERA_ID: must be a whole number >= 1");
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280 800" + params + "\n1 OPENCV_FISHEYE 1280 800" + params),
+            p.string() + ": line 3: CAMERA_ID 1: repeated");
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 40000 800" + params).find(line2 + "WIDTH, HEIGHT: 40000x800"), 0u);
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280 -1" + params).find(line2 + "WIDTH, HEIGHT: 1280x-1"), 0u);
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280.5 800" + params).find(line2 + "WIDTH, HEIGHT:"), 0u);
+  EXPECT_EQ(refusal("1 OPENCV_FISHEYE 1280 wide" + params), line2 + "HEIGHT: 'wide' is not a finite number");
+  EXPECT_EQ(refusal("1 FULL_OPENCV 640 480 500 501 320 240 -0.28 0.07 0.001 -0.0005 0.02 0 0 0"),
+            line2 + "FULL_OPENCV k3 = 0.02: fslab's pinhole radial-tangential model (mei with xi = 0) has k1, k2, p1, "
+                    "p2 only");
+  EXPECT_EQ(refusal("1 FULL_OPENCV 640 480 500 501 320 240 -0.28 0.07 0.001 -0.0005 0 0 0 0.1").find(line2 + "FULL_OPENCV k6"),
+            0u);
+  EXPECT_EQ(refusal("1 PINHOLE 640 480 -500 500 320 240").find(line2), 0u);
+  EXPECT_EQ(refusal("# nothing but comments"), p.string() + ": no camera (a COLMAP cameras.txt has a line per camera)");
+  writeFileAtomic(p, std::string("1 PINHOLE 640 480 500 500 320\0 240\n", 36));
+  EXPECT_EQ(errorOf([&] { readCalibrationFile(p, CalibFileFormat::kColmap); }),
+            p.string() + ": not a text file (holds a NUL byte)");
 }
 
 }  // namespace
