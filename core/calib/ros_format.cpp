@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <Eigen/SVD>
+#include <opencv2/calib3d.hpp>
 
 #include "core/calib/file_storage.h"
 #include "core/calib/interop_detail.h"
@@ -179,29 +180,95 @@ Rig readRosCameraInfo(const std::vector<fs::path>& paths, std::vector<Warning>* 
   return rig;
 }
 
-void writeRosCameraInfo(const fs::path& path, const Rig& rig) {
-  if (rig.cameras.size() != 1) {
-    throw InputError("a ROS camera_info file holds one camera, the rig has " + std::to_string(rig.cameras.size()));
-  }
-  const RigCamera& cam = rig.cameras[0];
+namespace {
+
+// The distortion_model and D of camera i, or InputError naming the models ROS has.
+std::pair<std::string, std::vector<double>> rosDistortion(const Rig& rig, size_t i) {
+  const CameraModel& m = rig.cameras[i].model;
+  if (const auto k = fisheyeCoeffs(m)) return {"equidistant", *k};
+  if (isPinholeRadtan(m)) return {"plumb_bob", {m.coeffs[0], m.coeffs[1], m.coeffs[2], m.coeffs[3], 0.0}};
+  throwNoForm(rig, i, "ROS camera_info", "equidistant is kannala_brandt or equidistant, plumb_bob is mei with xi = 0");
+}
+
+// camera_info of camera i with rectification R (3x3) and projection P (3x4), row by row.
+std::string cameraInfoText(const Rig& rig, size_t i, const std::vector<double>& R, const std::vector<double>& P) {
+  const RigCamera& cam = rig.cameras[i];
   const CameraModel& m = cam.model;
-  std::string model;
-  std::vector<double> D;
-  if (const auto k = fisheyeCoeffs(m)) {
-    model = "equidistant", D = *k;
-  } else if (isPinholeRadtan(m)) {
-    model = "plumb_bob", D = {m.coeffs[0], m.coeffs[1], m.coeffs[2], m.coeffs[3], 0.0};
-  } else {
-    throwNoForm(rig, 0, "ROS camera_info", "equidistant is kannala_brandt or equidistant, plumb_bob is mei with xi = 0");
-  }
+  const auto [model, D] = rosDistortion(rig, i);
   std::ostringstream out;
   out << "image_width: " << cam.width << "\nimage_height: " << cam.height << "\ncamera_name: " << yamlScalar(cam.name) << "\n";
   out << rosMatrixText("camera_matrix", 3, 3, {m.fx, 0, m.cx, 0, m.fy, m.cy, 0, 0, 1});
   out << "distortion_model: " << model << "\n";
   out << rosMatrixText("distortion_coefficients", 1, static_cast<int>(D.size()), D);
-  out << rosMatrixText("rectification_matrix", 3, 3, {1, 0, 0, 0, 1, 0, 0, 0, 1});
-  out << rosMatrixText("projection_matrix", 3, 4, {m.fx, 0, m.cx, 0, 0, m.fy, m.cy, 0, 0, 0, 1, 0});
-  writeFileAtomic(path, out.str());
+  out << rosMatrixText("rectification_matrix", 3, 3, R);
+  out << rosMatrixText("projection_matrix", 3, 4, P);
+  return out.str();
+}
+
+std::vector<double> values(const cv::Mat& m) {
+  cv::Mat d;
+  m.convertTo(d, CV_64F);
+  return std::vector<double>(d.begin<double>(), d.end<double>());
+}
+
+}  // namespace
+
+void writeRosCameraInfo(const fs::path& path, const Rig& rig) {
+  if (rig.cameras.size() != 1) {
+    throw InputError("a ROS camera_info file holds one camera, the rig has " + std::to_string(rig.cameras.size()));
+  }
+  const CameraModel& m = rig.cameras[0].model;
+  writeFileAtomic(path, cameraInfoText(rig, 0, {1, 0, 0, 0, 1, 0, 0, 0, 1},
+                                       {m.fx, 0, m.cx, 0, 0, m.fy, m.cy, 0, 0, 0, 1, 0}));
+}
+
+std::array<std::string, 2> rosStereoCameraInfo(const Rig& rig) {
+  if (rig.cameras.size() != 2) {
+    throw InputError("a ROS camera_info pair holds two cameras (left, right), the rig has " +
+                     std::to_string(rig.cameras.size()) + " (" + cameraNames(rig) + ")");
+  }
+  const RigCamera &l = rig.cameras[0], &r = rig.cameras[1];
+  if (!r.pose || !l.pose) {
+    throw InputError("cameras[" + std::string(l.pose ? "1" : "0") + "] (" + (l.pose ? r.name : l.name) +
+                     "): no pose; a ROS camera_info pair needs the cameras' relation");
+  }
+  if (l.width != r.width || l.height != r.height) {
+    throw InputError("cameras[1].image_size: stereoRectify has one image size for both cameras");
+  }
+  const auto dl = rosDistortion(rig, 0), dr = rosDistortion(rig, 1);
+  if (dl.first != dr.first) {
+    throw InputError("cameras[1].model (" + r.name + "): " + dr.first + " beside the left camera's " + dl.first +
+                     ": a stereo rectification is of one model (cv::fisheye or the pinhole)");
+  }
+  const Eigen::Isometry3d rfl = bFromA(l, r);  // X_right = R X_left + T
+  cv::Matx33d R;
+  for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = rfl.linear()(i / 3, i % 3);
+  const cv::Vec3d T(rfl.translation().x(), rfl.translation().y(), rfl.translation().z());
+  if (cv::norm(T) == 0.0) throw InputError("cameras[1] (" + r.name + "): at the left camera's centre, no baseline");
+  auto K = [](const CameraModel& m) { return cv::Matx33d(m.fx, 0, m.cx, 0, m.fy, m.cy, 0, 0, 1); };
+  const cv::Size size(l.width, l.height);
+  cv::Mat R1, R2, P1, P2, Q;
+  if (dl.first == "equidistant") {
+    cv::fisheye::stereoRectify(K(l.model), cv::Mat(dl.second), K(r.model), cv::Mat(dr.second), size, R, T, R1, R2, P1, P2,
+                               Q, cv::CALIB_ZERO_DISPARITY, size, 0.0, 1.0);
+  } else {
+    cv::stereoRectify(K(l.model), cv::Mat(dl.second), K(r.model), cv::Mat(dr.second), size, R, T, R1, R2, P1, P2, Q,
+                      cv::CALIB_ZERO_DISPARITY, 0.0, size);
+  }
+  const std::vector<double> p1 = values(P1), p2 = values(P2);
+  for (double x : p1) {
+    if (!std::isfinite(x)) throw InputError("stereoRectify gave a projection that is not finite");
+  }
+  for (double x : p2) {
+    if (!std::isfinite(x)) throw InputError("stereoRectify gave a projection that is not finite");
+  }
+  return {cameraInfoText(rig, 0, values(R1), p1), cameraInfoText(rig, 1, values(R2), p2)};
+}
+
+void writeRosCameraInfoPair(const fs::path& left, const fs::path& right, const Rig& rig) {
+  const std::array<std::string, 2> texts = rosStereoCameraInfo(rig);
+  writeFileAtomic(left, texts[0]);
+  writeFileAtomic(right, texts[1]);
 }
 
 }  // namespace fslab

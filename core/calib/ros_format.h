@@ -19,7 +19,20 @@
 // Written: one camera a file (selectCameras picks it), R = identity, P = [K | 0] as a
 // monocular calibration writes them; kannala_brandt and equidistant (k = 0) as
 // equidistant, mei with xi = 0 as plumb_bob (k3 = 0). Other models are refused.
+//
+// Written as a pair (a rig of two cameras, left then right): each camera's R and P are
+// stereoRectify's on the rig's K, D, R = right_from_left's rotation and T its translation
+// (X_right = R X_left + T), with flags CALIB_ZERO_DISPARITY (the two principal points
+// equal: zero disparity at infinity) and the new image size the image's: for equidistant
+// cv::fisheye::stereoRectify with balance 0 and fov_scale 1 (f' = f'y = f'x the smaller of
+// the two cameras' estimateNewCameraMatrixForUndistortRectify focal lengths, c' their
+// principal points' mean), for plumb_bob cv::stereoRectify with alpha 0 (the rectified
+// image holds valid pixels only). Both cameras need the same model family, the same image
+// size and poses. The existing pair reader reads the files back to the rig.
 #pragma once
+
+#include <array>
+#include <string>
 
 #include <filesystem>
 #include <vector>
@@ -33,5 +46,9 @@ namespace fslab {
 Rig readRosCameraInfo(const std::vector<std::filesystem::path>& paths, std::vector<Warning>* warnings);
 // A rig of one camera. Atomic.
 void writeRosCameraInfo(const std::filesystem::path& path, const Rig& rig);
+// The two camera_info texts (left, right) of a rig of two cameras, stereo-rectified as above.
+std::array<std::string, 2> rosStereoCameraInfo(const Rig& rig);
+// Both files, each atomic.
+void writeRosCameraInfoPair(const std::filesystem::path& left, const std::filesystem::path& right, const Rig& rig);
 
 }  // namespace fslab

@@ -599,6 +599,44 @@ TEST(Interop, ConvertFormatsAndCamera) {
   EXPECT_NE(err.find("two are read only as a ROS camera_info pair (left, right)"), std::string::npos) << err;
 }
 
+// The formats that were export-only read through the CLI; the ROS pair export (two
+// --out) read back as a pair; bad files and a second --out of another format are exit 2.
+TEST(Interop, ConvertReadsOrbSlam3BasaltColmapAndWritesARosPair) {
+  const fs::path d = tmpDir();
+  const Rig rig = stereoRig(ModelType::kKannalaBrandt);
+  const fs::path rig_path = d / "pair_rig.json";
+  writeRig(rig_path, rig);
+  std::string err;
+  for (auto [name, format] : {std::pair{"orb.yaml", "orbslam3"}, {"basalt_calib.json", "basalt"}, {"cameras.txt", "colmap"}}) {
+    const fs::path file = d / name, back = d / (std::string(name) + ".json");
+    ASSERT_EQ(runCapture("convert --in " + rig_path.string() + " --out-format " + format + " --out " + file.string(), &err), 0)
+        << err;
+    ASSERT_EQ(runCapture("convert --in " + file.string() + " --out " + back.string(), &err), 0) << err;
+    EXPECT_NE(err.find(std::string(format) + " -> rig, 2 camera(s)"), std::string::npos) << err;
+    EXPECT_EQ(readRig(back).cameras[1].model.coeffs, rig.cameras[1].model.coeffs) << format;
+  }
+  EXPECT_NE(err.find("warning colmap_no_poses"), std::string::npos) << err;
+  // Bad input: exit 2 naming the file and the key.
+  writeFileAtomic(d / "bad_calib.json", "{\"value0\": {\"T_imu_cam\": []}}");
+  EXPECT_EQ(runCapture("convert --in " + (d / "bad_calib.json").string() + " --out " + (d / "x.json").string(), &err), 2);
+  EXPECT_NE(err.find((d / "bad_calib.json").string() + ": value0.intrinsics: missing"), std::string::npos) << err;
+  // The ROS pair.
+  const fs::path l = d / "pair_l.yaml", r = d / "pair_r.yaml", back = d / "pair_back.json";
+  ASSERT_EQ(runCapture("convert --in " + rig_path.string() + " --out-format ros --out " + l.string() + " --out " +
+                           r.string(), &err), 0) << err;
+  ASSERT_EQ(runCapture("convert --in " + l.string() + " --in " + r.string() + " --out " + back.string(), &err), 0) << err;
+  const Rig b = readRig(back);
+  EXPECT_LT((b.cameras[1].pose->position - rig.cameras[1].pose->position).norm(), 1e-6);
+  EXPECT_LT(b.cameras[1].pose->orientation.angularDistance(rig.cameras[1].pose->orientation), 1e-6);
+  fs::remove(l), fs::remove(r);
+  EXPECT_EQ(runCapture("convert --in " + rig_path.string() + " --out " + l.string() + " --out " + r.string(), &err), 2);
+  EXPECT_NE(err.find("--out: two files are written only as a ROS camera_info pair"), std::string::npos) << err;
+  EXPECT_EQ(runCapture("convert --in " + rig_path.string() + " --out-format ros --camera left --out " + l.string() +
+                           " --out " + r.string(), &err), 2);
+  EXPECT_FALSE(fs::exists(l));
+  EXPECT_FALSE(fs::exists(r));
+}
+
 int run(const std::string& args) {
   const int rc = std::system((std::string(FSLAB_CLI) + " " + args + " 2>/dev/null").c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;

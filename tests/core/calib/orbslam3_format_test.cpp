@@ -165,7 +165,7 @@ TEST(OrbSlam3Format, RoundTrip) {
     for (double distance : {2.0, 0.0}) {
       const double worst = worstRigPixelDistance(rig, back, distance);
       EXPECT_LT(worst, 1e-4) << distance;
-      RecordProperty(std::string("worst_rig_px_at_") + (distance > 0 ? "2m" : "infinity"), testing::pixelText(worst));
+      RecordProperty(std::string(what) + " worst_rig_px_at_" + (distance > 0 ? "2m" : "infinity"), testing::pixelText(worst));
     }
   }
 }

@@ -2,7 +2,9 @@
 // calibrator's own left.yaml / right.yaml (tests/data/calib/ros_image_pipeline_pr439_fisheye_stereo,
 // PROVENANCE.md there): the numbers as the files hold them, the plumb_bob warning, the
 // pair's relation against ROS's definition of R and P, projection against OpenCV's
-// cv::fisheye on the files' K and D, round trips, and files that are almost right.
+// cv::fisheye on the files' K and D, round trips, and files that are almost right; the
+// pair export (stereoRectify's R and P) against OpenCV's own stereoRectify on the same
+// numbers, read back to the same rig.
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -10,7 +12,9 @@
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 
+#include "core/calib/file_storage.h"
 #include "core/calib/interop.h"
+#include "core/calib/ros_format.h"
 #include "core/util/atomic_file.h"
 #include "tests/core/calib/projection_checks.h"
 #include "tests/support/input_error.h"
@@ -217,6 +221,99 @@ TEST(RosFormat, PairsThatAreNotAPairAreRefused) {
   const fs::path bent = variant(kRight, "0.999917, -0.001657", "0.9, -0.001657", "right_r.yaml");
   e = errorOf([&] { readCalibrationFiles({kLeft, bent}, CalibFileFormat::kRos); });
   EXPECT_NE(e.find("rectification_matrix: not a rotation matrix"), std::string::npos) << e;
+}
+
+// R and P of a written camera_info (row by row).
+void readRP(const fs::path& p, cv::Mat* R, cv::Mat* P) {
+  cv::FileStorage f = openStorage(p, StorageSyntax::kYaml);
+  std::vector<double> r, pp;
+  f["rectification_matrix"]["data"] >> r;
+  f["projection_matrix"]["data"] >> pp;
+  ASSERT_EQ(r.size(), 9u);
+  ASSERT_EQ(pp.size(), 12u);
+  *R = cv::Mat(r, true).reshape(1, 3);
+  *P = cv::Mat(pp, true).reshape(1, 3);
+}
+
+// The stereo pair export: the files' R and P are OpenCV's stereoRectify output on the rig's
+// numbers (cv::fisheye for kannala_brandt, cv::stereoRectify for the pinhole), and the
+// pair reader reads them back to the rig.
+TEST(RosFormat, StereoPairExportIsStereoRectifyAndReadsBack) {
+  for (const auto& [what, rig] : {std::pair{"kannala_brandt", testing::formatTestRig(ModelType::kKannalaBrandt)},
+                                  {"pinhole", testing::pinholeTestRig()}}) {
+    SCOPED_TRACE(what);
+    const fs::path l = tmpDir() / "pair_left.yaml", r = tmpDir() / "pair_right.yaml";
+    writeRosCameraInfoPair(l, r, rig);
+    // OpenCV on the same numbers.
+    auto K = [](const CameraModel& m) { return cv::Matx33d(m.fx, 0, m.cx, 0, m.fy, m.cy, 0, 0, 1); };
+    const RigCamera &cl = rig.cameras[0], &cr = rig.cameras[1];
+    Eigen::Isometry3d wl = Eigen::Isometry3d::Identity(), wr = Eigen::Isometry3d::Identity();
+    wl.linear() = cl.pose->orientation.toRotationMatrix(), wl.translation() = cl.pose->position;
+    wr.linear() = cr.pose->orientation.toRotationMatrix(), wr.translation() = cr.pose->position;
+    const Eigen::Isometry3d rfl = wr.inverse() * wl;
+    cv::Matx33d Rm;
+    for (int i = 0; i < 9; ++i) Rm(i / 3, i % 3) = rfl.linear()(i / 3, i % 3);
+    const cv::Vec3d T(rfl.translation().x(), rfl.translation().y(), rfl.translation().z());
+    const cv::Size size(cl.width, cl.height);
+    cv::Mat R1, R2, P1, P2, Q;
+    if (cl.model.type == ModelType::kKannalaBrandt) {
+      cv::fisheye::stereoRectify(K(cl.model), cl.model.coeffs, K(cr.model), cr.model.coeffs, size, Rm, T, R1, R2, P1,
+                                 P2, Q, cv::CALIB_ZERO_DISPARITY, size, 0.0, 1.0);
+    } else {
+      std::vector<double> d1 = cl.model.coeffs, d2 = cr.model.coeffs;
+      d1.push_back(0.0), d2.push_back(0.0);
+      cv::stereoRectify(K(cl.model), d1, K(cr.model), d2, size, Rm, T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0.0,
+                        size);
+    }
+    cv::Mat fR1, fR2, fP1, fP2;
+    readRP(l, &fR1, &fP1);
+    readRP(r, &fR2, &fP2);
+    EXPECT_EQ(cv::norm(fR1, R1, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(fR2, R2, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(fP1, P1, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(fP2, P2, cv::NORM_INF), 0.0);
+    EXPECT_GT(fP1.at<double>(0, 0), 50.0);  // a real focal length, not a degenerate one
+    RecordProperty(std::string(what) + "_f_new", testing::pixelText(fP1.at<double>(0, 0)));
+    // Read back as a pair: the models exactly, right_from_left within 1e-6 m and rad.
+    std::vector<Warning> warnings;
+    const Rig back = readCalibrationFiles({l, r}, CalibFileFormat::kRos, &warnings);
+    EXPECT_TRUE(warnings.empty());
+    ASSERT_EQ(back.cameras.size(), 2u);
+    for (size_t i = 0; i < 2; ++i) {
+      EXPECT_LT(worstPixelDistance(rig.cameras[i].model, back.cameras[i].model, spreadOfDirections(rig.cameras[i].model)),
+                1e-9);
+    }
+    const Eigen::Isometry3d back_rfl = Eigen::Translation3d(back.cameras[1].pose->position) *
+                                       back.cameras[1].pose->orientation;
+    const Eigen::Isometry3d back_right_from_left = back_rfl.inverse();
+    const double dt = (back_right_from_left.translation() - rfl.translation()).norm();
+    const double dr = Eigen::AngleAxisd(back_right_from_left.linear().transpose() * rfl.linear()).angle();
+    EXPECT_LT(dt, 1e-6);
+    EXPECT_LT(dr, 1e-6);
+    RecordProperty(std::string(what) + "_pair_dt_m", testing::pixelText(dt));
+    RecordProperty(std::string(what) + "_pair_dr_rad", testing::pixelText(dr));
+  }
+}
+
+TEST(RosFormat, StereoPairExportRefusals) {
+  const fs::path l = tmpDir() / "no_left.yaml", r = tmpDir() / "no_right.yaml";
+  auto error = [&](const Rig& rig) { return errorOf([&] { writeRosCameraInfoPair(l, r, rig); }); };
+  EXPECT_EQ(error(testing::formatTestRig(ModelType::kKannalaBrandt, 3)),
+            "a ROS camera_info pair holds two cameras (left, right), the rig has 3 (left, right, cam2)");
+  Rig mixed = testing::formatTestRig(ModelType::kKannalaBrandt);
+  mixed.cameras[1] = testing::pinholeTestRig().cameras[1];
+  EXPECT_NE(error(mixed).find("cameras[1].model (right): plumb_bob beside the left camera's equidistant"),
+            std::string::npos);
+  Rig ds = testing::formatTestRig(ModelType::kDoubleSphere);
+  EXPECT_NE(error(ds).find("double_sphere has no ROS camera_info form"), std::string::npos);
+  Rig no_pose = testing::formatTestRig(ModelType::kKannalaBrandt);
+  no_pose.cameras[1].pose.reset();
+  EXPECT_EQ(error(no_pose), "cameras[1] (right): no pose; a ROS camera_info pair needs the cameras' relation");
+  Rig sizes = testing::formatTestRig(ModelType::kKannalaBrandt);
+  sizes.cameras[1].width = 640;
+  EXPECT_NE(error(sizes).find("one image size for both cameras"), std::string::npos);
+  EXPECT_FALSE(fs::exists(l));
+  EXPECT_FALSE(fs::exists(r));
 }
 
 }  // namespace
