@@ -17,9 +17,9 @@
 // ros      ROS camera_info YAML, one camera a file, or a stereo pair from two files
 //   (core/calib/ros_format.h).
 // mrcal    mrcal .cameramodel, one camera (core/calib/mrcal_format.h).
-// orbslam3 ORB-SLAM3 settings YAML, KannalaBrandt8 (core/calib/orbslam3_format.h), export.
-// basalt   basalt calibration JSON, kb4 / ds / eucm (core/calib/basalt_format.h), export.
-// colmap   COLMAP cameras.txt (core/calib/colmap_format.h), export.
+// orbslam3 ORB-SLAM3 settings YAML, KannalaBrandt8 and PinHole (core/calib/orbslam3_format.h).
+// basalt   basalt calibration JSON, kb4 / ds / eucm (core/calib/basalt_format.h).
+// colmap   COLMAP cameras.txt (core/calib/colmap_format.h); read without poses but the first.
 //
 // Camera names: one camera "left"; two "left", "right"; more: "cam2", ... Imported models
 // carry no field of view: they get the largest over which the mapping is monotonic and
@@ -49,13 +49,14 @@ bool canWrite(CalibFileFormat f);
 // The most cameras one file of the format holds (0: no limit).
 size_t maxCameras(CalibFileFormat f);
 
-// By extension, then by content where the extension does not say: .json rig (basalt's
-// "value0" named as export-only), .cameramodel mrcal, .txt OCamCalib (COLMAP's camera
-// list named as export-only), .xml OpenCV; .yaml/.yml: Kalibr with a top-level cam0, ROS
-// with camera_matrix and distortion_model, ORB-SLAM3 (export-only) with Camera.type or
-// Camera1.fx, else OpenCV. Another extension or none: by the first bytes (a JSON object
-// with "format" rig, a Python dict with 'lensmodel' mrcal, YAML as above). InputError
-// naming the file when nothing fits or the file is of an export-only format.
+// By extension, then by content where the extension does not say: .json rig (basalt with
+// "value0" and "T_imu_cam" and no "fslab.rig.v1"), .cameramodel mrcal, .txt OCamCalib
+// (COLMAP when it reads as a camera list), .xml OpenCV; .yaml/.yml: Kalibr with a
+// top-level cam0, ROS with camera_matrix and distortion_model, ORB-SLAM3 with Camera.type
+// or Camera1.fx, else OpenCV. Another extension or none: by the first bytes (a JSON object
+// with "fslab.rig.v1" rig, with "value0" and "T_imu_cam" basalt, a Python dict with
+// 'lensmodel' mrcal, a "# Camera list" line COLMAP, YAML as above). InputError naming the
+// file when nothing fits.
 CalibFileFormat detectInputFormat(const std::filesystem::path& path);
 // By name: .json rig, .xml OpenCV, .cameramodel mrcal, cameras.txt COLMAP, .yaml/.yml
 // Kalibr when the name contains "camchain", else OpenCV. ROS, ORB-SLAM3 and basalt files

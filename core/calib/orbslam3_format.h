@@ -4,7 +4,8 @@
 // Stereo.T_c1_c2, the 4x4 c1_from_c2 (left_from_right) as an opencv-matrix of dt f (ORB-SLAM3
 // reads its elements as float), Camera.width, Camera.height. Pixels as fslab's.
 //
-// kannala_brandt and equidistant (k = 0) are written; other models are refused. One or two
+// kannala_brandt and equidistant (k = 0) are written as KannalaBrandt8, mei with xi = 0 as
+// PinHole (k1, k2, p1, p2; both cameras of one type); other models are refused. One or two
 // cameras (selectCameras picks one of a larger rig). The settings ORB-SLAM3 also requires
 // that no calibration holds (Camera.fps, Camera.RGB, Stereo.ThDepth, the overlapping
 // columns as the whole image, ORBextractor.*, Viewer.*) are its examples' values, under a
