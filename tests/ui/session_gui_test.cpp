@@ -25,6 +25,7 @@
 
 #include "tests/support/mixed_recording.h"
 #include "tests/ui/gui_window.h"
+#include "core/calib/interop.h"
 #include "core/io/floor_params.h"
 #include "core/io/json_reader.h"
 #include "core/io/mixed_frame.h"
@@ -238,6 +239,17 @@ TEST_F(SessionGuiTest, CalibrationFilesOfOtherToolsOpenAsTheRig) {
             SessionManager::FileKind::kUnknown);
   EXPECT_EQ(SessionManager::classify(path(ros / "ost.txt")), SessionManager::FileKind::kUnknown);
   EXPECT_EQ(SessionManager::classify(path(ros / "left.yaml")), SessionManager::FileKind::kRig);
+  // COLMAP's cameras.txt, a basalt calibration and ORB-SLAM3 settings are rigs too.
+  const fs::path dir = fs::path(FSLAB_BINARY_DIR) / "tmp" / "session_gui_test_calib";
+  fs::create_directories(dir);
+  const Rig rig = w->workspace().rig;
+  for (auto [name, format] : {std::pair{"cameras.txt", CalibFileFormat::kColmap},
+                              {"calib.json", CalibFileFormat::kBasalt}, {"orb.yaml", CalibFileFormat::kOrbSlam3}}) {
+    writeCalibrationFile(dir / name, rig, format);
+    EXPECT_EQ(SessionManager::classify(path(dir / name)), SessionManager::FileKind::kRig) << name;
+  }
+  drop(w.get(), {path(dir / "calib.json")});
+  EXPECT_EQ(w->workspace().rig.right().model.fx, rig.right().model.fx);
 }
 
 // The median |measured - true| height of a result's matched samples (m); infinite with

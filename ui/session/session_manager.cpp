@@ -78,17 +78,19 @@ SessionManager::FileKind SessionManager::classify(const QString& path) {
       if (format == "fslab.landmarks.v1") return FileKind::kLandmarks;
       if (format == "fslab.observations.v1") return FileKind::kObservations;
       if (format == "fslab.floor.v1") return FileKind::kFloorParams;
+      // Else a basalt calibration (read below) or nothing fslab reads.
+      if (detectInputFormat(toPath(path)) != CalibFileFormat::kBasalt) return FileKind::kUnknown;
     } catch (const std::exception&) {
       return FileKind::kUnknown;
     }
-    return FileKind::kUnknown;
   }
   static const QStringList kImageSuffixes{"png", "pgm", "ppm", "pnm", "tif", "tiff", "bmp", "jpg", "jpeg"};
   if (kImageSuffixes.contains(suffix)) return FileKind::kImage;
-  // Other tools' calibration files, by content (a .txt only when it reads as OCamCalib's).
+  // Other tools' calibration files, by content (a .txt only when it reads as COLMAP's or
+  // OCamCalib's).
   try {
     if (suffix == "txt") {
-      readCalibrationFile(toPath(path), CalibFileFormat::kOcam);
+      readCalibrationFile(toPath(path), detectInputFormat(toPath(path)));
       return FileKind::kRig;
     }
     if (canRead(detectInputFormat(toPath(path)))) return FileKind::kRig;
