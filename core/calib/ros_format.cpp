@@ -255,14 +255,10 @@ std::array<std::string, 2> rosStereoCameraInfo(const Rig& rig) {
     cv::stereoRectify(K(l.model), cv::Mat(dl.second), K(r.model), cv::Mat(dr.second), size, R, T, R1, R2, P1, P2, Q,
                       cv::CALIB_ZERO_DISPARITY, 0.0, size);
   }
-  const std::vector<double> p1 = values(P1), p2 = values(P2);
-  for (double x : p1) {
-    if (!std::isfinite(x)) throw InputError("stereoRectify gave a projection that is not finite");
+  if (!cv::checkRange(P1) || !cv::checkRange(P2) || !cv::checkRange(R1) || !cv::checkRange(R2)) {
+    throw InputError("stereoRectify of " + cameraNames(rig) + " gave a rectification that is not finite");
   }
-  for (double x : p2) {
-    if (!std::isfinite(x)) throw InputError("stereoRectify gave a projection that is not finite");
-  }
-  return {cameraInfoText(rig, 0, values(R1), p1), cameraInfoText(rig, 1, values(R2), p2)};
+  return {cameraInfoText(rig, 0, values(R1), values(P1)), cameraInfoText(rig, 1, values(R2), values(P2))};
 }
 
 void writeRosCameraInfoPair(const fs::path& left, const fs::path& right, const Rig& rig) {
