@@ -3,6 +3,7 @@
 // names and contents unless given; --camera picks one camera of a rig. A folder given as
 // --in is a recording, converted between fslab's recording folder and the EuRoC layout
 // (core/io/euroc.h; docs/formats.md, "convert — recordings").
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "app/cli/command.h"
 #include "app/cli/console.h"
 #include "core/calib/interop.h"
+#include "core/calib/ros_format.h"
 #include "core/io/euroc.h"
 #include "core/io/recording.h"
 #include "core/io/report.h"
@@ -21,8 +23,8 @@ namespace fslab::cli {
 namespace {
 
 struct ConvertArgs {
-  std::vector<std::string> in;
-  std::string out, in_format, out_format, camera, rig;
+  std::vector<std::string> in, out;  // out: one file or folder, or a ROS camera_info pair (left, right)
+  std::string in_format, out_format, camera, rig;
   double tolerance_ms = 5.0;
 };
 
@@ -42,6 +44,8 @@ int runConvertRecording(const ConvertArgs& a) {
   const fs::path in = a.in.front();
   if (a.in.size() != 1) throw InputError("--in " + in.string() + ": a recording folder is converted alone (one --in)");
   if (!a.camera.empty()) throw InputError("--camera is for calibration files; a recording keeps both cameras");
+  if (out.size() != 1) throw InputError("--out: a recording is converted into one folder (one --out)");
+  const std::string& out = a.out.front();
   const std::optional<RecordingLayout> detected = recordingLayout(in);
   if (!detected) {
     throw InputError("--in " + in.string() +
@@ -53,21 +57,21 @@ int runConvertRecording(const ConvertArgs& a) {
   }
   const RecordingLayout from = *detected;
   RecordingLayout to = from == RecordingLayout::kEuroc ? RecordingLayout::kFslab : RecordingLayout::kEuroc;
-  if (!a.out_format.empty()) {
-    const std::optional<RecordingLayout> named = layoutFromName(a.out_format);
+  if (!out_format.empty()) {
+    const std::optional<RecordingLayout> named = layoutFromName(out_format);
     if (!named) {
-      throw InputError("--out-format " + a.out_format + ": a recording converts to euroc or recording, not to a " +
+      throw InputError("--out-format " + out_format + ": a recording converts to euroc or recording, not to a " +
                        "calibration format");
     }
     to = *named;
   }
   std::error_code ec;
-  if (fs::is_directory(a.out, ec) && !fs::is_symlink(a.out, ec) && !fs::is_empty(a.out, ec)) {
-    throw InputError("--out " + a.out + ": exists and is not empty (a converted recording needs a new or empty folder)");
+  if (fs::is_directory(out, ec) && !fs::is_symlink(out, ec) && !fs::is_empty(out, ec)) {
+    throw InputError("--out " + out + ": exists and is not empty (a converted recording needs a new or empty folder)");
   }
   std::vector<fs::path> inputs = recordingInputs(in.string());
   if (!a.rig.empty()) inputs.push_back(a.rig);
-  OutputSet outputs({{"--out", a.out, /*folder=*/true}}, inputs);  // checked before the input is read
+  OutputSet outputs({{"--out", out, /*folder=*/true}}, inputs);  // checked before the input is read
   EurocOptions options;
   options.tolerance_ns = std::llround(a.tolerance_ms * 1e6);
   const Recording rec = from == RecordingLayout::kEuroc ? readEuroc(in, options) : readRecording(in);
@@ -92,7 +96,7 @@ int runConvertRecording(const ConvertArgs& a) {
   for (const Warning& w : warnings) std::cerr << "convert: " << warningLine(w) << "\n";
   info() << "convert: " << layoutName(from) << " -> " << layoutName(to) << ", " << rec.frames.size()
          << (rec.mixed ? " mixed frames" : " pairs") << (to == RecordingLayout::kEuroc && rec.mixed ? " (split into fields)" : "")
-         << " into " << a.out << "\n";
+         << " into " << out << "\n";
   return 0;
 }
 
@@ -112,8 +116,14 @@ int runConvert(const ConvertArgs& a) {
   if (!a.in.empty() && fs::is_directory(a.in.front(), ec)) return runConvertRecording(a);
   if (!a.rig.empty()) throw InputError("--rig is for a recording (a folder as --in): it gives its sensor.yaml files");
   const std::vector<std::filesystem::path> inputs(a.in.begin(), a.in.end());
-  OutputSet outputs({{"--out", a.out}}, inputs);  // checked before the input is read
-  const auto out_format = a.out_format.empty() ? outputFormatFor(a.out) : pick(a.out_format, "--out-format", true);
+  const bool pair = a.out.size() == 2;
+  OutputSet outputs({{"--out", a.out[0]}, {"--out (right)", pair ? a.out[1] : std::string()}},
+                    inputs);  // checked before the input is read
+  const auto out_format = a.out_format.empty() ? outputFormatFor(a.out[0]) : pick(a.out_format, "--out-format", true);
+  if (pair && (out_format != CalibFileFormat::kRos || !a.camera.empty())) {
+    throw InputError("--out: two files are written only as a ROS camera_info pair (--out-format ros, the rig's two "
+                     "cameras, no --camera)");
+  }
   std::vector<Warning> warnings;
   CalibFileFormat in_format;
   Rig read;
@@ -123,10 +133,16 @@ int runConvert(const ConvertArgs& a) {
     in_format = pick(a.in_format, "--in-format", false);
     read = readCalibrationFiles(inputs, in_format, &warnings);
   }
-  const Rig rig = selectCameras(read, a.camera, out_format);
-  outputs.write("--out", [&](const std::filesystem::path& tmp) {
-    writeCalibrationFile(tmp, rig, out_format, &warnings);
-  });
+  const Rig rig = pair ? read : selectCameras(read, a.camera, out_format);
+  if (pair) {
+    const std::array<std::string, 2> texts = rosStereoCameraInfo(rig);
+    outputs.write("--out", texts[0]);
+    outputs.write("--out (right)", texts[1]);
+  } else {
+    outputs.write("--out", [&](const std::filesystem::path& tmp) {
+      writeCalibrationFile(tmp, rig, out_format, &warnings);
+    });
+  }
   outputs.commit();
   for (const Warning& w : warnings) std::cerr << "convert: " << warningLine(w) << "\n";
   info() << "convert: " << formatName(in_format) << " -> " << formatName(out_format) << ", "
@@ -139,7 +155,8 @@ int runConvert(const ConvertArgs& a) {
 const bool registered = registerCommand(
     "convert",
     "Convert calibration files: rig JSON, OpenCV YAML/XML, Kalibr camchain, ROS camera_info, mrcal .cameramodel, "
-    "OCamCalib (import); ORB-SLAM3, basalt, COLMAP (export); and recordings to and from the EuRoC layout",
+    "ORB-SLAM3 settings, basalt calibration, COLMAP cameras.txt; OCamCalib (import); and recordings to and from the "
+    "EuRoC layout",
     [](CLI::App& sub) -> RunFn {
       auto a = std::make_shared<ConvertArgs>();
       sub.add_option("--in", a->in,
@@ -147,12 +164,16 @@ const bool registered = registerCommand(
           ->required()
           ->expected(1, 2)
           ->take_all();
-      sub.add_option("--out", a->out, "output file (for a recording: a new or empty folder)")
+      sub.add_option("--out", a->out,
+                     "output file; twice for a ROS camera_info pair (left, then right); for a recording: a new or "
+                     "empty folder")
           ->check(outputPath())
-          ->required();
+          ->required()
+          ->expected(1, 2)
+          ->take_all();
       sub.add_option("--in-format", a->in_format,
-                     "rig, opencv, kalibr, ocam, ros or mrcal; recording or euroc for a folder (default: from the "
-                     "name and the content)");
+                     "rig, opencv, kalibr, ocam, ros, mrcal, orbslam3, basalt or colmap; recording or euroc for a "
+                     "folder (default: from the name and the content)");
       sub.add_option("--out-format", a->out_format,
                      "rig, opencv, kalibr, ros, mrcal, orbslam3, basalt or colmap; euroc or recording for a folder "
                      "(default: from the name; a folder: the other layout)");

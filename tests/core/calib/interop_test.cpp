@@ -504,7 +504,7 @@ TEST(Interop, FormatNamesAndDetection) {
     EXPECT_EQ(formatName(*f), name);
   }
   EXPECT_FALSE(formatFromName("camchain"));
-  EXPECT_EQ(formatNames(false), "rig, opencv, kalibr, ocam, ros, mrcal");
+  EXPECT_EQ(formatNames(false), "rig, opencv, kalibr, ocam, ros, mrcal, orbslam3, basalt, colmap");
   EXPECT_EQ(formatNames(true), "rig, opencv, kalibr, ros, mrcal, orbslam3, basalt, colmap");
   const fs::path d = tmpDir();
   const fs::path ros = fs::path(FSLAB_TEST_DATA_DIR) / "calib" / "ros_image_pipeline_pr439_fisheye_stereo" / "left.yaml";
@@ -519,17 +519,16 @@ TEST(Interop, FormatNamesAndDetection) {
   EXPECT_EQ(detectInputFormat(d / "chain_no_ext"), CalibFileFormat::kKalibr);
   writeFileAtomic(d / "mystery", "hello\n");
   EXPECT_NE(errorOf([&] { detectInputFormat(d / "mystery"); }).find("--in-format"), std::string::npos);
-  // Export-only formats are named, not misread as their neighbours.
+  // ORB-SLAM3, basalt and COLMAP files by their content, with and without the extension
+  // that would make them a neighbour's (OpenCV YAML, rig JSON, OCamCalib .txt).
   const Rig rig = stereoRig(ModelType::kKannalaBrandt);
-  writeCalibrationFile(d / "orb.yaml", rig, CalibFileFormat::kOrbSlam3);
-  writeCalibrationFile(d / "basalt.json", rig, CalibFileFormat::kBasalt);
-  writeCalibrationFile(d / "cameras.txt", rig, CalibFileFormat::kColmap);
   EXPECT_EQ(outputFormatFor(d / "cameras.txt"), CalibFileFormat::kColmap);
   EXPECT_EQ(outputFormatFor(d / "x.cameramodel"), CalibFileFormat::kMrcal);
-  for (auto [file, name] : {std::pair{"orb.yaml", "(orbslam3)"}, {"basalt.json", "(basalt)"}, {"cameras.txt", "(colmap)"}}) {
-    const std::string e = errorOf([&] { detectInputFormat(d / file); });
-    EXPECT_NE(e.find(name), std::string::npos) << e;
-    EXPECT_NE(e.find("writes but does not read"), std::string::npos) << e;
+  for (auto [file, format] : {std::pair{"orb.yaml", CalibFileFormat::kOrbSlam3}, {"orb", CalibFileFormat::kOrbSlam3},
+                              {"basalt.json", CalibFileFormat::kBasalt}, {"basalt", CalibFileFormat::kBasalt},
+                              {"cameras.txt", CalibFileFormat::kColmap}, {"cameras", CalibFileFormat::kColmap}}) {
+    writeCalibrationFile(d / file, rig, format);
+    EXPECT_EQ(detectInputFormat(d / file), format) << file;
   }
 }
 
@@ -592,12 +591,50 @@ TEST(Interop, ConvertFormatsAndCamera) {
   EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --out-format ocam", &err), 2);
   EXPECT_NE(err.find("--out-format: fslab does not write 'ocam'"), std::string::npos) << err;
   EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --in-format basalt", &err), 2);
-  EXPECT_NE(err.find("--in-format: fslab does not read 'basalt'"), std::string::npos) << err;
+  EXPECT_NE(err.find(pair + ": value0: missing"), std::string::npos) << err;
   EXPECT_EQ(runCapture("convert --in " + pair + " --out " + out.string() + " --out-format cahvor", &err), 2);
   EXPECT_NE(err.find("unknown format 'cahvor'"), std::string::npos) << err;
   // Two inputs are a ROS pair only.
   EXPECT_EQ(runCapture("convert --in " + pair + " --in " + pair + " --out " + (d / "x.json").string(), &err), 2);
   EXPECT_NE(err.find("two are read only as a ROS camera_info pair (left, right)"), std::string::npos) << err;
+}
+
+// The formats that were export-only read through the CLI; the ROS pair export (two
+// --out) read back as a pair; bad files and a second --out of another format are exit 2.
+TEST(Interop, ConvertReadsOrbSlam3BasaltColmapAndWritesARosPair) {
+  const fs::path d = tmpDir();
+  const Rig rig = stereoRig(ModelType::kKannalaBrandt);
+  const fs::path rig_path = d / "pair_rig.json";
+  writeRig(rig_path, rig);
+  std::string err;
+  for (auto [name, format] : {std::pair{"orb.yaml", "orbslam3"}, {"basalt_calib.json", "basalt"}, {"cameras.txt", "colmap"}}) {
+    const fs::path file = d / name, back = d / (std::string(name) + ".json");
+    ASSERT_EQ(runCapture("convert --in " + rig_path.string() + " --out-format " + format + " --out " + file.string(), &err), 0)
+        << err;
+    ASSERT_EQ(runCapture("convert --in " + file.string() + " --out " + back.string(), &err), 0) << err;
+    EXPECT_NE(err.find(std::string(format) + " -> rig, 2 camera(s)"), std::string::npos) << err;
+    EXPECT_EQ(readRig(back).cameras[1].model.coeffs, rig.cameras[1].model.coeffs) << format;
+  }
+  EXPECT_NE(err.find("warning colmap_no_poses"), std::string::npos) << err;
+  // Bad input: exit 2 naming the file and the key.
+  writeFileAtomic(d / "bad_calib.json", "{\"value0\": {\"T_imu_cam\": []}}");
+  EXPECT_EQ(runCapture("convert --in " + (d / "bad_calib.json").string() + " --out " + (d / "x.json").string(), &err), 2);
+  EXPECT_NE(err.find((d / "bad_calib.json").string() + ": value0.intrinsics: missing"), std::string::npos) << err;
+  // The ROS pair.
+  const fs::path l = d / "pair_l.yaml", r = d / "pair_r.yaml", back = d / "pair_back.json";
+  ASSERT_EQ(runCapture("convert --in " + rig_path.string() + " --out-format ros --out " + l.string() + " --out " +
+                           r.string(), &err), 0) << err;
+  ASSERT_EQ(runCapture("convert --in " + l.string() + " --in " + r.string() + " --out " + back.string(), &err), 0) << err;
+  const Rig b = readRig(back);
+  EXPECT_LT((b.cameras[1].pose->position - rig.cameras[1].pose->position).norm(), 1e-6);
+  EXPECT_LT(b.cameras[1].pose->orientation.angularDistance(rig.cameras[1].pose->orientation), 1e-6);
+  fs::remove(l), fs::remove(r);
+  EXPECT_EQ(runCapture("convert --in " + rig_path.string() + " --out " + l.string() + " --out " + r.string(), &err), 2);
+  EXPECT_NE(err.find("--out: two files are written only as a ROS camera_info pair"), std::string::npos) << err;
+  EXPECT_EQ(runCapture("convert --in " + rig_path.string() + " --out-format ros --camera left --out " + l.string() +
+                           " --out " + r.string(), &err), 2);
+  EXPECT_FALSE(fs::exists(l));
+  EXPECT_FALSE(fs::exists(r));
 }
 
 int run(const std::string& args) {
