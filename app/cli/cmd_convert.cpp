@@ -44,7 +44,7 @@ int runConvertRecording(const ConvertArgs& a) {
   const fs::path in = a.in.front();
   if (a.in.size() != 1) throw InputError("--in " + in.string() + ": a recording folder is converted alone (one --in)");
   if (!a.camera.empty()) throw InputError("--camera is for calibration files; a recording keeps both cameras");
-  if (out.size() != 1) throw InputError("--out: a recording is converted into one folder (one --out)");
+  if (a.out.size() != 1) throw InputError("--out: a recording is converted into one folder (one --out)");
   const std::string& out = a.out.front();
   const std::optional<RecordingLayout> detected = recordingLayout(in);
   if (!detected) {
