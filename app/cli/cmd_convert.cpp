@@ -57,10 +57,10 @@ int runConvertRecording(const ConvertArgs& a) {
   }
   const RecordingLayout from = *detected;
   RecordingLayout to = from == RecordingLayout::kEuroc ? RecordingLayout::kFslab : RecordingLayout::kEuroc;
-  if (!out_format.empty()) {
-    const std::optional<RecordingLayout> named = layoutFromName(out_format);
+  if (!a.out_format.empty()) {
+    const std::optional<RecordingLayout> named = layoutFromName(a.out_format);
     if (!named) {
-      throw InputError("--out-format " + out_format + ": a recording converts to euroc or recording, not to a " +
+      throw InputError("--out-format " + a.out_format + ": a recording converts to euroc or recording, not to a " +
                        "calibration format");
     }
     to = *named;
