@@ -34,7 +34,7 @@ TEST(CliMain, AnUnknownSubcommandIsNamedWithTheSubcommands) {
   const CliRun r = run("flor --rig r.json");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err,
-            "error: unknown subcommand 'flor'; the subcommands are calibrate, cameras, convert, floor, objects, "
+            "error: unknown subcommand 'flor'; the subcommands are calibrate, cameras, convert, floor, map, objects, "
             "pose, record, synth (fslab-cli --help)\n");
 }
 
