@@ -197,7 +197,7 @@ TEST(RecordLiveFrames, StoppedByTheUserKeepsEveryFrameAndTheRig) {
   const fs::path out = fs::path(tmp.path().toStdString()) / "rec";
   auto w = newWindow();
   CaptureRequest req;
-  req.source = quickFloorSource(tmp).toStdString();
+  req.source = "synthetic:floor";  // the built-in scene: its rig goes along (checked below)
   req.fps = 20;
   w->openLiveSource(req);
   ASSERT_TRUE(w->startRecording(QString::fromStdString(out.string())));
