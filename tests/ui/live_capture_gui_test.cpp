@@ -123,7 +123,7 @@ TEST(LiveSourceDialog, FindingCamerasFillsTheLists) {
   ASSERT_EQ(left_list->count(), std::max<int>(1, int(found.size())));
   for (std::size_t i = 0; i < found.size(); ++i)
     EXPECT_EQ(left_list->itemData(int(i)).toString(), found[i].id);
-  if (found.empty()) EXPECT_EQ(left_list->itemText(0), "no camera found");
+  if (found.empty()) { EXPECT_EQ(left_list->itemText(0), "no camera found"); }
 }
 
 // A recording folder of `n` distinct small pairs 50 ms apart.
@@ -178,7 +178,7 @@ TEST(RecordLiveFrames, EveryPairOfTheSourceIsWrittenAsItCame) {
   EXPECT_EQ(rec.frames.back().index, 29);
   for (std::size_t k = 0; k < rec.frames.size(); ++k) {
     const RecordingFrame& f = rec.frames[k];
-    if (k > 0) EXPECT_EQ(f.index, rec.frames[k - 1].index + 1) << "a frame is missing";
+    if (k > 0) { EXPECT_EQ(f.index, rec.frames[k - 1].index + 1) << "a frame is missing"; }
     const RecordingFrame& s = source.frames.at(std::size_t(f.index));
     EXPECT_EQ(f.t_left_ns, s.t_left_ns);
     EXPECT_EQ(f.t_right_ns, s.t_right_ns);

@@ -107,7 +107,7 @@ TEST(CalibrateRos46, UnsynchronisedPairsNamedAndIntrinsicsKept) {
   for (const ViewResidual& v : r.views) {
     const bool listed = std::count(kUnsynchronised.begin(), kUnsynchronised.end(), v.view) > 0;
     EXPECT_EQ(v.stereo_outlier, listed) << v.view;
-    if (v.stereo_outlier) EXPECT_GT(v.tied_rms_px, 2.0 * v.single_rms_px) << v.view;
+    if (v.stereo_outlier) { EXPECT_GT(v.tied_rms_px, 2.0 * v.single_rms_px) << v.view; }
   }
 }
 

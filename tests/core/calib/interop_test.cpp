@@ -228,8 +228,8 @@ TEST(Interop, ReadsKalibrFilesAsKalibrWritesThem) {
       EXPECT_EQ(m.fy, intrinsics[k + 1]);
       EXPECT_EQ(m.cx, intrinsics[k + 2]);
       EXPECT_EQ(m.cy, intrinsics[k + 3]);
-      if (k >= 1) EXPECT_EQ(m.xi, intrinsics[0]);
-      if (k == 2) EXPECT_EQ(m.alpha, intrinsics[1]);
+      if (k >= 1) { EXPECT_EQ(m.xi, intrinsics[0]); }
+      if (k == 2) { EXPECT_EQ(m.alpha, intrinsics[1]); }
       EXPECT_EQ(m.coeffs, k == 2 ? std::vector<double>() : cam["distortion_coeffs"].as<std::vector<double>>());
       EXPECT_EQ(rig.cameras[i].width, cam["resolution"][0].as<int>());
       EXPECT_EQ(rig.cameras[i].height, cam["resolution"][1].as<int>());

@@ -119,7 +119,7 @@ TEST(FloorPipeline, IntegerModeIsWithinHalfAResolution) {
   params.subpixel = false;
   const FloorResult result = runPipeline(rendered("floor", scene), params);
   for (const FloorSample& fs : result.samples)
-    if (fs.valid) ASSERT_EQ(fs.disparity, std::round(fs.disparity));
+    if (fs.valid) { ASSERT_EQ(fs.disparity, std::round(fs.disparity)); }
   const Stats s = evaluate(scene, result);
   EXPECT_LE(Stats::quantile(s.top, 0.9), params.height_resolution / 2 + 0.001);
   EXPECT_GE(s.matchedShare(), 0.78);
@@ -152,7 +152,7 @@ TEST(FloorPipeline, DenseAndSampledAgree) {
   ASSERT_EQ(sampled.samples.size(), dense.samples.size());
   for (size_t i = 0; i < sampled.samples.size(); ++i) {
     ASSERT_EQ(sampled.samples[i].valid, dense.samples[i].valid);
-    if (sampled.samples[i].valid) ASSERT_EQ(sampled.samples[i].disparity, dense.samples[i].disparity);
+    if (sampled.samples[i].valid) { ASSERT_EQ(sampled.samples[i].disparity, dense.samples[i].disparity); }
   }
   // The grid: cell means against the truth at the cell centre, on flat floor.
   ASSERT_TRUE(dense.grid);

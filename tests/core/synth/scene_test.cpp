@@ -189,7 +189,7 @@ TEST(SceneJson, RoundTripKeepsEveryField) {
     EXPECT_DOUBLE_EQ(back.gain_right, 1.15);
     EXPECT_EQ(back.supersample, 3);
     EXPECT_EQ(back.rig_in_view, s.rig_in_view);
-    if (!s.boxes.empty()) EXPECT_EQ(back.boxes[0].label, s.boxes[0].label);
+    if (!s.boxes.empty()) { EXPECT_EQ(back.boxes[0].label, s.boxes[0].label); }
     EXPECT_TRUE(back.rig.left().pose->orientation.isApprox(s.rig.left().pose->orientation, 1e-12));
   }
 }
